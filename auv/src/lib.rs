@@ -1,0 +1,24 @@
+//! `auv`: the vehicle and its controllers of the paper (../shared/paper, Sections II–IV), in pure Rust.
+//!
+//! Physics (Section II): [`params`], [`kinematics`], [`dynamics`], [`thrusters`], [`environment`],
+//! [`plant`]. Control (Section III): [`reference`], [`allocation`], [`control`]. Scoring (Section IV):
+//! [`metrics`]. No FFI here: the FMUs wrap these types.
+
+pub mod allocation;
+pub mod angles;
+pub mod control;
+pub mod dynamics;
+pub mod environment;
+pub mod kinematics;
+pub mod metrics;
+pub mod params;
+pub mod plant;
+pub mod reference;
+pub mod thrusters;
+
+/// 6-vectors in Fossen's order: `eta = [x, y, z, phi, theta, psi]`, `nu = [u, v, w, p, q, r]`.
+pub type Vector6 = nalgebra::Vector6<f64>;
+/// 6×6 matrices (inertia, Coriolis, damping, J).
+pub type Matrix6 = nalgebra::Matrix6<f64>;
+/// Number of thrusters of the vehicle (BlueROV2 Heavy / Xplorer-mini: eight).
+pub const THRUSTERS: usize = 8;

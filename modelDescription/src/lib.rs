@@ -1,0 +1,272 @@
+//! FMI 2.0 `modelDescription.xml` as Rust types (FMI 2.0.x standard, section 2.2).
+//!
+//! One set of types serves both directions: the FMU crates build a [`ModelDescription`] from their
+//! variable table and the packager writes it ([`ModelDescription::to_xml`]); the master reads any FMU's
+//! file back ([`ModelDescription::from_xml`]). Field names follow the XML attribute names of the standard
+//! in snake case; optional attributes are `Option`s so a round trip keeps "absent" distinct from "default".
+
+mod reader;
+mod writer;
+
+pub use reader::ParseError;
+
+/// `<fmiModelDescription>`: the root element.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ModelDescription {
+    /// Always "2.0" for this crate's writer; the reader rejects anything else.
+    pub fmi_version: String,
+    pub model_name: String,
+    pub guid: String,
+    pub description: Option<String>,
+    pub author: Option<String>,
+    pub version: Option<String>,
+    pub copyright: Option<String>,
+    pub license: Option<String>,
+    pub generation_tool: Option<String>,
+    pub generation_date_and_time: Option<String>,
+    pub variable_naming_convention: VariableNamingConvention,
+    pub number_of_event_indicators: Option<u32>,
+    pub model_exchange: Option<ModelExchange>,
+    pub co_simulation: Option<CoSimulation>,
+    pub unit_definitions: Vec<Unit>,
+    pub type_definitions: Vec<SimpleType>,
+    pub log_categories: Vec<LogCategory>,
+    pub default_experiment: Option<DefaultExperiment>,
+    pub model_variables: Vec<ScalarVariable>,
+    pub model_structure: ModelStructure,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum VariableNamingConvention {
+    #[default]
+    Flat,
+    Structured,
+}
+
+/// `<ModelExchange>`: only its identifier matters to a co-simulation master (to say "not CS").
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct ModelExchange {
+    pub model_identifier: String,
+}
+
+/// `<CoSimulation>` and its capability flags (all default to false / 0 in the standard).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct CoSimulation {
+    pub model_identifier: String,
+    pub needs_execution_tool: bool,
+    pub can_handle_variable_communication_step_size: bool,
+    pub can_interpolate_inputs: bool,
+    pub max_output_derivative_order: u32,
+    pub can_run_asynchronuously: bool,
+    pub can_be_instantiated_only_once_per_process: bool,
+    pub can_not_use_memory_management_functions: bool,
+    pub can_get_and_set_fmu_state: bool,
+    pub can_serialize_fmu_state: bool,
+    pub provides_directional_derivative: bool,
+}
+
+/// `<Unit>` in `<UnitDefinitions>`.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Unit {
+    pub name: String,
+    pub base_unit: Option<BaseUnit>,
+    pub display_units: Vec<DisplayUnit>,
+}
+
+/// `<BaseUnit>`: exponents of the SI base units, plus factor and offset.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BaseUnit {
+    pub kg: i32,
+    pub m: i32,
+    pub s: i32,
+    pub a: i32,
+    pub k: i32,
+    pub mol: i32,
+    pub cd: i32,
+    pub rad: i32,
+    pub factor: f64,
+    pub offset: f64,
+}
+
+impl Default for BaseUnit {
+    fn default() -> Self {
+        Self { kg: 0, m: 0, s: 0, a: 0, k: 0, mol: 0, cd: 0, rad: 0, factor: 1.0, offset: 0.0 }
+    }
+}
+
+/// `<DisplayUnit>`: value_display = factor * value_unit + offset (e.g. deg from rad).
+#[derive(Debug, Clone, PartialEq)]
+pub struct DisplayUnit {
+    pub name: String,
+    pub factor: f64,
+    pub offset: f64,
+}
+
+/// `<SimpleType>` in `<TypeDefinitions>`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SimpleType {
+    pub name: String,
+    pub description: Option<String>,
+    pub kind: SimpleTypeKind,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum SimpleTypeKind {
+    Real {
+        quantity: Option<String>,
+        unit: Option<String>,
+        display_unit: Option<String>,
+        min: Option<f64>,
+        max: Option<f64>,
+    },
+    Integer {
+        quantity: Option<String>,
+        min: Option<i32>,
+        max: Option<i32>,
+    },
+    Boolean,
+    String,
+    Enumeration {
+        quantity: Option<String>,
+        items: Vec<EnumerationItem>,
+    },
+}
+
+/// `<Item>` of an enumeration type.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EnumerationItem {
+    pub name: String,
+    pub value: i32,
+    pub description: Option<String>,
+}
+
+/// `<Category>` in `<LogCategories>`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LogCategory {
+    pub name: String,
+    pub description: Option<String>,
+}
+
+/// `<DefaultExperiment>`.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct DefaultExperiment {
+    pub start_time: Option<f64>,
+    pub stop_time: Option<f64>,
+    pub tolerance: Option<f64>,
+    pub step_size: Option<f64>,
+}
+
+/// `<ScalarVariable>`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ScalarVariable {
+    pub name: String,
+    pub value_reference: u32,
+    pub description: Option<String>,
+    pub causality: Causality,
+    pub variability: Variability,
+    /// `None` = attribute absent (the standard then implies a default from causality/variability).
+    pub initial: Option<Initial>,
+    pub can_handle_multiple_set_per_time_instant: Option<bool>,
+    pub kind: VariableKind,
+}
+
+/// The base type of a variable and its type-specific attributes (the child element of `<ScalarVariable>`).
+#[derive(Debug, Clone, PartialEq)]
+pub enum VariableKind {
+    Real(RealAttributes),
+    Integer(IntegerAttributes),
+    Boolean { declared_type: Option<String>, start: Option<bool> },
+    String { declared_type: Option<String>, start: Option<String> },
+    Enumeration(EnumerationAttributes),
+}
+
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct RealAttributes {
+    pub declared_type: Option<String>,
+    pub quantity: Option<String>,
+    pub unit: Option<String>,
+    pub display_unit: Option<String>,
+    pub relative_quantity: Option<bool>,
+    pub min: Option<f64>,
+    pub max: Option<f64>,
+    pub nominal: Option<f64>,
+    pub unbounded: Option<bool>,
+    pub start: Option<f64>,
+    /// 1-based index of the state this variable is the derivative of (Model Exchange).
+    pub derivative: Option<u32>,
+    pub reinit: Option<bool>,
+}
+
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct IntegerAttributes {
+    pub declared_type: Option<String>,
+    pub quantity: Option<String>,
+    pub min: Option<i32>,
+    pub max: Option<i32>,
+    pub start: Option<i32>,
+}
+
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct EnumerationAttributes {
+    /// Mandatory in FMI 2.0 for enumerations.
+    pub declared_type: String,
+    pub quantity: Option<String>,
+    pub min: Option<i32>,
+    pub max: Option<i32>,
+    pub start: Option<i32>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum Causality {
+    Parameter,
+    CalculatedParameter,
+    Input,
+    Output,
+    #[default]
+    Local,
+    Independent,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum Variability {
+    Constant,
+    Fixed,
+    Tunable,
+    Discrete,
+    #[default]
+    Continuous,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Initial {
+    Exact,
+    Approx,
+    Calculated,
+}
+
+/// `<ModelStructure>`.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct ModelStructure {
+    pub outputs: Vec<Unknown>,
+    pub derivatives: Vec<Unknown>,
+    pub initial_unknowns: Vec<Unknown>,
+}
+
+/// `<Unknown>`: `index` is the 1-based position in `model_variables`; `dependencies` likewise.
+/// `dependencies: None` means the attribute is absent (depends on all knowns, per the standard);
+/// `Some(vec![])` means it depends on nothing.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Unknown {
+    pub index: u32,
+    pub dependencies: Option<Vec<u32>>,
+    pub dependencies_kind: Option<Vec<DependencyKind>>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum DependencyKind {
+    Dependent,
+    Constant,
+    Fixed,
+    Tunable,
+    Discrete,
+}
