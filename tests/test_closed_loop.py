@@ -1,0 +1,35 @@
+"""The closed loop in fmpy reproduces the Rust master's results.csv (both controllers).
+
+Same scenario file, same FMUs, a different master: any difference comes from the FMUs depending on something a
+master is free to choose (call order within a step, repeated Get/Set, instance naming, ...). The comparison runs
+COMPARE_STOP seconds of the paper's 180 s (see README of tests: the full length costs ~N s per controller in the
+fmpy master; the Rust master is run with the same --stop-time). Differences and timings are written to
+target/fmpy-tests/closed_loop.txt and shown in the terminal summary; timings are never asserted.
+"""
+
+from __future__ import annotations
+
+import time
+
+import pytest
+
+from cosim import run_scenario
+from scenario_support import compare, report_line, run_rust_master, scenario_for
+
+COMPARE_STOP = 180.0
+
+
+@pytest.mark.parametrize("law", ["bstsmc", "abstsmc"])
+def test_fmpy_master_reproduces_rust_master(law, scenario_paths, archives, master_bin, work_dir, repo_root):
+    scenario, unit_archives = scenario_for(scenario_paths[law], archives, repo_root)
+    rust, rust_seconds = run_rust_master(master_bin, scenario_paths[law], work_dir / f"rust-{law}", COMPARE_STOP)
+    t0 = time.perf_counter()
+    py = run_scenario(scenario, unit_archives, stop_time=COMPARE_STOP)
+    py_seconds = time.perf_counter() - t0
+    steps = len(py.rows) - 1
+    worst, where, identical = compare(py, rust)
+    report_line(work_dir, f"{law}: {steps} steps of {scenario.step} s to t={COMPARE_STOP}: max |fmpy - rust| = "
+                          f"{worst:.3e} ({where}), bit-identical columns: {identical}/{len(rust.columns)}; "
+                          f"fmpy master {py_seconds * 1e6 / steps:.1f} us/step, "
+                          f"rust master (whole process) {rust_seconds * 1e6 / steps:.1f} us/step")
+    assert worst <= 1e-12, f"fmpy and rust masters differ by {worst} at {where}"
