@@ -1,0 +1,190 @@
+//! Where recorded values go: a CSV file (design.md §3: `time`, then one column per `unit.variable`),
+//! or memory (for the paper's tables). Floats are written in the shortest form that reads back to the
+//! same f64 (zmij, a Ryu-family algorithm), so a CSV round trip is bit-exact.
+
+use std::io::{self, BufWriter, Write};
+
+/// A sink for samples at communication points. `sample` is called in the hot loop: implementations
+/// must not allocate there.
+pub trait Recorder {
+    /// Called once with the column names (without `time`).
+    fn begin(&mut self, columns: &[String]) -> io::Result<()>;
+    /// One row: the time and one value per column.
+    fn sample(&mut self, time: f64, values: &[f64]) -> io::Result<()>;
+    /// Flushes; called at the end of a run and also when a run stops on an error.
+    fn finish(&mut self) -> io::Result<()>;
+}
+
+/// Quotes a CSV field if it needs it (RFC 4180).
+fn csv_field(name: &str) -> String {
+    if name.contains([',', '"', '\n', '\r']) {
+        format!("\"{}\"", name.replace('"', "\"\""))
+    } else {
+        name.to_owned()
+    }
+}
+
+/// Streams rows to a writer (buffered).
+pub struct CsvRecorder<W: Write> {
+    out: BufWriter<W>,
+    float: zmij::Buffer,
+}
+
+impl<W: Write> CsvRecorder<W> {
+    pub fn new(out: W) -> Self {
+        CsvRecorder {
+            out: BufWriter::with_capacity(1 << 16, out),
+            float: zmij::Buffer::new(),
+        }
+    }
+
+    /// Gives the writer back, flushed.
+    pub fn into_inner(self) -> io::Result<W> {
+        self.out.into_inner().map_err(|e| e.into_error())
+    }
+
+    #[inline]
+    fn write_number(&mut self, value: f64) -> io::Result<()> {
+        self.out.write_all(self.float.format(value).as_bytes())
+    }
+}
+
+impl<W: Write> Recorder for CsvRecorder<W> {
+    fn begin(&mut self, columns: &[String]) -> io::Result<()> {
+        self.out.write_all(b"time")?;
+        for column in columns {
+            self.out.write_all(b",")?;
+            self.out.write_all(csv_field(column).as_bytes())?;
+        }
+        self.out.write_all(b"\n")
+    }
+
+    fn sample(&mut self, time: f64, values: &[f64]) -> io::Result<()> {
+        self.write_number(time)?;
+        for &value in values {
+            self.out.write_all(b",")?;
+            self.write_number(value)?;
+        }
+        self.out.write_all(b"\n")
+    }
+
+    fn finish(&mut self) -> io::Result<()> {
+        self.out.flush()
+    }
+}
+
+/// Keeps every sample in memory, column by column.
+#[derive(Debug, Clone, Default)]
+pub struct MemoryRecorder {
+    pub columns: Vec<String>,
+    pub time: Vec<f64>,
+    /// `values[c][k]`: column `c` at sample `k`.
+    pub values: Vec<Vec<f64>>,
+    capacity: usize,
+}
+
+impl MemoryRecorder {
+    /// Reserves room for `rows` samples up front, so that sampling does not allocate.
+    pub fn with_capacity(rows: usize) -> Self {
+        MemoryRecorder {
+            capacity: rows,
+            time: Vec::with_capacity(rows),
+            ..Default::default()
+        }
+    }
+
+    /// The samples of column `name`.
+    pub fn column(&self, name: &str) -> Option<&[f64]> {
+        self.columns
+            .iter()
+            .position(|c| c == name)
+            .map(|i| self.values[i].as_slice())
+    }
+
+    /// Writes everything as CSV (same format as [`CsvRecorder`]).
+    pub fn write_csv<W: Write>(&self, out: W) -> io::Result<()> {
+        let mut csv = CsvRecorder::new(out);
+        csv.begin(&self.columns)?;
+        let mut row = vec![0.0; self.columns.len()];
+        for (k, &time) in self.time.iter().enumerate() {
+            for (value, column) in row.iter_mut().zip(&self.values) {
+                *value = column[k];
+            }
+            csv.sample(time, &row)?;
+        }
+        csv.finish()
+    }
+}
+
+impl Recorder for MemoryRecorder {
+    fn begin(&mut self, columns: &[String]) -> io::Result<()> {
+        self.columns = columns.to_vec();
+        self.values = columns
+            .iter()
+            .map(|_| Vec::with_capacity(self.capacity))
+            .collect();
+        Ok(())
+    }
+
+    fn sample(&mut self, time: f64, values: &[f64]) -> io::Result<()> {
+        self.time.push(time);
+        for (column, &value) in self.values.iter_mut().zip(values) {
+            column.push(value);
+        }
+        Ok(())
+    }
+
+    fn finish(&mut self) -> io::Result<()> {
+        Ok(())
+    }
+}
+
+/// Discards samples (benchmarks of the stepping alone).
+pub struct NoRecorder;
+
+impl Recorder for NoRecorder {
+    fn begin(&mut self, _columns: &[String]) -> io::Result<()> {
+        Ok(())
+    }
+    fn sample(&mut self, _time: f64, _values: &[f64]) -> io::Result<()> {
+        Ok(())
+    }
+    fn finish(&mut self) -> io::Result<()> {
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn csv_round_trips_bit_exactly() {
+        let samples = [
+            0.1,
+            1.0 / 3.0,
+            -2.5e-300,
+            6.02214076e23,
+            f64::MIN_POSITIVE,
+            0.0,
+            -0.0,
+            123456789.125,
+        ];
+        let mut csv = CsvRecorder::new(Vec::new());
+        csv.begin(&["a.x".into(), "b,y".into()]).unwrap();
+        for pair in samples.chunks(2) {
+            csv.sample(pair[0], pair).unwrap();
+        }
+        csv.finish().unwrap();
+        let text = String::from_utf8(csv.into_inner().unwrap()).unwrap();
+        let mut lines = text.lines();
+        assert_eq!(lines.next(), Some("time,a.x,\"b,y\""));
+        for (line, pair) in lines.zip(samples.chunks(2)) {
+            let parsed: Vec<f64> = line.split(',').map(|f| f.parse().unwrap()).collect();
+            assert_eq!(parsed.len(), 3);
+            assert_eq!(parsed[0].to_bits(), pair[0].to_bits());
+            assert_eq!(parsed[1].to_bits(), pair[0].to_bits());
+            assert_eq!(parsed[2].to_bits(), pair[1].to_bits());
+        }
+    }
+}

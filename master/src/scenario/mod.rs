@@ -1,0 +1,159 @@
+//! Scenario files: which FMUs to run as which units, how they are wired, and what to record.
+//!
+//! # Format (TOML)
+//!
+//! ```toml
+//! # Top-level keys must come before the first [table] (a TOML rule).
+//! start_time = 0.0       # s, default 0
+//! stop_time = 180.0      # s (or --stop-time)
+//! step = 0.01            # s, communication step (or --step)
+//! # tolerance = 1e-6     # optional, passed to fmi2SetupExperiment
+//!
+//! # "unit.variable -> unit.variable". A family base name (`eta` for eta[1]…eta[6]) connects every
+//! # element with the same index; single elements (`plant.eta[3]`) connect one-to-one.
+//! connections = [
+//!     "plant.eta -> controller.eta",
+//!     "plant.nu -> controller.nu",
+//!     "controller.thruster_cmd -> plant.thruster_cmd",
+//! ]
+//!
+//! # Columns of DIR/results.csv after `time`, named `unit.variable` (families expand to their elements).
+//! record = ["plant.eta", "controller.eta_d", "plant.thrust"]
+//!
+//! [units.plant]                           # the unit name is the table key
+//! fmu = "../target/fmu/AuvPlant.fmu"      # relative to this file
+//! # instance = "plant"                    # fmi2Instantiate instanceName, default the unit name
+//! # logging = true                        # loggingOn, and print the FMU's OK messages too
+//!
+//! [units.plant.parameters]                # causality="parameter", set before initialisation
+//! fault_thruster = 3                      # Integer / Enumeration: an integer (or an item name)
+//! current_speed = 0.2                     # Real: a number
+//! disturbance_bias = [0.0, 0.0, 1.0, 0.0, 0.0, 0.0]   # a family: one value per element
+//! thruster_position = [[0.156, 0.111, 0.085], ...]   # a 2-D family [i,j]: nested arrays
+//!
+//! [units.plant.start]                     # start values of inputs (used where not connected)
+//! thruster_cmd = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
+//! ```
+//!
+//! Checks (each error names the file and the key): unknown unit or variable; a connection whose source
+//! is not an output or whose target is not an input; connected types that differ; an input connected
+//! twice; families of different sizes; a value of the wrong type or outside the variable's min/max; a
+//! parameter table entry that is not a parameter (an output, say), a start entry that is not an input;
+//! a constant. An input left unconnected is a warning (it keeps its start value).
+
+mod resolve;
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use serde::Deserialize;
+
+pub use resolve::{
+    resolve, Connection, Overrides, Port, Resolved, Setting, SettingValue, UnitPlan, ValueKind,
+};
+
+/// A scenario file as written (see the module documentation for the format).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ScenarioFile {
+    #[serde(default)]
+    pub start_time: Option<f64>,
+    #[serde(default)]
+    pub stop_time: Option<f64>,
+    #[serde(default)]
+    pub step: Option<f64>,
+    #[serde(default)]
+    pub tolerance: Option<f64>,
+    #[serde(default)]
+    pub connections: Vec<String>,
+    #[serde(default)]
+    pub record: Vec<String>,
+    pub units: BTreeMap<String, UnitFile>,
+}
+
+/// One `[units.NAME]` table.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct UnitFile {
+    pub fmu: PathBuf,
+    #[serde(default)]
+    pub instance: Option<String>,
+    #[serde(default)]
+    pub logging: bool,
+    #[serde(default)]
+    pub parameters: BTreeMap<String, toml::Value>,
+    #[serde(default)]
+    pub start: BTreeMap<String, toml::Value>,
+}
+
+/// What is wrong with a scenario: the file, the key path and the problem.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{}: {key}: {message}", file.display())]
+pub struct ScenarioError {
+    pub file: PathBuf,
+    /// TOML key path (`units.plant.parameters.K1`, `connections[2]`, …), or "" for the whole file.
+    pub key: String,
+    pub message: String,
+}
+
+/// A parsed (not yet validated) scenario and where it came from.
+#[derive(Debug, Clone)]
+pub struct Scenario {
+    pub path: PathBuf,
+    pub file: ScenarioFile,
+}
+
+impl Scenario {
+    /// Reads and parses a scenario file.
+    pub fn load(path: &Path) -> Result<Scenario, ScenarioError> {
+        let text = std::fs::read_to_string(path).map_err(|e| ScenarioError {
+            file: path.to_owned(),
+            key: String::new(),
+            message: format!("cannot read: {e}"),
+        })?;
+        Self::parse(path, &text)
+    }
+
+    /// Parses scenario text; `path` names it in errors and anchors relative FMU paths.
+    pub fn parse(path: &Path, text: &str) -> Result<Scenario, ScenarioError> {
+        let file: ScenarioFile = toml::from_str(text).map_err(|e| ScenarioError {
+            file: path.to_owned(),
+            key: String::new(),
+            message: e.to_string().trim_end().replace('\n', "\n    "),
+        })?;
+        for name in file.units.keys() {
+            if name.is_empty() || name.contains('.') || name.contains(char::is_whitespace) {
+                return Err(ScenarioError {
+                    file: path.to_owned(),
+                    key: format!("units.{name}"),
+                    message: "a unit name must be non-empty, without dots or spaces".into(),
+                });
+            }
+        }
+        Ok(Scenario {
+            path: path.to_owned(),
+            file,
+        })
+    }
+
+    /// The FMU path of a unit, resolved against the scenario file's directory.
+    pub fn fmu_path(&self, unit: &UnitFile) -> PathBuf {
+        if unit.fmu.is_absolute() {
+            unit.fmu.clone()
+        } else {
+            self.path.parent().unwrap_or(Path::new(".")).join(&unit.fmu)
+        }
+    }
+
+    pub(crate) fn error(
+        &self,
+        key: impl Into<String>,
+        message: impl Into<String>,
+    ) -> ScenarioError {
+        ScenarioError {
+            file: self.path.clone(),
+            key: key.into(),
+            message: message.into(),
+        }
+    }
+}

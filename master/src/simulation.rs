@@ -1,0 +1,473 @@
+//! Running a resolved scenario: instantiate, initialise, then at every communication point propagate
+//! (in the [`schedule`](crate::schedule) order), record, and `fmi2DoStep` every unit.
+//!
+//! Timing follows design.md §4: at t_k every unit's outputs are brought up to date with its inputs
+//! (feedthrough first), the row for t_k is recorded, then each unit steps over [t_k, t_k + h) with its
+//! inputs held. The final row is at the stop time (after a last propagation, without a step).
+//!
+//! The hot loop works on value references and buffers prepared here: no name lookup and no allocation
+//! per step, one `fmi2Get*`/`fmi2Set*` call per batch of the schedule.
+
+use std::ops::Range;
+use std::path::{Path, PathBuf};
+
+use crate::fmu::{CallError, Fmu, FmuError, Instance};
+use crate::recorder::Recorder;
+use crate::scenario::{Overrides, Resolved, Scenario, ScenarioError, SettingValue, ValueKind};
+use crate::schedule::{self, AlgebraicLoop, Transfer};
+
+/// Why a run could not start or did not finish.
+#[derive(Debug, thiserror::Error)]
+pub enum SimulationError {
+    #[error(transparent)]
+    Scenario(#[from] ScenarioError),
+    #[error("{}: unit `{unit}`: {source}", scenario.display())]
+    Fmu {
+        scenario: PathBuf,
+        unit: String,
+        source: FmuError,
+    },
+    #[error("{}: {source}", scenario.display())]
+    Loop {
+        scenario: PathBuf,
+        source: AlgebraicLoop,
+    },
+    #[error("the run stopped: {0}")]
+    Call(#[from] CallError),
+    #[error("writing results: {0}")]
+    Record(#[from] std::io::Error),
+}
+
+/// A scenario loaded with its FMUs and validated against them.
+pub struct Loaded {
+    pub scenario: Scenario,
+    pub fmus: Vec<Fmu>,
+    pub resolved: Resolved,
+}
+
+/// Reads `path`, loads every unit's FMU and validates the scenario against them.
+pub fn load(path: &Path, overrides: Overrides) -> Result<Loaded, SimulationError> {
+    let scenario = Scenario::load(path)?;
+    let mut fmus = Vec::with_capacity(scenario.file.units.len());
+    for (name, unit) in &scenario.file.units {
+        let fmu_path = scenario.fmu_path(unit);
+        let fmu = Fmu::load(&fmu_path).map_err(|source| SimulationError::Fmu {
+            scenario: path.to_owned(),
+            unit: name.clone(),
+            source,
+        })?;
+        fmus.push(fmu);
+    }
+    let models: Vec<_> = fmus.iter().map(Fmu::model_description).collect();
+    let resolved = crate::scenario::resolve(&scenario, &models, overrides)?;
+    Ok(Loaded {
+        scenario,
+        fmus,
+        resolved,
+    })
+}
+
+/// Where a Set takes its values from.
+enum Source {
+    /// A contiguous run of slots (no copy needed).
+    Range(Range<usize>),
+    /// Scattered slots, gathered into `buffer` first.
+    Gather { slots: Vec<usize>, buffer: Vec<f64> },
+}
+
+/// One prepared transfer of the schedule.
+enum Step {
+    GetReal {
+        unit: usize,
+        vrs: Vec<u32>,
+        slots: Range<usize>,
+    },
+    SetReal {
+        unit: usize,
+        vrs: Vec<u32>,
+        source: Source,
+    },
+    GetInteger {
+        unit: usize,
+        vrs: Vec<u32>,
+        slots: Range<usize>,
+        buffer: Vec<i32>,
+    },
+    SetInteger {
+        unit: usize,
+        vrs: Vec<u32>,
+        slots: Vec<usize>,
+        buffer: Vec<i32>,
+    },
+    GetBoolean {
+        unit: usize,
+        vrs: Vec<u32>,
+        slots: Range<usize>,
+        buffer: Vec<i32>,
+    },
+    SetBoolean {
+        unit: usize,
+        vrs: Vec<u32>,
+        slots: Vec<usize>,
+        buffer: Vec<i32>,
+    },
+}
+
+/// A running co-simulation.
+pub struct Simulation {
+    // Instances before FMUs: an instance is freed before its library is closed (both are also tied by an
+    // Arc, this just keeps the order obvious).
+    instances: Vec<Instance>,
+    _fmus: Vec<Fmu>,
+    steps: Vec<Step>,
+    values: Vec<f64>,
+    record_slots: Vec<usize>,
+    row: Vec<f64>,
+    columns: Vec<String>,
+    start_time: f64,
+    stop_time: f64,
+    step: f64,
+    tolerance: Option<f64>,
+    initialized: bool,
+}
+
+/// What a finished run did.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Summary {
+    pub steps: usize,
+    pub rows: usize,
+    pub stop_time: f64,
+}
+
+impl Simulation {
+    /// Instantiates every unit, applies parameters and start values, plans the propagation.
+    pub fn new(loaded: Loaded) -> Result<Simulation, SimulationError> {
+        let Loaded {
+            scenario,
+            fmus,
+            resolved,
+        } = loaded;
+        let models: Vec<_> = fmus.iter().map(Fmu::model_description).collect();
+        let schedule = schedule::plan(
+            resolved.units.len(),
+            &resolved.connections,
+            &resolved.record,
+            |u, v| schedule::reads(models[u], v),
+        )
+        .map_err(|source| SimulationError::Loop {
+            scenario: scenario.path.clone(),
+            source,
+        })?;
+
+        let mut instances = Vec::with_capacity(fmus.len());
+        for (plan, fmu) in resolved.units.iter().zip(&fmus) {
+            let mut instance = fmu
+                .instantiate(&plan.instance, plan.logging)
+                .map_err(|source| SimulationError::Fmu {
+                    scenario: scenario.path.clone(),
+                    unit: plan.name.clone(),
+                    source,
+                })?;
+            apply_settings(&mut instance, &plan.settings)?;
+            instances.push(instance);
+        }
+
+        let steps = schedule
+            .transfers
+            .into_iter()
+            .map(|transfer| match transfer {
+                Transfer::Get {
+                    unit,
+                    kind,
+                    vrs,
+                    first_slot,
+                } => {
+                    let slots = first_slot..first_slot + vrs.len();
+                    match kind {
+                        ValueKind::Real => Step::GetReal { unit, vrs, slots },
+                        ValueKind::Integer => Step::GetInteger {
+                            unit,
+                            buffer: vec![0; vrs.len()],
+                            vrs,
+                            slots,
+                        },
+                        ValueKind::Boolean => Step::GetBoolean {
+                            unit,
+                            buffer: vec![0; vrs.len()],
+                            vrs,
+                            slots,
+                        },
+                    }
+                }
+                Transfer::Set {
+                    unit,
+                    kind,
+                    vrs,
+                    slots,
+                } => match kind {
+                    ValueKind::Real => {
+                        let contiguous = slots.windows(2).all(|w| w[1] == w[0] + 1);
+                        let source = if contiguous && !slots.is_empty() {
+                            Source::Range(slots[0]..slots[0] + slots.len())
+                        } else {
+                            Source::Gather {
+                                buffer: vec![0.0; slots.len()],
+                                slots,
+                            }
+                        };
+                        Step::SetReal { unit, vrs, source }
+                    }
+                    ValueKind::Integer => Step::SetInteger {
+                        unit,
+                        buffer: vec![0; vrs.len()],
+                        vrs,
+                        slots,
+                    },
+                    ValueKind::Boolean => Step::SetBoolean {
+                        unit,
+                        buffer: vec![0; vrs.len()],
+                        vrs,
+                        slots,
+                    },
+                },
+            })
+            .collect();
+
+        let columns = resolved.record.iter().map(|p| p.label.clone()).collect();
+        Ok(Simulation {
+            instances,
+            _fmus: fmus,
+            steps,
+            values: vec![0.0; schedule.slots],
+            row: vec![0.0; schedule.record_slots.len()],
+            record_slots: schedule.record_slots,
+            columns,
+            start_time: resolved.start_time,
+            stop_time: resolved.stop_time,
+            step: resolved.step,
+            tolerance: resolved.tolerance,
+            initialized: false,
+        })
+    }
+
+    /// The recorded column names (`unit.variable`), in CSV order after `time`.
+    pub fn columns(&self) -> &[String] {
+        &self.columns
+    }
+
+    /// The communication points: `(count of steps, step size, size of the last step)`.
+    pub fn step_plan(&self) -> (usize, f64, f64) {
+        let exact = (self.stop_time - self.start_time) / self.step;
+        let rounded = exact.round();
+        if (exact - rounded).abs() <= 1e-9 * exact.max(1.0) {
+            (rounded as usize, self.step, self.step)
+        } else {
+            let full = exact.floor() as usize;
+            (
+                full + 1,
+                self.step,
+                self.stop_time - (self.start_time + full as f64 * self.step),
+            )
+        }
+    }
+
+    /// fmi2SetupExperiment, fmi2EnterInitializationMode, a propagation (so that inputs are consistent
+    /// during initialisation), fmi2ExitInitializationMode.
+    pub fn initialize(&mut self) -> Result<(), SimulationError> {
+        let (start, stop, tolerance) = (self.start_time, self.stop_time, self.tolerance);
+        for instance in &mut self.instances {
+            instance.setup_experiment(tolerance, start, Some(stop))?;
+        }
+        for instance in &mut self.instances {
+            instance.enter_initialization_mode()?;
+        }
+        self.propagate()?;
+        for instance in &mut self.instances {
+            instance.exit_initialization_mode()?;
+        }
+        self.initialized = true;
+        Ok(())
+    }
+
+    /// Runs from the start to the stop time, recording every communication point. The recorder is
+    /// finished (flushed) also when the run stops on an error, so the rows so far are kept.
+    /// `progress(k, n)` is called now and then with the step reached.
+    pub fn run(
+        &mut self,
+        recorder: &mut dyn Recorder,
+        mut progress: Option<&mut dyn FnMut(usize, usize)>,
+    ) -> Result<Summary, SimulationError> {
+        let outcome = self.run_inner(recorder, &mut progress);
+        let finished = recorder.finish();
+        let summary = outcome?;
+        finished?;
+        Ok(summary)
+    }
+
+    fn run_inner(
+        &mut self,
+        recorder: &mut dyn Recorder,
+        progress: &mut Option<&mut dyn FnMut(usize, usize)>,
+    ) -> Result<Summary, SimulationError> {
+        if !self.initialized {
+            self.initialize()?;
+        }
+        recorder.begin(&self.columns)?;
+        let (count, h, last) = self.step_plan();
+        let start = self.start_time;
+        for k in 0..count {
+            let t = start + k as f64 * h;
+            self.propagate()?;
+            self.record(t, recorder)?;
+            let step = if k + 1 == count { last } else { h };
+            for instance in &mut self.instances {
+                instance.do_step(t, step)?;
+            }
+            if k % 1024 == 0 {
+                if let Some(report) = progress.as_mut() {
+                    report(k, count);
+                }
+            }
+        }
+        let end = if last == h {
+            start + count as f64 * h
+        } else {
+            self.stop_time
+        };
+        self.propagate()?;
+        self.record(end, recorder)?;
+        if let Some(report) = progress.as_mut() {
+            report(count, count);
+        }
+        for instance in &mut self.instances {
+            instance.terminate()?;
+        }
+        Ok(Summary {
+            steps: count,
+            rows: count + 1,
+            stop_time: end,
+        })
+    }
+
+    #[inline]
+    fn record(&mut self, time: f64, recorder: &mut dyn Recorder) -> Result<(), SimulationError> {
+        for (value, &slot) in self.row.iter_mut().zip(&self.record_slots) {
+            *value = self.values[slot];
+        }
+        recorder.sample(time, &self.row)?;
+        Ok(())
+    }
+
+    /// One pass of the schedule.
+    #[inline]
+    fn propagate(&mut self) -> Result<(), CallError> {
+        let values = &mut self.values;
+        for step in &mut self.steps {
+            match step {
+                Step::GetReal { unit, vrs, slots } => {
+                    self.instances[*unit].get_real(vrs, &mut values[slots.clone()])?;
+                }
+                Step::SetReal { unit, vrs, source } => match source {
+                    Source::Range(range) => {
+                        self.instances[*unit].set_real(vrs, &values[range.clone()])?
+                    }
+                    Source::Gather { slots, buffer } => {
+                        for (b, &s) in buffer.iter_mut().zip(slots.iter()) {
+                            *b = values[s];
+                        }
+                        self.instances[*unit].set_real(vrs, buffer)?;
+                    }
+                },
+                Step::GetInteger {
+                    unit,
+                    vrs,
+                    slots,
+                    buffer,
+                } => {
+                    self.instances[*unit].get_integer(vrs, buffer)?;
+                    for (v, &b) in values[slots.clone()].iter_mut().zip(buffer.iter()) {
+                        *v = f64::from(b);
+                    }
+                }
+                Step::SetInteger {
+                    unit,
+                    vrs,
+                    slots,
+                    buffer,
+                } => {
+                    for (b, &s) in buffer.iter_mut().zip(slots.iter()) {
+                        *b = values[s] as i32; // exact: the slot holds an fmi2Integer read as f64
+                    }
+                    self.instances[*unit].set_integer(vrs, buffer)?;
+                }
+                Step::GetBoolean {
+                    unit,
+                    vrs,
+                    slots,
+                    buffer,
+                } => {
+                    self.instances[*unit].get_boolean(vrs, buffer)?;
+                    for (v, &b) in values[slots.clone()].iter_mut().zip(buffer.iter()) {
+                        *v = if b != 0 { 1.0 } else { 0.0 };
+                    }
+                }
+                Step::SetBoolean {
+                    unit,
+                    vrs,
+                    slots,
+                    buffer,
+                } => {
+                    for (b, &s) in buffer.iter_mut().zip(slots.iter()) {
+                        *b = i32::from(values[s] != 0.0);
+                    }
+                    self.instances[*unit].set_boolean(vrs, buffer)?;
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Sets parameters and start values before initialisation, one call per type.
+fn apply_settings(
+    instance: &mut Instance,
+    settings: &[crate::scenario::Setting],
+) -> Result<(), CallError> {
+    let mut reals = (Vec::new(), Vec::new());
+    let mut integers = (Vec::new(), Vec::new());
+    let mut booleans = (Vec::new(), Vec::new());
+    let mut strings: (Vec<u32>, Vec<&str>) = (Vec::new(), Vec::new());
+    for setting in settings {
+        match &setting.value {
+            SettingValue::Real(v) => {
+                reals.0.push(setting.value_reference);
+                reals.1.push(*v);
+            }
+            SettingValue::Integer(v) => {
+                integers.0.push(setting.value_reference);
+                integers.1.push(*v);
+            }
+            SettingValue::Boolean(v) => {
+                booleans.0.push(setting.value_reference);
+                booleans.1.push(i32::from(*v));
+            }
+            SettingValue::String(v) => {
+                strings.0.push(setting.value_reference);
+                strings.1.push(v.as_str());
+            }
+        }
+    }
+    if !reals.0.is_empty() {
+        instance.set_real(&reals.0, &reals.1)?;
+    }
+    if !integers.0.is_empty() {
+        instance.set_integer(&integers.0, &integers.1)?;
+    }
+    if !booleans.0.is_empty() {
+        instance.set_boolean(&booleans.0, &booleans.1)?;
+    }
+    if !strings.0.is_empty() {
+        instance.set_string(&strings.0, &strings.1)?;
+    }
+    Ok(())
+}
