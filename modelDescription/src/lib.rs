@@ -9,6 +9,7 @@ mod reader;
 mod writer;
 
 pub use reader::ParseError;
+pub use writer::format_real;
 
 /// `<fmiModelDescription>`: the root element.
 #[derive(Debug, Clone, PartialEq)]
@@ -43,10 +44,19 @@ pub enum VariableNamingConvention {
     Structured,
 }
 
-/// `<ModelExchange>`: only its identifier matters to a co-simulation master (to say "not CS").
+/// `<ModelExchange>`: a co-simulation master only needs to know it is there (to say "not CS"), but the
+/// capability flags are kept so that a third-party file survives a read/write round trip.
+/// (`<SourceFiles>` of either interface type is skipped by the reader: we only ship binaries.)
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct ModelExchange {
     pub model_identifier: String,
+    pub needs_execution_tool: bool,
+    pub completed_integrator_step_not_needed: bool,
+    pub can_be_instantiated_only_once_per_process: bool,
+    pub can_not_use_memory_management_functions: bool,
+    pub can_get_and_set_fmu_state: bool,
+    pub can_serialize_fmu_state: bool,
+    pub provides_directional_derivative: bool,
 }
 
 /// `<CoSimulation>` and its capability flags (all default to false / 0 in the standard).
@@ -90,7 +100,18 @@ pub struct BaseUnit {
 
 impl Default for BaseUnit {
     fn default() -> Self {
-        Self { kg: 0, m: 0, s: 0, a: 0, k: 0, mol: 0, cd: 0, rad: 0, factor: 1.0, offset: 0.0 }
+        Self {
+            kg: 0,
+            m: 0,
+            s: 0,
+            a: 0,
+            k: 0,
+            mol: 0,
+            cd: 0,
+            rad: 0,
+            factor: 1.0,
+            offset: 0.0,
+        }
     }
 }
 
@@ -116,8 +137,11 @@ pub enum SimpleTypeKind {
         quantity: Option<String>,
         unit: Option<String>,
         display_unit: Option<String>,
+        relative_quantity: Option<bool>,
         min: Option<f64>,
         max: Option<f64>,
+        nominal: Option<f64>,
+        unbounded: Option<bool>,
     },
     Integer {
         quantity: Option<String>,
@@ -175,8 +199,14 @@ pub struct ScalarVariable {
 pub enum VariableKind {
     Real(RealAttributes),
     Integer(IntegerAttributes),
-    Boolean { declared_type: Option<String>, start: Option<bool> },
-    String { declared_type: Option<String>, start: Option<String> },
+    Boolean {
+        declared_type: Option<String>,
+        start: Option<bool>,
+    },
+    String {
+        declared_type: Option<String>,
+        start: Option<String>,
+    },
     Enumeration(EnumerationAttributes),
 }
 
@@ -270,3 +300,70 @@ pub enum DependencyKind {
     Tunable,
     Discrete,
 }
+
+/// The spelling of the enumeration attributes in modelDescription.xml, both ways.
+macro_rules! xml_enum {
+    ($ty:ident { $($variant:ident => $text:literal),+ $(,)? }) => {
+        impl $ty {
+            /// Every value, in the order the XSD lists them.
+            pub const ALL: &'static [$ty] = &[$($ty::$variant),+];
+
+            /// The attribute value as written in modelDescription.xml.
+            pub fn as_str(self) -> &'static str {
+                match self {
+                    $($ty::$variant => $text),+
+                }
+            }
+
+            /// Parses the attribute value (exact, case-sensitive spelling of the XSD).
+            pub fn from_xml_str(s: &str) -> Option<Self> {
+                match s {
+                    $($text => Some($ty::$variant),)+
+                    _ => None,
+                }
+            }
+
+            /// "a, b, c": the accepted spellings, for error messages.
+            pub(crate) fn expected() -> String {
+                [$($text),+].join(", ")
+            }
+        }
+
+        impl std::fmt::Display for $ty {
+            fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.write_str(self.as_str())
+            }
+        }
+    };
+}
+
+xml_enum!(Causality {
+    Parameter => "parameter",
+    CalculatedParameter => "calculatedParameter",
+    Input => "input",
+    Output => "output",
+    Local => "local",
+    Independent => "independent",
+});
+
+xml_enum!(Variability {
+    Constant => "constant",
+    Fixed => "fixed",
+    Tunable => "tunable",
+    Discrete => "discrete",
+    Continuous => "continuous",
+});
+
+xml_enum!(Initial {
+    Exact => "exact",
+    Approx => "approx",
+    Calculated => "calculated",
+});
+
+xml_enum!(DependencyKind {
+    Dependent => "dependent",
+    Constant => "constant",
+    Fixed => "fixed",
+    Tunable => "tunable",
+    Discrete => "discrete",
+});
