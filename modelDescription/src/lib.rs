@@ -5,10 +5,20 @@
 //! file back ([`ModelDescription::from_xml`]). Field names follow the XML attribute names of the standard
 //! in snake case; optional attributes are `Option`s so a round trip keeps "absent" distinct from "default".
 
+mod guid;
+mod lookup;
+mod naming;
 mod reader;
+mod rules;
+mod validate;
 mod writer;
 
+pub use guid::interface_guid;
+pub use lookup::BaseType;
+pub use naming::is_structured_name;
 pub use reader::ParseError;
+pub use rules::{combination_allowed, initial_rule, InitialRule};
+pub use validate::{Rule, Violation};
 pub use writer::format_real;
 
 /// `<fmiModelDescription>`: the root element.

@@ -206,12 +206,14 @@ impl<'a> Document<'a> {
             Some(s) => match s.as_str() {
                 "flat" => VariableNamingConvention::Flat,
                 "structured" => VariableNamingConvention::Structured,
-                _ => return Err(el.attr_error(
-                    "variableNamingConvention",
-                    format!(
+                _ => {
+                    return Err(el.attr_error(
+                        "variableNamingConvention",
+                        format!(
                         "unknown variableNamingConvention '{s}' (expected one of flat, structured)"
                     ),
-                )),
+                    ))
+                }
             },
         };
         let model_name = el.req_str("modelName")?;

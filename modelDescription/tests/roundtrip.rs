@@ -17,3 +17,8 @@ fn rich_description_round_trips_exactly() {
     // And writing again gives the identical text.
     assert_eq!(back.to_xml(), xml);
 }
+
+#[test]
+fn rich_description_is_valid() {
+    common::rich().validate().unwrap_or_else(|v| panic!("{v:#?}"));
+}
