@@ -3,7 +3,10 @@
 //! ModelStructure ([`schedule`], [`simulation`]), records to CSV ([`recorder`]), and scores the paper's
 //! comparison ([`paper`]).
 
+pub mod bench;
 pub mod fmu;
+pub mod info;
+pub mod paper;
 pub mod recorder;
 pub mod scenario;
 pub mod schedule;

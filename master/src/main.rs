@@ -1,1 +1,155 @@
-fn main() {}
+//! `fmu-master`: run FMI 2.0 co-simulation scenarios, reproduce the paper's Section IV, describe FMUs.
+//!
+//! ```text
+//! fmu-master run SCENARIO.toml [--out DIR] [--stop-time T] [--step H]   # DIR/results.csv
+//! fmu-master paper [--out results/paper]                                # Tables I–VI, Figures 3–7
+//! fmu-master info FMU                                                   # variables and capabilities
+//! fmu-master bench [--runs N]                                           # FMI path vs direct auv calls
+//! ```
+
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use anyhow::Context;
+use clap::{Parser, Subcommand};
+
+use fmu_master::recorder::CsvRecorder;
+use fmu_master::scenario::Overrides;
+use fmu_master::simulation::{self, Simulation};
+
+#[derive(Parser)]
+#[command(
+    name = "fmu-master",
+    version,
+    about = "FMI 2.0 co-simulation master (auv-fmu)"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run one scenario and write DIR/results.csv (time, then one column per recorded unit.variable).
+    Run {
+        /// The scenario file (TOML).
+        scenario: PathBuf,
+        /// Output directory [default: results/<scenario file stem>].
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Stop time in s (overrides the scenario's stop_time).
+        #[arg(long)]
+        stop_time: Option<f64>,
+        /// Communication step in s (overrides the scenario's step).
+        #[arg(long)]
+        step: Option<f64>,
+    },
+    /// Run the paper's two scenarios, print Tables I–VI, write tables.md, the CSVs and Figures 3–7.
+    Paper {
+        /// Output directory.
+        #[arg(long, default_value = "results/paper")]
+        out: PathBuf,
+        /// The directory holding paper-bstsmc.toml and paper-abstsmc.toml.
+        #[arg(long, default_value = "scenarios")]
+        scenarios: PathBuf,
+    },
+    /// Print an FMU's model description: variables (vr, causality, variability, type, unit, start,
+    /// description) and capabilities.
+    Info {
+        /// The .fmu file.
+        fmu: PathBuf,
+    },
+    /// Time the paper's closed loop through the FMUs against the same loop calling `auv` directly.
+    Bench {
+        /// Runs of each variant (the fastest is reported).
+        #[arg(long, default_value_t = 5)]
+        runs: usize,
+        /// The directory holding paper-bstsmc.toml and paper-abstsmc.toml.
+        #[arg(long, default_value = "scenarios")]
+        scenarios: PathBuf,
+    },
+}
+
+fn run(scenario: &Path, out: Option<PathBuf>, overrides: Overrides) -> anyhow::Result<()> {
+    let loaded = simulation::load(scenario, overrides)?;
+    for warning in &loaded.resolved.warnings {
+        eprintln!("warning: {warning}");
+    }
+    let out = out.unwrap_or_else(|| {
+        PathBuf::from("results").join(scenario.file_stem().unwrap_or_else(|| "run".as_ref()))
+    });
+    std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
+    let csv_path = out.join("results.csv");
+    let file = std::fs::File::create(&csv_path)
+        .with_context(|| format!("creating {}", csv_path.display()))?;
+    let mut recorder = CsvRecorder::new(file);
+    let mut simulation = Simulation::new(loaded)?;
+    let (count, _, _) = simulation.step_plan();
+    let bar = progress_bar(count as u64);
+    let mut report = |k: usize, _n: usize| {
+        if let Some(bar) = &bar {
+            bar.set_position(k as u64);
+        }
+    };
+    let started = std::time::Instant::now();
+    let outcome = simulation.run(&mut recorder, Some(&mut report));
+    if let Some(bar) = &bar {
+        bar.finish_and_clear();
+    }
+    match outcome {
+        Ok(summary) => {
+            eprintln!(
+                "{} steps to t = {} s in {:.1} ms; wrote {} ({} rows)",
+                summary.steps,
+                summary.stop_time,
+                started.elapsed().as_secs_f64() * 1e3,
+                csv_path.display(),
+                summary.rows
+            );
+            Ok(())
+        }
+        Err(error) => Err(anyhow::Error::new(error).context(format!(
+            "the rows up to the failure are kept in {}",
+            csv_path.display()
+        ))),
+    }
+}
+
+/// A progress bar on a terminal; nothing when stderr is not one (CI, pipes).
+fn progress_bar(length: u64) -> Option<indicatif::ProgressBar> {
+    if !std::io::stderr().is_terminal() {
+        return None;
+    }
+    let bar = indicatif::ProgressBar::new(length);
+    if let Ok(style) =
+        indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} steps {elapsed}")
+    {
+        bar.set_style(style);
+    }
+    Some(bar)
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Run {
+            scenario,
+            out,
+            stop_time,
+            step,
+        } => run(&scenario, out, Overrides { stop_time, step }),
+        Command::Info { fmu } => fmu_master::fmu::Fmu::load(&fmu)
+            .map(|fmu| print!("{}", fmu_master::info::describe(fmu.model_description())))
+            .map_err(anyhow::Error::from),
+        Command::Paper { out, scenarios } => fmu_master::paper::run(&scenarios, &out),
+        Command::Bench { runs, scenarios } => fmu_master::bench::run(&scenarios, runs),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(error) => {
+            eprintln!("error: {error:#}");
+            ExitCode::FAILURE
+        }
+    }
+}

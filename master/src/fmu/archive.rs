@@ -77,7 +77,7 @@ fn safe_relative_path(name: &str) -> Result<PathBuf, String> {
 }
 
 /// Unpacks `fmu` into a new private temporary directory.
-pub fn unpack(fmu: &Path, limits: Limits) -> Result<Unpacked, FmuError> {
+pub fn unpack(fmu: &Path, limits: &Limits) -> Result<Unpacked, FmuError> {
     let archive_error = |message: String| FmuError::Archive {
         fmu: fmu.to_owned(),
         message,

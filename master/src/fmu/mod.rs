@@ -69,11 +69,11 @@ pub const PLATFORM: &str = "linux64";
 impl Fmu {
     /// Loads `path` with the default archive [`Limits`].
     pub fn load(path: &Path) -> Result<Fmu, FmuError> {
-        Self::load_with_limits(path, Limits::default())
+        Self::load_with_limits(path, &Limits::default())
     }
 
     /// Loads `path`: unpack, read and check the model description, open the library.
-    pub fn load_with_limits(path: &Path, limits: Limits) -> Result<Fmu, FmuError> {
+    pub fn load_with_limits(path: &Path, limits: &Limits) -> Result<Fmu, FmuError> {
         let unpacked = archive::unpack(path, limits)?;
         let model_description = read_model_description(path, unpacked.root())?;
         let co_simulation = model_description
@@ -174,6 +174,7 @@ fn read_model_description(fmu: &Path, root: &Path) -> Result<ModelDescription, F
         }
     };
     let model_description = ModelDescription::from_xml(&xml).map_err(|e| problem(e.to_string()))?;
+    // The reader already refuses other versions; this keeps the check visible where it matters.
     if model_description.fmi_version != "2.0" {
         return Err(problem(format!(
             "modelDescription.xml: fmiVersion is \"{}\"; this master runs FMI 2.0 FMUs",
@@ -184,6 +185,15 @@ fn read_model_description(fmu: &Path, root: &Path) -> Result<ModelDescription, F
         return Err(problem(
             "modelDescription.xml: no <CoSimulation> element (a Model Exchange-only FMU cannot be run as a slave)".into(),
         ));
+    }
+    if let Err(violations) = model_description.validate() {
+        let list: Vec<String> = violations.iter().map(|v| format!("  - {v}")).collect();
+        return Err(problem(format!(
+            "modelDescription.xml breaks {} rule{} of FMI 2.0:\n{}",
+            violations.len(),
+            if violations.len() == 1 { "" } else { "s" },
+            list.join("\n")
+        )));
     }
     Ok(model_description)
 }
