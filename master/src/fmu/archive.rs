@@ -13,13 +13,15 @@ use tempfile::TempDir;
 
 use super::FmuError;
 
-/// Bounds on what an archive may unpack to.
-#[derive(Debug, Clone, Copy)]
+/// Bounds on what an archive may unpack to, and where.
+#[derive(Debug, Clone)]
 pub struct Limits {
     /// Total uncompressed bytes of all entries.
     pub max_total_bytes: u64,
     /// Number of entries (files and directories).
     pub max_entries: usize,
+    /// The directory in which the private temporary directory is made (default: the system's).
+    pub temp_parent: Option<PathBuf>,
 }
 
 impl Default for Limits {
@@ -28,6 +30,7 @@ impl Default for Limits {
         Limits {
             max_total_bytes: 1 << 30,
             max_entries: 10_000,
+            temp_parent: None,
         }
     }
 }
@@ -115,11 +118,15 @@ pub fn unpack(fmu: &Path, limits: &Limits) -> Result<Unpacked, FmuError> {
         plan.push((relative, entry.is_dir()));
     }
 
+    let parent = limits
+        .temp_parent
+        .clone()
+        .unwrap_or_else(std::env::temp_dir);
     let dir = tempfile::Builder::new()
         .prefix("fmu-master-")
-        .tempdir()
+        .tempdir_in(&parent)
         .map_err(|e| FmuError::Io {
-            path: std::env::temp_dir(),
+            path: parent,
             source: e,
         })?;
     let root = dir.path().to_owned();
