@@ -21,6 +21,8 @@ from fmu_harness import FmuArchive, Unit
 class UnitSpec:
     name: str
     fmu: Path
+    instance: str
+    parameters: dict = field(default_factory=dict)  # as written in the TOML (families as arrays)
     start: dict = field(default_factory=dict)
 
 
@@ -38,52 +40,111 @@ class Scenario:
     start_time: float
     stop_time: float
     step: float
+    tolerance: float | None
     units: list[UnitSpec]
-    connections: list[Connection]
-    record: list[str] | None  # "unit.variable" column names; None = every output of every unit
+    connections: list[str]  # "unit.variable -> unit.variable" (families allowed), as written
+    record: list[str]  # "unit.variable" (families allowed), as written
 
 
 def _split(qualified: str) -> tuple[str, str]:
-    unit, sep, var = qualified.partition(".")
+    unit, sep, var = qualified.strip().partition(".")
     if not sep:
         raise ValueError(f"expected 'unit.variable', got {qualified!r}")
     return unit, var
 
 
-def load_scenario(path: Path, repo_root: Path) -> Scenario:
-    """Parse a scenario file (format of scenarios/*.toml, see the master's documentation)."""
+def load_scenario(path: Path) -> Scenario:
+    """Parse a scenario file (the format the Rust master documents in master/src/scenario/mod.rs):
+    top-level start_time/stop_time/step/tolerance, `connections = ["a.x -> b.y", ...]`, `record = [...]`,
+    and `[units.NAME]` tables with `fmu` (relative to the file), `instance`, `parameters`, `start`."""
+    path = Path(path)
     with open(path, "rb") as f:
         doc = tomllib.load(f)
-    exp = doc["experiment"]
     units = []
-    for u in doc["unit"]:
+    for name, u in doc["units"].items():
         fmu = Path(u["fmu"])
         if not fmu.is_absolute():
-            fmu = repo_root / fmu
-        units.append(UnitSpec(u["name"], fmu, dict(u.get("start", {}))))
-    connections = []
-    for c in doc.get("connection", []):
-        su, sv = _split(c["from"])
-        du, dv = _split(c["to"])
-        connections.append(Connection(su, sv, du, dv))
-    record = doc.get("record", {}).get("variables")
+            fmu = (path.parent / fmu).resolve()
+        units.append(UnitSpec(name, fmu, u.get("instance", name), dict(u.get("parameters", {})),
+                              dict(u.get("start", {}))))
     return Scenario(
-        path=Path(path),
-        start_time=float(exp.get("start_time", 0.0)),
-        stop_time=float(exp["stop_time"]),
-        step=float(exp["step"]),
+        path=path,
+        start_time=float(doc.get("start_time", 0.0)),
+        stop_time=float(doc["stop_time"]),
+        step=float(doc["step"]),
+        tolerance=doc.get("tolerance"),
         units=units,
-        connections=connections,
-        record=record,
+        connections=list(doc.get("connections", [])),
+        record=list(doc.get("record", [])),
     )
 
 
+def family(archive: FmuArchive, name: str) -> list[str]:
+    """``name`` itself if it is a variable, else the elements ``name[i]`` / ``name[i,j]`` in index order."""
+    names = [v.name for v in archive.md.modelVariables]
+    if name in names:
+        return [name]
+    members = []
+    for n in names:
+        if n.startswith(name + "[") and n.endswith("]"):
+            members.append((tuple(int(i) for i in n[len(name) + 1:-1].split(",")), n))
+    if not members:
+        raise KeyError(f"{archive.md.modelName} has no variable or family {name!r}")
+    return [n for _, n in sorted(members)]
+
+
+def _flatten(value) -> list:
+    if isinstance(value, list):
+        return [x for item in value for x in _flatten(item)]
+    return [value]
+
+
+def settings(archive: FmuArchive, table: dict) -> dict:
+    """A `parameters`/`start` table as {variable name: value}, families expanded, item names resolved."""
+    out = {}
+    for key, value in table.items():
+        members = family(archive, key)
+        values = _flatten(value)
+        if len(values) != len(members):
+            raise ValueError(f"{key}: {len(values)} values for {len(members)} variables")
+        for n, x in zip(members, values):
+            var = archive.variable(n)
+            if isinstance(x, str) and var.type == "Enumeration":
+                x = next(int(i.value) for i in var.declaredType.items if i.name == x)
+            out[n] = x
+    return out
+
+
+def expand_connections(scenario: Scenario, archives: dict[str, FmuArchive]) -> list[Connection]:
+    out = []
+    for text in scenario.connections:
+        src, _, dst = text.partition("->")
+        su, sv = _split(src)
+        du, dv = _split(dst)
+        s_members, d_members = family(archives[su], sv), family(archives[du], dv)
+        if len(s_members) != len(d_members):
+            raise ValueError(f"{text}: {len(s_members)} sources for {len(d_members)} targets")
+        out += [Connection(su, a, du, b) for a, b in zip(s_members, d_members)]
+    return out
+
+
+def expand_record(scenario: Scenario, archives: dict[str, FmuArchive]) -> list[str]:
+    out = []
+    for text in scenario.record:
+        u, v = _split(text)
+        out += [f"{u}.{n}" for n in family(archives[u], v)]
+    return out
+
+
 def communication_points(start: float, stop: float, step: float) -> list[float]:
-    """t_k = start + k*step for k = 0..N, N = round((stop-start)/step) (no accumulated rounding)."""
-    n = round((stop - start) / step)
-    if not math.isclose(start + n * step, stop, rel_tol=0, abs_tol=1e-9 * max(1.0, abs(stop))):
-        raise ValueError(f"stop time {stop} is not a whole number of steps {step} from {start}")
-    return [start + k * step for k in range(n + 1)]
+    """t_k = start + k*step (computed, not accumulated), k = 0..N; when stop is not a whole number of steps
+    from start (beyond 1e-9 relative), the last step is shortened to end exactly at stop."""
+    exact = (stop - start) / step
+    n = round(exact)
+    if abs(exact - n) <= 1e-9 * max(exact, 1.0):
+        return [start + k * step for k in range(n + 1)]
+    full = math.floor(exact)
+    return [start + k * step for k in range(full + 1)] + [stop]
 
 
 def propagation_order(connections: list[Connection], archives: dict[str, FmuArchive]) -> list[Connection]:
@@ -140,10 +201,14 @@ class ClosedLoop:
         self.archives = archives
         self.stop_time = scenario.stop_time if stop_time is None else stop_time
         self.times = communication_points(scenario.start_time, self.stop_time, scenario.step)
+        self._whole = self.times[-1] == scenario.start_time + (len(self.times) - 1) * scenario.step
         self.units: dict[str, Unit] = {}
         for spec in scenario.units:
-            self.units[spec.name] = Unit(archives[spec.name], spec.name + instance_suffix)
-        self.order = propagation_order(scenario.connections, archives)
+            unit = Unit(archives[spec.name], spec.instance + instance_suffix)
+            unit.set(settings(archives[spec.name], spec.parameters))  # parameters and input start values
+            unit.set(settings(archives[spec.name], spec.start))
+            self.units[spec.name] = unit
+        self.order = propagation_order(expand_connections(scenario, archives), archives)
         # consecutive connections between the same two units move in one getReal/setReal pair
         self._wires: list[tuple] = []
         for c in self.order:
@@ -154,10 +219,7 @@ class ClosedLoop:
                 self._wires[-1][3].append(dvr)
             else:
                 self._wires.append((src, [svr], dst, [dvr]))
-        if scenario.record is None:
-            self.record_names = [f"{u}.{n}" for u in self.units for n in archives[u].names("output")]
-        else:
-            self.record_names = list(scenario.record)
+        self.record_names = expand_record(scenario, archives)
         by_unit: dict[str, list[int]] = {}
         self._record_index = []
         for q in self.record_names:
@@ -170,12 +232,11 @@ class ClosedLoop:
             self.initialize()
 
     def initialize(self) -> None:
-        """setupExperiment, the scenario's start values, initialization mode with the inputs propagated."""
+        """setupExperiment, then initialization mode with the inputs propagated (settings were made at instantiation)."""
         sc = self.scenario
-        for spec in sc.units:
-            unit = self.units[spec.name]
-            unit.slave.setupExperiment(startTime=sc.start_time, stopTime=self.stop_time)
-            unit.set(spec.start)
+        for unit in self.units.values():
+            unit.slave.setupExperiment(tolerance=sc.tolerance, startTime=sc.start_time, stopTime=self.stop_time)
+        for unit in self.units.values():
             unit.slave.enterInitializationMode()
         self.propagate()
         for unit in self.units.values():
@@ -190,7 +251,10 @@ class ClosedLoop:
         return [values[u][i] for u, i in self._record_index]
 
     def do_step(self, k: int) -> None:
-        t, h = self.times[k], self.times[k + 1] - self.times[k]
+        t = self.times[k]
+        # the scenario's step itself (t_{k+1} - t_k in floating point is not always it); only a shortened
+        # last step is stop - t_k
+        h = self.scenario.step if k + 2 < len(self.times) or self._whole else self.times[k + 1] - t
         for unit in self.units.values():
             unit.slave.doStep(currentCommunicationPoint=t, communicationStepSize=h)
 

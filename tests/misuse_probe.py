@@ -101,10 +101,10 @@ def fresh_run(archive) -> list[float]:
     unit = Unit(archive, "fresh")
     try:
         unit.initialize()
-        t = 0.0
         for k in range(FRESH_STEPS):
             unit.slave.doStep(currentCommunicationPoint=k * STEP, communicationStepSize=STEP)
-        return unit.get_real(archive.names("output"))
+        return unit.get_real([v.name for v in archive.md.modelVariables
+                              if v.causality == "output" and v.type == "Real"])
     finally:
         unit.free()
 

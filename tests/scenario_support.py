@@ -14,7 +14,7 @@ SHORT_STOP = 20.0  # s of the paper scenarios run by the FMU-state and instance 
 
 def scenario_for(path: Path, archives: dict[str, FmuArchive], repo_root: Path) -> tuple[Scenario, dict]:
     """The scenario and, per unit name, the session's extracted archive of the FMU that unit names."""
-    scenario = load_scenario(path, repo_root)
+    scenario = load_scenario(path)
     by_unit = {}
     for spec in scenario.units:
         model = spec.fmu.stem

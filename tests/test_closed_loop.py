@@ -2,8 +2,8 @@
 
 Same scenario file, same FMUs, a different master: any difference comes from the FMUs depending on something a
 master is free to choose (call order within a step, repeated Get/Set, instance naming, ...). The comparison runs
-COMPARE_STOP seconds of the paper's 180 s (see README of tests: the full length costs ~N s per controller in the
-fmpy master; the Rust master is run with the same --stop-time). Differences and timings are written to
+COMPARE_STOP seconds (the paper's full 180 s; the Rust master gets the same --stop-time, so a shorter
+COMPARE_STOP stays a like-for-like comparison). Differences and timings are written to
 target/fmpy-tests/closed_loop.txt and shown in the terminal summary; timings are never asserted.
 """
 

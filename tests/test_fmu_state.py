@@ -95,6 +95,9 @@ def _corruptions(blob: bytes) -> dict[str, bytes]:
         "one byte short": blob[:-1],
         "trailing garbage": blob + b"\x00",
     }
+    # layout of fmi2/src/serialize.rs: magic "FMI2RSST", u16 format version at 8, u16 GUID length at 10, GUID
+    assert blob[:8] == b"FMI2RSST", blob[:16]
+    out["format version 2"] = blob[:8] + (2).to_bytes(2, "little") + blob[10:]
     for i in range(min(16, len(blob))):
         out[f"byte {i} flipped"] = blob[:i] + bytes([blob[i] ^ 0xFF]) + blob[i + 1:]
     return out
