@@ -8,6 +8,7 @@
 //! line feed and carriage return become a space; `&#10;` stays a line feed). Structural errors carry the
 //! 1-based line and column (in characters) of the offending element or attribute; whether the content
 //! obeys the standard's rules is [`ModelDescription::validate`]'s job.
+use quick_xml::events::attributes::AttrError;
 use quick_xml::events::{BytesStart, Event};
 use quick_xml::Reader;
 
@@ -85,7 +86,9 @@ impl<'a> Document<'a> {
         let before = &self.input[..offset];
         let line = before.matches('\n').count() + 1;
         let line_start = before.rfind('\n').map_or(0, |i| i + 1);
-        let column = before[line_start..].chars().count() + 1;
+        // A byte order mark is not a column.
+        let line_text = before[line_start..].trim_start_matches('\u{feff}');
+        let column = line_text.chars().count() + 1;
         ParseError {
             line,
             column,
@@ -108,8 +111,7 @@ impl<'a> Document<'a> {
         let name = name_bytes.as_ref().to_string();
         let mut attrs = Vec::new();
         for a in e.attributes() {
-            let a =
-                a.map_err(|err| self.error(pos, format!("<{name}>: malformed attribute: {err}")))?;
+            let a = a.map_err(|err| self.attribute_syntax_error(pos, &name, err))?;
             let key = a.key.as_ref();
             let apos = self.offset_of(key).unwrap_or(pos);
             attrs.push(RawAttr {
@@ -124,6 +126,49 @@ impl<'a> Document<'a> {
             attrs,
             children: Vec::new(),
         })
+    }
+
+    /// quick-xml reports attribute syntax errors relative to the tag content (after `<`).
+    fn attribute_syntax_error(
+        &self,
+        element_pos: usize,
+        element: &str,
+        err: AttrError,
+    ) -> ParseError {
+        let at = |rel: usize| element_pos + 1 + rel;
+        let (offset, what) = match err {
+            AttrError::ExpectedEq(p) => {
+                // quick-xml points past the name; point at the name itself.
+                let before = &self.input[..at(p).min(self.input.len())];
+                let trimmed = before.trim_end();
+                let start = trimmed
+                    .rfind(|c: char| c.is_whitespace())
+                    .map_or(0, |i| i + 1);
+                (
+                    start,
+                    format!("attribute {} must be followed by `=`", &trimmed[start..]),
+                )
+            }
+            AttrError::ExpectedValue(p) => {
+                (at(p), "`=` must be followed by a quoted value".to_string())
+            }
+            AttrError::UnquotedValue(p) => (
+                at(p),
+                "attribute value must be enclosed in quotes".to_string(),
+            ),
+            AttrError::ExpectedQuote(p, q) => (
+                at(p),
+                format!("attribute value is not closed by {}", q as char),
+            ),
+            AttrError::Duplicated(p, _) => {
+                let key: String = self.input[at(p).min(self.input.len())..]
+                    .chars()
+                    .take_while(|c| *c != '=' && !c.is_whitespace())
+                    .collect();
+                (at(p), format!("attribute {key} is given more than once"))
+            }
+        };
+        self.error(offset, format!("<{element}>: malformed attribute: {what}"))
     }
 
     fn parse_tree(&self) -> Result<Node, ParseError> {
@@ -166,9 +211,13 @@ impl<'a> Document<'a> {
             }
         }
         if let Some(open) = stack.last() {
+            let opened = self.error(open.pos, "");
             return Err(self.error(
                 self.input.len(),
-                format!("unexpected end of file: <{}> is not closed", open.name),
+                format!(
+                    "unexpected end of file: <{}> (opened at line {}, column {}) is not closed",
+                    open.name, opened.line, opened.column
+                ),
             ));
         }
         root.ok_or_else(|| self.error(self.input.len(), "no root element: the file is empty"))
