@@ -32,7 +32,10 @@ mod tests {
         ];
         for (input, expected) in cases {
             let got = wrap_to_pi(input);
-            assert!((got - expected).abs() < 1e-12, "wrap({input}) = {got}, expected {expected}");
+            assert!(
+                (got - expected).abs() < 1e-12,
+                "wrap({input}) = {got}, expected {expected}"
+            );
             assert!(got > -PI && got <= PI);
         }
     }
