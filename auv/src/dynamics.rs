@@ -7,6 +7,7 @@
 
 use nalgebra::{Cholesky, Matrix3, SMatrix, Vector3};
 
+use crate::environment::{current_in_body, current_rate_in_body};
 use crate::params::{ParameterError, VehicleParams};
 use crate::thrusters::configuration_matrix;
 use crate::{Matrix6, Vector6, THRUSTERS};
@@ -165,11 +166,8 @@ impl Vehicle {
         tau: &Vector6,
         current_ned: &Vector3<f64>,
     ) -> Vector6 {
-        let v_c = rotation.tr_mul(current_ned);
-        let omega = Vector3::new(nu[3], nu[4], nu[5]);
-        let v_c_dot = -omega.cross(&v_c);
-        let nu_c = Vector6::new(v_c[0], v_c[1], v_c[2], 0.0, 0.0, 0.0);
-        let nu_c_dot = Vector6::new(v_c_dot[0], v_c_dot[1], v_c_dot[2], 0.0, 0.0, 0.0);
+        let nu_c = current_in_body(rotation, current_ned);
+        let nu_c_dot = current_rate_in_body(nu, &nu_c);
         let nu_r = nu - nu_c;
         let rhs = tau + self.m_a * nu_c_dot
             - coriolis_forces(&self.m_rb, nu)
