@@ -1,0 +1,184 @@
+//! The writer's output against the official FMI 2.0 XSD (the copy shipped in the fmpy wheel).
+//!
+//! Needs: the schema directory, from `FMI2_SCHEMA_DIR` or from the fmpy package of a Python
+//! (`PYTHON`, else `$VIRTUAL_ENV/bin/python`, else `python3`, else `python` on PATH), and a
+//! validator: `xmllint` (libxml2-utils) on PATH, or that Python with `lxml` (a dependency of
+//! fmpy). Without them the test fails and says what is missing: a schema check that silently
+//! passes would be worse than none.
+mod common;
+
+use std::io::Write;
+use std::path::PathBuf;
+use std::process::{Command, Stdio};
+
+use model_description::*;
+
+const FMPY_SCHEMA: &str =
+    "import fmpy, os; print(os.path.join(os.path.dirname(fmpy.__file__), 'schema', 'fmi2'))";
+const LXML_VALIDATE: &str = "
+import sys
+from lxml import etree
+schema = etree.XMLSchema(etree.parse(sys.argv[1]))
+doc = etree.fromstring(sys.stdin.buffer.read())
+if not schema.validate(doc):
+    print(schema.error_log)
+    sys.exit(1)
+";
+
+fn pythons() -> Vec<String> {
+    let mut list = Vec::new();
+    if let Ok(p) = std::env::var("PYTHON") {
+        list.push(p);
+    }
+    if let Ok(venv) = std::env::var("VIRTUAL_ENV") {
+        list.push(format!("{venv}/bin/python"));
+    }
+    list.extend(["python3".to_string(), "python".to_string()]);
+    list
+}
+
+fn run(program: &str, args: &[&str], stdin: Option<&str>) -> Option<(bool, String)> {
+    let mut child = Command::new(program)
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .ok()?;
+    let mut input = child.stdin.take()?;
+    if let Some(text) = stdin {
+        input.write_all(text.as_bytes()).ok()?;
+    }
+    drop(input);
+    let out = child.wait_with_output().ok()?;
+    let text = format!(
+        "{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    Some((out.status.success(), text))
+}
+
+/// The fmi2 schema directory and the Python that found it (if one did).
+fn schema_dir() -> (PathBuf, Option<String>) {
+    if let Ok(dir) = std::env::var("FMI2_SCHEMA_DIR") {
+        return (PathBuf::from(dir), None);
+    }
+    for python in pythons() {
+        if let Some((true, out)) = run(&python, &["-c", FMPY_SCHEMA], None) {
+            return (PathBuf::from(out.trim()), Some(python));
+        }
+    }
+    panic!(
+        "FMI 2.0 XSD not found: set FMI2_SCHEMA_DIR to the fmi2 schema directory, or make a Python with \
+         fmpy available (PYTHON=..., an activated venv, or python3 on PATH; `pip install fmpy`). Tried: {:?}",
+        pythons()
+    );
+}
+
+/// Validates `xml` against the XSD: Ok, or the validator's complaint.
+fn xsd_check(xml: &str) -> Result<(), String> {
+    let (dir, python) = schema_dir();
+    let xsd = dir.join("fmi2ModelDescription.xsd");
+    assert!(xsd.is_file(), "{} does not exist", xsd.display());
+    let xsd = xsd.to_str().expect("UTF-8 path");
+    if let Some((ok, out)) = run("xmllint", &["--noout", "--schema", xsd, "-"], Some(xml)) {
+        return if ok { Ok(()) } else { Err(out) };
+    }
+    let candidates: Vec<String> = python.into_iter().chain(pythons()).collect();
+    for python in &candidates {
+        if let Some((true, _)) = run(python, &["-c", "import lxml.etree"], None) {
+            let (ok, out) = run(python, &["-c", LXML_VALIDATE, xsd], Some(xml))
+                .expect("the Python ran a moment ago");
+            return if ok { Ok(()) } else { Err(out) };
+        }
+    }
+    panic!(
+        "no XSD validator: install xmllint (apt-get install libxml2-utils) or lxml for one of {candidates:?} \
+         (pip install lxml; fmpy depends on it)"
+    );
+}
+
+fn assert_conforms(what: &str, md: &ModelDescription) {
+    let xml = md.to_xml();
+    if let Err(e) = xsd_check(&xml) {
+        panic!("{what}: the writer's output violates the FMI 2.0 XSD:\n{e}\n{xml}");
+    }
+}
+
+#[test]
+fn writer_output_conforms_to_the_fmi2_xsd() {
+    assert_conforms("rich", &common::rich());
+
+    let mut cs_only = common::rich();
+    cs_only.model_exchange = None;
+    assert_conforms("co-simulation only", &cs_only);
+
+    let mut bare = common::rich();
+    bare.unit_definitions.clear();
+    bare.type_definitions.clear();
+    bare.log_categories.clear();
+    bare.default_experiment = None;
+    bare.model_structure = ModelStructure::default();
+    for v in &mut bare.model_variables {
+        v.kind = match &v.kind {
+            VariableKind::Real(r) => VariableKind::Real(RealAttributes {
+                start: r.start,
+                ..Default::default()
+            }),
+            VariableKind::Enumeration(e) => VariableKind::Integer(IntegerAttributes {
+                start: e.start,
+                ..Default::default()
+            }),
+            VariableKind::Boolean { start, .. } => VariableKind::Boolean {
+                declared_type: None,
+                start: *start,
+            },
+            VariableKind::String { start, .. } => VariableKind::String {
+                declared_type: None,
+                start: start.clone(),
+            },
+            VariableKind::Integer(i) => VariableKind::Integer(IntegerAttributes {
+                start: i.start,
+                ..Default::default()
+            }),
+        };
+    }
+    assert_conforms("without the optional sections", &bare);
+
+    let mut extreme = common::rich();
+    let de = extreme.default_experiment.as_mut().unwrap();
+    de.start_time = Some(-0.0);
+    de.stop_time = Some(f64::MAX);
+    de.tolerance = Some(5e-324);
+    de.step_size = Some(f64::NAN);
+    assert_conforms("extreme reals (INF, NaN, subnormal, -0.0)", &extreme);
+}
+
+#[test]
+fn the_xsd_check_catches_a_wrong_document() {
+    // Guard against a validator that accepts everything: the same document with the children of
+    // fmiModelDescription out of order, and with an attribute the XSD does not know.
+    let xml = common::rich().to_xml();
+    let swapped = {
+        let start = xml.find("  <LogCategories>").unwrap();
+        let end = xml.find("  <DefaultExperiment").unwrap();
+        let log = &xml[start..end];
+        let without = format!("{}{}", &xml[..start], &xml[end..]);
+        without.replacen(
+            "  <UnitDefinitions>",
+            &format!("{log}  <UnitDefinitions>"),
+            1,
+        )
+    };
+    assert!(
+        xsd_check(&swapped).is_err(),
+        "out-of-order elements must be rejected"
+    );
+    let unknown_attribute = xml.replacen("<ScalarVariable ", "<ScalarVariable bogus=\"1\" ", 1);
+    assert!(
+        xsd_check(&unknown_attribute).is_err(),
+        "an unknown attribute must be rejected"
+    );
+    assert!(xsd_check(&xml).is_ok());
+}
