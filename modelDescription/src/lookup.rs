@@ -139,6 +139,21 @@ impl ModelDescription {
             .filter(move |(_, v)| v.causality == causality)
     }
 
+    /// The variables a value reference addresses through one C API type (`api_type` Integer covers
+    /// Integer and Enumeration variables): one variable, or an alias set, or none.
+    pub fn variables_with_value_reference(
+        &self,
+        api_type: BaseType,
+        value_reference: u32,
+    ) -> impl Iterator<Item = (u32, &ScalarVariable)> + '_ {
+        let api_type = api_type.api_type();
+        (1u32..)
+            .zip(self.model_variables.iter())
+            .filter(move |(_, v)| {
+                v.value_reference == value_reference && v.base_type().api_type() == api_type
+            })
+    }
+
     /// The `<Outputs>` entry of the output called `name`.
     pub fn output_unknown(&self, name: &str) -> Option<&Unknown> {
         let (index, _) = self.variable_by_name(name)?;

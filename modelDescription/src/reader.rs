@@ -39,6 +39,55 @@ impl ModelDescription {
         let root = doc.parse_tree()?;
         doc.model_description(&root)
     }
+
+    /// Parses modelDescription.xml as stored in an .fmu. FMI 2.0 files are UTF-8: a UTF-8 byte
+    /// order mark is skipped; UTF-16, a declared encoding other than UTF-8 and invalid UTF-8 are
+    /// rejected (the last with the line and column of the first bad byte).
+    pub fn from_xml_bytes(bytes: &[u8]) -> Result<Self, ParseError> {
+        let at_start = |message: &str| ParseError {
+            line: 1,
+            column: 1,
+            message: message.to_string(),
+        };
+        if bytes.starts_with(&[0xFF, 0xFE]) || bytes.starts_with(&[0xFE, 0xFF]) {
+            return Err(at_start("the file is UTF-16; FMI 2.0 requires UTF-8"));
+        }
+        let bytes = bytes.strip_prefix(&[0xEF, 0xBB, 0xBF]).unwrap_or(bytes);
+        let text = std::str::from_utf8(bytes).map_err(|e| {
+            let valid = std::str::from_utf8(&bytes[..e.valid_up_to()]).unwrap_or_default();
+            let mut err = Document { input: valid }.error(valid.len(), "");
+            err.message = format!(
+                "invalid UTF-8 (byte 0x{:02X}); FMI 2.0 requires UTF-8",
+                bytes[e.valid_up_to()]
+            );
+            err
+        })?;
+        if let Some(encoding) = declared_encoding(text) {
+            if !encoding.eq_ignore_ascii_case("utf-8") && !encoding.eq_ignore_ascii_case("utf8") {
+                let pos = text.find(encoding).unwrap_or(0);
+                return Err(Document { input: text }.error(
+                    pos,
+                    format!(
+                        "the XML declaration says encoding '{encoding}'; FMI 2.0 requires UTF-8"
+                    ),
+                ));
+            }
+        }
+        Self::from_xml(text)
+    }
+}
+
+/// The `encoding` of the XML declaration, if the document starts with one that names it.
+fn declared_encoding(text: &str) -> Option<&str> {
+    let decl = &text[..text.find("?>")?];
+    if !decl.starts_with("<?xml") {
+        return None;
+    }
+    let rest = &decl[decl.find("encoding")? + "encoding".len()..];
+    let rest = rest.trim_start().strip_prefix('=')?.trim_start();
+    let quote = rest.chars().next().filter(|c| *c == '"' || *c == '\'')?;
+    let value = &rest[1..];
+    Some(&value[..value.find(quote)?])
 }
 
 /// One element of the parsed tree.

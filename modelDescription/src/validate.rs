@@ -35,6 +35,11 @@ pub enum Rule {
     ModelIdentifier,
     /// XML 1.0 §2.2: a string holds a control character that no XML 1.0 document can carry.
     XmlCharacters,
+    /// XSD: names, identifiers, units, quantities, declaredType, guid, version and generationTool
+    /// are `xs:normalizedString`, which excludes tab, line feed and carriage return.
+    NormalizedString,
+    /// XSD: `generationDateAndTime` is an `xs:dateTime`, e.g. `2026-12-13T12:00:00Z`.
+    DateTime,
     /// §2.2.2: unit names are unique.
     DuplicateUnit,
     /// §2.2.2: display unit names are unique within their unit.
@@ -162,6 +167,84 @@ fn xml_representable(s: &str) -> bool {
     })
 }
 
+/// `xs:dateTime`: `-?YYYY-MM-DDThh:mm:ss(.s+)?(Z|(+|-)hh:mm)?`, years of four or more digits, real
+/// calendar dates, `24:00:00` as the end of a day.
+fn is_xsd_date_time(s: &str) -> bool {
+    fn digits(s: &str, n: usize) -> Option<u32> {
+        (s.len() == n && s.bytes().all(|b| b.is_ascii_digit()))
+            .then(|| s.parse().ok())
+            .flatten()
+    }
+    let s = s.strip_prefix('-').unwrap_or(s);
+    let Some((date, time)) = s.split_once('T') else {
+        return false;
+    };
+    let mut d = date.rsplitn(3, '-');
+    let (Some(day), Some(month), Some(year)) = (d.next(), d.next(), d.next()) else {
+        return false;
+    };
+    let year_ok = year.len() >= 4
+        && year.bytes().all(|b| b.is_ascii_digit())
+        && !(year.len() > 4 && year.starts_with('0'));
+    let (Some(day), Some(month), Some(y)) =
+        (digits(day, 2), digits(month, 2), year.parse::<u64>().ok())
+    else {
+        return false;
+    };
+    let leap = (y % 4 == 0 && y % 100 != 0) || y % 400 == 0;
+    let month_days = [
+        31,
+        if leap { 29 } else { 28 },
+        31,
+        30,
+        31,
+        30,
+        31,
+        31,
+        30,
+        31,
+        30,
+        31,
+    ];
+    if !year_ok || !(1..=12).contains(&month) || day == 0 || day > month_days[month as usize - 1] {
+        return false;
+    }
+    let (clock, zone) = match time.find(['Z', '+', '-']) {
+        Some(i) => time.split_at(i),
+        None => (time, ""),
+    };
+    let zone_ok = match zone {
+        "" | "Z" => true,
+        z => {
+            let (h, m) = (
+                z.get(1..3).and_then(|h| digits(h, 2)),
+                z.get(4..6).and_then(|m| digits(m, 2)),
+            );
+            z.len() == 6
+                && &z[3..4] == ":"
+                && matches!((h, m), (Some(h), Some(m)) if (h < 14 && m < 60) || (h == 14 && m == 0))
+        }
+    };
+    let (hms, fraction) = match clock.split_once('.') {
+        Some((hms, f)) => (hms, Some(f)),
+        None => (clock, None),
+    };
+    let fraction_ok =
+        fraction.is_none_or(|f| !f.is_empty() && f.bytes().all(|b| b.is_ascii_digit()));
+    let parts: Vec<Option<u32>> = hms.split(':').map(|p| digits(p, 2)).collect();
+    let clock_ok = match parts.as_slice() {
+        [Some(h), Some(m), Some(s)] => {
+            (*h < 24 && *m < 60 && *s < 60)
+                || (*h == 24
+                    && *m == 0
+                    && *s == 0
+                    && fraction.is_none_or(|f| f.bytes().all(|b| b == b'0')))
+        }
+        _ => false,
+    };
+    zone_ok && fraction_ok && clock_ok
+}
+
 fn is_c_identifier(s: &str) -> bool {
     let mut chars = s.chars();
     chars
@@ -193,6 +276,21 @@ impl<'a> Checker<'a> {
                 Rule::XmlCharacters,
                 format!("{what} {s:?} contains a character XML 1.0 cannot represent"),
             );
+        }
+    }
+
+    fn normalized(&mut self, what: &str, s: &str) {
+        if s.contains(['\t', '\n', '\r']) {
+            self.report(
+                Rule::NormalizedString,
+                format!("{what} {s:?} contains a tab or line break, which an xs:normalizedString cannot hold"),
+            );
+        }
+    }
+
+    fn opt_normalized(&mut self, what: &str, s: Option<&str>) {
+        if let Some(s) = s {
+            self.normalized(what, s);
         }
     }
 
@@ -236,6 +334,23 @@ impl<'a> Checker<'a> {
         }
         self.text("modelName", &md.model_name);
         self.text("guid", &md.guid);
+        self.normalized("guid", &md.guid);
+        for (what, s) in [
+            ("version", &md.version),
+            ("generationTool", &md.generation_tool),
+        ] {
+            if let Some(s) = s {
+                self.normalized(what, s);
+            }
+        }
+        if let Some(t) = &md.generation_date_and_time {
+            if !is_xsd_date_time(t) {
+                self.report(
+                    Rule::DateTime,
+                    format!("generationDateAndTime '{t}' is not an xs:dateTime (YYYY-MM-DDThh:mm:ss[.s][Z|±hh:mm])"),
+                );
+            }
+        }
         for (what, s) in [
             ("description", &md.description),
             ("author", &md.author),
@@ -264,6 +379,7 @@ impl<'a> Checker<'a> {
         let mut seen = BTreeSet::new();
         for u in &self.md.unit_definitions {
             self.text("Unit name", &u.name);
+            self.normalized("Unit name", &u.name);
             if !seen.insert(u.name.as_str()) {
                 self.report(
                     Rule::DuplicateUnit,
@@ -276,6 +392,7 @@ impl<'a> Checker<'a> {
             let mut display = BTreeSet::new();
             for d in &u.display_units {
                 self.text("DisplayUnit name", &d.name);
+                self.normalized("DisplayUnit name", &d.name);
                 if !display.insert(d.name.as_str()) {
                     self.report(
                         Rule::DuplicateDisplayUnit,
@@ -354,6 +471,25 @@ impl<'a> Checker<'a> {
         for t in &md.type_definitions {
             let what = format!("SimpleType '{}'", t.name);
             self.text("SimpleType name", &t.name);
+            self.normalized("SimpleType name", &t.name);
+            let (quantity, unit, display_unit) = match &t.kind {
+                SimpleTypeKind::Real {
+                    quantity,
+                    unit,
+                    display_unit,
+                    ..
+                } => (
+                    quantity.as_deref(),
+                    unit.as_deref(),
+                    display_unit.as_deref(),
+                ),
+                SimpleTypeKind::Integer { quantity, .. }
+                | SimpleTypeKind::Enumeration { quantity, .. } => (quantity.as_deref(), None, None),
+                SimpleTypeKind::Boolean | SimpleTypeKind::String => (None, None, None),
+            };
+            self.opt_normalized(&format!("{what}: quantity"), quantity);
+            self.opt_normalized(&format!("{what}: unit"), unit);
+            self.opt_normalized(&format!("{what}: displayUnit"), display_unit);
             self.opt_text("SimpleType description", &t.description);
             if !seen.insert(t.name.as_str()) {
                 self.report(
@@ -391,6 +527,7 @@ impl<'a> Checker<'a> {
                     let mut values = BTreeSet::new();
                     for item in items {
                         self.text("Item name", &item.name);
+                        self.normalized(&format!("{what}: Item name"), &item.name);
                         if !names.insert(item.name.as_str()) {
                             self.report(
                                 Rule::EnumerationItems,
@@ -413,6 +550,7 @@ impl<'a> Checker<'a> {
         let mut seen = BTreeSet::new();
         for c in &self.md.log_categories {
             self.text("Category name", &c.name);
+            self.normalized("Category name", &c.name);
             self.opt_text("Category description", &c.description);
             if !seen.insert(c.name.as_str()) {
                 self.report(
@@ -603,6 +741,20 @@ impl<'a> Checker<'a> {
                     );
                 }
             }
+            self.opt_normalized(&format!("{who}: declaredType"), v.declared_type());
+            let (quantity, unit, display_unit) = match &v.kind {
+                VariableKind::Real(r) => (
+                    r.quantity.as_deref(),
+                    r.unit.as_deref(),
+                    r.display_unit.as_deref(),
+                ),
+                VariableKind::Integer(x) => (x.quantity.as_deref(), None, None),
+                VariableKind::Enumeration(e) => (e.quantity.as_deref(), None, None),
+                VariableKind::Boolean { .. } | VariableKind::String { .. } => (None, None, None),
+            };
+            self.opt_normalized(&format!("{who}: quantity"), quantity);
+            self.opt_normalized(&format!("{who}: unit"), unit);
+            self.opt_normalized(&format!("{who}: displayUnit"), display_unit);
             self.declared_type(i, v);
             self.type_attributes(i, v, &states);
             if v.can_handle_multiple_set_per_time_instant.is_some()
@@ -1107,6 +1259,46 @@ impl<'a> Checker<'a> {
                     );
                 }
             }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::is_xsd_date_time;
+
+    /// Both lists agree with libxml2's `xs:dateTime` (checked with lxml against a one-attribute schema).
+    #[test]
+    fn date_times() {
+        for ok in [
+            "2026-12-13T12:00:00Z",
+            "2026-12-13T12:00:00",
+            "2024-02-29T23:59:59.123+01:00",
+            "-0044-03-15T00:00:00-14:00",
+            "12026-01-01T00:00:00Z",
+            "2026-01-01T24:00:00Z",
+        ] {
+            assert!(is_xsd_date_time(ok), "{ok}");
+        }
+        for bad in [
+            "",
+            "2026-12-13",
+            "2026-12-13 12:00:00",
+            "2026-13-01T00:00:00Z",
+            "2023-02-29T00:00:00Z",
+            "2026-04-31T00:00:00Z",
+            "2026-1-01T00:00:00Z",
+            "026-01-01T00:00:00Z",
+            "02026-01-01T00:00:00Z",
+            "2026-01-01T25:00:00Z",
+            "2026-01-01T24:00:01Z",
+            "2026-01-01T12:60:00Z",
+            "2026-01-01T12:00:00.Z",
+            "2026-01-01T12:00:00+1:00",
+            "2026-01-01T12:00:00+15:00",
+            "2026-01-01T12:00:00z",
+        ] {
+            assert!(!is_xsd_date_time(bad), "{bad}");
         }
     }
 }

@@ -320,3 +320,73 @@ fn an_fmi2_reference_fmu_style_file_without_optional_sections() {
     assert_eq!(md.direct_feedthrough_inputs("out"), Some(vec![1]));
     md.validate().unwrap_or_else(|v| panic!("{v:#?}"));
 }
+
+#[test]
+fn lookup_by_value_reference_per_api_type() {
+    let md = ModelDescription::from_xml(THIRD_PARTY).unwrap();
+    let names = |t: BaseType, vr: u32| -> Vec<&str> {
+        md.variables_with_value_reference(t, vr)
+            .map(|(_, v)| v.name.as_str())
+            .collect()
+    };
+    assert_eq!(names(BaseType::Real, 1), ["x"]);
+    // Integer and Enumeration share fmi2GetInteger's value references.
+    assert_eq!(names(BaseType::Integer, 0), ["init"]);
+    assert_eq!(names(BaseType::Enumeration, 1), ["n"]);
+    assert_eq!(names(BaseType::Boolean, 0), ["b"]);
+    assert!(names(BaseType::String, 1).is_empty());
+}
+
+#[test]
+fn bytes_utf8_bom_utf16_and_bad_bytes() {
+    let plain = ModelDescription::from_xml(THIRD_PARTY).unwrap();
+    assert_eq!(
+        ModelDescription::from_xml_bytes(THIRD_PARTY.as_bytes()).unwrap(),
+        plain
+    );
+    let mut bom = vec![0xEF, 0xBB, 0xBF];
+    bom.extend_from_slice(THIRD_PARTY.as_bytes());
+    assert_eq!(ModelDescription::from_xml_bytes(&bom).unwrap(), plain);
+
+    let utf16: Vec<u8> = [0xFF, 0xFE]
+        .into_iter()
+        .chain(THIRD_PARTY.encode_utf16().flat_map(u16::to_le_bytes))
+        .collect();
+    let err = ModelDescription::from_xml_bytes(&utf16).unwrap_err();
+    assert_eq!((err.line, err.column), (1, 1));
+    assert!(err.message.contains("UTF-16"), "{}", err.message);
+
+    // A Latin-1 'é' (0xE9) in u's description: reported where it stands.
+    let latin1 = THIRD_PARTY.replacen("an &quot;input&quot;", "an \u{0}", 1);
+    let mut bytes = latin1.into_bytes();
+    let zero = bytes.iter().position(|&b| b == 0).unwrap();
+    bytes[zero] = 0xE9;
+    let err = ModelDescription::from_xml_bytes(&bytes).unwrap_err();
+    assert!(
+        err.message.contains("invalid UTF-8 (byte 0xE9)"),
+        "{}",
+        err.message
+    );
+    let line = THIRD_PARTY
+        .lines()
+        .position(|l| l.contains("an &quot;input&quot;"))
+        .unwrap()
+        + 1;
+    let column = THIRD_PARTY
+        .lines()
+        .nth(line - 1)
+        .unwrap()
+        .find("&quot;input")
+        .unwrap()
+        + 1;
+    assert_eq!((err.line, err.column), (line, column));
+
+    let declared = THIRD_PARTY.replacen("encoding=\"UTF-8\"", "encoding='ISO-8859-1'", 1);
+    let err = ModelDescription::from_xml_bytes(declared.as_bytes()).unwrap_err();
+    assert_eq!((err.line, err.column), (1, 31));
+    assert!(
+        err.message.contains("encoding 'ISO-8859-1'"),
+        "{}",
+        err.message
+    );
+}

@@ -82,6 +82,30 @@ fn xml_characters() {
 }
 
 #[test]
+fn normalized_strings() {
+    let mut md = rich();
+    md.unit_definitions[1].name = "m\n".into();
+    real_attrs(&mut md, "y").unit = Some("m\n".into());
+    md.type_definitions[0].name = "Angle\t".into();
+    real_attrs(&mut md, "u").declared_type = Some("Angle\t".into());
+    let m = expect(&md, &[Rule::NormalizedString]);
+    assert_eq!(m.len(), 4, "{m:#?}");
+    assert!(
+        m.iter()
+            .any(|m| m
+                .starts_with("variable 'y' (index 5): unit \"m\\n\" contains a tab or line break")),
+        "{m:#?}"
+    );
+}
+
+#[test]
+fn generation_date_and_time() {
+    let mut md = rich();
+    md.generation_date_and_time = Some("13.12.2026 12:00".into());
+    assert!(expect_one(&md, Rule::DateTime).contains("'13.12.2026 12:00' is not an xs:dateTime"));
+}
+
+#[test]
 fn duplicate_unit_and_display_unit() {
     let mut md = rich();
     md.unit_definitions.push(Unit {
