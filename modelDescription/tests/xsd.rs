@@ -7,10 +7,9 @@
 //! passes would be worse than none.
 mod common;
 
-use std::io::Write;
 use std::path::PathBuf;
-use std::process::{Command, Stdio};
 
+use common::python::{pythons, run};
 use model_description::*;
 
 const FMPY_SCHEMA: &str =
@@ -24,40 +23,6 @@ if not schema.validate(doc):
     print(schema.error_log)
     sys.exit(1)
 ";
-
-fn pythons() -> Vec<String> {
-    let mut list = Vec::new();
-    if let Ok(p) = std::env::var("PYTHON") {
-        list.push(p);
-    }
-    if let Ok(venv) = std::env::var("VIRTUAL_ENV") {
-        list.push(format!("{venv}/bin/python"));
-    }
-    list.extend(["python3".to_string(), "python".to_string()]);
-    list
-}
-
-fn run(program: &str, args: &[&str], stdin: Option<&str>) -> Option<(bool, String)> {
-    let mut child = Command::new(program)
-        .args(args)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .ok()?;
-    let mut input = child.stdin.take()?;
-    if let Some(text) = stdin {
-        input.write_all(text.as_bytes()).ok()?;
-    }
-    drop(input);
-    let out = child.wait_with_output().ok()?;
-    let text = format!(
-        "{}{}",
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    );
-    Some((out.status.success(), text))
-}
 
 /// The fmi2 schema directory and the Python that found it (if one did).
 fn schema_dir() -> (PathBuf, Option<String>) {

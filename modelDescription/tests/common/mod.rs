@@ -2,6 +2,8 @@
 //! FMI 2.0 (XSD and the standard's rules), shared by the integration tests.
 #![allow(dead_code)]
 
+pub mod python;
+
 use model_description::*;
 
 pub fn real(
