@@ -2,8 +2,47 @@
 //!
 //! One set of types serves both directions: the FMU crates build a [`ModelDescription`] from their
 //! variable table and the packager writes it ([`ModelDescription::to_xml`]); the master reads any FMU's
-//! file back ([`ModelDescription::from_xml`]). Field names follow the XML attribute names of the standard
-//! in snake case; optional attributes are `Option`s so a round trip keeps "absent" distinct from "default".
+//! file back ([`ModelDescription::from_xml`], [`ModelDescription::from_xml_bytes`]). Field names follow
+//! the XML attribute names of the standard in snake case; optional attributes are `Option`s so a round
+//! trip keeps "absent" distinct from "default".
+//!
+//! - Writing: [`ModelDescription::to_xml`] — XSD element and attribute order, reals in shortest
+//!   round-trip form ([`format_real`]), escaping that survives a read back.
+//! - Reading: [`ModelDescription::from_xml`] — any well-formed FMI 2.0 file; errors are
+//!   [`ParseError`]s with line and column.
+//! - Checking: [`ModelDescription::validate`] — the standard's rules beyond the XSD, as a list of
+//!   [`Violation`]s tagged with a [`Rule`]; the tables behind it are [`initial_rule`] and
+//!   [`combination_allowed`] (FMI 2.0 §2.2.7).
+//! - Queries: [`ModelDescription::variable_by_name`], [`ModelDescription::variable_by_index`],
+//!   [`ModelDescription::variables_with_causality`], [`ModelDescription::variables_with_value_reference`],
+//!   [`ModelDescription::output_unknown`], [`ModelDescription::direct_feedthrough_inputs`],
+//!   [`ModelDescription::unit_of`], [`ScalarVariable::base_type`], [`ScalarVariable::effective_initial`].
+//! - Identity: [`interface_guid`] — a GUID that is a hash of the interface, stable across builds.
+//!
+//! ```
+//! use model_description::*;
+//!
+//! let xml = r#"<?xml version="1.0" encoding="UTF-8"?>
+//! <fmiModelDescription fmiVersion="2.0" modelName="Gain" guid="{0}">
+//!   <CoSimulation modelIdentifier="Gain"/>
+//!   <ModelVariables>
+//!     <ScalarVariable name="u" valueReference="0" causality="input"><Real start="0"/></ScalarVariable>
+//!     <ScalarVariable name="y" valueReference="1" causality="output"><Real/></ScalarVariable>
+//!   </ModelVariables>
+//!   <ModelStructure>
+//!     <Outputs><Unknown index="2" dependencies="1"/></Outputs>
+//!     <InitialUnknowns><Unknown index="2" dependencies="1"/></InitialUnknowns>
+//!   </ModelStructure>
+//! </fmiModelDescription>"#;
+//! let mut md = ModelDescription::from_xml(xml)?;
+//! md.validate().expect("valid FMI 2.0");
+//! let (index, y) = md.variable_by_name("y").unwrap();
+//! assert_eq!((index, y.effective_initial()), (2, Some(Initial::Calculated)));
+//! assert_eq!(md.direct_feedthrough_inputs("y"), Some(vec![1])); // y depends on u directly
+//! md.guid = interface_guid(&md);
+//! assert_eq!(ModelDescription::from_xml(&md.to_xml())?, md);
+//! # Ok::<(), ParseError>(())
+//! ```
 
 mod guid;
 mod lookup;
@@ -27,6 +66,7 @@ pub struct ModelDescription {
     /// Always "2.0" for this crate's writer; the reader rejects anything else.
     pub fmi_version: String,
     pub model_name: String,
+    /// Checked by `fmi2Instantiate` against the binary; see [`interface_guid`].
     pub guid: String,
     pub description: Option<String>,
     pub author: Option<String>,
@@ -34,11 +74,13 @@ pub struct ModelDescription {
     pub copyright: Option<String>,
     pub license: Option<String>,
     pub generation_tool: Option<String>,
+    /// An `xs:dateTime`, e.g. `2026-12-13T12:00:00Z` (checked by [`ModelDescription::validate`]).
     pub generation_date_and_time: Option<String>,
     pub variable_naming_convention: VariableNamingConvention,
     pub number_of_event_indicators: Option<u32>,
     pub model_exchange: Option<ModelExchange>,
     pub co_simulation: Option<CoSimulation>,
+    /// Empty lists are not written (the XSD wants at least one child when the element is present).
     pub unit_definitions: Vec<Unit>,
     pub type_definitions: Vec<SimpleType>,
     pub log_categories: Vec<LogCategory>,
@@ -47,6 +89,7 @@ pub struct ModelDescription {
     pub model_structure: ModelStructure,
 }
 
+/// `variableNamingConvention` (FMI 2.0 §2.2.9): `structured` names look like `eta[1]`, `a.b`, `der(x)`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum VariableNamingConvention {
     #[default]
@@ -194,11 +237,13 @@ pub struct DefaultExperiment {
 #[derive(Debug, Clone, PartialEq)]
 pub struct ScalarVariable {
     pub name: String,
+    /// Unique per C API type (Real, Integer/Enumeration, Boolean, String) except for aliases.
     pub value_reference: u32,
     pub description: Option<String>,
     pub causality: Causality,
     pub variability: Variability,
-    /// `None` = attribute absent (the standard then implies a default from causality/variability).
+    /// `None` = attribute absent (the standard then implies a default from causality/variability:
+    /// see [`ScalarVariable::effective_initial`]).
     pub initial: Option<Initial>,
     pub can_handle_multiple_set_per_time_instant: Option<bool>,
     pub kind: VariableKind,
