@@ -80,7 +80,7 @@ impl ModelDescription {
 /// The `encoding` of the XML declaration, if the document starts with one that names it.
 fn declared_encoding(text: &str) -> Option<&str> {
     let decl = &text[..text.find("?>")?];
-    if !decl.starts_with("<?xml") {
+    if !decl.starts_with("<?xml") || !decl[5..].starts_with(char::is_whitespace) {
         return None;
     }
     let rest = &decl[decl.find("encoding")? + "encoding".len()..];

@@ -33,6 +33,9 @@ pub enum Rule {
     /// §2.2.1, §3.3, §4.3.1: `modelIdentifier` is the prefix of the C functions and the name of the
     /// shared library, so it must be a C identifier.
     ModelIdentifier,
+    /// §3.3, §4.3.1: `canSerializeFMUstate` needs `canGetAndSetFMUstate` ("then flag
+    /// canGetAndSetFMUstate must be true as well").
+    Capabilities,
     /// XML 1.0 §2.2: a string holds a control character that no XML 1.0 document can carry.
     XmlCharacters,
     /// XSD: names, identifiers, units, quantities, declaredType, guid, version and generationTool
@@ -329,6 +332,28 @@ impl<'a> Checker<'a> {
                 self.report(
                     Rule::ModelIdentifier,
                     format!("{element} modelIdentifier '{id}' is not a C identifier ([A-Za-z_][A-Za-z0-9_]*)"),
+                );
+            }
+        }
+        let flags = [
+            (
+                "ModelExchange",
+                md.model_exchange
+                    .as_ref()
+                    .map(|m| (m.can_serialize_fmu_state, m.can_get_and_set_fmu_state)),
+            ),
+            (
+                "CoSimulation",
+                md.co_simulation
+                    .as_ref()
+                    .map(|c| (c.can_serialize_fmu_state, c.can_get_and_set_fmu_state)),
+            ),
+        ];
+        for (element, flags) in flags {
+            if flags == Some((true, false)) {
+                self.report(
+                    Rule::Capabilities,
+                    format!("{element}: canSerializeFMUstate is true, so canGetAndSetFMUstate must be true as well"),
                 );
             }
         }

@@ -74,6 +74,16 @@ fn model_identifier_is_a_c_identifier() {
 }
 
 #[test]
+fn serializing_needs_get_and_set() {
+    let mut md = rich();
+    md.co_simulation.as_mut().unwrap().can_get_and_set_fmu_state = false;
+    assert_eq!(
+        expect_one(&md, Rule::Capabilities),
+        "CoSimulation: canSerializeFMUstate is true, so canGetAndSetFMUstate must be true as well"
+    );
+}
+
+#[test]
 fn xml_characters() {
     let mut md = rich();
     var(&mut md, "y").description = Some("bell \u{7}".into());
