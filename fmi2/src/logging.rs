@@ -1,0 +1,210 @@
+//! Logging through the importer's `fmi2CallbackLogger`, filtered by the log categories that
+//! `fmi2Instantiate(loggingOn)` and `fmi2SetDebugLogging` select.
+//!
+//! Error and fatal messages are always delivered (a master must learn why a call failed, even with
+//! debug logging off); every other category is delivered only while debug logging is on and the
+//! category is enabled. `fmi2SetDebugLogging(c, fmi2True, 0, NULL)` and the category `logAll`
+//! enable all categories.
+
+#![allow(non_upper_case_globals)] // the C names of the standard
+
+use std::cell::Cell;
+use std::ffi::CString;
+
+use crate::types::*;
+
+/// A log category declared in `<LogCategories>`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Category {
+    /// Calls that returned fmi2Warning.
+    StatusWarning,
+    /// Calls that returned fmi2Discard.
+    StatusDiscard,
+    /// Calls that returned fmi2Error (always delivered).
+    StatusError,
+    /// Calls that returned fmi2Fatal (always delivered).
+    StatusFatal,
+    /// Informative messages of the model and the layer (e.g. the experiment set up).
+    Info,
+    /// Every fmi2 function call with its arguments (verbose).
+    Calls,
+}
+
+impl Category {
+    /// Every category, in `<LogCategories>` order (`logAll` is listed after them).
+    pub const ALL: [Category; 6] = [
+        Category::StatusWarning,
+        Category::StatusDiscard,
+        Category::StatusError,
+        Category::StatusFatal,
+        Category::Info,
+        Category::Calls,
+    ];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Category::StatusWarning => "logStatusWarning",
+            Category::StatusDiscard => "logStatusDiscard",
+            Category::StatusError => "logStatusError",
+            Category::StatusFatal => "logStatusFatal",
+            Category::Info => "logInfo",
+            Category::Calls => "logCalls",
+        }
+    }
+
+    pub fn description(self) -> &'static str {
+        match self {
+            Category::StatusWarning => "calls that return fmi2Warning",
+            Category::StatusDiscard => "calls that return fmi2Discard",
+            Category::StatusError => "calls that return fmi2Error (always logged)",
+            Category::StatusFatal => "calls that return fmi2Fatal (always logged)",
+            Category::Info => "information from the model and the FMI layer",
+            Category::Calls => "every fmi2 function call with its arguments",
+        }
+    }
+
+    fn c_name(self) -> &'static std::ffi::CStr {
+        match self {
+            Category::StatusWarning => c"logStatusWarning",
+            Category::StatusDiscard => c"logStatusDiscard",
+            Category::StatusError => c"logStatusError",
+            Category::StatusFatal => c"logStatusFatal",
+            Category::Info => c"logInfo",
+            Category::Calls => c"logCalls",
+        }
+    }
+
+    fn bit(self) -> u32 {
+        1 << (self as u32)
+    }
+
+    /// The category a message of this status is logged under.
+    pub fn of_status(status: fmi2Status) -> Category {
+        match status {
+            fmi2Warning => Category::StatusWarning,
+            fmi2Discard => Category::StatusDiscard,
+            fmi2Error => Category::StatusError,
+            fmi2Fatal => Category::StatusFatal,
+            _ => Category::Info,
+        }
+    }
+
+    /// Parses a category name from `fmi2SetDebugLogging`; `logAll` selects every category.
+    pub fn parse(name: &str) -> Option<Vec<Category>> {
+        if name == LOG_ALL {
+            return Some(Category::ALL.to_vec());
+        }
+        Category::ALL
+            .iter()
+            .find(|c| c.name() == name)
+            .map(|c| vec![*c])
+    }
+}
+
+/// The category name that enables all categories.
+pub const LOG_ALL: &str = "logAll";
+
+/// An instance's connection to the importer's logger. Handed to the model's hooks; also records
+/// whether a warning was issued during the current call (the call then returns `fmi2Warning`).
+#[derive(Debug)]
+pub struct Logger {
+    callback: fmi2CallbackLogger,
+    environment: fmi2ComponentEnvironment,
+    instance_name: CString,
+    debug_logging: Cell<bool>,
+    enabled: Cell<u32>,
+    warned: Cell<bool>,
+}
+
+impl Logger {
+    pub(crate) fn new(
+        callback: fmi2CallbackLogger,
+        environment: fmi2ComponentEnvironment,
+        instance_name: CString,
+        logging_on: bool,
+    ) -> Self {
+        let all = Category::ALL.iter().fold(0, |m, c| m | c.bit());
+        Logger {
+            callback,
+            environment,
+            instance_name,
+            debug_logging: Cell::new(logging_on),
+            enabled: Cell::new(all),
+            warned: Cell::new(false),
+        }
+    }
+
+    /// `fmi2SetDebugLogging`: `categories` empty = all categories.
+    pub(crate) fn set_debug_logging(&self, on: bool, categories: &[Category]) {
+        self.debug_logging.set(on);
+        if on {
+            let mask = if categories.is_empty() {
+                Category::ALL.iter().fold(0, |m, c| m | c.bit())
+            } else {
+                categories.iter().fold(0, |m, c| m | c.bit())
+            };
+            self.enabled.set(mask);
+        }
+    }
+
+    /// Whether a message of `category` would reach the importer (check before formatting).
+    pub fn enabled(&self, category: Category) -> bool {
+        if self.callback.is_none() {
+            return false;
+        }
+        match category {
+            Category::StatusError | Category::StatusFatal => true,
+            _ => self.debug_logging.get() && self.enabled.get() & category.bit() != 0,
+        }
+    }
+
+    /// Sends `message` with `status` under `category` if that category is enabled.
+    pub fn log(&self, status: fmi2Status, category: Category, message: &str) {
+        if !self.enabled(category) {
+            return;
+        }
+        let Some(callback) = self.callback else {
+            return;
+        };
+        // Interior NULs would truncate the message in C: show them instead.
+        let text = CString::new(message.replace('\0', "\\0")).unwrap_or_default();
+        // SAFETY: the callback is the importer's logger from fmi2Instantiate, called with the
+        // environment it gave us, NUL-terminated strings that live across the call, and the fixed
+        // format "%s" taking exactly one string argument.
+        unsafe {
+            callback(
+                self.environment,
+                self.instance_name.as_ptr(),
+                status,
+                category.c_name().as_ptr(),
+                c"%s".as_ptr(),
+                text.as_ptr(),
+            );
+        }
+    }
+
+    /// A warning from the model: logged under `logStatusWarning`; the current call returns
+    /// `fmi2Warning` (unless it fails).
+    pub fn warning(&self, message: &str) {
+        self.warned.set(true);
+        self.log(fmi2Warning, Category::StatusWarning, message);
+    }
+
+    /// Information from the model, under `logInfo`.
+    pub fn info(&self, message: &str) {
+        self.log(fmi2OK, Category::Info, message);
+    }
+
+    /// An error message under `logStatusError` (always delivered).
+    pub fn error(&self, message: &str) {
+        self.log(fmi2Error, Category::StatusError, message);
+    }
+
+    pub(crate) fn take_warned(&self) -> bool {
+        self.warned.replace(false)
+    }
+
+    pub fn instance_name(&self) -> &str {
+        self.instance_name.to_str().unwrap_or("?")
+    }
+}

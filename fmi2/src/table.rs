@@ -1,0 +1,551 @@
+//! The immutable table built once from a model's [`Definition`]: validated variables, the dense
+//! value-reference index the entry points use (O(1), no allocation, no string lookup), the
+//! modelDescription and the GUID.
+
+use std::collections::{HashMap, HashSet};
+use std::ffi::CString;
+
+use model_description::{
+    Causality, CoSimulation, EnumerationAttributes, Initial, IntegerAttributes, LogCategory,
+    ModelDescription, ModelStructure, RealAttributes, ScalarVariable, SimpleTypeKind, Unknown,
+    Variability, VariableKind, VariableNamingConvention,
+};
+
+use crate::logging::{Category, LOG_ALL};
+use crate::model::Definition;
+use crate::state_machine::Phase;
+use crate::variables::{BaseType, Start, ValueReference, Variable};
+
+/// Value references index a dense table; this bounds its size (4 M entries, 64 MB at most).
+pub const MAX_VALUE_REFERENCE: ValueReference = (1 << 22) - 1;
+
+/// What the entry points need to know about one variable, found by value reference in O(1).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Slot {
+    /// Position in `<ModelVariables>` (0-based).
+    pub index: usize,
+    pub base_type: BaseType,
+    pub causality: Causality,
+    pub variability: Variability,
+    /// The effective `initial` (the standard's default when the attribute is omitted).
+    pub initial: Option<Initial>,
+    pub min: Option<f64>,
+    pub max: Option<f64>,
+    /// For enumerations: the item values a set must be one of.
+    pub items: Option<Vec<i32>>,
+}
+
+/// The validated interface of one FMU.
+#[derive(Debug)]
+pub struct Table {
+    definition: Definition,
+    model_description: ModelDescription,
+    guid_c: CString,
+    slots: Vec<Option<Slot>>,
+}
+
+impl Table {
+    /// Validates `definition` and builds the table; the error names the offending variable.
+    pub fn build(definition: Definition) -> Result<Table, String> {
+        validate(&definition)?;
+        let max_vr = definition
+            .variables
+            .iter()
+            .map(|v| v.value_reference)
+            .max()
+            .unwrap_or(0);
+        let mut slots = vec![None; max_vr as usize + 1];
+        for (index, v) in definition.variables.iter().enumerate() {
+            slots[v.value_reference as usize] = Some(Slot {
+                index,
+                base_type: v.base_type,
+                causality: v.causality,
+                variability: v.variability,
+                initial: effective_initial(v),
+                min: v.min,
+                max: v.max,
+                items: v.declared_type.as_ref().and_then(|t| {
+                    definition
+                        .types
+                        .iter()
+                        .find(|s| &s.name == t)
+                        .and_then(|s| match &s.kind {
+                            SimpleTypeKind::Enumeration { items, .. }
+                                if v.base_type == BaseType::Enumeration =>
+                            {
+                                Some(items.iter().map(|i| i.value).collect())
+                            }
+                            _ => None,
+                        })
+                }),
+            });
+        }
+        let mut model_description = describe(&definition);
+        let guid = crate::guid::interface_guid(&model_description);
+        model_description.guid = guid.clone();
+        let guid_c = CString::new(guid).map_err(|e| e.to_string())?;
+        Ok(Table {
+            definition,
+            model_description,
+            guid_c,
+            slots,
+        })
+    }
+
+    pub fn definition(&self) -> &Definition {
+        &self.definition
+    }
+    pub fn model_description(&self) -> &ModelDescription {
+        &self.model_description
+    }
+    pub fn guid(&self) -> &str {
+        &self.model_description.guid
+    }
+    pub(crate) fn guid_c(&self) -> &std::ffi::CStr {
+        &self.guid_c
+    }
+
+    /// The slot of `vr`, if the model declares it.
+    #[inline]
+    pub fn slot(&self, vr: ValueReference) -> Option<&Slot> {
+        self.slots.get(vr as usize).and_then(Option::as_ref)
+    }
+
+    /// The variable declared with `vr`.
+    pub fn variable(&self, vr: ValueReference) -> Option<&Variable> {
+        self.slot(vr).map(|s| &self.definition.variables[s.index])
+    }
+}
+
+/// Why a variable cannot be set in `phase`, or `None` if it can (standard §4.2.4, footnotes of
+/// the fmi2Set* rows; outputs, locals, calculated parameters and constants are never set).
+pub fn set_forbidden(slot: &Slot, phase: Phase) -> Option<String> {
+    match slot.causality {
+        Causality::Output => return Some("it is an output (computed by the FMU)".into()),
+        Causality::Local => return Some("it is a local variable".into()),
+        Causality::CalculatedParameter => return Some("it is a calculated parameter".into()),
+        Causality::Independent => return Some("it is the independent variable".into()),
+        Causality::Input => return None,
+        Causality::Parameter => {}
+    }
+    if slot.variability == Variability::Constant {
+        return Some("it is a constant".into());
+    }
+    match phase {
+        Phase::Instantiated | Phase::InitializationMode => None,
+        Phase::StepComplete if slot.variability == Variability::Tunable => None,
+        Phase::StepComplete => Some(format!(
+            "it is a {} parameter: only tunable parameters can be set after initialization",
+            variability_name(slot.variability)
+        )),
+        other => Some(format!("no variable can be set in state {other}")),
+    }
+}
+
+fn variability_name(v: Variability) -> &'static str {
+    match v {
+        Variability::Constant => "constant",
+        Variability::Fixed => "fixed",
+        Variability::Tunable => "tunable",
+        Variability::Discrete => "discrete",
+        Variability::Continuous => "continuous",
+    }
+}
+
+fn causality_name(c: Causality) -> &'static str {
+    match c {
+        Causality::Parameter => "parameter",
+        Causality::CalculatedParameter => "calculatedParameter",
+        Causality::Input => "input",
+        Causality::Output => "output",
+        Causality::Local => "local",
+        Causality::Independent => "independent",
+    }
+}
+
+/// The standard's default `initial` for a causality/variability pair (FMI 2.0 §2.2.7, table of
+/// `initial` defaults); `None` where the attribute is not allowed (inputs, independent).
+pub fn default_initial(causality: Causality, variability: Variability) -> Option<Initial> {
+    use Causality as C;
+    use Variability as V;
+    match (causality, variability) {
+        (C::Parameter, _) => Some(Initial::Exact),
+        (C::CalculatedParameter, _) => Some(Initial::Calculated),
+        (C::Input, _) | (C::Independent, _) => None,
+        (C::Output | C::Local, V::Constant) => Some(Initial::Exact),
+        (C::Output | C::Local, _) => Some(Initial::Calculated),
+    }
+}
+
+fn effective_initial(v: &Variable) -> Option<Initial> {
+    v.initial
+        .or_else(|| default_initial(v.causality, v.variability))
+}
+
+fn valid_combination(c: Causality, v: Variability) -> bool {
+    use Causality as C;
+    use Variability as V;
+    match v {
+        V::Constant => matches!(c, C::Output | C::Local),
+        V::Fixed | V::Tunable => matches!(c, C::Parameter | C::CalculatedParameter | C::Local),
+        V::Discrete => matches!(c, C::Input | C::Output | C::Local),
+        V::Continuous => matches!(c, C::Input | C::Output | C::Local | C::Independent),
+    }
+}
+
+fn is_c_identifier(s: &str) -> bool {
+    let mut chars = s.chars();
+    matches!(chars.next(), Some(c) if c.is_ascii_alphabetic() || c == '_')
+        && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
+}
+
+fn validate(d: &Definition) -> Result<(), String> {
+    if !is_c_identifier(&d.model_identifier) {
+        return Err(format!(
+            "modelIdentifier {:?} is not a C identifier",
+            d.model_identifier
+        ));
+    }
+    let units: HashMap<&str, &model_description::Unit> =
+        d.units.iter().map(|u| (u.name.as_str(), u)).collect();
+    if units.len() != d.units.len() {
+        return Err("two <Unit>s share a name".into());
+    }
+    let types: HashMap<&str, &SimpleTypeKind> =
+        d.types.iter().map(|t| (t.name.as_str(), &t.kind)).collect();
+    if types.len() != d.types.len() {
+        return Err("two <SimpleType>s share a name".into());
+    }
+    let mut names = HashSet::new();
+    let mut vrs = HashMap::new();
+    for v in &d.variables {
+        let at = format!("variable {:?} (vr {})", v.name, v.value_reference);
+        if v.name.is_empty() {
+            return Err(format!("{at}: empty name"));
+        }
+        if !names.insert(v.name.as_str()) {
+            return Err(format!("{at}: the name is declared twice"));
+        }
+        if v.value_reference > MAX_VALUE_REFERENCE {
+            return Err(format!("{at}: value reference above {MAX_VALUE_REFERENCE}"));
+        }
+        if let Some(other) = vrs.insert(v.value_reference, v) {
+            return Err(format!(
+                "{at}: value reference already used by {:?}",
+                other.name
+            ));
+        }
+        if !valid_combination(v.causality, v.variability) {
+            return Err(format!(
+                "{at}: causality {} with variability {} is not allowed by FMI 2.0",
+                causality_name(v.causality),
+                variability_name(v.variability)
+            ));
+        }
+        if v.base_type != BaseType::Real && v.variability == Variability::Continuous {
+            return Err(format!("{at}: only Real variables can be continuous"));
+        }
+        if let Some(unit) = &v.unit {
+            let Some(u) = units.get(unit.as_str()) else {
+                return Err(format!(
+                    "{at}: unit {unit:?} is not in the unit definitions"
+                ));
+            };
+            if let Some(du) = &v.display_unit {
+                if !u.display_units.iter().any(|x| &x.name == du) {
+                    return Err(format!(
+                        "{at}: displayUnit {du:?} is not defined for unit {unit:?}"
+                    ));
+                }
+            }
+        } else if v.display_unit.is_some() {
+            return Err(format!("{at}: displayUnit without unit"));
+        }
+        if (v.unit.is_some() || v.nominal.is_some()) && v.base_type != BaseType::Real {
+            return Err(format!("{at}: unit and nominal are Real attributes"));
+        }
+        match (&v.declared_type, v.base_type) {
+            (None, BaseType::Enumeration) => {
+                return Err(format!("{at}: an enumeration needs a declared type"))
+            }
+            (None, _) => {}
+            (Some(t), base) => {
+                let Some(kind) = types.get(t.as_str()) else {
+                    return Err(format!(
+                        "{at}: declared type {t:?} is not in the type definitions"
+                    ));
+                };
+                let matches = matches!(
+                    (kind, base),
+                    (SimpleTypeKind::Real { .. }, BaseType::Real)
+                        | (SimpleTypeKind::Integer { .. }, BaseType::Integer)
+                        | (SimpleTypeKind::Boolean, BaseType::Boolean)
+                        | (SimpleTypeKind::String, BaseType::String)
+                        | (SimpleTypeKind::Enumeration { .. }, BaseType::Enumeration)
+                );
+                if !matches {
+                    return Err(format!(
+                        "{at}: declared type {t:?} is not of base type {:?}",
+                        base
+                    ));
+                }
+            }
+        }
+        let initial = effective_initial(v);
+        if v.initial.is_some() && default_initial(v.causality, v.variability).is_none() {
+            return Err(format!(
+                "{at}: initial is not allowed for causality {}",
+                causality_name(v.causality)
+            ));
+        }
+        let needs_start = matches!(v.causality, Causality::Input)
+            || matches!(initial, Some(Initial::Exact) | Some(Initial::Approx));
+        match (&v.start, needs_start) {
+            (None, true) => {
+                return Err(format!(
+                    "{at}: a start value is required (input or initial exact/approx)"
+                ))
+            }
+            (Some(_), false) => {
+                return Err(format!(
+                    "{at}: a start value is not allowed with initial=calculated"
+                ))
+            }
+            _ => {}
+        }
+        if let Some(start) = &v.start {
+            let ok = matches!(
+                (start, v.base_type),
+                (Start::Real(_), BaseType::Real)
+                    | (Start::Integer(_), BaseType::Integer | BaseType::Enumeration)
+                    | (Start::Boolean(_), BaseType::Boolean)
+                    | (Start::String(_), BaseType::String)
+            );
+            if !ok {
+                return Err(format!(
+                    "{at}: start value {start:?} does not match base type {:?}",
+                    v.base_type
+                ));
+            }
+            let numeric = match start {
+                Start::Real(x) => Some(*x),
+                Start::Integer(i) => Some(f64::from(*i)),
+                _ => None,
+            };
+            if let Some(x) = numeric {
+                if x.is_nan() || v.min.is_some_and(|m| x < m) || v.max.is_some_and(|m| x > m) {
+                    return Err(format!(
+                        "{at}: start value {x} outside [{:?}, {:?}]",
+                        v.min, v.max
+                    ));
+                }
+            }
+            if let (Start::Integer(i), BaseType::Enumeration) = (start, v.base_type) {
+                if let Some(SimpleTypeKind::Enumeration { items, .. }) = v
+                    .declared_type
+                    .as_deref()
+                    .and_then(|t| types.get(t))
+                    .copied()
+                {
+                    if !items.iter().any(|it| it.value == *i) {
+                        return Err(format!(
+                            "{at}: start value {i} is not an item of its enumeration"
+                        ));
+                    }
+                }
+            }
+        }
+        if (v.min.is_some() || v.max.is_some())
+            && matches!(v.base_type, BaseType::Boolean | BaseType::String)
+        {
+            return Err(format!(
+                "{at}: min/max are not allowed for {:?}",
+                v.base_type
+            ));
+        }
+        if let (Some(lo), Some(hi)) = (v.min, v.max) {
+            if lo > hi {
+                return Err(format!("{at}: min {lo} > max {hi}"));
+            }
+        }
+        if v.depends_on.is_some() && v.causality != Causality::Output {
+            return Err(format!("{at}: depends_on is only meaningful for outputs"));
+        }
+    }
+    for v in &d.variables {
+        for dep in v.depends_on.iter().flatten() {
+            match vrs.get(dep) {
+                Some(input) if input.causality == Causality::Input => {}
+                Some(other) => {
+                    return Err(format!(
+                        "output {:?} depends on {:?}, which is not an input",
+                        v.name, other.name
+                    ))
+                }
+                None => {
+                    return Err(format!(
+                        "output {:?} depends on unknown value reference {dep}",
+                        v.name
+                    ))
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The modelDescription of a validated definition (GUID still empty).
+fn describe(d: &Definition) -> ModelDescription {
+    let vr_index: HashMap<ValueReference, u32> = d
+        .variables
+        .iter()
+        .enumerate()
+        .map(|(i, v)| (v.value_reference, i as u32 + 1))
+        .collect();
+    let model_variables = d.variables.iter().map(scalar_variable).collect();
+    let mut outputs = Vec::new();
+    let mut initial_unknowns = Vec::new();
+    for (i, v) in d.variables.iter().enumerate() {
+        let index = i as u32 + 1;
+        if v.causality == Causality::Output {
+            let mut deps: Option<Vec<u32>> = v
+                .depends_on
+                .as_ref()
+                .map(|vs| vs.iter().map(|vr| vr_index[vr]).collect());
+            if let Some(deps) = deps.as_mut() {
+                deps.sort_unstable();
+                deps.dedup();
+            }
+            outputs.push(Unknown {
+                index,
+                dependencies: deps,
+                dependencies_kind: None,
+            });
+        }
+        // InitialUnknowns (CS): outputs with initial approx/calculated and calculated parameters.
+        let initial = effective_initial(v);
+        let is_initial_unknown = (v.causality == Causality::Output
+            && matches!(initial, Some(Initial::Approx) | Some(Initial::Calculated)))
+            || v.causality == Causality::CalculatedParameter;
+        if is_initial_unknown {
+            initial_unknowns.push(Unknown {
+                index,
+                dependencies: None,
+                dependencies_kind: None,
+            });
+        }
+    }
+    let mut log_categories: Vec<LogCategory> = Category::ALL
+        .iter()
+        .map(|c| LogCategory {
+            name: c.name().into(),
+            description: Some(c.description().into()),
+        })
+        .collect();
+    log_categories.push(LogCategory {
+        name: LOG_ALL.into(),
+        description: Some("all categories".into()),
+    });
+    ModelDescription {
+        fmi_version: "2.0".into(),
+        model_name: d.model_name.clone(),
+        guid: String::new(),
+        description: d.description.clone(),
+        author: d.author.clone(),
+        version: d.version.clone(),
+        copyright: d.copyright.clone(),
+        license: d.license.clone(),
+        generation_tool: Some(format!("auv-fmu fmi2 {}", env!("CARGO_PKG_VERSION"))),
+        generation_date_and_time: None,
+        variable_naming_convention: VariableNamingConvention::Structured,
+        number_of_event_indicators: None,
+        model_exchange: None,
+        co_simulation: Some(CoSimulation {
+            model_identifier: d.model_identifier.clone(),
+            needs_execution_tool: false,
+            can_handle_variable_communication_step_size: true,
+            can_interpolate_inputs: false,
+            max_output_derivative_order: 0,
+            can_run_asynchronuously: false,
+            can_be_instantiated_only_once_per_process: false,
+            can_not_use_memory_management_functions: true,
+            can_get_and_set_fmu_state: true,
+            can_serialize_fmu_state: true,
+            provides_directional_derivative: false,
+        }),
+        unit_definitions: d.units.clone(),
+        type_definitions: d.types.clone(),
+        log_categories,
+        default_experiment: d.default_experiment.clone(),
+        model_variables,
+        model_structure: ModelStructure {
+            outputs,
+            derivatives: Vec::new(),
+            initial_unknowns,
+        },
+    }
+}
+
+fn scalar_variable(v: &Variable) -> ScalarVariable {
+    let int = |x: Option<f64>| x.map(|x| x as i32);
+    let kind = match v.base_type {
+        BaseType::Real => VariableKind::Real(RealAttributes {
+            declared_type: v.declared_type.clone(),
+            quantity: v.quantity.clone(),
+            unit: v.unit.clone(),
+            display_unit: v.display_unit.clone(),
+            min: v.min,
+            max: v.max,
+            nominal: v.nominal,
+            start: match v.start {
+                Some(Start::Real(x)) => Some(x),
+                _ => None,
+            },
+            ..Default::default()
+        }),
+        BaseType::Integer => VariableKind::Integer(IntegerAttributes {
+            declared_type: v.declared_type.clone(),
+            quantity: v.quantity.clone(),
+            min: int(v.min),
+            max: int(v.max),
+            start: match v.start {
+                Some(Start::Integer(i)) => Some(i),
+                _ => None,
+            },
+        }),
+        BaseType::Enumeration => VariableKind::Enumeration(EnumerationAttributes {
+            declared_type: v.declared_type.clone().unwrap_or_default(),
+            quantity: v.quantity.clone(),
+            min: int(v.min),
+            max: int(v.max),
+            start: match v.start {
+                Some(Start::Integer(i)) => Some(i),
+                _ => None,
+            },
+        }),
+        BaseType::Boolean => VariableKind::Boolean {
+            declared_type: v.declared_type.clone(),
+            start: match v.start {
+                Some(Start::Boolean(b)) => Some(b),
+                _ => None,
+            },
+        },
+        BaseType::String => VariableKind::String {
+            declared_type: v.declared_type.clone(),
+            start: match &v.start {
+                Some(Start::String(s)) => Some(s.clone()),
+                _ => None,
+            },
+        },
+    };
+    ScalarVariable {
+        name: v.name.clone(),
+        value_reference: v.value_reference,
+        description: v.description.clone(),
+        causality: v.causality,
+        variability: v.variability,
+        initial: v.initial,
+        can_handle_multiple_set_per_time_instant: None,
+        kind,
+    }
+}
