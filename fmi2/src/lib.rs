@@ -6,7 +6,7 @@
 //! A model declares its variables once ([`Definition`]); the layer derives from that table both
 //! the value-reference index the binary uses (O(1), no allocation per get/set) and the
 //! modelDescription (`model_description()`, emitted by the macro), so XML and binary always agree;
-//! the GUID is a hash of the interface.
+//! the GUID is `model_description::interface_guid` of it (a hash of the interface).
 //!
 //! # Example: an integrator `x' = k·u`
 //! ```
@@ -91,7 +91,6 @@
 
 pub mod entry;
 mod export;
-pub mod guid;
 mod instance;
 pub mod logging;
 mod model;

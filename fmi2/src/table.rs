@@ -81,8 +81,16 @@ impl Table {
             });
         }
         let mut model_description = describe(&definition);
-        let guid = crate::guid::interface_guid(&model_description);
+        let guid = model_description::interface_guid(&model_description);
         model_description.guid = guid.clone();
+        // The standard's rules beyond what this builder checks itself (naming grammar, ModelStructure, …).
+        model_description.validate().map_err(|violations| {
+            let all: Vec<String> = violations.iter().map(|v| v.message.clone()).collect();
+            format!(
+                "the modelDescription breaks FMI 2.0 rules: {}",
+                all.join("; ")
+            )
+        })?;
         let guid_c = CString::new(guid).map_err(|e| e.to_string())?;
         Ok(Table {
             definition,

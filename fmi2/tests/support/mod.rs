@@ -1,0 +1,319 @@
+//! Test harness: drives the test model's exported `fmi2*` functions through the C ABI, as an
+//! importer would, and records what the FMU logs.
+//!
+//! Each test file does `mod support;` and `fmi2::export_fmu!(support::integrator::Integrator);`
+//! so `crate::fmi2Instantiate` etc. are the macro-generated `extern "C"` entry points.
+#![allow(dead_code)]
+
+#[path = "../../examples/integrator_model/mod.rs"]
+pub mod integrator;
+
+use std::ffi::{c_char, c_void, CStr, CString};
+use std::ptr;
+use std::sync::Mutex;
+
+use fmi2::types::*;
+
+/// One message the FMU sent to the logger.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Entry {
+    pub status: fmi2Status,
+    pub category: String,
+    pub message: String,
+}
+
+/// What the logger received (the logger's componentEnvironment points here).
+#[derive(Debug, Default)]
+pub struct Log {
+    pub entries: Mutex<Vec<Entry>>,
+}
+
+impl Log {
+    pub fn take(&self) -> Vec<Entry> {
+        std::mem::take(&mut *self.entries.lock().unwrap())
+    }
+    pub fn last(&self) -> Option<Entry> {
+        self.entries.lock().unwrap().last().cloned()
+    }
+}
+
+/// The test logger. The layer always calls the logger as `(env, name, status, category, "%s",
+/// message)`: six pointer/integer-class arguments, which the x86-64 System V and AArch64 Linux
+/// ABIs pass in the same registers whether the callee is variadic or not, so this non-variadic
+/// function (stable Rust cannot define a variadic one) receives `message` as its sixth argument.
+unsafe extern "C" fn logger(
+    env: fmi2ComponentEnvironment,
+    _instance: fmi2String,
+    status: fmi2Status,
+    category: fmi2String,
+    format: fmi2String,
+    message: *const c_char,
+) {
+    // SAFETY: env is the &Log we registered; the strings are NUL-terminated for this call.
+    unsafe {
+        assert_eq!(
+            CStr::from_ptr(format).to_bytes(),
+            b"%s",
+            "the layer must use a fixed format"
+        );
+        let log = &*(env as *const Log);
+        log.entries.lock().unwrap().push(Entry {
+            status,
+            category: CStr::from_ptr(category).to_string_lossy().into_owned(),
+            message: CStr::from_ptr(message).to_string_lossy().into_owned(),
+        });
+    }
+}
+
+#[cfg(not(all(
+    target_os = "linux",
+    any(target_arch = "x86_64", target_arch = "aarch64")
+)))]
+compile_error!("the test logger relies on the Linux x86-64/AArch64 calling convention");
+
+type Logger6 = unsafe extern "C" fn(
+    fmi2ComponentEnvironment,
+    fmi2String,
+    fmi2Status,
+    fmi2String,
+    fmi2String,
+    *const c_char,
+);
+
+pub fn callbacks(log: &Log) -> fmi2CallbackFunctions {
+    // SAFETY: same size and, for the calls the layer makes, the same ABI (see `logger`).
+    let variadic = unsafe {
+        std::mem::transmute::<
+            Logger6,
+            unsafe extern "C" fn(
+                fmi2ComponentEnvironment,
+                fmi2String,
+                fmi2Status,
+                fmi2String,
+                fmi2String,
+                ...
+            ),
+        >(logger)
+    };
+    fmi2CallbackFunctions {
+        logger: Some(variadic),
+        allocateMemory: None,
+        freeMemory: None,
+        stepFinished: None,
+        componentEnvironment: log as *const Log as *mut c_void,
+    }
+}
+
+/// The test model's GUID, as its modelDescription.xml states it.
+pub fn guid() -> CString {
+    CString::new(crate::model_description().guid).unwrap()
+}
+
+/// One instance, freed on drop (unless the test freed it).
+pub struct Fmu {
+    pub c: fmi2Component,
+    pub log: Box<Log>,
+    _callbacks: Box<fmi2CallbackFunctions>,
+}
+
+unsafe impl Send for Fmu {}
+
+impl Fmu {
+    pub fn new(name: &str) -> Fmu {
+        Self::try_new(name, true).expect("fmi2Instantiate returned NULL")
+    }
+
+    pub fn try_new(name: &str, logging_on: bool) -> Option<Fmu> {
+        let log = Box::new(Log::default());
+        let cb = Box::new(callbacks(&log));
+        let name = CString::new(name).unwrap();
+        let guid = guid();
+        // SAFETY: valid strings and callbacks that outlive the instance.
+        let c = unsafe {
+            crate::fmi2Instantiate(
+                name.as_ptr(),
+                fmi2CoSimulation,
+                guid.as_ptr(),
+                c"file:///tmp/resources".as_ptr(),
+                &*cb,
+                fmi2False,
+                logging_on as fmi2Boolean,
+            )
+        };
+        (!c.is_null()).then_some(Fmu {
+            c,
+            log,
+            _callbacks: cb,
+        })
+    }
+
+    /// SetupExperiment(0, no stop) + Enter + Exit.
+    pub fn initialize(&self) {
+        assert_eq!(self.setup(0.0), fmi2OK);
+        assert_eq!(self.enter(), fmi2OK);
+        assert_eq!(self.exit(), fmi2OK);
+    }
+
+    pub fn setup(&self, start: f64) -> fmi2Status {
+        unsafe { crate::fmi2SetupExperiment(self.c, fmi2True, 1e-6, start, fmi2False, 0.0) }
+    }
+    pub fn enter(&self) -> fmi2Status {
+        unsafe { crate::fmi2EnterInitializationMode(self.c) }
+    }
+    pub fn exit(&self) -> fmi2Status {
+        unsafe { crate::fmi2ExitInitializationMode(self.c) }
+    }
+    pub fn step(&self, t: f64, h: f64) -> fmi2Status {
+        unsafe { crate::fmi2DoStep(self.c, t, h, fmi2True) }
+    }
+    pub fn terminate(&self) -> fmi2Status {
+        unsafe { crate::fmi2Terminate(self.c) }
+    }
+    pub fn reset(&self) -> fmi2Status {
+        unsafe { crate::fmi2Reset(self.c) }
+    }
+    pub fn get_real(&self, vr: u32) -> Result<f64, fmi2Status> {
+        let mut v = f64::NAN;
+        let s = unsafe { crate::fmi2GetReal(self.c, &vr, 1, &mut v) };
+        if s == fmi2OK {
+            Ok(v)
+        } else {
+            Err(s)
+        }
+    }
+    pub fn real(&self, vr: u32) -> f64 {
+        self.get_real(vr).expect("fmi2GetReal failed")
+    }
+    pub fn set_real(&self, vr: u32, v: f64) -> fmi2Status {
+        unsafe { crate::fmi2SetReal(self.c, &vr, 1, &v) }
+    }
+    pub fn get_integer(&self, vr: u32) -> Result<i32, fmi2Status> {
+        let mut v = 0;
+        let s = unsafe { crate::fmi2GetInteger(self.c, &vr, 1, &mut v) };
+        if s == fmi2OK {
+            Ok(v)
+        } else {
+            Err(s)
+        }
+    }
+    pub fn set_integer(&self, vr: u32, v: i32) -> fmi2Status {
+        unsafe { crate::fmi2SetInteger(self.c, &vr, 1, &v) }
+    }
+    pub fn set_boolean(&self, vr: u32, v: bool) -> fmi2Status {
+        let b = v as fmi2Boolean;
+        unsafe { crate::fmi2SetBoolean(self.c, &vr, 1, &b) }
+    }
+    pub fn get_boolean(&self, vr: u32) -> Result<bool, fmi2Status> {
+        let mut b = 7;
+        let s = unsafe { crate::fmi2GetBoolean(self.c, &vr, 1, &mut b) };
+        if s == fmi2OK {
+            Ok(b != 0)
+        } else {
+            Err(s)
+        }
+    }
+    pub fn get_string(&self, vr: u32) -> Result<String, fmi2Status> {
+        let mut p: fmi2String = ptr::null();
+        let s = unsafe { crate::fmi2GetString(self.c, &vr, 1, &mut p) };
+        if s == fmi2OK {
+            Ok(unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned())
+        } else {
+            Err(s)
+        }
+    }
+    pub fn set_string(&self, vr: u32, v: &str) -> fmi2Status {
+        let c = CString::new(v).unwrap();
+        let p = c.as_ptr();
+        unsafe { crate::fmi2SetString(self.c, &vr, 1, &p) }
+    }
+    pub fn debug_logging(&self, on: bool, categories: &[&str]) -> fmi2Status {
+        let cs: Vec<CString> = categories
+            .iter()
+            .map(|c| CString::new(*c).unwrap())
+            .collect();
+        let ps: Vec<fmi2String> = cs.iter().map(|c| c.as_ptr()).collect();
+        let p = if ps.is_empty() {
+            ptr::null()
+        } else {
+            ps.as_ptr()
+        };
+        unsafe { crate::fmi2SetDebugLogging(self.c, on as fmi2Boolean, ps.len(), p) }
+    }
+    pub fn get_state(&self) -> Result<fmi2FMUstate, fmi2Status> {
+        let mut s: fmi2FMUstate = ptr::null_mut();
+        let st = unsafe { crate::fmi2GetFMUstate(self.c, &mut s) };
+        if st == fmi2OK {
+            Ok(s)
+        } else {
+            Err(st)
+        }
+    }
+    pub fn set_state(&self, s: fmi2FMUstate) -> fmi2Status {
+        unsafe { crate::fmi2SetFMUstate(self.c, s) }
+    }
+    pub fn free_state(&self, s: &mut fmi2FMUstate) -> fmi2Status {
+        unsafe { crate::fmi2FreeFMUstate(self.c, s) }
+    }
+    pub fn serialize(&self, s: fmi2FMUstate) -> Result<Vec<u8>, fmi2Status> {
+        let mut n = 0usize;
+        let st = unsafe { crate::fmi2SerializedFMUstateSize(self.c, s, &mut n) };
+        if st != fmi2OK {
+            return Err(st);
+        }
+        let mut buf = vec![0u8; n];
+        let st = unsafe { crate::fmi2SerializeFMUstate(self.c, s, buf.as_mut_ptr().cast(), n) };
+        if st == fmi2OK {
+            Ok(buf)
+        } else {
+            Err(st)
+        }
+    }
+    pub fn deserialize(&self, bytes: &[u8]) -> Result<fmi2FMUstate, fmi2Status> {
+        let mut s: fmi2FMUstate = ptr::null_mut();
+        let st = unsafe {
+            crate::fmi2DeSerializeFMUstate(self.c, bytes.as_ptr().cast(), bytes.len(), &mut s)
+        };
+        if st == fmi2OK {
+            Ok(s)
+        } else {
+            Err(st)
+        }
+    }
+    pub fn status(&self, kind: fmi2StatusKind) -> fmi2Status {
+        let mut v = fmi2OK;
+        unsafe { crate::fmi2GetStatus(self.c, kind, &mut v) }
+    }
+    pub fn last_successful_time(&self) -> Result<f64, fmi2Status> {
+        let mut v = f64::NAN;
+        let s = unsafe { crate::fmi2GetRealStatus(self.c, fmi2LastSuccessfulTime, &mut v) };
+        if s == fmi2OK {
+            Ok(v)
+        } else {
+            Err(s)
+        }
+    }
+    /// Frees now (FreeInstance); further use of `c` is a test bug.
+    pub fn free(mut self) {
+        unsafe { crate::fmi2FreeInstance(self.c) };
+        self.c = ptr::null_mut();
+    }
+    /// Messages logged so far with status fmi2Error.
+    pub fn errors(&self) -> Vec<String> {
+        self.log
+            .entries
+            .lock()
+            .unwrap()
+            .iter()
+            .filter(|e| e.status == fmi2Error)
+            .map(|e| e.message.clone())
+            .collect()
+    }
+}
+
+impl Drop for Fmu {
+    fn drop(&mut self) {
+        if !self.c.is_null() {
+            unsafe { crate::fmi2FreeInstance(self.c) };
+        }
+    }
+}
