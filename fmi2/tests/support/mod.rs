@@ -317,3 +317,54 @@ impl Drop for Fmu {
         }
     }
 }
+
+/// The standard's table (FMI 2.0.4 §4.2.4), written out independently of `fmi2::state_machine`.
+/// Columns: instantiated, initializationMode, stepComplete, stepFailed, terminated, error, fatal
+/// (x = allowed). stepInProgress/stepCanceled are never entered (no asynchronous steps).
+const TABLE: &str = "
+fmi2SetDebugLogging            x x x x x x .
+fmi2FreeInstance               x x x x x x .
+fmi2SetupExperiment            x . . . . . .
+fmi2EnterInitializationMode    x . . . . . .
+fmi2ExitInitializationMode     . x . . . . .
+fmi2Terminate                  . . x x . . .
+fmi2Reset                      x x x x x x .
+fmi2GetReal                    . x x x x x .
+fmi2GetInteger                 . x x x x x .
+fmi2GetBoolean                 . x x x x x .
+fmi2GetString                  . x x x x x .
+fmi2SetReal                    x x x . . . .
+fmi2SetInteger                 x x x . . . .
+fmi2SetBoolean                 x x x . . . .
+fmi2SetString                  x x x . . . .
+fmi2GetFMUstate                x x x x x x .
+fmi2SetFMUstate                x x x x x x .
+fmi2FreeFMUstate               x x x x x x .
+fmi2SerializedFMUstateSize     x x x x x x .
+fmi2SerializeFMUstate          x x x x x x .
+fmi2DeSerializeFMUstate        x x x x x x .
+fmi2GetDirectionalDerivative   . x x x x x .
+fmi2SetRealInputDerivatives    x x x . . . .
+fmi2GetRealOutputDerivatives   . . x x x x .
+fmi2DoStep                     . . x . . . .
+fmi2CancelStep                 . . . . . . .
+fmi2GetStatus                  . . x x x . .
+fmi2GetRealStatus              . . x x x . .
+fmi2GetIntegerStatus           . . x x x . .
+fmi2GetBooleanStatus           . . x x x . .
+fmi2GetStringStatus            . . x x x . .
+";
+
+/// The table as (function, allowed per state).
+pub fn standard_table() -> Vec<(&'static str, [bool; 7])> {
+    TABLE
+        .lines()
+        .filter(|l| !l.trim().is_empty())
+        .map(|l| {
+            let mut it = l.split_whitespace();
+            let name = it.next().unwrap();
+            let marks: Vec<bool> = it.map(|m| m == "x").collect();
+            (name, marks.try_into().unwrap())
+        })
+        .collect()
+}
