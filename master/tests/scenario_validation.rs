@@ -286,7 +286,7 @@ fn values_of_the_wrong_type_or_range() {
         "",
         &format!("[{p}]\nverbose = 1\n"),
         &format!("{p}.verbose"),
-        "expected true or false, got a integer",
+        "expected true or false, got an integer",
     );
     assert_error(
         "",

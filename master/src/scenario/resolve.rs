@@ -104,6 +104,16 @@ fn type_name(variable: &VariableKind) -> &'static str {
     }
 }
 
+/// "a float", "an integer", "an array".
+fn with_article(word: &str) -> String {
+    let article = if word.starts_with(['a', 'e', 'i', 'o', 'u']) {
+        "an"
+    } else {
+        "a"
+    };
+    format!("{article} {word}")
+}
+
 fn causality_name(causality: Causality) -> &'static str {
     match causality {
         Causality::Parameter => "a parameter",
@@ -566,9 +576,9 @@ fn convert(
         scenario.error(
             key,
             format!(
-                "wrong type for `{name}` ({}): expected {expected}, got a {}",
+                "wrong type for `{name}` ({}): expected {expected}, got {}",
                 type_name(&variable.kind),
-                value.type_str()
+                with_article(value.type_str())
             ),
         )
     };
