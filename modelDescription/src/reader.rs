@@ -8,6 +8,7 @@
 //! line feed and carriage return become a space; `&#10;` stays a line feed). Structural errors carry the
 //! 1-based line and column (in characters) of the offending element or attribute; whether the content
 //! obeys the standard's rules is [`ModelDescription::validate`]'s job.
+use quick_xml::events::attributes::AttrError;
 use quick_xml::events::{BytesStart, Event};
 use quick_xml::Reader;
 
@@ -38,6 +39,55 @@ impl ModelDescription {
         let root = doc.parse_tree()?;
         doc.model_description(&root)
     }
+
+    /// Parses modelDescription.xml as stored in an .fmu. FMI 2.0 files are UTF-8: a UTF-8 byte
+    /// order mark is skipped; UTF-16, a declared encoding other than UTF-8 and invalid UTF-8 are
+    /// rejected (the last with the line and column of the first bad byte).
+    pub fn from_xml_bytes(bytes: &[u8]) -> Result<Self, ParseError> {
+        let at_start = |message: &str| ParseError {
+            line: 1,
+            column: 1,
+            message: message.to_string(),
+        };
+        if bytes.starts_with(&[0xFF, 0xFE]) || bytes.starts_with(&[0xFE, 0xFF]) {
+            return Err(at_start("the file is UTF-16; FMI 2.0 requires UTF-8"));
+        }
+        let bytes = bytes.strip_prefix(&[0xEF, 0xBB, 0xBF]).unwrap_or(bytes);
+        let text = std::str::from_utf8(bytes).map_err(|e| {
+            let valid = std::str::from_utf8(&bytes[..e.valid_up_to()]).unwrap_or_default();
+            let mut err = Document { input: valid }.error(valid.len(), "");
+            err.message = format!(
+                "invalid UTF-8 (byte 0x{:02X}); FMI 2.0 requires UTF-8",
+                bytes[e.valid_up_to()]
+            );
+            err
+        })?;
+        if let Some(encoding) = declared_encoding(text) {
+            if !encoding.eq_ignore_ascii_case("utf-8") && !encoding.eq_ignore_ascii_case("utf8") {
+                let pos = text.find(encoding).unwrap_or(0);
+                return Err(Document { input: text }.error(
+                    pos,
+                    format!(
+                        "the XML declaration says encoding '{encoding}'; FMI 2.0 requires UTF-8"
+                    ),
+                ));
+            }
+        }
+        Self::from_xml(text)
+    }
+}
+
+/// The `encoding` of the XML declaration, if the document starts with one that names it.
+fn declared_encoding(text: &str) -> Option<&str> {
+    let decl = &text[..text.find("?>")?];
+    if !decl.starts_with("<?xml") || !decl[5..].starts_with(char::is_whitespace) {
+        return None;
+    }
+    let rest = &decl[decl.find("encoding")? + "encoding".len()..];
+    let rest = rest.trim_start().strip_prefix('=')?.trim_start();
+    let quote = rest.chars().next().filter(|c| *c == '"' || *c == '\'')?;
+    let value = &rest[1..];
+    Some(&value[..value.find(quote)?])
 }
 
 /// One element of the parsed tree.
@@ -85,7 +135,9 @@ impl<'a> Document<'a> {
         let before = &self.input[..offset];
         let line = before.matches('\n').count() + 1;
         let line_start = before.rfind('\n').map_or(0, |i| i + 1);
-        let column = before[line_start..].chars().count() + 1;
+        // A byte order mark is not a column.
+        let line_text = before[line_start..].trim_start_matches('\u{feff}');
+        let column = line_text.chars().count() + 1;
         ParseError {
             line,
             column,
@@ -108,8 +160,7 @@ impl<'a> Document<'a> {
         let name = name_bytes.as_ref().to_string();
         let mut attrs = Vec::new();
         for a in e.attributes() {
-            let a =
-                a.map_err(|err| self.error(pos, format!("<{name}>: malformed attribute: {err}")))?;
+            let a = a.map_err(|err| self.attribute_syntax_error(pos, &name, err))?;
             let key = a.key.as_ref();
             let apos = self.offset_of(key).unwrap_or(pos);
             attrs.push(RawAttr {
@@ -124,6 +175,49 @@ impl<'a> Document<'a> {
             attrs,
             children: Vec::new(),
         })
+    }
+
+    /// quick-xml reports attribute syntax errors relative to the tag content (after `<`).
+    fn attribute_syntax_error(
+        &self,
+        element_pos: usize,
+        element: &str,
+        err: AttrError,
+    ) -> ParseError {
+        let at = |rel: usize| element_pos + 1 + rel;
+        let (offset, what) = match err {
+            AttrError::ExpectedEq(p) => {
+                // quick-xml points past the name; point at the name itself.
+                let before = &self.input[..at(p).min(self.input.len())];
+                let trimmed = before.trim_end();
+                let start = trimmed
+                    .rfind(|c: char| c.is_whitespace())
+                    .map_or(0, |i| i + 1);
+                (
+                    start,
+                    format!("attribute {} must be followed by `=`", &trimmed[start..]),
+                )
+            }
+            AttrError::ExpectedValue(p) => {
+                (at(p), "`=` must be followed by a quoted value".to_string())
+            }
+            AttrError::UnquotedValue(p) => (
+                at(p),
+                "attribute value must be enclosed in quotes".to_string(),
+            ),
+            AttrError::ExpectedQuote(p, q) => (
+                at(p),
+                format!("attribute value is not closed by {}", q as char),
+            ),
+            AttrError::Duplicated(p, _) => {
+                let key: String = self.input[at(p).min(self.input.len())..]
+                    .chars()
+                    .take_while(|c| *c != '=' && !c.is_whitespace())
+                    .collect();
+                (at(p), format!("attribute {key} is given more than once"))
+            }
+        };
+        self.error(offset, format!("<{element}>: malformed attribute: {what}"))
     }
 
     fn parse_tree(&self) -> Result<Node, ParseError> {
@@ -166,9 +260,13 @@ impl<'a> Document<'a> {
             }
         }
         if let Some(open) = stack.last() {
+            let opened = self.error(open.pos, "");
             return Err(self.error(
                 self.input.len(),
-                format!("unexpected end of file: <{}> is not closed", open.name),
+                format!(
+                    "unexpected end of file: <{}> (opened at line {}, column {}) is not closed",
+                    open.name, opened.line, opened.column
+                ),
             ));
         }
         root.ok_or_else(|| self.error(self.input.len(), "no root element: the file is empty"))
