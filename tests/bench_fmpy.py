@@ -43,23 +43,27 @@ def main() -> int:
         archives = {n: load_archive(REPO / "target" / "fmu" / f"{n}.fmu", tmp / n) for n in ("AuvPlant",
                                                                                             "AuvController")}
         scenario, unit_archives = scenario_for(args.scenario.resolve(), archives, REPO)
-        py_times, rust_times = [], []
+        py_times, rust_times, loop_times = [], [], []
         for i in range(args.repeat):
             t0 = time.perf_counter()
             py = run_scenario(scenario, unit_archives, stop_time=args.stop_time)
             py_times.append(time.perf_counter() - t0)
-            rust, seconds = run_rust_master(master, args.scenario.resolve(), tmp / f"rust{i}", args.stop_time)
+            rust, seconds, loop = run_rust_master(master, args.scenario.resolve(), tmp / f"rust{i}", args.stop_time)
             rust_times.append(seconds)
+            loop_times.append(loop if loop is not None else float("nan"))
         steps = len(py.rows) - 1
         worst, where, _ = compare(py, rust)
     py_us = min(py_times) * 1e6 / steps
     rust_us = min(rust_times) * 1e6 / steps
+    loop_us = min(loop_times) * 1e6 / steps
     lines = [
         f"scenario {args.scenario.name}, {steps} communication steps of {scenario.step} s (stop {args.stop_time} s),"
         f" best of {args.repeat}",
         f"  fmpy master (Python, FMU2Slave):        {py_us:10.1f} us/step",
         f"  rust fmu-master (whole process):        {rust_us:10.1f} us/step",
-        f"  ratio fmpy / rust:                      {py_us / rust_us:10.1f}",
+        f"  rust fmu-master (stepping loop only):   {loop_us:10.2f} us/step",
+        f"  ratio fmpy / rust whole process:        {py_us / rust_us:10.1f}",
+        f"  ratio fmpy / rust loop:                 {py_us / loop_us:10.1f}",
         f"  max |fmpy - rust| over the CSV:         {worst:10.3e} ({where})",
     ]
     print("\n".join(lines))

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 import subprocess
 import time
 from pathlib import Path
@@ -24,8 +25,10 @@ def scenario_for(path: Path, archives: dict[str, FmuArchive], repo_root: Path) -
     return scenario, by_unit
 
 
-def run_rust_master(master_bin: Path, scenario: Path, out_dir: Path, stop_time: float | None) -> tuple[Result, float]:
-    """`fmu-master run SCENARIO --out DIR [--stop-time T]`; returns DIR/results.csv and the wall time."""
+def run_rust_master(master_bin: Path, scenario: Path, out_dir: Path, stop_time: float | None,
+                    ) -> tuple[Result, float, float | None]:
+    """`fmu-master run SCENARIO --out DIR [--stop-time T]`; returns DIR/results.csv, the process's wall time and
+    the time of the stepping loop alone as the master reports it on stderr ("N steps to t = T s in X ms")."""
     out_dir.mkdir(parents=True, exist_ok=True)
     cmd = [str(master_bin), "run", str(scenario), "--out", str(out_dir)]
     if stop_time is not None:
@@ -36,7 +39,8 @@ def run_rust_master(master_bin: Path, scenario: Path, out_dir: Path, stop_time: 
     assert proc.returncode == 0, f"{' '.join(cmd)} exited {proc.returncode}\n{proc.stdout}\n{proc.stderr}"
     csv = out_dir / "results.csv"
     assert csv.is_file(), f"{' '.join(cmd)} wrote no {csv}"
-    return read_csv(csv), seconds
+    m = re.search(r"steps to t = \S+ s in ([0-9.]+) ms", proc.stderr)
+    return read_csv(csv), seconds, float(m.group(1)) * 1e-3 if m else None
 
 
 def compare(a: Result, b: Result) -> tuple[float, str, int]:

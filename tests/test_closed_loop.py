@@ -22,7 +22,7 @@ COMPARE_STOP = 180.0
 @pytest.mark.parametrize("law", ["bstsmc", "abstsmc"])
 def test_fmpy_master_reproduces_rust_master(law, scenario_paths, archives, master_bin, work_dir, repo_root):
     scenario, unit_archives = scenario_for(scenario_paths[law], archives, repo_root)
-    rust, rust_seconds = run_rust_master(master_bin, scenario_paths[law], work_dir / f"rust-{law}", COMPARE_STOP)
+    rust, rust_seconds, rust_loop = run_rust_master(master_bin, scenario_paths[law], work_dir / f"rust-{law}", COMPARE_STOP)
     t0 = time.perf_counter()
     py = run_scenario(scenario, unit_archives, stop_time=COMPARE_STOP)
     py_seconds = time.perf_counter() - t0
@@ -31,5 +31,6 @@ def test_fmpy_master_reproduces_rust_master(law, scenario_paths, archives, maste
     report_line(work_dir, f"{law}: {steps} steps of {scenario.step} s to t={COMPARE_STOP}: max |fmpy - rust| = "
                           f"{worst:.3e} ({where}), bit-identical columns: {identical}/{len(rust.columns)}; "
                           f"fmpy master {py_seconds * 1e6 / steps:.1f} us/step, "
-                          f"rust master (whole process) {rust_seconds * 1e6 / steps:.1f} us/step")
+                          f"rust master {rust_seconds * 1e6 / steps:.1f} us/step whole process, "
+                          f"{(rust_loop or float('nan')) * 1e6 / steps:.2f} us/step loop only")
     assert worst <= 1e-12, f"fmpy and rust masters differ by {worst} at {where}"
