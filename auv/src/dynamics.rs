@@ -55,9 +55,16 @@ pub fn coriolis_from_mass(m: &Matrix6, nu: &Vector6) -> Matrix6 {
 /// C(nu) nu of [`coriolis_from_mass`] without forming C: [nu2 × a; nu1 × a + nu2 × b] with
 /// a = M11 nu1 + M12 nu2, b = M21 nu1 + M22 nu2 (M symmetrised). The plant's derivative uses this.
 pub fn coriolis_forces(m: &Matrix6, nu: &Vector6) -> Vector6 {
-    let (a, b) = coriolis_momenta(m, nu);
+    coriolis_from_momentum(nu, &(((m + m.transpose()) * 0.5) * nu))
+}
+
+/// C(nu) nu from the generalised momentum M nu of a symmetric M: [nu2 × a; nu1 × a + nu2 × b] with
+/// (a, b) = M nu split in halves. Lets the plant skip the symmetrisation and exploit a diagonal M_A.
+pub fn coriolis_from_momentum(nu: &Vector6, momentum: &Vector6) -> Vector6 {
     let nu1 = Vector3::new(nu[0], nu[1], nu[2]);
     let nu2 = Vector3::new(nu[3], nu[4], nu[5]);
+    let a = Vector3::new(momentum[0], momentum[1], momentum[2]);
+    let b = Vector3::new(momentum[3], momentum[4], momentum[5]);
     let top = nu2.cross(&a);
     let bottom = nu1.cross(&a) + nu2.cross(&b);
     Vector6::new(top[0], top[1], top[2], bottom[0], bottom[1], bottom[2])
@@ -169,9 +176,11 @@ impl Vehicle {
         let nu_c = current_in_body(rotation, current_ned);
         let nu_c_dot = current_rate_in_body(nu, &nu_c);
         let nu_r = nu - nu_c;
-        let rhs = tau + self.m_a * nu_c_dot
-            - coriolis_forces(&self.m_rb, nu)
-            - coriolis_forces(&self.m_a, &nu_r)
+        // M_RB is symmetric by construction and M_A diagonal: C(nu) nu straight from the momenta.
+        let added = &self.params.added_mass;
+        let rhs = tau + added.component_mul(&nu_c_dot)
+            - coriolis_from_momentum(nu, &(self.m_rb * nu))
+            - coriolis_from_momentum(&nu_r, &added.component_mul(&nu_r))
             - damping_coefficients(&self.params, &nu_r).component_mul(&nu_r)
             - restoring_from_rotation(&self.params, rotation);
         self.mass_matrix_inverse * rhs

@@ -79,21 +79,35 @@ pub fn j_inverse(eta: &Vector6) -> Matrix6 {
     j
 }
 
-/// eta_dot = J(eta) nu without forming the 6×6 J (the plant's derivative uses this).
-pub fn eta_dot(rotation: &Matrix3<f64>, phi: f64, theta: f64, nu: &Vector6) -> Vector6 {
-    let v = rotation * nu.fixed_rows::<3>(0);
-    let (sphi, cphi) = phi.sin_cos();
-    let (sth, cth) = theta.sin_cos();
-    let (p, q, r) = (nu[3], nu[4], nu[5]);
-    let a = q * sphi + r * cphi;
-    Vector6::new(
+/// R_b^n(eta) and eta_dot = J(eta) nu from one evaluation of the trigonometric functions, without forming
+/// the 6×6 J (the plant's derivative uses this).
+pub fn rotation_and_eta_dot(eta: &Vector6, nu: &Vector6) -> (Matrix3<f64>, Vector6) {
+    let (sphi, cphi) = eta[3].sin_cos();
+    let (sth, cth) = eta[4].sin_cos();
+    let (spsi, cpsi) = eta[5].sin_cos();
+    let r = Matrix3::new(
+        cpsi * cth,
+        -spsi * cphi + cpsi * sth * sphi,
+        spsi * sphi + cpsi * cphi * sth,
+        spsi * cth,
+        cpsi * cphi + sphi * sth * spsi,
+        -cpsi * sphi + sth * spsi * cphi,
+        -sth,
+        cth * sphi,
+        cth * cphi,
+    );
+    let v = r * nu.fixed_rows::<3>(0);
+    let (p, q, rr) = (nu[3], nu[4], nu[5]);
+    let a = q * sphi + rr * cphi;
+    let eta_dot = Vector6::new(
         v[0],
         v[1],
         v[2],
         p + a * sth / cth,
-        q * cphi - r * sphi,
+        q * cphi - rr * sphi,
         a / cth,
-    )
+    );
+    (r, eta_dot)
 }
 
 /// dJ/dt along the motion eta_dot = J(eta) nu, analytic:
@@ -167,8 +181,9 @@ mod tests {
         for (eta, nu) in sample_states() {
             let j = j_matrix(&eta);
             assert!((j * j_inverse(&eta) - Matrix6::identity()).norm() < 1e-12);
-            let r = rotation(eta[3], eta[4], eta[5]);
-            assert!((eta_dot(&r, eta[3], eta[4], &nu) - j * nu).norm() < 1e-14);
+            let (r, eta_dot) = rotation_and_eta_dot(&eta, &nu);
+            assert_eq!(r, rotation(eta[3], eta[4], eta[5]));
+            assert!((eta_dot - j * nu).norm() < 1e-14);
         }
     }
 

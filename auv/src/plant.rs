@@ -14,14 +14,18 @@ use nalgebra::{SVector, Vector3};
 
 use crate::dynamics::Vehicle;
 use crate::environment::{Current, Disturbance};
-use crate::kinematics::{eta_dot, rotation};
+use crate::kinematics::rotation_and_eta_dot;
 use crate::params::{ParameterError, VehicleParams};
 use crate::thrusters::{generalized_force, produced_thrust, ThrusterFault};
 use crate::{Vector6, THRUSTERS};
 
-/// Default RK4 substep bound (s). Chosen by the convergence study on the paper scenario (180 s spiral,
-/// communication step 0.01 s, closed loop; `cargo run --release -p auv --example max_step_study`): the state
-/// error against a 10× finer substep stays below 1e-6 m and 1e-6 rad over the whole run.
+/// Default RK4 substep bound (s): 0.01 s, i.e. one substep per communication step of the paper scenario.
+///
+/// Chosen by the convergence study `cargo run --release -p auv --example max_step_study` (180 s spiral in
+/// closed loop with the PD stand-in of `tests/common/closed_loop.rs`, communication step 0.01 s, state error against a run with a 10× finer substep; criterion
+/// 1e-6 m and 1e-6 rad). Measured max error over 180 s, nominal / thruster 3 dead from 60 s with current
+/// 0.2 m/s and disturbance: 0.01 s → 1.5e-9 m, 6.3e-9 rad / 9.4e-9 m, 3.3e-8 rad; 0.005 s → 1.3e-10 m,
+/// 4.4e-10 rad / 6.4e-10 m, 2.1e-9 rad. So 0.01 s meets the criterion 30× over; a finer bound only costs time.
 pub const DEFAULT_MAX_STEP: f64 = 0.01;
 
 /// The integrated state: (eta, nu) stacked, 12 numbers.
@@ -250,12 +254,11 @@ impl Plant {
 
     /// d/dt [eta; nu] at time t for the thrusters' generalised force `tau_thrust`.
     pub fn derivative(&self, t: f64, x: &State, tau_thrust: &Vector6) -> State {
-        let eta = x.fixed_rows::<6>(0);
+        let eta: Vector6 = x.fixed_rows::<6>(0).into_owned();
         let nu: Vector6 = x.fixed_rows::<6>(6).into_owned();
-        let r = rotation(eta[3], eta[4], eta[5]);
+        let (r, eta_dot) = rotation_and_eta_dot(&eta, &nu);
         let tau = tau_thrust + self.disturbance.force(t);
         let nu_dot = self.vehicle.acceleration(&r, &nu, &tau, &self.current_ned);
-        let eta_dot = eta_dot(&r, eta[3], eta[4], &nu);
         let mut dx = State::zeros();
         dx.fixed_rows_mut::<6>(0).copy_from(&eta_dot);
         dx.fixed_rows_mut::<6>(6).copy_from(&nu_dot);
