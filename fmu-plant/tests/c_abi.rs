@@ -1,0 +1,478 @@
+//! AuvPlant through its C ABI, as an importer calls it: the exported `fmi2*` functions of this crate's
+//! binary, declared here by their standard signatures. The outputs must equal direct `auv::plant` calls bit
+//! for bit; bad inputs must return fmi2Error and keep the last good state.
+
+use std::ffi::{c_char, c_void, CStr, CString};
+use std::sync::Mutex;
+
+use auv::environment::{Current, Disturbance};
+use auv::plant::{Plant, PlantConfig};
+use auv::thrusters::ThrusterFault;
+use auv::Vector6;
+use fmi2::types::*;
+use fmu_plant::variables::*;
+
+// The symbols come from this package's library (linked into the test binary).
+extern crate fmu_plant;
+
+unsafe extern "C" {
+    fn fmi2Instantiate(
+        instance_name: fmi2String,
+        fmu_type: fmi2Type,
+        guid: fmi2String,
+        resource_location: fmi2String,
+        functions: *const fmi2CallbackFunctions,
+        visible: fmi2Boolean,
+        logging_on: fmi2Boolean,
+    ) -> fmi2Component;
+    fn fmi2FreeInstance(c: fmi2Component);
+    fn fmi2SetupExperiment(
+        c: fmi2Component,
+        tolerance_defined: fmi2Boolean,
+        tolerance: fmi2Real,
+        start_time: fmi2Real,
+        stop_time_defined: fmi2Boolean,
+        stop_time: fmi2Real,
+    ) -> fmi2Status;
+    fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status;
+    fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status;
+    fn fmi2GetReal(
+        c: fmi2Component,
+        vr: *const fmi2ValueReference,
+        n: usize,
+        v: *mut fmi2Real,
+    ) -> fmi2Status;
+    fn fmi2SetReal(
+        c: fmi2Component,
+        vr: *const fmi2ValueReference,
+        n: usize,
+        v: *const fmi2Real,
+    ) -> fmi2Status;
+    fn fmi2SetInteger(
+        c: fmi2Component,
+        vr: *const fmi2ValueReference,
+        n: usize,
+        v: *const fmi2Integer,
+    ) -> fmi2Status;
+    fn fmi2DoStep(
+        c: fmi2Component,
+        t: fmi2Real,
+        h: fmi2Real,
+        no_set_prior: fmi2Boolean,
+    ) -> fmi2Status;
+    fn fmi2GetFMUstate(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status;
+    fn fmi2SetFMUstate(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status;
+    fn fmi2SerializedFMUstateSize(
+        c: fmi2Component,
+        state: fmi2FMUstate,
+        size: *mut usize,
+    ) -> fmi2Status;
+    fn fmi2SerializeFMUstate(
+        c: fmi2Component,
+        state: fmi2FMUstate,
+        bytes: *mut fmi2Byte,
+        size: usize,
+    ) -> fmi2Status;
+    fn fmi2DeSerializeFMUstate(
+        c: fmi2Component,
+        bytes: *const fmi2Byte,
+        size: usize,
+        state: *mut fmi2FMUstate,
+    ) -> fmi2Status;
+}
+
+/// Messages the FMU logged (the logger's componentEnvironment points here).
+#[derive(Default)]
+struct Log(Mutex<Vec<String>>);
+
+/// The layer calls the logger as `(env, name, status, category, "%s", message)`; on x86-64 / AArch64 Linux a
+/// non-variadic function with six pointer/integer arguments receives that call unchanged.
+unsafe extern "C" fn logger(
+    env: fmi2ComponentEnvironment,
+    _name: fmi2String,
+    _status: fmi2Status,
+    _category: fmi2String,
+    _format: fmi2String,
+    message: *const c_char,
+) {
+    // SAFETY: env is the &Log registered below; message is NUL-terminated for this call.
+    unsafe {
+        let log = &*(env as *const Log);
+        log.0
+            .lock()
+            .unwrap()
+            .push(CStr::from_ptr(message).to_string_lossy().into_owned());
+    }
+}
+
+#[cfg(not(all(
+    target_os = "linux",
+    any(target_arch = "x86_64", target_arch = "aarch64")
+)))]
+compile_error!("the test logger relies on the Linux x86-64/AArch64 calling convention");
+
+type Logger6 = unsafe extern "C" fn(
+    fmi2ComponentEnvironment,
+    fmi2String,
+    fmi2Status,
+    fmi2String,
+    fmi2String,
+    *const c_char,
+);
+
+/// One AuvPlant instance, freed on drop.
+struct Fmu {
+    c: fmi2Component,
+    log: Box<Log>,
+    _callbacks: Box<fmi2CallbackFunctions>,
+}
+
+impl Fmu {
+    fn new() -> Fmu {
+        let log = Box::new(Log::default());
+        // SAFETY: same size and, for the calls the layer makes, the same ABI (see `logger`).
+        let variadic = unsafe {
+            std::mem::transmute::<
+                Logger6,
+                unsafe extern "C" fn(
+                    fmi2ComponentEnvironment,
+                    fmi2String,
+                    fmi2Status,
+                    fmi2String,
+                    fmi2String,
+                    ...
+                ),
+            >(logger)
+        };
+        let callbacks = Box::new(fmi2CallbackFunctions {
+            logger: Some(variadic),
+            allocateMemory: None,
+            freeMemory: None,
+            stepFinished: None,
+            componentEnvironment: &*log as *const Log as *mut c_void,
+        });
+        let guid = CString::new(fmu_plant::model_description().guid).unwrap();
+        // SAFETY: valid strings and callbacks that outlive the instance.
+        let c = unsafe {
+            fmi2Instantiate(
+                c"plant".as_ptr(),
+                fmi2CoSimulation,
+                guid.as_ptr(),
+                c"file:///tmp/resources".as_ptr(),
+                &*callbacks,
+                fmi2False,
+                fmi2True,
+            )
+        };
+        assert!(!c.is_null());
+        Fmu {
+            c,
+            log,
+            _callbacks: callbacks,
+        }
+    }
+    fn set(&self, vr: u32, v: f64) -> fmi2Status {
+        // SAFETY: live instance, one value.
+        unsafe { fmi2SetReal(self.c, &vr, 1, &v) }
+    }
+    fn set_all(&self, first: u32, values: &[f64]) {
+        let vrs: Vec<u32> = (first..first + values.len() as u32).collect();
+        // SAFETY: live instance, arrays of equal length.
+        assert_eq!(
+            unsafe { fmi2SetReal(self.c, vrs.as_ptr(), vrs.len(), values.as_ptr()) },
+            fmi2OK
+        );
+    }
+    fn get(&self, first: u32, n: usize) -> Vec<f64> {
+        let vrs: Vec<u32> = (first..first + n as u32).collect();
+        let mut out = vec![f64::NAN; n];
+        // SAFETY: live instance, arrays of equal length.
+        assert_eq!(
+            unsafe { fmi2GetReal(self.c, vrs.as_ptr(), n, out.as_mut_ptr()) },
+            fmi2OK
+        );
+        out
+    }
+    fn initialize(&self) {
+        // SAFETY: live instance.
+        unsafe {
+            assert_eq!(
+                fmi2SetupExperiment(self.c, fmi2False, 0.0, 0.0, fmi2False, 0.0),
+                fmi2OK
+            );
+            assert_eq!(fmi2EnterInitializationMode(self.c), fmi2OK);
+            assert_eq!(fmi2ExitInitializationMode(self.c), fmi2OK);
+        }
+    }
+    fn step(&self, t: f64, h: f64) -> fmi2Status {
+        // SAFETY: live instance.
+        unsafe { fmi2DoStep(self.c, t, h, fmi2True) }
+    }
+    fn last_message(&self) -> String {
+        self.log
+            .0
+            .lock()
+            .unwrap()
+            .last()
+            .cloned()
+            .unwrap_or_default()
+    }
+}
+
+impl Drop for Fmu {
+    fn drop(&mut self) {
+        // SAFETY: the instance is live and freed once.
+        unsafe { fmi2FreeInstance(self.c) }
+    }
+}
+
+/// A scenario with every feature on, set through FMU parameters and directly.
+fn scenario() -> PlantConfig {
+    PlantConfig {
+        fault: ThrusterFault {
+            thruster: 3,
+            time: 0.455,
+            effectiveness: 0.3,
+        },
+        current: Current {
+            speed: 0.25,
+            direction: 1.2,
+        },
+        disturbance: Disturbance {
+            bias: Vector6::new(0.5, -0.3, 0.2, 0.01, -0.02, 0.03),
+            amplitude: Vector6::new(1.0, 0.5, 0.4, 0.05, 0.05, 0.1),
+            frequency: Vector6::new(0.3, 0.2, 0.5, 0.7, 0.4, 0.1),
+        },
+        eta0: Vector6::new(0.5, -0.2, 1.0, 0.05, -0.03, 0.4),
+        nu0: Vector6::new(0.1, 0.0, -0.05, 0.0, 0.02, 0.1),
+        max_step: 0.004,
+        ..Default::default()
+    }
+}
+
+fn configure(f: &Fmu, c: &PlantConfig) {
+    // SAFETY: live instance, one value.
+    assert_eq!(
+        unsafe { fmi2SetInteger(f.c, &FAULT_THRUSTER, 1, &(c.fault.thruster as i32)) },
+        fmi2OK
+    );
+    assert_eq!(f.set(FAULT_TIME, c.fault.time), fmi2OK);
+    assert_eq!(f.set(FAULT_EFFECTIVENESS, c.fault.effectiveness), fmi2OK);
+    assert_eq!(f.set(CURRENT_SPEED, c.current.speed), fmi2OK);
+    assert_eq!(f.set(CURRENT_DIRECTION, c.current.direction), fmi2OK);
+    f.set_all(DISTURBANCE_BIAS, c.disturbance.bias.as_slice());
+    f.set_all(DISTURBANCE_AMPLITUDE, c.disturbance.amplitude.as_slice());
+    f.set_all(DISTURBANCE_FREQUENCY, c.disturbance.frequency.as_slice());
+    f.set_all(ETA0, c.eta0.as_slice());
+    f.set_all(NU0, c.nu0.as_slice());
+    assert_eq!(f.set(MAX_STEP, c.max_step), fmi2OK);
+}
+
+/// The command at step k: varying, some beyond the thrust limits (saturation).
+fn command(k: usize) -> [f64; 8] {
+    std::array::from_fn(|i| {
+        30.0 * ((k as f64) * 0.07 + i as f64).sin() + if i == 1 { 40.0 } else { 0.0 }
+    })
+}
+
+fn outputs(f: &Fmu) -> Vec<u64> {
+    [f.get(ETA, 6), f.get(NU, 6), f.get(THRUST, 8), f.get(TAU, 6)]
+        .concat()
+        .iter()
+        .map(|x| x.to_bits())
+        .collect()
+}
+
+fn direct_outputs(p: &Plant) -> Vec<u64> {
+    [
+        p.eta().as_slice(),
+        p.nu().as_slice(),
+        p.thrust(),
+        p.tau().as_slice(),
+    ]
+    .concat()
+    .iter()
+    .map(|x| x.to_bits())
+    .collect()
+}
+
+#[test]
+fn outputs_equal_direct_plant_calls_bit_for_bit() {
+    let config = scenario();
+    let f = Fmu::new();
+    configure(&f, &config);
+    // Initial outputs, already in initialization mode.
+    // SAFETY: live instance.
+    unsafe {
+        assert_eq!(
+            fmi2SetupExperiment(f.c, fmi2False, 0.0, 0.0, fmi2False, 0.0),
+            fmi2OK
+        );
+        assert_eq!(fmi2EnterInitializationMode(f.c), fmi2OK);
+    }
+    assert_eq!(f.get(ETA, 6), config.eta0.as_slice());
+    assert_eq!(f.get(NU, 6), config.nu0.as_slice());
+    assert_eq!(f.get(THRUST, 8), vec![0.0; 8]);
+    // SAFETY: live instance.
+    assert_eq!(unsafe { fmi2ExitInitializationMode(f.c) }, fmi2OK);
+
+    let mut plant = Plant::new(&config, 0.0).unwrap();
+    assert_eq!(outputs(&f), direct_outputs(&plant));
+    let mut t = 0.0;
+    for k in 0..200 {
+        let cmd = command(k);
+        f.set_all(THRUSTER_CMD, &cmd);
+        // Varying communication step sizes (canHandleVariableCommunicationStepSize).
+        let h = if k % 3 == 0 { 0.01 } else { 0.005 };
+        assert_eq!(f.step(t, h), fmi2OK, "{}", f.last_message());
+        plant.step(&cmd, h).unwrap();
+        t += h;
+        assert_eq!(outputs(&f), direct_outputs(&plant), "step {k}");
+    }
+    assert!(plant.state().fault_active, "the run must cross fault_time");
+    assert_eq!(f.get(THRUST, 8)[2], plant.thrust()[2]);
+}
+
+#[test]
+fn non_finite_input_is_an_error_and_keeps_the_state() {
+    let f = Fmu::new();
+    f.initialize();
+    let mut t = 0.0;
+    for k in 0..20 {
+        f.set_all(THRUSTER_CMD, &command(k));
+        assert_eq!(f.step(t, 0.01), fmi2OK);
+        t += 0.01;
+    }
+    let before = outputs(&f);
+    let cmd_before = f.get(THRUSTER_CMD, 8);
+    for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+        assert_eq!(
+            f.set(THRUSTER_CMD + 4, bad),
+            fmi2Error,
+            "thruster_cmd[5] = {bad}"
+        );
+        assert!(!f.last_message().is_empty());
+        assert_eq!(outputs(&f), before);
+        assert_eq!(
+            f.get(THRUSTER_CMD, 8),
+            cmd_before,
+            "the rejected value must not be stored"
+        );
+    }
+    // The instance is still usable and continues exactly like a plant that never saw the bad value.
+    let mut plant = Plant::new(&PlantConfig::default(), 0.0).unwrap();
+    for k in 0..20 {
+        plant.step(&command(k), 0.01).unwrap();
+    }
+    assert_eq!(direct_outputs(&plant), before);
+    assert_eq!(f.step(t, 0.01), fmi2OK);
+    plant.step(&command(19), 0.01).unwrap();
+    assert_eq!(outputs(&f), direct_outputs(&plant));
+}
+
+#[test]
+fn non_finite_state_is_an_error_and_keeps_the_last_good_state() {
+    let f = Fmu::new();
+    // u = 1e160: the quadratic damping overflows in the first step.
+    assert_eq!(f.set(NU0, 1e160), fmi2OK);
+    f.initialize();
+    let before = outputs(&f);
+    assert_eq!(f.step(0.0, 0.01), fmi2Error);
+    assert!(
+        f.last_message().contains("non-finite"),
+        "{}",
+        f.last_message()
+    );
+    assert_eq!(
+        outputs(&f),
+        before,
+        "the outputs still show the last good state"
+    );
+}
+
+#[test]
+fn invalid_parameters_are_reported_at_initialization() {
+    let f = Fmu::new();
+    assert_eq!(f.set(MAX_STEP, 0.0), fmi2OK);
+    // SAFETY: live instance.
+    unsafe {
+        assert_eq!(
+            fmi2SetupExperiment(f.c, fmi2False, 0.0, 0.0, fmi2False, 0.0),
+            fmi2OK
+        );
+        assert_eq!(fmi2EnterInitializationMode(f.c), fmi2OK);
+        assert_eq!(fmi2ExitInitializationMode(f.c), fmi2Error);
+    }
+    assert!(
+        f.last_message().contains("max_step"),
+        "{}",
+        f.last_message()
+    );
+    let g = Fmu::new();
+    assert_eq!(g.set(FAULT_EFFECTIVENESS, 2.0), fmi2Error, "above max = 1");
+}
+
+/// FMU state get/set and serialize/deserialize continue bit for bit, also in a fresh instance that was
+/// never initialised (the state carries parameters, inputs, time, eta, nu and fault activation).
+#[test]
+fn fmu_state_round_trips_bit_for_bit() {
+    let config = scenario();
+    let f = Fmu::new();
+    configure(&f, &config);
+    f.initialize();
+    let mut t = 0.0;
+    for k in 0..30 {
+        f.set_all(THRUSTER_CMD, &command(k));
+        assert_eq!(f.step(t, 0.01), fmi2OK);
+        t += 0.01;
+    }
+    let mut state: fmi2FMUstate = std::ptr::null_mut();
+    // SAFETY: live instance; state is owned by it.
+    assert_eq!(unsafe { fmi2GetFMUstate(f.c, &mut state) }, fmi2OK);
+    let continue_run = |f: &Fmu, t0: f64| {
+        let mut t = t0;
+        (30..80)
+            .map(|k| {
+                // Inputs from the saved state first (k == 30 keeps the held command), then new ones.
+                if k > 30 {
+                    f.set_all(THRUSTER_CMD, &command(k));
+                }
+                assert_eq!(f.step(t, 0.01), fmi2OK);
+                t += 0.01;
+                outputs(f)
+            })
+            .collect::<Vec<_>>()
+    };
+    let first = continue_run(&f, t);
+    // SAFETY: state belongs to f.
+    assert_eq!(unsafe { fmi2SetFMUstate(f.c, state) }, fmi2OK);
+    assert_eq!(continue_run(&f, t), first);
+
+    let mut size = 0;
+    // SAFETY: as above; the buffer has the size the FMU asked for.
+    let bytes = unsafe {
+        assert_eq!(fmi2SerializedFMUstateSize(f.c, state, &mut size), fmi2OK);
+        let mut bytes = vec![0 as fmi2Byte; size];
+        assert_eq!(
+            fmi2SerializeFMUstate(f.c, state, bytes.as_mut_ptr(), size),
+            fmi2OK
+        );
+        bytes
+    };
+    let g = Fmu::new();
+    let mut restored: fmi2FMUstate = std::ptr::null_mut();
+    // SAFETY: live instance, bytes from the same FMU.
+    unsafe {
+        assert_eq!(
+            fmi2DeSerializeFMUstate(g.c, bytes.as_ptr(), size, &mut restored),
+            fmi2OK
+        );
+        assert_eq!(fmi2SetFMUstate(g.c, restored), fmi2OK);
+    }
+    assert_eq!(
+        g.get(CURRENT_SPEED, 1),
+        vec![config.current.speed],
+        "parameters travel with the state"
+    );
+    assert_eq!(continue_run(&g, t), first);
+}
