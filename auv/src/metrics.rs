@@ -12,6 +12,7 @@
 //! Orientation errors are smallest signed angles ([`crate::angles::wrap_to_pi`], design.md §1) in rad;
 //! the table layer converts to degrees.
 
+use std::cmp::Ordering;
 use std::fmt;
 
 use crate::angles::wrap_to_pi;
@@ -95,12 +96,13 @@ fn locate(
     if time.len() < 2 {
         return Err(MetricsError::TooFewSamples);
     }
-    if let Some(index) = (1..time.len()).find(|&k| !(time[k] > time[k - 1]) || !time[k].is_finite())
-    {
+    if let Some(index) = (1..time.len()).find(|&k| {
+        time[k].partial_cmp(&time[k - 1]) != Some(Ordering::Greater) || !time[k].is_finite()
+    }) {
         return Err(MetricsError::NotIncreasing { index });
     }
     let Window { start, end } = window;
-    if !(end > start) {
+    if end.partial_cmp(&start) != Some(Ordering::Greater) {
         return Err(MetricsError::EmptyWindow { start, end });
     }
     let (first, last) = (time[0], time[time.len() - 1]);

@@ -38,7 +38,7 @@ fn start_text(model: &ModelDescription, kind: &VariableKind) -> String {
     match kind {
         VariableKind::Real(r) => r
             .start
-            .map(|v| model_description::format_real(v))
+            .map(model_description::format_real)
             .unwrap_or_default(),
         VariableKind::Integer(i) => i.start.map(|v| v.to_string()).unwrap_or_default(),
         VariableKind::Boolean { start, .. } => start.map(|v| v.to_string()).unwrap_or_default(),

@@ -25,7 +25,7 @@ pub enum SimulationError {
     Fmu {
         scenario: PathBuf,
         unit: String,
-        source: FmuError,
+        source: Box<FmuError>,
     },
     #[error("{}: {source}", scenario.display())]
     Loop {
@@ -54,7 +54,7 @@ pub fn load(path: &Path, overrides: Overrides) -> Result<Loaded, SimulationError
         let fmu = Fmu::load(&fmu_path).map_err(|source| SimulationError::Fmu {
             scenario: path.to_owned(),
             unit: name.clone(),
-            source,
+            source: Box::new(source),
         })?;
         fmus.push(fmu);
     }
@@ -166,7 +166,7 @@ impl Simulation {
                 .map_err(|source| SimulationError::Fmu {
                     scenario: scenario.path.clone(),
                     unit: plan.name.clone(),
-                    source,
+                    source: Box::new(source),
                 })?;
             apply_settings(&mut instance, &plan.settings)?;
             instances.push(instance);

@@ -163,48 +163,60 @@ fn symbol(
 
 fn resolve_all(handle: *mut c_void, library: &Path) -> Result<Fmi2Functions, FmuError> {
     macro_rules! resolve {
-        ($name:literal) => {{
+        ($name:literal, $type:ty) => {{
             let address = symbol(handle, library, $name)?;
             // SAFETY: the FMI 2.0 standard fixes the C signature of every `fmi2*` symbol; the function
             // pointer types of ffi.rs transcribe fmi2FunctionTypes.h. A non-null data pointer is
             // converted to a function pointer of the same size (POSIX guarantees this for dlsym).
-            unsafe { std::mem::transmute::<*mut c_void, _>(address) }
+            unsafe { std::mem::transmute::<*mut c_void, $type>(address) }
         }};
     }
     Ok(Fmi2Functions {
-        get_types_platform: resolve!("fmi2GetTypesPlatform"),
-        get_version: resolve!("fmi2GetVersion"),
-        set_debug_logging: resolve!("fmi2SetDebugLogging"),
-        instantiate: resolve!("fmi2Instantiate"),
-        free_instance: resolve!("fmi2FreeInstance"),
-        setup_experiment: resolve!("fmi2SetupExperiment"),
-        enter_initialization_mode: resolve!("fmi2EnterInitializationMode"),
-        exit_initialization_mode: resolve!("fmi2ExitInitializationMode"),
-        terminate: resolve!("fmi2Terminate"),
-        reset: resolve!("fmi2Reset"),
-        get_real: resolve!("fmi2GetReal"),
-        get_integer: resolve!("fmi2GetInteger"),
-        get_boolean: resolve!("fmi2GetBoolean"),
-        get_string: resolve!("fmi2GetString"),
-        set_real: resolve!("fmi2SetReal"),
-        set_integer: resolve!("fmi2SetInteger"),
-        set_boolean: resolve!("fmi2SetBoolean"),
-        set_string: resolve!("fmi2SetString"),
-        get_fmu_state: resolve!("fmi2GetFMUstate"),
-        set_fmu_state: resolve!("fmi2SetFMUstate"),
-        free_fmu_state: resolve!("fmi2FreeFMUstate"),
-        serialized_fmu_state_size: resolve!("fmi2SerializedFMUstateSize"),
-        serialize_fmu_state: resolve!("fmi2SerializeFMUstate"),
-        de_serialize_fmu_state: resolve!("fmi2DeSerializeFMUstate"),
-        get_directional_derivative: resolve!("fmi2GetDirectionalDerivative"),
-        set_real_input_derivatives: resolve!("fmi2SetRealInputDerivatives"),
-        get_real_output_derivatives: resolve!("fmi2GetRealOutputDerivatives"),
-        do_step: resolve!("fmi2DoStep"),
-        cancel_step: resolve!("fmi2CancelStep"),
-        get_status: resolve!("fmi2GetStatus"),
-        get_real_status: resolve!("fmi2GetRealStatus"),
-        get_integer_status: resolve!("fmi2GetIntegerStatus"),
-        get_boolean_status: resolve!("fmi2GetBooleanStatus"),
-        get_string_status: resolve!("fmi2GetStringStatus"),
+        get_types_platform: resolve!("fmi2GetTypesPlatform", fmi2GetTypesPlatformTYPE),
+        get_version: resolve!("fmi2GetVersion", fmi2GetVersionTYPE),
+        set_debug_logging: resolve!("fmi2SetDebugLogging", fmi2SetDebugLoggingTYPE),
+        instantiate: resolve!("fmi2Instantiate", fmi2InstantiateTYPE),
+        free_instance: resolve!("fmi2FreeInstance", fmi2FreeInstanceTYPE),
+        setup_experiment: resolve!("fmi2SetupExperiment", fmi2SetupExperimentTYPE),
+        enter_initialization_mode: resolve!("fmi2EnterInitializationMode", fmi2ComponentFnTYPE),
+        exit_initialization_mode: resolve!("fmi2ExitInitializationMode", fmi2ComponentFnTYPE),
+        terminate: resolve!("fmi2Terminate", fmi2ComponentFnTYPE),
+        reset: resolve!("fmi2Reset", fmi2ComponentFnTYPE),
+        get_real: resolve!("fmi2GetReal", fmi2GetRealTYPE),
+        get_integer: resolve!("fmi2GetInteger", fmi2GetIntegerTYPE),
+        get_boolean: resolve!("fmi2GetBoolean", fmi2GetBooleanTYPE),
+        get_string: resolve!("fmi2GetString", fmi2GetStringTYPE),
+        set_real: resolve!("fmi2SetReal", fmi2SetRealTYPE),
+        set_integer: resolve!("fmi2SetInteger", fmi2SetIntegerTYPE),
+        set_boolean: resolve!("fmi2SetBoolean", fmi2SetBooleanTYPE),
+        set_string: resolve!("fmi2SetString", fmi2SetStringTYPE),
+        get_fmu_state: resolve!("fmi2GetFMUstate", fmi2GetFMUstateTYPE),
+        set_fmu_state: resolve!("fmi2SetFMUstate", fmi2SetFMUstateTYPE),
+        free_fmu_state: resolve!("fmi2FreeFMUstate", fmi2FreeFMUstateTYPE),
+        serialized_fmu_state_size: resolve!(
+            "fmi2SerializedFMUstateSize",
+            fmi2SerializedFMUstateSizeTYPE
+        ),
+        serialize_fmu_state: resolve!("fmi2SerializeFMUstate", fmi2SerializeFMUstateTYPE),
+        de_serialize_fmu_state: resolve!("fmi2DeSerializeFMUstate", fmi2DeSerializeFMUstateTYPE),
+        get_directional_derivative: resolve!(
+            "fmi2GetDirectionalDerivative",
+            fmi2GetDirectionalDerivativeTYPE
+        ),
+        set_real_input_derivatives: resolve!(
+            "fmi2SetRealInputDerivatives",
+            fmi2SetRealInputDerivativesTYPE
+        ),
+        get_real_output_derivatives: resolve!(
+            "fmi2GetRealOutputDerivatives",
+            fmi2GetRealOutputDerivativesTYPE
+        ),
+        do_step: resolve!("fmi2DoStep", fmi2DoStepTYPE),
+        cancel_step: resolve!("fmi2CancelStep", fmi2ComponentFnTYPE),
+        get_status: resolve!("fmi2GetStatus", fmi2GetStatusTYPE),
+        get_real_status: resolve!("fmi2GetRealStatus", fmi2GetRealStatusTYPE),
+        get_integer_status: resolve!("fmi2GetIntegerStatus", fmi2GetIntegerStatusTYPE),
+        get_boolean_status: resolve!("fmi2GetBooleanStatus", fmi2GetBooleanStatusTYPE),
+        get_string_status: resolve!("fmi2GetStringStatus", fmi2GetStringStatusTYPE),
     })
 }
