@@ -75,6 +75,7 @@ fn draw_panel(
     let mut chart = ChartBuilder::on(area)
         .caption(&panel.title, (FONT, 20).into_font())
         .margin(8)
+        .margin_right(30)
         .x_label_area_size(40)
         .y_label_area_size(70)
         .build_cartesian_2d(0.0..x_max, y_lo..y_hi)
@@ -85,11 +86,16 @@ fn draw_panel(
         .y_desc(panel.y_label.as_str())
         .label_style((FONT, 14))
         .axis_desc_style((FONT, 16))
-        .light_line_style(RGBColor(235, 235, 235))
+        .light_line_style(RGBColor(240, 240, 240))
+        .x_max_light_lines(2)
+        .y_max_light_lines(2)
         .draw()
         .map_err(plot_error(path))?;
     for line in &panel.lines {
-        let style = line.color.stroke_width(2);
+        // ABSTSMC thinner, on top of BSTSMC, so both stay visible where they overlap.
+        let style = line
+            .color
+            .stroke_width(if line.name == "ABSTSMC" { 1 } else { 2 });
         let points = line.x.iter().copied().zip(line.y.iter().copied());
         let drawn = if line.dashed {
             chart
@@ -124,7 +130,12 @@ fn panel_figure(
     rows: usize,
     columns: usize,
 ) -> anyhow::Result<()> {
-    let size = (700 * columns as u32, 330 * rows as u32 + 50);
+    let width = if columns == 1 {
+        1100
+    } else {
+        800 * columns as u32
+    };
+    let size = (width, 330 * rows as u32 + 50);
     let root = BitMapBackend::new(path, size).into_drawing_area();
     root.fill(&WHITE).map_err(plot_error(path))?;
     let root = root
@@ -143,7 +154,23 @@ fn three_lines<'a>(
     bstsmc: Vec<f64>,
     abstsmc: Vec<f64>,
 ) -> Vec<Line<'a>> {
-    let mut lines = Vec::new();
+    // Desired last: dashed, on top of both runs.
+    let mut lines = vec![
+        Line {
+            name: "BSTSMC",
+            color: BSTSMC,
+            dashed: false,
+            x: time,
+            y: bstsmc,
+        },
+        Line {
+            name: "ABSTSMC",
+            color: ABSTSMC,
+            dashed: false,
+            x: time,
+            y: abstsmc,
+        },
+    ];
     if let Some(y) = desired {
         lines.push(Line {
             name: "desired",
@@ -153,20 +180,6 @@ fn three_lines<'a>(
             y,
         });
     }
-    lines.push(Line {
-        name: "BSTSMC",
-        color: BSTSMC,
-        dashed: false,
-        x: time,
-        y: bstsmc,
-    });
-    lines.push(Line {
-        name: "ABSTSMC",
-        color: ABSTSMC,
-        dashed: false,
-        x: time,
-        y: abstsmc,
-    });
     lines
 }
 
@@ -251,11 +264,13 @@ fn trajectory(path: &Path, b: &Trajectories, a: &Trajectories) -> anyhow::Result
     Ok(())
 }
 
-/// Writes fig3_trajectory.png … fig7_thrusters_5_8.png into `dir`.
+/// Writes fig3_trajectory.png … fig7_thrusters_5_8.png into `dir`; `fault` (1-based, 0 = none) marks
+/// the failed thruster's panel.
 pub fn write_all(
     dir: &Path,
     b: &Trajectories,
     a: &Trajectories,
+    fault: usize,
 ) -> anyhow::Result<Vec<std::path::PathBuf>> {
     register_fonts()?;
     let mut written = Vec::new();
@@ -326,7 +341,12 @@ pub fn write_all(
     ] {
         let panels: Vec<Panel> = (first..first + 4)
             .map(|i| Panel {
-                title: format!("({}) thruster #{}", ["a", "b", "c", "d"][i - first], i + 1),
+                title: format!(
+                    "({}) thruster #{}{}",
+                    ["a", "b", "c", "d"][i - first],
+                    i + 1,
+                    if i + 1 == fault { " (failed)" } else { "" }
+                ),
                 y_label: format!("f{} (N)", i + 1),
                 lines: three_lines(&b.time, None, b.thrust[i].clone(), a.thrust[i].clone()),
             })
@@ -336,4 +356,79 @@ pub fn write_all(
         written.push(path);
     }
     Ok(written)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A synthetic pair of runs around the paper's spiral (desired + offsets), enough to draw every figure.
+    fn synthetic(offset: f64) -> Trajectories {
+        let time: Vec<f64> = (0..=1800).map(|k| k as f64 * 0.1).collect();
+        let psi_d: Vec<f64> = time.iter().map(|t| 0.2 * t).collect();
+        let eta_d: [Vec<f64>; 6] = [
+            psi_d.iter().map(|p| 4.0 * (1.0 - p.cos())).collect(),
+            psi_d.iter().map(|p| 4.0 * p.sin()).collect(),
+            time.iter().map(|t| 0.2 + 0.06 * t).collect(),
+            vec![0.0; time.len()],
+            vec![0.0; time.len()],
+            psi_d.clone(),
+        ];
+        let eta = std::array::from_fn(|i| {
+            eta_d[i]
+                .iter()
+                .zip(&time)
+                .map(|(d, t)| d + offset * (-t / 20.0).exp() * (1.0 + i as f64 * 0.1))
+                .collect()
+        });
+        let thrust = std::array::from_fn(|i| {
+            time.iter()
+                .map(|t| {
+                    if i == 2 {
+                        0.0
+                    } else {
+                        (10.0 + offset) * (0.3 * t + i as f64).sin()
+                    }
+                })
+                .collect()
+        });
+        Trajectories {
+            time,
+            eta,
+            eta_d,
+            thrust,
+        }
+    }
+
+    /// Every figure is written as a PNG of the planned size (looked at by eye during development; set
+    /// FMU_MASTER_FIGURES=DIR to keep them).
+    #[test]
+    fn every_figure_is_written() {
+        let dir = tempfile::tempdir().unwrap();
+        let keep = std::env::var_os("FMU_MASTER_FIGURES").map(std::path::PathBuf::from);
+        let out = keep.clone().unwrap_or_else(|| dir.path().to_owned());
+        std::fs::create_dir_all(&out).unwrap();
+        let written = write_all(&out, &synthetic(0.5), &synthetic(0.2), 3).unwrap();
+        let names: Vec<String> = written
+            .iter()
+            .map(|p| p.file_name().unwrap().to_string_lossy().into_owned())
+            .collect();
+        assert_eq!(
+            names,
+            [
+                "fig3_trajectory.png",
+                "fig4_position.png",
+                "fig5_orientation.png",
+                "fig6_thrusters_1_4.png",
+                "fig7_thrusters_5_8.png"
+            ]
+        );
+        for path in &written {
+            let bytes = std::fs::read(path).unwrap();
+            assert_eq!(&bytes[1..4], b"PNG", "{} is a PNG", path.display());
+            // IHDR width and height (big endian) at bytes 16..24.
+            let width = u32::from_be_bytes(bytes[16..20].try_into().unwrap());
+            assert!(width >= 700, "{}: width {width}", path.display());
+        }
+    }
 }

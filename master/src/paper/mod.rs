@@ -153,7 +153,7 @@ pub fn run(scenarios: &Path, out: &Path) -> anyhow::Result<()> {
     let markdown = out.join("tables.md");
     std::fs::write(&markdown, tables::to_markdown(&tables, &preamble))
         .with_context(|| format!("writing {}", markdown.display()))?;
-    let figures = figures::write_all(out, &runs[0], &runs[1])?;
+    let figures = figures::write_all(out, &runs[0], &runs[1], fault as usize)?;
     eprintln!("wrote {}", markdown.display());
     for figure in figures {
         eprintln!("wrote {}", figure.display());
