@@ -105,6 +105,11 @@ fn describe(cycle: &[(String, bool)]) -> String {
 
 /// Plans propagation for `connections` and `record` over `units` units; `reads(unit, variable)` gives
 /// each variable's dependencies (see [`reads`]).
+///
+/// Connection sources are read as soon as the inputs they depend on are set (rounds of Gets, then the
+/// Sets they allow). A variable that is only recorded joins an existing Get of its unit that comes
+/// after its inputs are set (the latest one), so recording costs no extra call where it can be helped;
+/// otherwise it is read in one final Get per unit.
 pub fn plan(
     units: usize,
     connections: &[Connection],
@@ -112,6 +117,7 @@ pub fn plan(
     reads: impl Fn(usize, usize) -> Reads,
 ) -> Result<Schedule, AlgebraicLoop> {
     type Key = (usize, usize);
+    const KINDS: [ValueKind; 3] = [ValueKind::Real, ValueKind::Integer, ValueKind::Boolean];
     let source_of: HashMap<Key, &Port> = connections
         .iter()
         .map(|c| ((c.to.unit, c.to.variable), &c.from))
@@ -120,103 +126,168 @@ pub fn plan(
     for c in connections {
         connected_inputs[c.to.unit].push(c.to.variable);
     }
+    let waits_of = |p: &Port| -> Vec<usize> {
+        let connected = &connected_inputs[p.unit];
+        match reads(p.unit, p.variable) {
+            Reads::Nothing => Vec::new(),
+            Reads::Inputs(inputs) => inputs
+                .into_iter()
+                .filter(|i| connected.contains(i))
+                .collect(),
+            Reads::AllInputs => connected.clone(),
+        }
+    };
 
-    // Variables to read: connection sources, and recorded variables that are not connected inputs
-    // (those are recorded from their source's slot).
-    let mut wanted: Vec<Port> = Vec::new();
+    // Connection sources, each once.
+    let mut sources: Vec<Port> = Vec::new();
     let mut seen: HashSet<Key> = HashSet::new();
-    for port in connections.iter().map(|c| &c.from).chain(
-        record
-            .iter()
-            .filter(|p| !source_of.contains_key(&(p.unit, p.variable))),
-    ) {
+    for port in connections.iter().map(|c| &c.from) {
         if seen.insert((port.unit, port.variable)) {
-            wanted.push(port.clone());
+            sources.push(port.clone());
         }
     }
-    // Each wanted variable's connected inputs it waits for.
-    let waits: HashMap<Key, Vec<usize>> = wanted
+    let waits: HashMap<Key, Vec<usize>> = sources
         .iter()
-        .map(|p| {
-            let connected = &connected_inputs[p.unit];
-            let list = match reads(p.unit, p.variable) {
-                Reads::Nothing => Vec::new(),
-                Reads::Inputs(inputs) => inputs
-                    .into_iter()
-                    .filter(|i| connected.contains(i))
-                    .collect(),
-                Reads::AllInputs => connected.clone(),
-            };
-            ((p.unit, p.variable), list)
-        })
+        .map(|p| ((p.unit, p.variable), waits_of(p)))
         .collect();
 
-    let mut slot_of: HashMap<Key, usize> = HashMap::new();
-    let mut set_inputs: HashSet<Key> = HashSet::new();
-    let mut pending: Vec<Port> = wanted;
-    let mut transfers = Vec::new();
-    let mut slots = 0;
+    enum Op<'c> {
+        Get {
+            unit: usize,
+            kind: ValueKind,
+            ports: Vec<Port>,
+        },
+        Set {
+            unit: usize,
+            kind: ValueKind,
+            connections: Vec<&'c Connection>,
+        },
+    }
+    let mut ops: Vec<Op> = Vec::new();
+    // For every set input, the index of the op that set it.
+    let mut set_at: HashMap<Key, usize> = HashMap::new();
+    let mut read: HashSet<Key> = HashSet::new();
+    let mut pending = sources;
     while !pending.is_empty() {
-        // Gets: everything whose inputs are all set, batched per unit and kind, in unit order.
         let (ready, blocked): (Vec<Port>, Vec<Port>) = pending.into_iter().partition(|p| {
             waits[&(p.unit, p.variable)]
                 .iter()
-                .all(|i| set_inputs.contains(&(p.unit, *i)))
+                .all(|i| set_at.contains_key(&(p.unit, *i)))
         });
         pending = blocked;
         if ready.is_empty() {
             return Err(find_loop(&pending, &waits, &source_of, connections));
         }
         for unit in 0..units {
-            for kind in [ValueKind::Real, ValueKind::Integer, ValueKind::Boolean] {
-                let batch: Vec<&Port> = ready
+            for kind in KINDS {
+                let ports: Vec<Port> = ready
                     .iter()
                     .filter(|p| p.unit == unit && p.kind == kind)
+                    .cloned()
                     .collect();
-                if batch.is_empty() {
-                    continue;
+                if !ports.is_empty() {
+                    read.extend(ports.iter().map(|p| (p.unit, p.variable)));
+                    ops.push(Op::Get { unit, kind, ports });
                 }
-                let first_slot = slots;
-                for port in &batch {
-                    slot_of.insert((port.unit, port.variable), slots);
-                    slots += 1;
-                }
-                transfers.push(Transfer::Get {
-                    unit,
-                    kind,
-                    vrs: batch.iter().map(|p| p.value_reference).collect(),
-                    first_slot,
-                });
             }
         }
-        // Sets: every input whose source is now read, batched per unit and kind.
         for unit in 0..units {
-            for kind in [ValueKind::Real, ValueKind::Integer, ValueKind::Boolean] {
+            for kind in KINDS {
                 let batch: Vec<&Connection> = connections
                     .iter()
                     .filter(|c| {
                         c.to.unit == unit
                             && c.to.kind == kind
-                            && !set_inputs.contains(&(c.to.unit, c.to.variable))
-                            && slot_of.contains_key(&(c.from.unit, c.from.variable))
+                            && !set_at.contains_key(&(c.to.unit, c.to.variable))
+                            && read.contains(&(c.from.unit, c.from.variable))
                     })
                     .collect();
-                if batch.is_empty() {
-                    continue;
+                if !batch.is_empty() {
+                    for c in &batch {
+                        set_at.insert((c.to.unit, c.to.variable), ops.len());
+                    }
+                    ops.push(Op::Set {
+                        unit,
+                        kind,
+                        connections: batch,
+                    });
                 }
-                for c in &batch {
-                    set_inputs.insert((c.to.unit, c.to.variable));
+            }
+        }
+    }
+
+    // Recorded variables that are neither read above nor connected inputs (those come from their
+    // source's slot): into the latest Get of their unit and kind after their inputs are set, else a
+    // final Get.
+    let mut finals: Vec<(usize, ValueKind, Vec<Port>)> = Vec::new();
+    for port in record {
+        let key = (port.unit, port.variable);
+        if read.contains(&key) || source_of.contains_key(&key) {
+            continue;
+        }
+        read.insert(key);
+        let waits = waits_of(port);
+        let latest_input = waits
+            .iter()
+            .filter_map(|i| set_at.get(&(port.unit, *i)))
+            .max()
+            .copied();
+        let host = ops.iter().rposition(|op| {
+            matches!(op, Op::Get { unit, kind, .. } if *unit == port.unit && *kind == port.kind)
+        });
+        match host {
+            Some(at) if latest_input.is_none_or(|set| set < at) => {
+                if let Op::Get { ports, .. } = &mut ops[at] {
+                    ports.push(port.clone());
                 }
-                transfers.push(Transfer::Set {
-                    unit,
-                    kind,
-                    vrs: batch.iter().map(|c| c.to.value_reference).collect(),
-                    slots: batch
-                        .iter()
-                        .map(|c| slot_of[&(c.from.unit, c.from.variable)])
-                        .collect(),
+            }
+            _ => match finals
+                .iter_mut()
+                .find(|(u, k, _)| *u == port.unit && *k == port.kind)
+            {
+                Some((_, _, ports)) => ports.push(port.clone()),
+                None => finals.push((port.unit, port.kind, vec![port.clone()])),
+            },
+        }
+    }
+    ops.extend(
+        finals
+            .into_iter()
+            .map(|(unit, kind, ports)| Op::Get { unit, kind, ports }),
+    );
+
+    // Slots in op order: every Get writes a contiguous run.
+    let mut slot_of: HashMap<Key, usize> = HashMap::new();
+    let mut slots = 0;
+    let mut transfers = Vec::with_capacity(ops.len());
+    for op in &ops {
+        match op {
+            Op::Get { unit, kind, ports } => {
+                let first_slot = slots;
+                for p in ports {
+                    slot_of.insert((p.unit, p.variable), slots);
+                    slots += 1;
+                }
+                transfers.push(Transfer::Get {
+                    unit: *unit,
+                    kind: *kind,
+                    vrs: ports.iter().map(|p| p.value_reference).collect(),
+                    first_slot,
                 });
             }
+            Op::Set {
+                unit,
+                kind,
+                connections,
+            } => transfers.push(Transfer::Set {
+                unit: *unit,
+                kind: *kind,
+                vrs: connections.iter().map(|c| c.to.value_reference).collect(),
+                slots: connections
+                    .iter()
+                    .map(|c| slot_of[&(c.from.unit, c.from.variable)])
+                    .collect(),
+            }),
         }
     }
     let record_slots = record
@@ -312,4 +383,134 @@ fn find_loop(
         }
     }
     AlgebraicLoop(pending.iter().map(|p| (p.label.clone(), true)).collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn port(unit: usize, variable: usize, label: &str) -> Port {
+        Port {
+            unit,
+            variable,
+            value_reference: variable as u32 * 10,
+            kind: ValueKind::Real,
+            label: label.into(),
+        }
+    }
+
+    /// The paper's loop: plant (unit 0) outputs eta (var 0), nu (1), thrust (2, depends on input cmd, 3);
+    /// controller (unit 1) inputs eta (0), nu (1), output cmd (2) with feedthrough from both, eta_d (3)
+    /// with none. Expected: Get plant [eta, nu], Set controller, Get controller [cmd, eta_d], Set plant,
+    /// Get plant [thrust] (it reads the command set just before).
+    #[test]
+    fn the_paper_loop_is_one_call_per_batch_in_dependency_order() {
+        let connections = vec![
+            Connection {
+                from: port(0, 0, "plant.eta"),
+                to: port(1, 0, "controller.eta"),
+            },
+            Connection {
+                from: port(0, 1, "plant.nu"),
+                to: port(1, 1, "controller.nu"),
+            },
+            Connection {
+                from: port(1, 2, "controller.cmd"),
+                to: port(0, 3, "plant.cmd"),
+            },
+        ];
+        let record = vec![
+            port(0, 0, "plant.eta"),
+            port(1, 3, "controller.eta_d"),
+            port(0, 2, "plant.thrust"),
+            port(1, 0, "controller.eta"),
+        ];
+        let reads = |unit: usize, variable: usize| match (unit, variable) {
+            (0, 2) => Reads::Inputs(vec![3]),
+            (1, 2) => Reads::Inputs(vec![0, 1]),
+            _ => Reads::Nothing,
+        };
+        let schedule = plan(2, &connections, &record, reads).unwrap();
+        assert_eq!(
+            schedule.transfers,
+            vec![
+                Transfer::Get {
+                    unit: 0,
+                    kind: ValueKind::Real,
+                    vrs: vec![0, 10],
+                    first_slot: 0
+                },
+                Transfer::Set {
+                    unit: 1,
+                    kind: ValueKind::Real,
+                    vrs: vec![0, 10],
+                    slots: vec![0, 1]
+                },
+                Transfer::Get {
+                    unit: 1,
+                    kind: ValueKind::Real,
+                    vrs: vec![20, 30],
+                    first_slot: 2
+                },
+                Transfer::Set {
+                    unit: 0,
+                    kind: ValueKind::Real,
+                    vrs: vec![30],
+                    slots: vec![2]
+                },
+                Transfer::Get {
+                    unit: 0,
+                    kind: ValueKind::Real,
+                    vrs: vec![20],
+                    first_slot: 4
+                },
+            ]
+        );
+        // plant.eta from slot 0, eta_d 3 (read with the command), thrust 4, and the connected input
+        // controller.eta from its source's slot.
+        assert_eq!(schedule.record_slots, vec![0, 3, 4, 0]);
+        assert_eq!(schedule.slots, 5);
+    }
+
+    #[test]
+    fn absent_dependencies_mean_all_inputs() {
+        // Two units, each output depending on all inputs, wired in a ring: a loop.
+        let connections = vec![
+            Connection {
+                from: port(0, 1, "a.y"),
+                to: port(1, 0, "b.u"),
+            },
+            Connection {
+                from: port(1, 1, "b.y"),
+                to: port(0, 0, "a.u"),
+            },
+        ];
+        let error = plan(2, &connections, &[], |_, v| {
+            if v == 1 {
+                Reads::AllInputs
+            } else {
+                Reads::Nothing
+            }
+        })
+        .unwrap_err();
+        let text = error.to_string();
+        assert!(
+            text.contains("a.y -> b.u => b.y -> a.u => a.y")
+                || text.contains("b.y -> a.u => a.y -> b.u => b.y"),
+            "{text}"
+        );
+        // The same ring with b's output depending on nothing is fine: b first, then a.
+        let schedule = plan(2, &connections, &[], |u, v| {
+            if u == 0 && v == 1 {
+                Reads::AllInputs
+            } else {
+                Reads::Nothing
+            }
+        })
+        .unwrap();
+        assert!(matches!(
+            schedule.transfers[0],
+            Transfer::Get { unit: 1, .. }
+        ));
+    }
 }
