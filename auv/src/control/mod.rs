@@ -1,1 +1,325 @@
-//! (being written)
+//! The paper's two controllers (Section III) as one sampled-data controller object.
+//!
+//! **BSTSMC** (eqs. 4–16): u = u_nc + u_sc with the backstepping errors of [`bstsmc`], the nominal model
+//! of [`nominal`] and the super-twisting term of [`super_twisting`]:
+//! u = b⁻¹ [−K3 sigma − K2⁻¹ z2 − K2 z1 − a(x) + alpha_virtual_dot − alpha |sigma|^½ sign(sigma) + v],
+//! v_dot = −beta sign(sigma), with constant alpha = `alpha0`, beta = `beta0`.
+//! **ABSTSMC** (eqs. 17, 27, 28): the same law with alpha adapted per DOF and beta = 2 epsilon alpha + lambda
+//! + 4 epsilon² ([`adaptation`]).
+//! The generalised force u (`tau_cmd`) is turned into thruster commands by [`crate::allocation`].
+//!
+//! **Timing** (design.md §4): [`Controller::command`] computes the command for [t_k, t_k + h) from the
+//! sampled eta, nu and the internal state (v, alpha) without changing that state (so it can be called as
+//! often as a master likes: direct feedthrough). [`Controller::advance`] then moves the state over h with
+//! sigma held at its sampled value: explicit Euler, v += −h beta sign(sigma), alpha per [`adaptation`]. This is
+//! exactly what a digital controller running at 1/h does, and it makes the result independent of how the
+//! master chooses to integrate the plant.
+
+pub mod adaptation;
+pub mod bstsmc;
+pub mod nominal;
+pub mod super_twisting;
+
+use std::fmt;
+
+use nalgebra::Vector3;
+
+use crate::allocation::ThrustAllocation;
+use crate::dynamics::Vehicle;
+use crate::params::{ParameterError, VehicleParams};
+use crate::reference::{Reference, Trajectory};
+use crate::{Vector6, THRUSTERS};
+
+pub use adaptation::Adaptation;
+pub use bstsmc::{BacksteppingGains, TrackingErrors};
+pub use nominal::NominalModel;
+
+/// Default K1 (1/s), see [`ControllerConfig::default`] for the tuning.
+pub const DEFAULT_K1: Vector6 = Vector6::new(1.0, 1.0, 1.0, 1.0, 1.0, 1.0);
+/// Default K2 (1/s).
+pub const DEFAULT_K2: Vector6 = Vector6::new(1.0, 1.0, 1.0, 1.0, 1.0, 1.0);
+/// Default K3 (1/s).
+pub const DEFAULT_K3: Vector6 = Vector6::new(2.0, 2.0, 2.0, 2.0, 2.0, 2.0);
+/// Default alpha0 (units of sigma^½ / s: m^½ s^-3/2, rad^½ s^-3/2).
+pub const DEFAULT_ALPHA0: Vector6 = Vector6::new(1.0, 1.0, 1.0, 1.0, 1.0, 1.0);
+/// Default boundary layer mu of the adaptation (m/s, rad/s).
+pub const DEFAULT_MU: Vector6 = Vector6::new(0.01, 0.01, 0.01, 0.01, 0.01, 0.01);
+/// Default floor alpha_min of the adaptation.
+pub const DEFAULT_ALPHA_MIN: Vector6 = Vector6::new(0.1, 0.1, 0.1, 0.1, 0.1, 0.1);
+
+/// Why a controller could not be built or could not compute a command.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ControlError {
+    /// An input (`eta`, `nu`, `t`) holds NaN or ±inf; `index` is 0-based.
+    NonFiniteInput { name: &'static str, index: usize },
+    /// A controller parameter is out of range; `index` is 0-based.
+    InvalidParameter { name: &'static str, index: usize, reason: &'static str },
+    /// The nominal vehicle model is not physical.
+    Vehicle(ParameterError),
+    /// The law produced a non-finite force: the attitude is at the Euler-angle singularity theta = ±pi/2,
+    /// where T(Θ) and J_dot are undefined.
+    NonFiniteCommand,
+    /// A step size that is not finite and > 0.
+    InvalidStep(f64),
+}
+
+impl fmt::Display for ControlError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ControlError::NonFiniteInput { name, index } => {
+                write!(f, "input {name}[{}] is not a finite number", index + 1)
+            }
+            ControlError::InvalidParameter { name, index, reason } => {
+                write!(f, "parameter {name}[{}] {reason}", index + 1)
+            }
+            ControlError::Vehicle(e) => write!(f, "nominal vehicle model: {e}"),
+            ControlError::NonFiniteCommand => f.write_str(
+                "the control law produced a non-finite force (pitch at ±90°, where the Euler-angle \
+                 kinematics are singular)",
+            ),
+            ControlError::InvalidStep(h) => write!(f, "step size must be finite and > 0, got {h}"),
+        }
+    }
+}
+
+impl std::error::Error for ControlError {}
+
+impl From<ParameterError> for ControlError {
+    fn from(e: ParameterError) -> Self {
+        ControlError::Vehicle(e)
+    }
+}
+
+/// Which of the paper's two controllers (the FMU's `controller` enumeration: 1 = BSTSMC, 2 = ABSTSMC).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ControllerKind {
+    /// Constant super-twisting gains alpha0, beta0.
+    #[default]
+    Bstsmc,
+    /// alpha adapted per DOF, beta = 2 epsilon alpha + lambda + 4 epsilon².
+    Abstsmc,
+}
+
+/// Everything that defines a controller (the FMU's parameters).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ControllerConfig {
+    pub kind: ControllerKind,
+    /// K1, K2, K3.
+    pub gains: BacksteppingGains,
+    /// alpha of the BSTSMC, and the initial alpha of the ABSTSMC.
+    pub alpha0: Vector6,
+    /// beta of the BSTSMC (the ABSTSMC computes its beta from alpha).
+    pub beta0: Vector6,
+    /// The ABSTSMC's adaptive law.
+    pub adaptation: Adaptation,
+    /// The controller's nominal vehicle model (defaults to the plant's default vehicle).
+    pub nominal: VehicleParams,
+    /// Speed of the ocean current the controller is told (m/s); 0 = unknown current, as in the paper.
+    pub current_speed: f64,
+    /// Direction the told current flows towards, from north (rad).
+    pub current_direction: f64,
+    /// The desired trajectory.
+    pub trajectory: Trajectory,
+}
+
+impl Default for ControllerConfig {
+    /// Default gains, tuned on the default vehicle in the paper scenario (see the crate README / issue note).
+    fn default() -> Self {
+        let adaptation = Adaptation::default();
+        Self {
+            kind: ControllerKind::Bstsmc,
+            gains: BacksteppingGains { k1: DEFAULT_K1, k2: DEFAULT_K2, k3: DEFAULT_K3 },
+            alpha0: DEFAULT_ALPHA0,
+            // The ABSTSMC's initial beta, so that both controllers start identical and differ only by the
+            // adaptation.
+            beta0: adaptation.beta(&DEFAULT_ALPHA0),
+            adaptation,
+            nominal: VehicleParams::default(),
+            current_speed: 0.0,
+            current_direction: 0.0,
+            trajectory: Trajectory::default(),
+        }
+    }
+}
+
+/// The controller's internal state: the super-twisting integrator v and the (adapted) alpha.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ControllerState {
+    /// Super-twisting integrator v of eq. (16) (m/s², rad/s²).
+    pub v: Vector6,
+    /// alpha: alpha0 for the BSTSMC, the adapted gain for the ABSTSMC.
+    pub alpha: Vector6,
+}
+
+/// The output of one sample.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Command {
+    /// Thruster commands, B⁺ tau_cmd limited to the thrust range (N).
+    pub thruster_cmd: [f64; THRUSTERS],
+    /// Which thrusters were limited.
+    pub saturated: [bool; THRUSTERS],
+    /// u = u_nc + u_sc, the requested generalised force (N, N m).
+    pub tau_cmd: Vector6,
+    /// eta_d(t).
+    pub eta_d: Vector6,
+    /// z1, z2, sigma, alpha_virtual.
+    pub errors: TrackingErrors,
+    /// alpha used in this sample.
+    pub alpha: Vector6,
+    /// beta used in this sample (and by the following `advance`).
+    pub beta: Vector6,
+    /// V of eq. (12).
+    pub lyapunov: f64,
+}
+
+/// BSTSMC or ABSTSMC with its nominal model, allocation and state. Owns no global state; any number can run
+/// side by side.
+#[derive(Debug, Clone)]
+pub struct Controller {
+    config: ControllerConfig,
+    model: NominalModel,
+    allocation: ThrustAllocation,
+    state: ControllerState,
+}
+
+fn check_vector(name: &'static str, v: &Vector6, positive: bool) -> Result<(), ControlError> {
+    match v.iter().position(|x| !x.is_finite() || (positive && *x <= 0.0)) {
+        None => Ok(()),
+        Some(index) => Err(ControlError::InvalidParameter {
+            name,
+            index,
+            reason: if positive { "must be finite and > 0" } else { "must be finite" },
+        }),
+    }
+}
+
+fn check_input(name: &'static str, v: &Vector6) -> Result<(), ControlError> {
+    match v.iter().position(|x| !x.is_finite()) {
+        None => Ok(()),
+        Some(index) => Err(ControlError::NonFiniteInput { name, index }),
+    }
+}
+
+impl Controller {
+    /// Validates the configuration and precomputes the nominal model (M, M⁻¹, B⁺).
+    pub fn new(config: ControllerConfig) -> Result<Self, ControlError> {
+        config.gains.validate()?;
+        check_vector("alpha0", &config.alpha0, true)?;
+        check_vector("beta0", &config.beta0, true)?;
+        config.adaptation.validate()?;
+        if config.kind == ControllerKind::Abstsmc {
+            if let Some(index) = (0..6).find(|&i| config.alpha0[i] < config.adaptation.alpha_min[i]) {
+                return Err(ControlError::InvalidParameter {
+                    name: "alpha0",
+                    index,
+                    reason: "must be ≥ alpha_min for the ABSTSMC",
+                });
+            }
+        }
+        for (name, x) in [("current_speed", config.current_speed), ("current_direction", config.current_direction)] {
+            if !x.is_finite() || (name == "current_speed" && x < 0.0) {
+                return Err(ControlError::InvalidParameter { name, index: 0, reason: "must be finite (speed ≥ 0)" });
+            }
+        }
+        config.trajectory.validate()?;
+        let vehicle = Vehicle::new(config.nominal.clone())?;
+        let allocation = ThrustAllocation::new(&vehicle)?;
+        let (s, c) = config.current_direction.sin_cos();
+        let current_ned = Vector3::new(c, s, 0.0) * config.current_speed;
+        let state = ControllerState { v: Vector6::zeros(), alpha: config.alpha0 };
+        Ok(Self { model: NominalModel::new(vehicle, current_ned), allocation, state, config })
+    }
+
+    pub fn config(&self) -> &ControllerConfig {
+        &self.config
+    }
+
+    pub fn nominal_model(&self) -> &NominalModel {
+        &self.model
+    }
+
+    pub fn allocation(&self) -> &ThrustAllocation {
+        &self.allocation
+    }
+
+    /// The internal state (for FMU get/set-state and tests).
+    pub fn state(&self) -> ControllerState {
+        self.state
+    }
+
+    /// Restores a state saved with [`Controller::state`]; rejects non-finite values and, for the ABSTSMC,
+    /// an alpha below alpha_min, leaving the current state as it was.
+    pub fn set_state(&mut self, state: ControllerState) -> Result<(), ControlError> {
+        check_vector("v", &state.v, false)?;
+        check_vector("alpha", &state.alpha, true)?;
+        if self.config.kind == ControllerKind::Abstsmc {
+            if let Some(index) = (0..6).find(|&i| state.alpha[i] < self.config.adaptation.alpha_min[i]) {
+                return Err(ControlError::InvalidParameter { name: "alpha", index, reason: "is below alpha_min" });
+            }
+        }
+        self.state = state;
+        Ok(())
+    }
+
+    /// Back to the initial state: v = 0, alpha = alpha0.
+    pub fn reset(&mut self) {
+        self.state = ControllerState { v: Vector6::zeros(), alpha: self.config.alpha0 };
+    }
+
+    /// alpha and beta in force now.
+    pub fn gains(&self) -> (Vector6, Vector6) {
+        match self.config.kind {
+            ControllerKind::Bstsmc => (self.config.alpha0, self.config.beta0),
+            ControllerKind::Abstsmc => (self.state.alpha, self.config.adaptation.beta(&self.state.alpha)),
+        }
+    }
+
+    /// The command for the sample at time t with measured eta and nu (eqs. 4–16); the state is not changed.
+    pub fn command(&self, t: f64, eta: &Vector6, nu: &Vector6) -> Result<Command, ControlError> {
+        if !t.is_finite() {
+            return Err(ControlError::NonFiniteInput { name: "time", index: 0 });
+        }
+        check_input("eta", eta)?;
+        check_input("nu", nu)?;
+        let reference = self.config.trajectory.at(t);
+        let k = self.model.kinematics(eta, nu);
+        let gains = &self.config.gains;
+        let errors = bstsmc::tracking_errors(eta, &k.eta_dot, &reference, gains);
+        let (alpha, beta) = self.gains();
+        // u_nc + u_sc = b⁻¹ [bracket of (15) + bracket of (16) − a(x)].
+        let w = bstsmc::nominal_acceleration(&errors, gains)
+            + super_twisting::switching_term(&alpha, &errors.sigma, &self.state.v);
+        let tau_cmd = self.model.force_for(eta, nu, &k, &w);
+        if tau_cmd.iter().any(|x| !x.is_finite()) {
+            return Err(ControlError::NonFiniteCommand);
+        }
+        let allocated = self.allocation.allocate(&tau_cmd);
+        Ok(Command {
+            thruster_cmd: allocated.thrust,
+            saturated: allocated.saturated,
+            tau_cmd,
+            eta_d: reference.eta,
+            lyapunov: bstsmc::lyapunov(&errors),
+            errors,
+            alpha,
+            beta,
+        })
+    }
+
+    /// Advances v and (ABSTSMC) alpha over a step h with the sampled sigma of `command` held (explicit Euler).
+    pub fn advance(&mut self, command: &Command, h: f64) -> Result<(), ControlError> {
+        if !(h.is_finite() && h > 0.0) {
+            return Err(ControlError::InvalidStep(h));
+        }
+        let sigma = &command.errors.sigma;
+        check_input("sigma", sigma)?;
+        let (_, beta) = self.gains();
+        let v = self.state.v + super_twisting::integrator_rate(&beta, sigma) * h;
+        let alpha = match self.config.kind {
+            ControllerKind::Bstsmc => self.state.alpha,
+            ControllerKind::Abstsmc => self.config.adaptation.advance(&self.state.alpha, sigma, h),
+        };
+        self.state = ControllerState { v, alpha };
+        Ok(())
+    }
+}
