@@ -7,6 +7,7 @@
 
 use nalgebra::{Cholesky, Matrix3, SMatrix, Vector3};
 
+use crate::environment::{current_in_body, current_rate_in_body};
 use crate::params::{ParameterError, VehicleParams};
 use crate::thrusters::configuration_matrix;
 use crate::{Matrix6, Vector6, THRUSTERS};
@@ -54,9 +55,16 @@ pub fn coriolis_from_mass(m: &Matrix6, nu: &Vector6) -> Matrix6 {
 /// C(nu) nu of [`coriolis_from_mass`] without forming C: [nu2 × a; nu1 × a + nu2 × b] with
 /// a = M11 nu1 + M12 nu2, b = M21 nu1 + M22 nu2 (M symmetrised). The plant's derivative uses this.
 pub fn coriolis_forces(m: &Matrix6, nu: &Vector6) -> Vector6 {
-    let (a, b) = coriolis_momenta(m, nu);
+    coriolis_from_momentum(nu, &(((m + m.transpose()) * 0.5) * nu))
+}
+
+/// C(nu) nu from the generalised momentum M nu of a symmetric M: [nu2 × a; nu1 × a + nu2 × b] with
+/// (a, b) = M nu split in halves. Lets the plant skip the symmetrisation and exploit a diagonal M_A.
+pub fn coriolis_from_momentum(nu: &Vector6, momentum: &Vector6) -> Vector6 {
     let nu1 = Vector3::new(nu[0], nu[1], nu[2]);
     let nu2 = Vector3::new(nu[3], nu[4], nu[5]);
+    let a = Vector3::new(momentum[0], momentum[1], momentum[2]);
+    let b = Vector3::new(momentum[3], momentum[4], momentum[5]);
     let top = nu2.cross(&a);
     let bottom = nu1.cross(&a) + nu2.cross(&b);
     Vector6::new(top[0], top[1], top[2], bottom[0], bottom[1], bottom[2])
@@ -165,15 +173,14 @@ impl Vehicle {
         tau: &Vector6,
         current_ned: &Vector3<f64>,
     ) -> Vector6 {
-        let v_c = rotation.tr_mul(current_ned);
-        let omega = Vector3::new(nu[3], nu[4], nu[5]);
-        let v_c_dot = -omega.cross(&v_c);
-        let nu_c = Vector6::new(v_c[0], v_c[1], v_c[2], 0.0, 0.0, 0.0);
-        let nu_c_dot = Vector6::new(v_c_dot[0], v_c_dot[1], v_c_dot[2], 0.0, 0.0, 0.0);
+        let nu_c = current_in_body(rotation, current_ned);
+        let nu_c_dot = current_rate_in_body(nu, &nu_c);
         let nu_r = nu - nu_c;
-        let rhs = tau + self.m_a * nu_c_dot
-            - coriolis_forces(&self.m_rb, nu)
-            - coriolis_forces(&self.m_a, &nu_r)
+        // M_RB is symmetric by construction and M_A diagonal: C(nu) nu straight from the momenta.
+        let added = &self.params.added_mass;
+        let rhs = tau + added.component_mul(&nu_c_dot)
+            - coriolis_from_momentum(nu, &(self.m_rb * nu))
+            - coriolis_from_momentum(&nu_r, &added.component_mul(&nu_r))
             - damping_coefficients(&self.params, &nu_r).component_mul(&nu_r)
             - restoring_from_rotation(&self.params, rotation);
         self.mass_matrix_inverse * rhs

@@ -2,13 +2,63 @@
 //!
 //! One set of types serves both directions: the FMU crates build a [`ModelDescription`] from their
 //! variable table and the packager writes it ([`ModelDescription::to_xml`]); the master reads any FMU's
-//! file back ([`ModelDescription::from_xml`]). Field names follow the XML attribute names of the standard
-//! in snake case; optional attributes are `Option`s so a round trip keeps "absent" distinct from "default".
+//! file back ([`ModelDescription::from_xml`], [`ModelDescription::from_xml_bytes`]). Field names follow
+//! the XML attribute names of the standard in snake case; optional attributes are `Option`s so a round
+//! trip keeps "absent" distinct from "default".
+//!
+//! - Writing: [`ModelDescription::to_xml`] — XSD element and attribute order, reals in shortest
+//!   round-trip form ([`format_real`]), escaping that survives a read back.
+//! - Reading: [`ModelDescription::from_xml`] — any well-formed FMI 2.0 file; errors are
+//!   [`ParseError`]s with line and column.
+//! - Checking: [`ModelDescription::validate`] — the standard's rules beyond the XSD, as a list of
+//!   [`Violation`]s tagged with a [`Rule`]; the tables behind it are [`initial_rule`] and
+//!   [`combination_allowed`] (FMI 2.0 §2.2.7).
+//! - Queries: [`ModelDescription::variable_by_name`], [`ModelDescription::variable_by_index`],
+//!   [`ModelDescription::variables_with_causality`], [`ModelDescription::variables_with_value_reference`],
+//!   [`ModelDescription::output_unknown`], [`ModelDescription::direct_feedthrough_inputs`],
+//!   [`ModelDescription::unit_of`], [`ScalarVariable::base_type`], [`ScalarVariable::effective_initial`].
+//! - Identity: [`interface_guid`] — a GUID that is a hash of the interface, stable across builds.
+//!
+//! ```
+//! use model_description::*;
+//!
+//! let xml = r#"<?xml version="1.0" encoding="UTF-8"?>
+//! <fmiModelDescription fmiVersion="2.0" modelName="Gain" guid="{0}">
+//!   <CoSimulation modelIdentifier="Gain"/>
+//!   <ModelVariables>
+//!     <ScalarVariable name="u" valueReference="0" causality="input"><Real start="0"/></ScalarVariable>
+//!     <ScalarVariable name="y" valueReference="1" causality="output"><Real/></ScalarVariable>
+//!   </ModelVariables>
+//!   <ModelStructure>
+//!     <Outputs><Unknown index="2" dependencies="1"/></Outputs>
+//!     <InitialUnknowns><Unknown index="2" dependencies="1"/></InitialUnknowns>
+//!   </ModelStructure>
+//! </fmiModelDescription>"#;
+//! let mut md = ModelDescription::from_xml(xml)?;
+//! md.validate().expect("valid FMI 2.0");
+//! let (index, y) = md.variable_by_name("y").unwrap();
+//! assert_eq!((index, y.effective_initial()), (2, Some(Initial::Calculated)));
+//! assert_eq!(md.direct_feedthrough_inputs("y"), Some(vec![1])); // y depends on u directly
+//! md.guid = interface_guid(&md);
+//! assert_eq!(ModelDescription::from_xml(&md.to_xml())?, md);
+//! # Ok::<(), ParseError>(())
+//! ```
 
+mod guid;
+mod lookup;
+mod naming;
 mod reader;
+mod rules;
+mod validate;
 mod writer;
 
+pub use guid::interface_guid;
+pub use lookup::BaseType;
+pub use naming::is_structured_name;
 pub use reader::ParseError;
+pub use rules::{combination_allowed, initial_rule, InitialRule};
+pub use validate::{Rule, Violation};
+pub use writer::format_real;
 
 /// `<fmiModelDescription>`: the root element.
 #[derive(Debug, Clone, PartialEq)]
@@ -16,6 +66,7 @@ pub struct ModelDescription {
     /// Always "2.0" for this crate's writer; the reader rejects anything else.
     pub fmi_version: String,
     pub model_name: String,
+    /// Checked by `fmi2Instantiate` against the binary; see [`interface_guid`].
     pub guid: String,
     pub description: Option<String>,
     pub author: Option<String>,
@@ -23,11 +74,13 @@ pub struct ModelDescription {
     pub copyright: Option<String>,
     pub license: Option<String>,
     pub generation_tool: Option<String>,
+    /// An `xs:dateTime`, e.g. `2026-12-13T12:00:00Z` (checked by [`ModelDescription::validate`]).
     pub generation_date_and_time: Option<String>,
     pub variable_naming_convention: VariableNamingConvention,
     pub number_of_event_indicators: Option<u32>,
     pub model_exchange: Option<ModelExchange>,
     pub co_simulation: Option<CoSimulation>,
+    /// Empty lists are not written (the XSD wants at least one child when the element is present).
     pub unit_definitions: Vec<Unit>,
     pub type_definitions: Vec<SimpleType>,
     pub log_categories: Vec<LogCategory>,
@@ -36,6 +89,7 @@ pub struct ModelDescription {
     pub model_structure: ModelStructure,
 }
 
+/// `variableNamingConvention` (FMI 2.0 §2.2.9): `structured` names look like `eta[1]`, `a.b`, `der(x)`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum VariableNamingConvention {
     #[default]
@@ -43,10 +97,19 @@ pub enum VariableNamingConvention {
     Structured,
 }
 
-/// `<ModelExchange>`: only its identifier matters to a co-simulation master (to say "not CS").
+/// `<ModelExchange>`: a co-simulation master only needs to know it is there (to say "not CS"), but the
+/// capability flags are kept so that a third-party file survives a read/write round trip.
+/// (`<SourceFiles>` of either interface type is skipped by the reader: we only ship binaries.)
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct ModelExchange {
     pub model_identifier: String,
+    pub needs_execution_tool: bool,
+    pub completed_integrator_step_not_needed: bool,
+    pub can_be_instantiated_only_once_per_process: bool,
+    pub can_not_use_memory_management_functions: bool,
+    pub can_get_and_set_fmu_state: bool,
+    pub can_serialize_fmu_state: bool,
+    pub provides_directional_derivative: bool,
 }
 
 /// `<CoSimulation>` and its capability flags (all default to false / 0 in the standard).
@@ -90,7 +153,18 @@ pub struct BaseUnit {
 
 impl Default for BaseUnit {
     fn default() -> Self {
-        Self { kg: 0, m: 0, s: 0, a: 0, k: 0, mol: 0, cd: 0, rad: 0, factor: 1.0, offset: 0.0 }
+        Self {
+            kg: 0,
+            m: 0,
+            s: 0,
+            a: 0,
+            k: 0,
+            mol: 0,
+            cd: 0,
+            rad: 0,
+            factor: 1.0,
+            offset: 0.0,
+        }
     }
 }
 
@@ -116,8 +190,11 @@ pub enum SimpleTypeKind {
         quantity: Option<String>,
         unit: Option<String>,
         display_unit: Option<String>,
+        relative_quantity: Option<bool>,
         min: Option<f64>,
         max: Option<f64>,
+        nominal: Option<f64>,
+        unbounded: Option<bool>,
     },
     Integer {
         quantity: Option<String>,
@@ -160,11 +237,13 @@ pub struct DefaultExperiment {
 #[derive(Debug, Clone, PartialEq)]
 pub struct ScalarVariable {
     pub name: String,
+    /// Unique per C API type (Real, Integer/Enumeration, Boolean, String) except for aliases.
     pub value_reference: u32,
     pub description: Option<String>,
     pub causality: Causality,
     pub variability: Variability,
-    /// `None` = attribute absent (the standard then implies a default from causality/variability).
+    /// `None` = attribute absent (the standard then implies a default from causality/variability:
+    /// see [`ScalarVariable::effective_initial`]).
     pub initial: Option<Initial>,
     pub can_handle_multiple_set_per_time_instant: Option<bool>,
     pub kind: VariableKind,
@@ -175,8 +254,14 @@ pub struct ScalarVariable {
 pub enum VariableKind {
     Real(RealAttributes),
     Integer(IntegerAttributes),
-    Boolean { declared_type: Option<String>, start: Option<bool> },
-    String { declared_type: Option<String>, start: Option<String> },
+    Boolean {
+        declared_type: Option<String>,
+        start: Option<bool>,
+    },
+    String {
+        declared_type: Option<String>,
+        start: Option<String>,
+    },
     Enumeration(EnumerationAttributes),
 }
 
@@ -270,3 +355,70 @@ pub enum DependencyKind {
     Tunable,
     Discrete,
 }
+
+/// The spelling of the enumeration attributes in modelDescription.xml, both ways.
+macro_rules! xml_enum {
+    ($ty:ident { $($variant:ident => $text:literal),+ $(,)? }) => {
+        impl $ty {
+            /// Every value, in the order the XSD lists them.
+            pub const ALL: &'static [$ty] = &[$($ty::$variant),+];
+
+            /// The attribute value as written in modelDescription.xml.
+            pub fn as_str(self) -> &'static str {
+                match self {
+                    $($ty::$variant => $text),+
+                }
+            }
+
+            /// Parses the attribute value (exact, case-sensitive spelling of the XSD).
+            pub fn from_xml_str(s: &str) -> Option<Self> {
+                match s {
+                    $($text => Some($ty::$variant),)+
+                    _ => None,
+                }
+            }
+
+            /// "a, b, c": the accepted spellings, for error messages.
+            pub(crate) fn expected() -> String {
+                [$($text),+].join(", ")
+            }
+        }
+
+        impl std::fmt::Display for $ty {
+            fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.write_str(self.as_str())
+            }
+        }
+    };
+}
+
+xml_enum!(Causality {
+    Parameter => "parameter",
+    CalculatedParameter => "calculatedParameter",
+    Input => "input",
+    Output => "output",
+    Local => "local",
+    Independent => "independent",
+});
+
+xml_enum!(Variability {
+    Constant => "constant",
+    Fixed => "fixed",
+    Tunable => "tunable",
+    Discrete => "discrete",
+    Continuous => "continuous",
+});
+
+xml_enum!(Initial {
+    Exact => "exact",
+    Approx => "approx",
+    Calculated => "calculated",
+});
+
+xml_enum!(DependencyKind {
+    Dependent => "dependent",
+    Constant => "constant",
+    Fixed => "fixed",
+    Tunable => "tunable",
+    Discrete => "discrete",
+});
