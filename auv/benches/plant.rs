@@ -42,6 +42,28 @@ fn benches(c: &mut Criterion) {
     c.bench_function("derivative (eq. 1-2, one evaluation)", |b| {
         b.iter(|| plant.derivative(black_box(0.3), black_box(&x), black_box(&tau)))
     });
+    let nominal = Plant::new(
+        &PlantConfig {
+            eta0: busy_config().eta0,
+            nu0: busy_config().nu0,
+            ..Default::default()
+        },
+        0.0,
+    )
+    .unwrap();
+    c.bench_function("derivative, nominal (no current, no disturbance)", |b| {
+        b.iter(|| nominal.derivative(black_box(0.3), black_box(&x), black_box(&tau)))
+    });
+    c.bench_function(
+        "trigonometry alone (3 sin_cos, the floor of one derivative)",
+        |b| {
+            b.iter(|| {
+                let e = black_box(&x);
+                let (a, b2, c2) = (e[3].sin_cos(), e[4].sin_cos(), e[5].sin_cos());
+                a.0 + a.1 + b2.0 + b2.1 + c2.0 + c2.1
+            })
+        },
+    );
     c.bench_function("rk4 substep", |b| {
         b.iter(|| {
             rk4_step(

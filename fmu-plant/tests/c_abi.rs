@@ -476,3 +476,41 @@ fn fmu_state_round_trips_bit_for_bit() {
     );
     assert_eq!(continue_run(&g, t), first);
 }
+
+/// No global mutable state: instances with different parameters run side by side on several threads and
+/// each equals its own direct plant bit for bit.
+#[test]
+fn instances_run_independently_on_threads() {
+    let handles: Vec<_> = (0..4)
+        .map(|n| {
+            std::thread::spawn(move || {
+                let config = PlantConfig {
+                    current: Current {
+                        speed: 0.1 * n as f64,
+                        direction: 0.5 * n as f64,
+                    },
+                    ..scenario()
+                };
+                let f = Fmu::new();
+                configure(&f, &config);
+                f.initialize();
+                let mut plant = Plant::new(&config, 0.0).unwrap();
+                let mut t = 0.0;
+                for k in 0..100 {
+                    let cmd = command(k + n);
+                    f.set_all(THRUSTER_CMD, &cmd);
+                    assert_eq!(f.step(t, 0.01), fmi2OK);
+                    plant.step(&cmd, 0.01).unwrap();
+                    t += 0.01;
+                }
+                assert_eq!(outputs(&f), direct_outputs(&plant), "instance {n}");
+                f.get(ETA, 1)[0]
+            })
+        })
+        .collect();
+    let x: Vec<f64> = handles.into_iter().map(|h| h.join().unwrap()).collect();
+    assert!(
+        x.windows(2).all(|w| w[0] != w[1]),
+        "different currents give different runs: {x:?}"
+    );
+}
