@@ -1,14 +1,18 @@
 //! Convergence study for the default RK4 substep bound `auv::plant::DEFAULT_MAX_STEP`: the paper's 180 s
-//! spiral in closed loop at communication step 0.01 s, each candidate `max_step` against a 10× finer one.
+//! spiral in closed loop at communication step 0.01 s, each candidate `max_step` against a 10× finer one,
+//! with the PD stand-in of `tests/common/closed_loop.rs` and with the paper's BSTSMC and ABSTSMC.
 //! `cargo run --release -p auv --example max_step_study`
 
 #[path = "../tests/common/closed_loop.rs"]
 mod closed_loop;
 
+use auv::control::ControllerKind;
 use auv::environment::{Current, Disturbance};
-use auv::plant::PlantConfig;
+use auv::plant::{PlantConfig, PlantState};
 use auv::thrusters::ThrusterFault;
 use auv::Vector6;
+
+type Loop = fn(&PlantConfig) -> Vec<PlantState>;
 
 fn main() {
     let nominal = PlantConfig::default();
@@ -29,32 +33,68 @@ fn main() {
         },
         ..Default::default()
     };
-    for (name, base) in [("nominal", nominal), ("fault+current+disturbance", faulty)] {
-        let reference = closed_loop::run(&base, 180.0, 0.01);
-        let (tp, ta) = closed_loop::max_tracking_error(&reference);
-        println!("{name}: tracking error of the PD loop max {tp:.3} m, {ta:.3} rad");
-        println!(
-            "  max_step [s]   max |d pos| [m]   max |d att| [rad]   (vs max_step / 10, over 180 s)"
-        );
-        for max_step in [0.01, 0.005, 0.0025, 0.001] {
-            let coarse = closed_loop::run(
-                &PlantConfig {
+    // The plant settings of scenarios/paper-{bstsmc,abstsmc}.toml (thruster 3 dead from t = 0, current
+    // 0.1 m/s towards north-east, disturbance at 0.05 Hz).
+    let scenario_file = PlantConfig {
+        fault: ThrusterFault {
+            thruster: 3,
+            time: 0.0,
+            effectiveness: 0.0,
+        },
+        current: Current {
+            speed: 0.1,
+            direction: 45f64.to_radians(),
+        },
+        disturbance: Disturbance {
+            bias: Vector6::new(1.0, 1.0, 1.0, 0.0, 0.0, 0.0),
+            amplitude: Vector6::new(2.0, 2.0, 2.0, 0.2, 0.2, 0.2),
+            frequency: Vector6::repeat(0.05),
+        },
+        ..Default::default()
+    };
+    let loops: [(&str, Loop); 3] = [
+        ("PD stand-in", |c| closed_loop::run(c, 180.0, 0.01)),
+        ("BSTSMC", |c| {
+            closed_loop::run_paper_controller(c, ControllerKind::Bstsmc, 180.0, 0.01)
+        }),
+        ("ABSTSMC", |c| {
+            closed_loop::run_paper_controller(c, ControllerKind::Abstsmc, 180.0, 0.01)
+        }),
+    ];
+    for (controller, run) in loops {
+        let cases = [
+            ("nominal", &nominal),
+            ("thruster 3 dead from 60 s, current, disturbance", &faulty),
+            ("scenarios/paper-*.toml plant settings", &scenario_file),
+        ];
+        for (name, base) in cases {
+            let reference = run(base);
+            let (tp, ta) = closed_loop::max_tracking_error(&reference);
+            println!("{controller}, {name}: max tracking error {tp:.3} m, {ta:.3} rad");
+            println!("  max_step [s]   max |d pos| [m]   max |d att| [rad]   (vs max_step / 10, over 180 s)");
+            for max_step in [0.01, 0.005, 0.0025] {
+                let coarse = run(&PlantConfig {
                     max_step,
                     ..base.clone()
-                },
-                180.0,
-                0.01,
-            );
-            let fine = closed_loop::run(
-                &PlantConfig {
+                });
+                let fine = run(&PlantConfig {
                     max_step: max_step / 10.0,
                     ..base.clone()
-                },
-                180.0,
-                0.01,
-            );
-            let (dp, da) = closed_loop::max_deviation(&coarse, &fine);
-            println!("  {max_step:<13} {dp:<17.3e} {da:.3e}");
+                });
+                let (dp, da) = closed_loop::max_deviation(&coarse, &fine);
+                println!("  {max_step:<13} {dp:<17.3e} {da:.3e}");
+            }
+            // Resolution floor of the closed loop itself: the same max_step, eta0 moved by 1e-12 m. A
+            // discontinuous control law (sign functions sampled every step) amplifies any difference, so
+            // below this floor no integrator setting can make two runs agree.
+            let mut eta0 = base.eta0;
+            eta0[0] += 1e-12;
+            let perturbed = run(&PlantConfig {
+                eta0,
+                ..base.clone()
+            });
+            let (dp, da) = closed_loop::max_deviation(&reference, &perturbed);
+            println!("  floor: eta0 + 1e-12 m, same max_step: {dp:.3e} m, {da:.3e} rad");
         }
     }
 }

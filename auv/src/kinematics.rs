@@ -79,6 +79,35 @@ pub fn j_inverse(eta: &Vector6) -> Matrix6 {
     j
 }
 
+/// eta_dot = J(eta) nu from an already computed R_b^n, without forming the 6×6 J.
+pub fn eta_dot(rotation: &Matrix3<f64>, phi: f64, theta: f64, nu: &Vector6) -> Vector6 {
+    let (sphi, cphi) = phi.sin_cos();
+    let (sth, cth) = theta.sin_cos();
+    euler_rates(rotation, sphi, cphi, sth, cth, nu)
+}
+
+/// [R nu1; T nu2] from R and the sines and cosines of phi and theta.
+fn euler_rates(
+    r: &Matrix3<f64>,
+    sphi: f64,
+    cphi: f64,
+    sth: f64,
+    cth: f64,
+    nu: &Vector6,
+) -> Vector6 {
+    let v = r * nu.fixed_rows::<3>(0);
+    let (p, q, rr) = (nu[3], nu[4], nu[5]);
+    let a = q * sphi + rr * cphi;
+    Vector6::new(
+        v[0],
+        v[1],
+        v[2],
+        p + a * sth / cth,
+        q * cphi - rr * sphi,
+        a / cth,
+    )
+}
+
 /// R_b^n(eta) and eta_dot = J(eta) nu from one evaluation of the trigonometric functions, without forming
 /// the 6×6 J (the plant's derivative uses this).
 pub fn rotation_and_eta_dot(eta: &Vector6, nu: &Vector6) -> (Matrix3<f64>, Vector6) {
@@ -184,6 +213,7 @@ mod tests {
             let (r, eta_dot) = rotation_and_eta_dot(&eta, &nu);
             assert_eq!(r, rotation(eta[3], eta[4], eta[5]));
             assert!((eta_dot - j * nu).norm() < 1e-14);
+            assert_eq!(super::eta_dot(&r, eta[3], eta[4], &nu), eta_dot);
         }
     }
 

@@ -22,10 +22,16 @@ use crate::{Vector6, THRUSTERS};
 /// Default RK4 substep bound (s): 0.01 s, i.e. one substep per communication step of the paper scenario.
 ///
 /// Chosen by the convergence study `cargo run --release -p auv --example max_step_study` (180 s spiral in
-/// closed loop with the PD stand-in of `tests/common/closed_loop.rs`, communication step 0.01 s, state error against a run with a 10× finer substep; criterion
-/// 1e-6 m and 1e-6 rad). Measured max error over 180 s, nominal / thruster 3 dead from 60 s with current
-/// 0.2 m/s and disturbance: 0.01 s → 1.5e-9 m, 6.3e-9 rad / 9.4e-9 m, 3.3e-8 rad; 0.005 s → 1.3e-10 m,
-/// 4.4e-10 rad / 6.4e-10 m, 2.1e-9 rad. So 0.01 s meets the criterion 30× over; a finer bound only costs time.
+/// closed loop, communication step 0.01 s, max state error against a run with a 10× finer substep;
+/// criterion 1e-6 m and 1e-6 rad). With a continuous control law (the PD stand-in of
+/// `tests/common/closed_loop.rs`) at 0.01 s: 1.5e-9 m / 6.3e-9 rad nominal, 9.4e-9 m / 3.3e-8 rad with
+/// thruster 3 dead, current and disturbance (16× less per halving); with the paper's BSTSMC, nominal:
+/// 8.4e-10 m / 4.9e-9 rad. So 0.01 s meets the criterion 30× over.
+///
+/// With the sliding-mode controllers in the fault scenarios no substep meets it, and none can: their sampled
+/// sign functions make the closed loop itself amplify any difference — moving eta0 by 1e-12 m changes the
+/// 180 s run by up to 8e-3 m and 1.1 rad (BSTSMC, scenarios/paper-*.toml plant settings; ABSTSMC nominal
+/// 7e-6 m). That floor is the control law's, not the integrator's; a finer substep only costs time.
 pub const DEFAULT_MAX_STEP: f64 = 0.01;
 
 /// The integrated state: (eta, nu) stacked, 12 numbers.

@@ -106,3 +106,28 @@ pub fn max_tracking_error(states: &[PlantState]) -> (f64, f64) {
         (pos.max(e.fixed_rows::<3>(0).amax()), ang.max(a))
     })
 }
+
+/// Runs the closed loop with the paper's controller (`auv::control`, default gains) instead of the PD law.
+pub fn run_paper_controller(
+    config: &PlantConfig,
+    kind: auv::control::ControllerKind,
+    duration: f64,
+    h: f64,
+) -> Vec<PlantState> {
+    let mut controller = auv::control::Controller::new(auv::control::ControllerConfig {
+        kind,
+        ..Default::default()
+    })
+    .unwrap();
+    let mut plant = Plant::new(config, 0.0).unwrap();
+    let steps = (duration / h).round() as usize;
+    let mut states = Vec::with_capacity(steps);
+    for k in 0..steps {
+        let t = k as f64 * h;
+        let command = controller.command(t, plant.eta(), plant.nu()).unwrap();
+        plant.step(&command.thruster_cmd, h).unwrap();
+        controller.advance(&command, h).unwrap();
+        states.push(*plant.state());
+    }
+    states
+}
