@@ -47,12 +47,16 @@ pub struct Loaded {
 
 /// Reads `path`, loads every unit's FMU and validates the scenario against them.
 pub fn load(path: &Path, overrides: Overrides) -> Result<Loaded, SimulationError> {
-    let scenario = Scenario::load(path)?;
+    load_scenario(Scenario::load(path)?, overrides)
+}
+
+/// Loads every unit's FMU of a parsed scenario and validates the scenario against them.
+pub fn load_scenario(scenario: Scenario, overrides: Overrides) -> Result<Loaded, SimulationError> {
     let mut fmus = Vec::with_capacity(scenario.file.units.len());
     for (name, unit) in &scenario.file.units {
         let fmu_path = scenario.fmu_path(unit);
         let fmu = Fmu::load(&fmu_path).map_err(|source| SimulationError::Fmu {
-            scenario: path.to_owned(),
+            scenario: scenario.path.clone(),
             unit: name.clone(),
             source: Box::new(source),
         })?;
@@ -60,11 +64,7 @@ pub fn load(path: &Path, overrides: Overrides) -> Result<Loaded, SimulationError
     }
     let models: Vec<_> = fmus.iter().map(Fmu::model_description).collect();
     let resolved = crate::scenario::resolve(&scenario, &models, overrides)?;
-    Ok(Loaded {
-        scenario,
-        fmus,
-        resolved,
-    })
+    Ok(Loaded { scenario, fmus, resolved })
 }
 
 /// Where a Set takes its values from.
