@@ -1,9 +1,11 @@
 //! Cost of the plant: one RK4 substep (four evaluations of eq. 1–2), one 0.01 s communication step at the
-//! default `max_step`, and the 180 s paper run of the plant alone (18 000 steps, held commands).
+//! default `max_step`, the 180 s paper run of the plant alone (18 000 steps, held commands) and with the
+//! BSTSMC in the loop.
 //! `cargo bench -p auv --bench plant`
 
 use std::hint::black_box;
 
+use auv::control::{Controller, ControllerConfig};
 use auv::environment::{Current, Disturbance};
 use auv::plant::{rk4_step, Plant, PlantConfig, State};
 use auv::thrusters::ThrusterFault;
@@ -90,6 +92,41 @@ fn benches(c: &mut Criterion) {
                 p.step(black_box(&cmd), 0.01).unwrap();
             }
             black_box(p.state().eta)
+        })
+    });
+    // The paper's closed loop (plant settings of scenarios/paper-*.toml, BSTSMC with default gains): the
+    // budget for the whole 180 s run is 60 ms.
+    let scenario = PlantConfig {
+        fault: ThrusterFault {
+            thruster: 3,
+            time: 0.0,
+            effectiveness: 0.0,
+        },
+        current: Current {
+            speed: 0.1,
+            direction: std::f64::consts::FRAC_PI_4,
+        },
+        disturbance: Disturbance {
+            bias: Vector6::new(1.0, 1.0, 1.0, 0.0, 0.0, 0.0),
+            amplitude: Vector6::new(2.0, 2.0, 2.0, 0.2, 0.2, 0.2),
+            frequency: Vector6::repeat(0.05),
+        },
+        ..Default::default()
+    };
+    let controller = Controller::new(ControllerConfig::default()).unwrap();
+    let start = Plant::new(&scenario, 0.0).unwrap();
+    c.bench_function("closed loop 180 s (plant + BSTSMC, 18000 steps)", |b| {
+        b.iter(|| {
+            let mut plant = start.clone();
+            let mut controller = controller.clone();
+            for k in 0..18_000 {
+                let command = controller
+                    .command(k as f64 * 0.01, plant.eta(), plant.nu())
+                    .unwrap();
+                plant.step(&command.thruster_cmd, 0.01).unwrap();
+                controller.advance(&command, 0.01).unwrap();
+            }
+            black_box(plant.state().eta)
         })
     });
 }

@@ -7,6 +7,9 @@
 //! it the faulty thrust, and the fault is exact whatever `max_step` is (instead of an O(h) error from
 //! switching inside an RK4 stage). Within a substep the thrust is constant, the disturbance is evaluated at
 //! each RK4 stage time.
+//!
+//! Like eq. (1), the model has no free surface and no depth dependence: W and B act in full at any z,
+//! including z < 0 (above the surface), and Euler angles are used throughout (theta = ±90° is singular).
 
 use std::fmt;
 
