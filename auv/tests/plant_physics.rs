@@ -17,13 +17,18 @@ fn run(plant: &mut Plant, cmd: &[f64; 8], h: f64, steps: usize) {
     }
 }
 
+/// Step (communication and RK4) of the steady-state tests. An equilibrium x* (f(x*) = 0) is a fixed point
+/// of the RK4 map, so the step size changes only the transient, not the limit the tests check.
+const STEADY_STEP: f64 = 0.05;
+
 /// Positive root s of a s² + b s − c = 0 (a, b, c > 0), in the cancellation-free form 2c / (b + √(b² + 4ac)).
 fn damping_root(a: f64, b: f64, c: f64) -> f64 {
     2.0 * c / (b + (b * b + 4.0 * a * c).sqrt())
 }
 
 /// Without damping, restoring forces and thrust, d/dt ½ nuᵀ M nu = −nuᵀ (C_RB + C_A) nu = 0. Tumbling for
-/// 100 s (|omega| ≈ 1.4 rad/s, r_g off every axis) with the plant's RK4 at 1 ms: relative drift < 1e-9.
+/// 100 s (|omega| up to 2 rad/s, r_g off every axis) with the plant's RK4 at 4 ms: relative drift < 1e-9
+/// (RK4's energy error is O(h⁴): measured 1.2e-13 at 1 ms, 1.7e-10 at 5 ms).
 /// Only nu is integrated: with W = B = 0 and no current, nu_dot does not depend on eta, and the Euler angles
 /// of a tumbling body pass theta = ±90° where eta_dot is singular.
 #[test]
@@ -42,10 +47,10 @@ fn kinetic_energy_is_conserved_while_tumbling() {
     let f = |_t: f64, nu: &Vector6| vehicle.acceleration(&identity, nu, &zero, &no_current);
     let mut nu = Vector6::new(0.3, -0.2, 0.1, 0.8, -1.0, 0.6);
     let e0 = vehicle.kinetic_energy(&nu);
-    let h = 1e-3;
+    let h = 4e-3;
     let mut worst: f64 = 0.0;
     let mut max_rate: f64 = 0.0;
-    for k in 0..100_000 {
+    for k in 0..25_000 {
         nu = rk4_step(f, k as f64 * h, &nu, h);
         worst = worst.max((vehicle.kinetic_energy(&nu) - e0).abs() / e0);
         max_rate = max_rate.max(nu.fixed_rows::<3>(3).norm());
@@ -66,8 +71,17 @@ fn terminal_heave_velocity_is_the_damping_root() {
         p.linear_damping[2],
         p.buoyancy - p.weight,
     );
-    let mut plant = Plant::new(&PlantConfig::default(), 0.0).unwrap();
-    run(&mut plant, &[0.0; 8], 0.01, 6000);
+    let config = PlantConfig {
+        max_step: STEADY_STEP,
+        ..Default::default()
+    };
+    let mut plant = Plant::new(&config, 0.0).unwrap();
+    run(
+        &mut plant,
+        &[0.0; 8],
+        STEADY_STEP,
+        (60.0 / STEADY_STEP) as usize,
+    );
     let err = (plant.nu()[2] - expected).abs();
     println!(
         "terminal heave: w = {} m/s, root = {expected} m/s, error = {err:e} (tolerance 1e-6)",
@@ -136,10 +150,16 @@ fn drifts_with_the_current() {
     let config = PlantConfig {
         current,
         eta0: Vector6::new(0.0, 0.0, 5.0, 0.0, 0.0, 40f64.to_radians()),
+        max_step: STEADY_STEP,
         ..Default::default()
     };
     let mut plant = Plant::new(&config, 0.0).unwrap();
-    run(&mut plant, &[0.0; 8], 0.01, 15_000);
+    run(
+        &mut plant,
+        &[0.0; 8],
+        STEADY_STEP,
+        (150.0 / STEADY_STEP) as usize,
+    );
     let eta_dot = j_matrix(plant.eta()) * plant.nu();
     let v_c = current.velocity_ned();
     let err = ((eta_dot[0] - v_c[0]).powi(2) + (eta_dot[1] - v_c[1]).powi(2)).sqrt();
