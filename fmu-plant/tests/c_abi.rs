@@ -514,3 +514,151 @@ fn instances_run_independently_on_threads() {
         "different currents give different runs: {x:?}"
     );
 }
+
+/// Every vehicle parameter set by its modelDescription *name* reaches the plant: a run with all of them
+/// changed equals a direct plant with the same changed VehicleParams, bit for bit. This checks the
+/// name → value reference → VehicleParams field mapping of every parameter of design.md §4.
+#[test]
+fn every_vehicle_parameter_set_by_name_reaches_the_plant() {
+    use nalgebra::Vector3;
+    let md = fmu_plant::model_description();
+    let vr = |name: &str| {
+        md.model_variables
+            .iter()
+            .find(|v| v.name == name)
+            .unwrap_or_else(|| panic!("no variable {name}"))
+            .value_reference
+    };
+    let mut p = auv::params::VehicleParams {
+        mass: 12.0,
+        weight: 115.0,
+        buoyancy: 116.5,
+        r_g: Vector3::new(0.003, -0.002, 0.015),
+        r_b: Vector3::new(-0.001, 0.002, -0.004),
+        inertia: Vector3::new(0.2, 0.25, 0.3),
+        thrust_max: 45.0,
+        thrust_min: -35.0,
+        ..Default::default()
+    };
+    for i in 0..6 {
+        p.added_mass[i] *= 1.0 + 0.03 * i as f64;
+        p.linear_damping[i] *= 1.1 - 0.02 * i as f64;
+        p.quadratic_damping[i] *= 0.9 + 0.04 * i as f64;
+    }
+    for (k, t) in p.thrusters.iter_mut().enumerate() {
+        t.position *= 1.0 + 0.01 * k as f64;
+        let tilt = nalgebra::Rotation3::from_euler_angles(0.01 * k as f64, -0.02, 0.03);
+        t.direction = tilt * t.direction;
+    }
+    let f = Fmu::new();
+    let scalars: [(&str, f64); 5] = [
+        ("mass", p.mass),
+        ("weight", p.weight),
+        ("buoyancy", p.buoyancy),
+        ("thrust_max", p.thrust_max),
+        ("thrust_min", p.thrust_min),
+    ];
+    for (name, value) in scalars {
+        assert_eq!(f.set(vr(name), value), fmi2OK, "{name}");
+    }
+    for i in 0..3 {
+        for (name, v) in [
+            ("r_g", p.r_g[i]),
+            ("r_b", p.r_b[i]),
+            ("inertia", p.inertia[i]),
+        ] {
+            assert_eq!(f.set(vr(&format!("{name}[{}]", i + 1)), v), fmi2OK);
+        }
+    }
+    for i in 0..6 {
+        for (name, v) in [
+            ("added_mass", p.added_mass[i]),
+            ("linear_damping", p.linear_damping[i]),
+            ("quadratic_damping", p.quadratic_damping[i]),
+        ] {
+            assert_eq!(f.set(vr(&format!("{name}[{}]", i + 1)), v), fmi2OK);
+        }
+    }
+    for (k, t) in p.thrusters.iter().enumerate() {
+        for j in 0..3 {
+            assert_eq!(
+                f.set(
+                    vr(&format!("thruster_position[{},{}]", k + 1, j + 1)),
+                    t.position[j]
+                ),
+                fmi2OK
+            );
+            assert_eq!(
+                f.set(
+                    vr(&format!("thruster_direction[{},{}]", k + 1, j + 1)),
+                    t.direction[j]
+                ),
+                fmi2OK
+            );
+        }
+    }
+    f.initialize();
+    let config = PlantConfig {
+        vehicle: p,
+        ..Default::default()
+    };
+    let mut plant = Plant::new(&config, 0.0).unwrap();
+    let mut t = 0.0;
+    for k in 0..100 {
+        let cmd = command(k);
+        f.set_all(THRUSTER_CMD, &cmd);
+        assert_eq!(f.step(t, 0.01), fmi2OK);
+        plant.step(&cmd, 0.01).unwrap();
+        t += 0.01;
+    }
+    assert_eq!(outputs(&f), direct_outputs(&plant));
+    // And the run differs from the default vehicle's, so the parameters did change something.
+    let mut default_plant = Plant::new(&PlantConfig::default(), 0.0).unwrap();
+    for k in 0..100 {
+        default_plant.step(&command(k), 0.01).unwrap();
+    }
+    assert_ne!(direct_outputs(&default_plant), direct_outputs(&plant));
+}
+
+/// In initialization mode every Real parameter and input reads back its modelDescription start value, and
+/// the outputs read the initial state; the start values are the `auv` defaults (design.md §7).
+#[test]
+fn start_values_read_back_through_get_real() {
+    let md = fmu_plant::model_description();
+    let f = Fmu::new();
+    // SAFETY: live instance (fmi2GetReal is allowed from initialization mode on).
+    unsafe {
+        assert_eq!(
+            fmi2SetupExperiment(f.c, fmi2False, 0.0, 0.0, fmi2False, 0.0),
+            fmi2OK
+        );
+        assert_eq!(fmi2EnterInitializationMode(f.c), fmi2OK);
+    }
+    let mut checked = 0;
+    for v in &md.model_variables {
+        if let model_description::VariableKind::Real(a) = &v.kind {
+            if let Some(start) = a.start {
+                assert_eq!(
+                    f.get(v.value_reference, 1)[0].to_bits(),
+                    start.to_bits(),
+                    "{}",
+                    v.name
+                );
+                checked += 1;
+            }
+        }
+    }
+    // 8 inputs + 115 Real parameters (116 parameters of design.md §4 less the Integer fault_thruster).
+    assert_eq!(
+        checked,
+        8 + 115,
+        "every input and Real parameter has a start value"
+    );
+    let p = auv::params::VehicleParams::default();
+    assert_eq!(f.get(MASS, 1)[0], p.mass);
+    assert_eq!(
+        f.get(THRUSTER_POSITION + 3 * 4 + 1, 1)[0],
+        p.thrusters[4].position[1]
+    );
+    assert_eq!(f.get(ETA, 6), vec![0.0; 6]);
+}
