@@ -36,7 +36,8 @@ impl ThrustAllocation {
     /// rank (the thrusters cannot produce every generalised force) or the thrust range is empty.
     pub fn new(vehicle: &Vehicle) -> Result<Self, ControlError> {
         let params = &vehicle.params;
-        if !(params.thrust_min.is_finite() && params.thrust_max.is_finite()) || params.thrust_min >= params.thrust_max
+        if !(params.thrust_min.is_finite() && params.thrust_max.is_finite())
+            || params.thrust_min >= params.thrust_max
         {
             return Err(ControlError::InvalidParameter {
                 name: "thrust_min/thrust_max",
@@ -62,7 +63,11 @@ impl ThrustAllocation {
             index: 0,
             reason: "B Bᵀ is singular",
         })?;
-        Ok(Self { b_pinv: b.transpose() * bbt_inv, thrust_min: params.thrust_min, thrust_max: params.thrust_max })
+        Ok(Self {
+            b_pinv: b.transpose() * bbt_inv,
+            thrust_min: params.thrust_min,
+            thrust_max: params.thrust_max,
+        })
     }
 
     /// B⁺ (8×6).
@@ -117,7 +122,12 @@ mod tests {
         let a = alloc.allocate(&Vector6::new(0.0, 0.0, 40.0, 0.0, 0.0, 0.0));
         let expected = [0.0, 0.0, 0.0, 0.0, -10.0, 10.0, 10.0, -10.0];
         for i in 0..THRUSTERS {
-            assert!((a.thrust[i] - expected[i]).abs() < 1e-9, "thruster {}: {}", i + 1, a.thrust[i]);
+            assert!(
+                (a.thrust[i] - expected[i]).abs() < 1e-9,
+                "thruster {}: {}",
+                i + 1,
+                a.thrust[i]
+            );
         }
     }
 
@@ -129,7 +139,10 @@ mod tests {
         let a = alloc.allocate(&tau);
         assert_eq!(a.thrust[4], p.thrust_min);
         assert_eq!(a.thrust[5], p.thrust_max);
-        assert_eq!(a.saturated, [false, false, false, false, true, true, true, true]);
+        assert_eq!(
+            a.saturated,
+            [false, false, false, false, true, true, true, true]
+        );
     }
 
     #[test]
@@ -139,7 +152,11 @@ mod tests {
             t.direction = nalgebra::Vector3::new(0.0, 0.0, 1.0);
         }
         assert!(ThrustAllocation::new(&vehicle(p)).is_err());
-        let p = VehicleParams { thrust_min: 0.0, thrust_max: 0.0, ..Default::default() };
+        let p = VehicleParams {
+            thrust_min: 0.0,
+            thrust_max: 0.0,
+            ..Default::default()
+        };
         assert!(ThrustAllocation::new(&vehicle(p)).is_err());
     }
 }

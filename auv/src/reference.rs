@@ -44,7 +44,12 @@ impl Default for Spiral {
     /// The paper's spiral in NED (design.md §4): U_d = 4 m, w_d = 0.06 m/s, r_d = 0.2 rad/s,
     /// eta_d0 = (0, 0, 0.2, 0, 0, 0).
     fn default() -> Self {
-        Self { u_d: 4.0, w_d: 0.06, r_d: 0.2, eta0: Vector6::new(0.0, 0.0, 0.2, 0.0, 0.0, 0.0) }
+        Self {
+            u_d: 4.0,
+            w_d: 0.06,
+            r_d: 0.2,
+            eta0: Vector6::new(0.0, 0.0, 0.2, 0.0, 0.0, 0.0),
+        }
     }
 }
 
@@ -55,7 +60,14 @@ impl Reference for Spiral {
         let (s, c) = psi.sin_cos();
         let (u, r) = (self.u_d, self.r_d);
         ReferencePoint {
-            eta: Vector6::new(e0[0] + u * (1.0 - c), e0[1] + u * s, e0[2] + self.w_d * t, e0[3], e0[4], psi),
+            eta: Vector6::new(
+                e0[0] + u * (1.0 - c),
+                e0[1] + u * s,
+                e0[2] + self.w_d * t,
+                e0[3],
+                e0[4],
+                psi,
+            ),
             eta_dot: Vector6::new(u * r * s, u * r * c, self.w_d, 0.0, 0.0, r),
             eta_ddot: Vector6::new(u * r * r * c, -u * r * r * s, 0.0, 0.0, 0.0, 0.0),
         }
@@ -71,7 +83,11 @@ pub struct Hold {
 
 impl Reference for Hold {
     fn at(&self, _t: f64) -> ReferencePoint {
-        ReferencePoint { eta: self.eta0, eta_dot: Vector6::zeros(), eta_ddot: Vector6::zeros() }
+        ReferencePoint {
+            eta: self.eta0,
+            eta_dot: Vector6::zeros(),
+            eta_ddot: Vector6::zeros(),
+        }
     }
 }
 
@@ -99,11 +115,19 @@ impl Trajectory {
         };
         for &(name, x) in scalars {
             if !x.is_finite() {
-                return Err(ControlError::InvalidParameter { name, index: 0, reason: "must be finite" });
+                return Err(ControlError::InvalidParameter {
+                    name,
+                    index: 0,
+                    reason: "must be finite",
+                });
             }
         }
         match eta0.iter().position(|x| !x.is_finite()) {
-            Some(index) => Err(ControlError::InvalidParameter { name: "eta_d0", index, reason: "must be finite" }),
+            Some(index) => Err(ControlError::InvalidParameter {
+                name: "eta_d0",
+                index,
+                reason: "must be finite",
+            }),
             None => Ok(()),
         }
     }
@@ -141,8 +165,14 @@ mod tests {
             let d1 = central_difference(|s| spiral.at(s).eta, t, dt);
             let d2 = central_difference(|s| spiral.at(s).eta_dot, t, dt);
             // Truncation error ≈ |f'''| dt² / 6 ≤ U r³ dt²/6 ≈ 5e-11; rounding ≈ 1e-16·|f|/dt ≈ 1e-11.
-            assert!((p.eta_dot - d1).amax() < 1e-8, "t = {t}: eta_dot {p:?} vs fd {d1:?}");
-            assert!((p.eta_ddot - d2).amax() < 1e-8, "t = {t}: eta_ddot vs fd {d2:?}");
+            assert!(
+                (p.eta_dot - d1).amax() < 1e-8,
+                "t = {t}: eta_dot {p:?} vs fd {d1:?}"
+            );
+            assert!(
+                (p.eta_ddot - d2).amax() < 1e-8,
+                "t = {t}: eta_ddot vs fd {d2:?}"
+            );
         }
     }
 

@@ -60,7 +60,8 @@ impl Adaptation {
     /// decrease.
     pub fn alpha_rate(&self, alpha: &Vector6, sigma: &Vector6) -> Vector6 {
         Vector6::from_fn(|i, _| {
-            let rate = self.omega1[i] * (0.5 * self.gamma1[i]).sqrt() * sign(sigma[i].abs() - self.mu[i]);
+            let rate =
+                self.omega1[i] * (0.5 * self.gamma1[i]).sqrt() * sign(sigma[i].abs() - self.mu[i]);
             if alpha[i] <= self.alpha_min[i] && rate < 0.0 {
                 0.0
             } else {
@@ -87,11 +88,19 @@ impl Adaptation {
         ];
         for (name, v) in positive {
             if let Some(i) = v.iter().position(|x| !(x.is_finite() && *x > 0.0)) {
-                return Err(ControlError::InvalidParameter { name, index: i, reason: "must be finite and > 0" });
+                return Err(ControlError::InvalidParameter {
+                    name,
+                    index: i,
+                    reason: "must be finite and > 0",
+                });
             }
         }
         if let Some(i) = self.mu.iter().position(|x| !(x.is_finite() && *x >= 0.0)) {
-            return Err(ControlError::InvalidParameter { name: "mu", index: i, reason: "must be finite and ≥ 0" });
+            return Err(ControlError::InvalidParameter {
+                name: "mu",
+                index: i,
+                reason: "must be finite and ≥ 0",
+            });
         }
         Ok(())
     }
@@ -124,14 +133,21 @@ mod tests {
         let mut t: f64 = 0.0;
         let mut k = 0usize;
         while t < 450.0 - 1e-9 {
-            let s = if t < 50.0 { 0.2 * (1.0 + (0.3 * t).sin()) + 0.011 } else { 0.009 * (0.7 * t).cos() };
+            let s = if t < 50.0 {
+                0.2 * (1.0 + (0.3 * t).sin()) + 0.011
+            } else {
+                0.009 * (0.7 * t).cos()
+            };
             let sigma = Vector6::from_fn(|i, _| if i % 2 == 0 { s } else { -s });
             let next = a.advance(&alpha, &sigma, h);
             for i in 0..6 {
                 if t < 50.0 {
                     assert!(next[i] > alpha[i], "alpha must rise while |sigma| > mu");
                 } else {
-                    assert!(next[i] <= alpha[i], "alpha must not rise while |sigma| < mu");
+                    assert!(
+                        next[i] <= alpha[i],
+                        "alpha must not rise while |sigma| < mu"
+                    );
                 }
                 assert!(next[i] >= 0.3, "alpha below alpha_min");
             }
@@ -154,9 +170,23 @@ mod tests {
         let mut a = Adaptation::default();
         assert!(a.validate().is_ok());
         a.lambda[2] = 0.0;
-        assert!(matches!(a.validate(), Err(ControlError::InvalidParameter { name: "lambda", index: 2, .. })));
+        assert!(matches!(
+            a.validate(),
+            Err(ControlError::InvalidParameter {
+                name: "lambda",
+                index: 2,
+                ..
+            })
+        ));
         let mut a = Adaptation::default();
         a.mu[5] = f64::NAN;
-        assert!(matches!(a.validate(), Err(ControlError::InvalidParameter { name: "mu", index: 5, .. })));
+        assert!(matches!(
+            a.validate(),
+            Err(ControlError::InvalidParameter {
+                name: "mu",
+                index: 5,
+                ..
+            })
+        ));
     }
 }

@@ -39,7 +39,11 @@ impl BacksteppingGains {
     pub fn validate(&self) -> Result<(), ControlError> {
         for (name, v) in [("K1", &self.k1), ("K2", &self.k2), ("K3", &self.k3)] {
             if let Some(i) = v.iter().position(|x| !(x.is_finite() && *x > 0.0)) {
-                return Err(ControlError::InvalidParameter { name, index: i, reason: "must be finite and > 0" });
+                return Err(ControlError::InvalidParameter {
+                    name,
+                    index: i,
+                    reason: "must be finite and > 0",
+                });
             }
         }
         Ok(())
@@ -63,7 +67,13 @@ pub struct TrackingErrors {
 
 /// z1 of eq. (6): position errors as they are, orientation errors as smallest signed angles.
 pub fn pose_error(eta: &Vector6, eta_d: &Vector6) -> Vector6 {
-    Vector6::from_fn(|i, _| if i < 3 { eta[i] - eta_d[i] } else { wrap_to_pi(eta[i] - eta_d[i]) })
+    Vector6::from_fn(|i, _| {
+        if i < 3 {
+            eta[i] - eta_d[i]
+        } else {
+            wrap_to_pi(eta[i] - eta_d[i])
+        }
+    })
 }
 
 /// Eqs. (6)–(10) for measured eta, eta_dot = J(eta) nu and the reference at the same instant.
@@ -79,12 +89,20 @@ pub fn tracking_errors(
     let alpha_virtual_dot = -gains.k1.component_mul(&z1_dot) + reference.eta_ddot;
     let z2 = eta_dot - alpha_virtual;
     let sigma = gains.k2.component_mul(&z1) + z2;
-    TrackingErrors { z1, alpha_virtual, alpha_virtual_dot, z2, sigma }
+    TrackingErrors {
+        z1,
+        alpha_virtual,
+        alpha_virtual_dot,
+        z2,
+        sigma,
+    }
 }
 
 /// The bracket of (15) without −a(x): −K3 sigma − K2⁻¹ z2 − K2 z1 + alpha_virtual_dot (m/s², rad/s²).
 pub fn nominal_acceleration(e: &TrackingErrors, gains: &BacksteppingGains) -> Vector6 {
-    -gains.k3.component_mul(&e.sigma) - e.z2.component_div(&gains.k2) - gains.k2.component_mul(&e.z1)
+    -gains.k3.component_mul(&e.sigma)
+        - e.z2.component_div(&gains.k2)
+        - gains.k2.component_mul(&e.z1)
         + e.alpha_virtual_dot
 }
 
@@ -152,7 +170,12 @@ mod tests {
         let (eta, eta_dot) = state(t);
         let e = tracking_errors(&eta, &eta_dot, &spiral.at(t), &gains());
         let fd = (av(t + dt) - av(t - dt)) / (2.0 * dt);
-        assert!((e.alpha_virtual_dot - fd).amax() < 1e-8, "{} vs {}", e.alpha_virtual_dot, fd);
+        assert!(
+            (e.alpha_virtual_dot - fd).amax() < 1e-8,
+            "{} vs {}",
+            e.alpha_virtual_dot,
+            fd
+        );
     }
 
     /// The module docs' per-DOF error dynamics of the printed law, checked against the code: on a double
@@ -161,8 +184,17 @@ mod tests {
     /// −(k1 + k2) z1 + sigma; the closed-form polynomial has positive coefficients (Hurwitz).
     #[test]
     fn printed_law_error_dynamics_match_the_derivation() {
-        let reference = ReferencePoint { eta: Vector6::zeros(), eta_dot: Vector6::zeros(), eta_ddot: Vector6::zeros() };
-        for &(k1, k2, k3) in &[(0.5, 1.0, 3.0), (2.0, 0.3, 0.1), (0.1, 5.0, 0.2), (1.0, 1.0, 1.0)] {
+        let reference = ReferencePoint {
+            eta: Vector6::zeros(),
+            eta_dot: Vector6::zeros(),
+            eta_ddot: Vector6::zeros(),
+        };
+        for &(k1, k2, k3) in &[
+            (0.5, 1.0, 3.0),
+            (2.0, 0.3, 0.1),
+            (0.1, 5.0, 0.2),
+            (1.0, 1.0, 1.0),
+        ] {
             let g = BacksteppingGains {
                 k1: Vector6::from_element(k1),
                 k2: Vector6::from_element(k2),
@@ -174,14 +206,22 @@ mod tests {
             let w = nominal_acceleration(&e0, &g);
             let dt = 1e-6;
             let at = |s: f64| {
-                tracking_errors(&(eta + eta_dot * s + w * (0.5 * s * s)), &(eta_dot + w * s), &reference, &g)
+                tracking_errors(
+                    &(eta + eta_dot * s + w * (0.5 * s * s)),
+                    &(eta_dot + w * s),
+                    &reference,
+                    &g,
+                )
             };
             let sigma_dot = (at(dt).sigma - at(-dt).sigma) / (2.0 * dt);
             let z1_dot = (at(dt).z1 - at(-dt).z1) / (2.0 * dt);
             let c = 1.0 - k2 - k2 * (k1 + k2);
             let e = k2 - k3 - 1.0 / k2;
             let expected = e0.z1 * c + e0.sigma * e;
-            assert!((sigma_dot - expected).amax() < 1e-7, "{sigma_dot} vs {expected}");
+            assert!(
+                (sigma_dot - expected).amax() < 1e-7,
+                "{sigma_dot} vs {expected}"
+            );
             assert!((z1_dot - (e0.sigma - e0.z1 * (k1 + k2))).amax() < 1e-7);
             assert!(k1 + k3 + 1.0 / k2 > 0.0 && (k1 + k2) * k3 + k1 / k2 + k2 > 0.0);
             // Same polynomial from A = [[−(k1 + k2), 1], [c, e]]: −trace and det.

@@ -17,15 +17,15 @@
 
 pub mod adaptation;
 pub mod bstsmc;
+pub mod closed_loop;
 pub mod nominal;
 pub mod super_twisting;
 
 use std::fmt;
 
-use nalgebra::Vector3;
-
 use crate::allocation::ThrustAllocation;
 use crate::dynamics::Vehicle;
+use crate::environment::Current;
 use crate::params::{ParameterError, VehicleParams};
 use crate::reference::{Reference, Trajectory};
 use crate::{Vector6, THRUSTERS};
@@ -34,17 +34,18 @@ pub use adaptation::Adaptation;
 pub use bstsmc::{BacksteppingGains, TrackingErrors};
 pub use nominal::NominalModel;
 
-/// Default K1 (1/s), see [`ControllerConfig::default`] for the tuning.
-pub const DEFAULT_K1: Vector6 = Vector6::new(1.0, 1.0, 1.0, 1.0, 1.0, 1.0);
-/// Default K2 (1/s).
-pub const DEFAULT_K2: Vector6 = Vector6::new(1.0, 1.0, 1.0, 1.0, 1.0, 1.0);
-/// Default K3 (1/s).
-pub const DEFAULT_K3: Vector6 = Vector6::new(2.0, 2.0, 2.0, 2.0, 2.0, 2.0);
+// Default gains (tuned on the default vehicle in the paper scenario, see `ControllerConfig::default`).
+/// Default K1 (1/s): translation 2, rotation 5.
+pub const DEFAULT_K1: Vector6 = Vector6::new(2.0, 2.0, 2.0, 5.0, 5.0, 5.0);
+/// Default K2 (1/s): translation 2, rotation 5.
+pub const DEFAULT_K2: Vector6 = Vector6::new(2.0, 2.0, 2.0, 5.0, 5.0, 5.0);
+/// Default K3 (1/s): translation 4, rotation 30.
+pub const DEFAULT_K3: Vector6 = Vector6::new(4.0, 4.0, 4.0, 30.0, 30.0, 30.0);
 /// Default alpha0 (units of sigma^½ / s: m^½ s^-3/2, rad^½ s^-3/2).
 pub const DEFAULT_ALPHA0: Vector6 = Vector6::new(1.0, 1.0, 1.0, 1.0, 1.0, 1.0);
 /// Default boundary layer mu of the adaptation (m/s, rad/s).
 pub const DEFAULT_MU: Vector6 = Vector6::new(0.01, 0.01, 0.01, 0.01, 0.01, 0.01);
-/// Default floor alpha_min of the adaptation.
+/// Default floor alpha_min of the adaptation (a tenth of alpha0).
 pub const DEFAULT_ALPHA_MIN: Vector6 = Vector6::new(0.1, 0.1, 0.1, 0.1, 0.1, 0.1);
 
 /// Why a controller could not be built or could not compute a command.
@@ -53,7 +54,11 @@ pub enum ControlError {
     /// An input (`eta`, `nu`, `t`) holds NaN or ±inf; `index` is 0-based.
     NonFiniteInput { name: &'static str, index: usize },
     /// A controller parameter is out of range; `index` is 0-based.
-    InvalidParameter { name: &'static str, index: usize, reason: &'static str },
+    InvalidParameter {
+        name: &'static str,
+        index: usize,
+        reason: &'static str,
+    },
     /// The nominal vehicle model is not physical.
     Vehicle(ParameterError),
     /// The law produced a non-finite force: the attitude is at the Euler-angle singularity theta = ±pi/2,
@@ -114,29 +119,50 @@ pub struct ControllerConfig {
     pub adaptation: Adaptation,
     /// The controller's nominal vehicle model (defaults to the plant's default vehicle).
     pub nominal: VehicleParams,
-    /// Speed of the ocean current the controller is told (m/s); 0 = unknown current, as in the paper.
-    pub current_speed: f64,
-    /// Direction the told current flows towards, from north (rad).
-    pub current_direction: f64,
+    /// The ocean current the controller is told (enters a(x)); the default zero current means the current is
+    /// unknown, as in the paper.
+    pub current: Current,
     /// The desired trajectory.
     pub trajectory: Trajectory,
 }
 
 impl Default for ControllerConfig {
-    /// Default gains, tuned on the default vehicle in the paper scenario (see the crate README / issue note).
+    /// BSTSMC on the default vehicle and the paper's spiral, with gains tuned in the paper scenario
+    /// (`cargo run --release -p auv --example paper_loop`: thruster 3 dead, 0.15 m/s current, disturbance).
+    ///
+    /// Tuning by the linear part of the error dynamics (see [`bstsmc`]): per DOF the closed loop without the
+    /// switching term has s² + (k1 + k3 + 1/k2) s + (k1 + k2) k3 + k1/k2 + k2, so a slowly varying acceleration
+    /// disturbance d leaves z1 ≈ d / ωn² with ωn² = (k1 + k2) k3 + k1/k2 + k2.
+    /// - Translation, k1 = k2 = 2, k3 = 4: ωn ≈ 4.4 rad/s, ζ ≈ 0.75. The limit is thrust: the vehicle starts at
+    ///   rest while the spiral moves at 0.8 m/s and 0.2 m away, and higher gains only lengthen the initial
+    ///   saturation (k3 = 8 saturates the vertical thrusters as well) for a few millimetres less error.
+    /// - Rotation, k1 = k2 = 5, k3 = 30: ωn ≈ 17.5 rad/s, ζ ≈ 1. The rotational inertia (0.28 kg m² with added
+    ///   mass) is ~70 times smaller than the translational mass, while the unknown fault injects a yaw moment of
+    ///   0.19 N m per newton that thruster 3 fails to give (its moment arm): with the translational gains heading
+    ///   was lost entirely. The thrusters have tens of N m of moment to spare, so the rotational bandwidth is
+    ///   limited by the sampling instead: the fastest pole, ≈ 20 rad/s, gives ω h = 0.2 at h = 0.01 s.
+    /// - alpha0 = 1: near sigma = 0 the sampled super-twisting term chatters with an amplitude that grows like
+    ///   alpha² h; alpha0 = 3 multiplied the step-to-step thrust change by ~10 on the vertical thrusters for a
+    ///   few per cent less error, alpha0 = 0.3 gave ~40 % more position error.
+    /// - beta0 = 2 epsilon alpha0 + lambda + 4 epsilon² (the ABSTSMC's initial beta), so the two controllers
+    ///   start identical and differ by the adaptation only; mu = 0.01 (m/s, rad/s), the accuracy asked of
+    ///   sigma (well above the O(h²) the sampled algorithm can reach, so alpha can settle); alpha_min = 0.1.
     fn default() -> Self {
         let adaptation = Adaptation::default();
         Self {
             kind: ControllerKind::Bstsmc,
-            gains: BacksteppingGains { k1: DEFAULT_K1, k2: DEFAULT_K2, k3: DEFAULT_K3 },
+            gains: BacksteppingGains {
+                k1: DEFAULT_K1,
+                k2: DEFAULT_K2,
+                k3: DEFAULT_K3,
+            },
             alpha0: DEFAULT_ALPHA0,
             // The ABSTSMC's initial beta, so that both controllers start identical and differ only by the
             // adaptation.
             beta0: adaptation.beta(&DEFAULT_ALPHA0),
             adaptation,
             nominal: VehicleParams::default(),
-            current_speed: 0.0,
-            current_direction: 0.0,
+            current: Current::default(),
             trajectory: Trajectory::default(),
         }
     }
@@ -183,12 +209,19 @@ pub struct Controller {
 }
 
 fn check_vector(name: &'static str, v: &Vector6, positive: bool) -> Result<(), ControlError> {
-    match v.iter().position(|x| !x.is_finite() || (positive && *x <= 0.0)) {
+    match v
+        .iter()
+        .position(|x| !x.is_finite() || (positive && *x <= 0.0))
+    {
         None => Ok(()),
         Some(index) => Err(ControlError::InvalidParameter {
             name,
             index,
-            reason: if positive { "must be finite and > 0" } else { "must be finite" },
+            reason: if positive {
+                "must be finite and > 0"
+            } else {
+                "must be finite"
+            },
         }),
     }
 }
@@ -208,7 +241,8 @@ impl Controller {
         check_vector("beta0", &config.beta0, true)?;
         config.adaptation.validate()?;
         if config.kind == ControllerKind::Abstsmc {
-            if let Some(index) = (0..6).find(|&i| config.alpha0[i] < config.adaptation.alpha_min[i]) {
+            if let Some(index) = (0..6).find(|&i| config.alpha0[i] < config.adaptation.alpha_min[i])
+            {
                 return Err(ControlError::InvalidParameter {
                     name: "alpha0",
                     index,
@@ -216,18 +250,21 @@ impl Controller {
                 });
             }
         }
-        for (name, x) in [("current_speed", config.current_speed), ("current_direction", config.current_direction)] {
-            if !x.is_finite() || (name == "current_speed" && x < 0.0) {
-                return Err(ControlError::InvalidParameter { name, index: 0, reason: "must be finite (speed ≥ 0)" });
-            }
-        }
+        config.current.validate()?;
         config.trajectory.validate()?;
         let vehicle = Vehicle::new(config.nominal.clone())?;
         let allocation = ThrustAllocation::new(&vehicle)?;
-        let (s, c) = config.current_direction.sin_cos();
-        let current_ned = Vector3::new(c, s, 0.0) * config.current_speed;
-        let state = ControllerState { v: Vector6::zeros(), alpha: config.alpha0 };
-        Ok(Self { model: NominalModel::new(vehicle, current_ned), allocation, state, config })
+        let current_ned = config.current.velocity_ned();
+        let state = ControllerState {
+            v: Vector6::zeros(),
+            alpha: config.alpha0,
+        };
+        Ok(Self {
+            model: NominalModel::new(vehicle, current_ned),
+            allocation,
+            state,
+            config,
+        })
     }
 
     pub fn config(&self) -> &ControllerConfig {
@@ -253,8 +290,14 @@ impl Controller {
         check_vector("v", &state.v, false)?;
         check_vector("alpha", &state.alpha, true)?;
         if self.config.kind == ControllerKind::Abstsmc {
-            if let Some(index) = (0..6).find(|&i| state.alpha[i] < self.config.adaptation.alpha_min[i]) {
-                return Err(ControlError::InvalidParameter { name: "alpha", index, reason: "is below alpha_min" });
+            if let Some(index) =
+                (0..6).find(|&i| state.alpha[i] < self.config.adaptation.alpha_min[i])
+            {
+                return Err(ControlError::InvalidParameter {
+                    name: "alpha",
+                    index,
+                    reason: "is below alpha_min",
+                });
             }
         }
         self.state = state;
@@ -263,21 +306,30 @@ impl Controller {
 
     /// Back to the initial state: v = 0, alpha = alpha0.
     pub fn reset(&mut self) {
-        self.state = ControllerState { v: Vector6::zeros(), alpha: self.config.alpha0 };
+        self.state = ControllerState {
+            v: Vector6::zeros(),
+            alpha: self.config.alpha0,
+        };
     }
 
     /// alpha and beta in force now.
     pub fn gains(&self) -> (Vector6, Vector6) {
         match self.config.kind {
             ControllerKind::Bstsmc => (self.config.alpha0, self.config.beta0),
-            ControllerKind::Abstsmc => (self.state.alpha, self.config.adaptation.beta(&self.state.alpha)),
+            ControllerKind::Abstsmc => (
+                self.state.alpha,
+                self.config.adaptation.beta(&self.state.alpha),
+            ),
         }
     }
 
     /// The command for the sample at time t with measured eta and nu (eqs. 4–16); the state is not changed.
     pub fn command(&self, t: f64, eta: &Vector6, nu: &Vector6) -> Result<Command, ControlError> {
         if !t.is_finite() {
-            return Err(ControlError::NonFiniteInput { name: "time", index: 0 });
+            return Err(ControlError::NonFiniteInput {
+                name: "time",
+                index: 0,
+            });
         }
         check_input("eta", eta)?;
         check_input("nu", nu)?;

@@ -19,7 +19,9 @@
 use nalgebra::Vector3;
 
 use crate::dynamics::{coriolis_forces, damping_coefficients, restoring_from_rotation, Vehicle};
-use crate::kinematics::{attitude_transform_inverse, eta_dot, j_matrix, j_matrix_dot, rotation};
+use crate::kinematics::{
+    attitude_transform_inverse, j_matrix, j_matrix_dot, rotation, rotation_and_eta_dot,
+};
 use crate::{Matrix6, Vector6};
 
 /// The controller's own vehicle model (its parameters may differ from the plant's) and the current it
@@ -43,19 +45,29 @@ pub struct KinematicState {
 
 impl NominalModel {
     pub fn new(vehicle: Vehicle, current_ned: Vector3<f64>) -> Self {
-        Self { vehicle, current_ned }
+        Self {
+            vehicle,
+            current_ned,
+        }
     }
 
     /// R_b^n and eta_dot = J(eta) nu (non-finite at theta = ±pi/2).
     pub fn kinematics(&self, eta: &Vector6, nu: &Vector6) -> KinematicState {
-        let r = rotation(eta[3], eta[4], eta[5]);
-        KinematicState { rotation: r, eta_dot: eta_dot(&r, eta[3], eta[4], nu) }
+        let (rotation, eta_dot) = rotation_and_eta_dot(eta, nu);
+        KinematicState { rotation, eta_dot }
     }
 
     /// nu_r = nu − nu_c with nu_c = [Rᵀ v_c^n; 0].
     fn relative_velocity(&self, r: &nalgebra::Matrix3<f64>, nu: &Vector6) -> Vector6 {
         let v_c = r.tr_mul(&self.current_ned);
-        Vector6::new(nu[0] - v_c[0], nu[1] - v_c[1], nu[2] - v_c[2], nu[3], nu[4], nu[5])
+        Vector6::new(
+            nu[0] - v_c[0],
+            nu[1] - v_c[1],
+            nu[2] - v_c[2],
+            nu[3],
+            nu[4],
+            nu[5],
+        )
     }
 
     /// n(x) = C_RB(nu) nu + C_A(nu_r) nu_r + D(nu_r) nu_r + g(eta): the body-frame forces the thrusters
@@ -71,7 +83,13 @@ impl NominalModel {
 
     /// u = b(x)⁻¹ (w − a(x)) = M J⁻¹ (w − J_dot nu) + n(x): the generalised force that gives the nominal
     /// model the earth-frame acceleration eta_ddot = w (eq. 5 with d = 0).
-    pub fn force_for(&self, eta: &Vector6, nu: &Vector6, k: &KinematicState, w: &Vector6) -> Vector6 {
+    pub fn force_for(
+        &self,
+        eta: &Vector6,
+        nu: &Vector6,
+        k: &KinematicState,
+        w: &Vector6,
+    ) -> Vector6 {
         let y = w - j_matrix_dot(eta, nu) * nu;
         let lin = k.rotation.tr_mul(&y.fixed_rows::<3>(0));
         let ang = attitude_transform_inverse(eta[3], eta[4]) * y.fixed_rows::<3>(3);
@@ -82,7 +100,8 @@ impl NominalModel {
     /// a(x) of eq. (5), for tests and diagnostics: J_dot nu − J M⁻¹ n(x).
     pub fn a(&self, eta: &Vector6, nu: &Vector6) -> Vector6 {
         let r = rotation(eta[3], eta[4], eta[5]);
-        j_matrix_dot(eta, nu) * nu - j_matrix(eta) * (self.vehicle.mass_matrix_inverse * self.body_forces(&r, nu))
+        j_matrix_dot(eta, nu) * nu
+            - j_matrix(eta) * (self.vehicle.mass_matrix_inverse * self.body_forces(&r, nu))
     }
 
     /// b(x) = M_eta⁻¹ = J M⁻¹ of eq. (5), for tests and diagnostics.
@@ -98,9 +117,18 @@ mod tests {
 
     fn states() -> [(Vector6, Vector6); 3] {
         [
-            (Vector6::new(1.0, -2.0, 3.0, 0.3, -0.4, 2.5), Vector6::new(0.5, -0.2, 0.1, 0.7, -0.3, 0.9)),
-            (Vector6::new(0.0, 0.0, 0.2, 0.0, 0.0, 0.0), Vector6::new(0.0, 0.8, 0.06, 0.0, 0.0, 0.2)),
-            (Vector6::new(-4.0, 1.0, 9.0, -1.1, 1.2, -7.0), Vector6::new(-0.9, 0.4, -0.3, -0.2, 0.6, -0.5)),
+            (
+                Vector6::new(1.0, -2.0, 3.0, 0.3, -0.4, 2.5),
+                Vector6::new(0.5, -0.2, 0.1, 0.7, -0.3, 0.9),
+            ),
+            (
+                Vector6::new(0.0, 0.0, 0.2, 0.0, 0.0, 0.0),
+                Vector6::new(0.0, 0.8, 0.06, 0.0, 0.0, 0.2),
+            ),
+            (
+                Vector6::new(-4.0, 1.0, 9.0, -1.1, 1.2, -7.0),
+                Vector6::new(-0.9, 0.4, -0.3, -0.2, 0.6, -0.5),
+            ),
         ]
     }
 
@@ -109,7 +137,10 @@ mod tests {
     /// the current; the difference is then exactly b M_A nu_c_dot, the current's share of d.
     #[test]
     fn a_plus_b_tau_is_the_plants_earth_frame_acceleration() {
-        let params = VehicleParams { r_g: Vector3::new(0.01, -0.03, 0.02), ..Default::default() };
+        let params = VehicleParams {
+            r_g: Vector3::new(0.01, -0.03, 0.02),
+            ..Default::default()
+        };
         let vehicle = Vehicle::new(params).unwrap();
         let tau = Vector6::new(12.0, -7.0, 3.0, 0.4, -0.2, 0.9);
         for current in [Vector3::zeros(), Vector3::new(0.12, -0.08, 0.0)] {
@@ -123,7 +154,10 @@ mod tests {
                 let nu_c_dot = Vector6::new(v_c_dot[0], v_c_dot[1], v_c_dot[2], 0.0, 0.0, 0.0);
                 let d = model.b(&eta) * (vehicle.m_a * nu_c_dot);
                 let model_acc = model.a(&eta, &nu) + model.b(&eta) * tau + d;
-                assert!((model_acc - eta_ddot).amax() < 1e-10, "{model_acc} vs {eta_ddot}");
+                assert!(
+                    (model_acc - eta_ddot).amax() < 1e-10,
+                    "{model_acc} vs {eta_ddot}"
+                );
                 // force_for inverts it: the force for acceleration a + b tau is tau.
                 let k = model.kinematics(&eta, &nu);
                 let f = model.force_for(&eta, &nu, &k, &(model.a(&eta, &nu) + model.b(&eta) * tau));
@@ -135,7 +169,10 @@ mod tests {
     /// b⁻¹ = M_eta = M J⁻¹ (the paper's definition): b(x) M J⁻¹ = I, with J⁻¹ from the physics' j_inverse.
     #[test]
     fn b_is_the_inverse_of_m_eta() {
-        let model = NominalModel::new(Vehicle::new(VehicleParams::default()).unwrap(), Vector3::zeros());
+        let model = NominalModel::new(
+            Vehicle::new(VehicleParams::default()).unwrap(),
+            Vector3::zeros(),
+        );
         for (eta, _) in states() {
             let m_eta = model.vehicle.mass_matrix * crate::kinematics::j_inverse(&eta);
             assert!((model.b(&eta) * m_eta - Matrix6::identity()).amax() < 1e-12);

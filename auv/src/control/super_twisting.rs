@@ -98,9 +98,15 @@ mod tests {
         let sigma = Vector6::new(4.0, -0.25, 0.0, 1.0, -1.0, 9.0);
         let v = Vector6::new(0.0, 0.0, 0.5, -1.0, 1.0, 0.0);
         // −2·√4 = −4; −2·√0.25·(−1) = +1; 0 + 0.5; −2 − 1; +2 + 1; −2·3.
-        assert_eq!(switching_term(&alpha, &sigma, &v), Vector6::new(-4.0, 1.0, 0.5, -3.0, 3.0, -6.0));
+        assert_eq!(
+            switching_term(&alpha, &sigma, &v),
+            Vector6::new(-4.0, 1.0, 0.5, -3.0, 3.0, -6.0)
+        );
         let beta = Vector6::from_element(0.3);
-        assert_eq!(integrator_rate(&beta, &sigma), Vector6::new(-0.3, 0.3, 0.0, -0.3, 0.3, -0.3));
+        assert_eq!(
+            integrator_rate(&beta, &sigma),
+            Vector6::new(-0.3, 0.3, 0.0, -0.3, 0.3, -0.3)
+        );
     }
 
     /// Scalar test system sigma_dot = u + d(t), u = the super-twisting term, d = 0.4 + 0.5 sin(t) + 0.3 cos(0.5 t)
@@ -113,8 +119,9 @@ mod tests {
         let d = |t: f64| 0.4 + 0.5 * t.sin() + 0.3 * (0.5 * t).cos();
         for &(a, b, sigma0) in &[(4.0, 3.0, 1.0), (5.0, 5.0, -1.0), (3.0, 2.0, 0.5)] {
             let zeta0 = (f64::abs(sigma0).sqrt() * sign(sigma0), d(0.0));
-            let bound = moreno_osorio_reaching_time_bound(a, b, l, zeta0)
-                .unwrap_or_else(|| panic!("gains a = {a}, b = {b} do not satisfy the quadratic bound"));
+            let bound = moreno_osorio_reaching_time_bound(a, b, l, zeta0).unwrap_or_else(|| {
+                panic!("gains a = {a}, b = {b} do not satisfy the quadratic bound")
+            });
             let (alpha, beta) = (Vector6::from_element(a), Vector6::from_element(b));
             let h = 2e-5;
             let mut sigma = Vector6::from_element(sigma0);
@@ -133,13 +140,21 @@ mod tests {
                 sigma += (u + Vector6::from_element(d(t))) * h;
                 v += vdot * h;
             }
-            assert!(last_outside < t_end - 2.0, "a = {a}: sigma did not settle (last |σ| ≥ 1e-6 at {last_outside})");
+            assert!(
+                last_outside < t_end - 2.0,
+                "a = {a}: sigma did not settle (last |σ| ≥ 1e-6 at {last_outside})"
+            );
             assert!(
                 last_outside <= bound,
                 "a = {a}, b = {b}: reached at {last_outside} s, beyond the bound {bound} s"
             );
             // The integrator has learned the disturbance: on the sliding set v = −d (to the Euler accuracy).
-            assert!((v[0] + d(t_end)).abs() < 1e-3, "v = {} vs −d = {}", v[0], -d(t_end));
+            assert!(
+                (v[0] + d(t_end)).abs() < 1e-3,
+                "v = {} vs −d = {}",
+                v[0],
+                -d(t_end)
+            );
             println!("a = {a}, b = {b}, sigma0 = {sigma0}: reached at {last_outside:.3} s, bound {bound:.2} s");
         }
     }
