@@ -41,7 +41,7 @@ impl ThrustAllocation {
         {
             return Err(ControlError::InvalidParameter {
                 name: "thrust_min/thrust_max",
-                index: 0,
+                index: None,
                 reason: "must be finite with thrust_min < thrust_max",
             });
         }
@@ -54,13 +54,13 @@ impl ThrustAllocation {
         if !(lo > 1e-10 * hi) {
             return Err(ControlError::InvalidParameter {
                 name: "thruster_position/thruster_direction",
-                index: 0,
+                index: None,
                 reason: "the thruster configuration matrix B is rank deficient: some generalised force cannot be produced",
             });
         }
         let bbt_inv = bbt.try_inverse().ok_or(ControlError::InvalidParameter {
             name: "thruster_position/thruster_direction",
-            index: 0,
+            index: None,
             reason: "B Bᵀ is singular",
         })?;
         Ok(Self {

@@ -117,7 +117,7 @@ impl Trajectory {
             if !x.is_finite() {
                 return Err(ControlError::InvalidParameter {
                     name,
-                    index: 0,
+                    index: None,
                     reason: "must be finite",
                 });
             }
@@ -125,7 +125,7 @@ impl Trajectory {
         match eta0.iter().position(|x| !x.is_finite()) {
             Some(index) => Err(ControlError::InvalidParameter {
                 name: "eta_d0",
-                index,
+                index: Some(index),
                 reason: "must be finite",
             }),
             None => Ok(()),

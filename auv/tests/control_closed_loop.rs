@@ -210,7 +210,7 @@ fn rejects_bad_configuration() {
         Controller::new(cfg),
         Err(ControlError::InvalidParameter {
             name: "K2",
-            index: 3,
+            index: Some(3),
             ..
         })
     ));

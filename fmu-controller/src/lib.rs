@@ -1,1 +1,13 @@
-//! placeholder
+//! The paper's controllers as the FMI 2.0 co-simulation FMU `AuvController` (design.md §4): the variable
+//! table ([`variables`]) and a thin adapter to [`auv::control`] ([`model`]); the `fmi2*` entry points, the
+//! state machine and FMU-state handling come from the `fmi2` export layer.
+//!
+//! The crate is a `cdylib` (the FMU binary) and an `rlib` (for the packager, which calls
+//! [`model_description`], and for tests that call the exported functions through the C ABI).
+
+pub mod model;
+pub mod variables;
+
+pub use model::AuvController;
+
+fmi2::export_fmu!(crate::model::AuvController);

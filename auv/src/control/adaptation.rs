@@ -90,7 +90,7 @@ impl Adaptation {
             if let Some(i) = v.iter().position(|x| !(x.is_finite() && *x > 0.0)) {
                 return Err(ControlError::InvalidParameter {
                     name,
-                    index: i,
+                    index: Some(i),
                     reason: "must be finite and > 0",
                 });
             }
@@ -98,7 +98,7 @@ impl Adaptation {
         if let Some(i) = self.mu.iter().position(|x| !(x.is_finite() && *x >= 0.0)) {
             return Err(ControlError::InvalidParameter {
                 name: "mu",
-                index: i,
+                index: Some(i),
                 reason: "must be finite and ≥ 0",
             });
         }
@@ -174,7 +174,7 @@ mod tests {
             a.validate(),
             Err(ControlError::InvalidParameter {
                 name: "lambda",
-                index: 2,
+                index: Some(2),
                 ..
             })
         ));
@@ -184,7 +184,7 @@ mod tests {
             a.validate(),
             Err(ControlError::InvalidParameter {
                 name: "mu",
-                index: 5,
+                index: Some(5),
                 ..
             })
         ));

@@ -41,7 +41,7 @@ impl BacksteppingGains {
             if let Some(i) = v.iter().position(|x| !(x.is_finite() && *x > 0.0)) {
                 return Err(ControlError::InvalidParameter {
                     name,
-                    index: i,
+                    index: Some(i),
                     reason: "must be finite and > 0",
                 });
             }

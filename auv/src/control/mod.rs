@@ -53,13 +53,13 @@ pub const DEFAULT_ALPHA_MIN: Vector6 = Vector6::new(0.1, 0.1, 0.1, 0.1, 0.1, 0.1
 pub enum ControlError {
     /// An input (`eta`, `nu`, `t`) holds NaN or ±inf; `index` is 0-based.
     NonFiniteInput { name: &'static str, index: usize },
-    /// A controller parameter is out of range; `index` is 0-based.
+    /// A controller parameter is out of range; `index` is the 0-based element of a vector parameter.
     InvalidParameter {
         name: &'static str,
-        index: usize,
+        index: Option<usize>,
         reason: &'static str,
     },
-    /// The nominal vehicle model is not physical.
+    /// The nominal vehicle model (or the current the controller is told) is not physical.
     Vehicle(ParameterError),
     /// The law produced a non-finite force: the attitude is at the Euler-angle singularity theta = ±pi/2,
     /// where T(Θ) and J_dot are undefined.
@@ -74,10 +74,11 @@ impl fmt::Display for ControlError {
             ControlError::NonFiniteInput { name, index } => {
                 write!(f, "input {name}[{}] is not a finite number", index + 1)
             }
-            ControlError::InvalidParameter { name, index, reason } => {
-                write!(f, "parameter {name}[{}] {reason}", index + 1)
+            ControlError::InvalidParameter { name, index: Some(i), reason } => {
+                write!(f, "parameter {name}[{}] {reason}", i + 1)
             }
-            ControlError::Vehicle(e) => write!(f, "nominal vehicle model: {e}"),
+            ControlError::InvalidParameter { name, index: None, reason } => write!(f, "parameter {name} {reason}"),
+            ControlError::Vehicle(e) => write!(f, "nominal model: {e}"),
             ControlError::NonFiniteCommand => f.write_str(
                 "the control law produced a non-finite force (pitch at ±90°, where the Euler-angle \
                  kinematics are singular)",
@@ -216,7 +217,7 @@ fn check_vector(name: &'static str, v: &Vector6, positive: bool) -> Result<(), C
         None => Ok(()),
         Some(index) => Err(ControlError::InvalidParameter {
             name,
-            index,
+            index: Some(index),
             reason: if positive {
                 "must be finite and > 0"
             } else {
@@ -245,7 +246,7 @@ impl Controller {
             {
                 return Err(ControlError::InvalidParameter {
                     name: "alpha0",
-                    index,
+                    index: Some(index),
                     reason: "must be ≥ alpha_min for the ABSTSMC",
                 });
             }
@@ -295,7 +296,7 @@ impl Controller {
             {
                 return Err(ControlError::InvalidParameter {
                     name: "alpha",
-                    index,
+                    index: Some(index),
                     reason: "is below alpha_min",
                 });
             }

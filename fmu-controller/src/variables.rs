@@ -1,0 +1,388 @@
+//! The AuvController interface of design.md §4: value references, units, enumerations and the variable
+//! table. Start values are the defaults of `auv` (its `ControllerConfig::default()`), read from the library so
+//! the FMU and the library cannot disagree.
+
+use std::f64::consts::PI;
+
+use auv::control::ControllerConfig;
+use auv::reference::Spiral;
+use fmi2::{
+    enumeration, enumeration_type, real, real_array, real_matrix, unit, unit_with_display,
+    BaseUnit, Causality::*, Definition, Variability::*, Variable, VariableArray,
+};
+
+/// `eta[1..6]` (inputs).
+pub const ETA: u32 = 0;
+/// `nu[1..6]` (inputs).
+pub const NU: u32 = 6;
+/// `thruster_cmd[1..8]` (outputs).
+pub const THRUSTER_CMD: u32 = 100;
+/// `eta_d[1..6]` (outputs).
+pub const ETA_D: u32 = 108;
+/// `tau_cmd[1..6]` (outputs).
+pub const TAU_CMD: u32 = 114;
+/// `sigma[1..6]` (outputs).
+pub const SIGMA: u32 = 120;
+/// `alpha[1..6]` (outputs).
+pub const ALPHA: u32 = 126;
+/// `beta[1..6]` (outputs).
+pub const BETA: u32 = 132;
+/// Last output value reference.
+pub const LAST_OUTPUT: u32 = BETA + 5;
+
+/// Enumeration parameters.
+pub const CONTROLLER: u32 = 200;
+pub const TRAJECTORY: u32 = 201;
+/// Per-DOF controller parameters (6 each).
+pub const K1: u32 = 202;
+pub const K2: u32 = 208;
+pub const K3: u32 = 214;
+pub const ALPHA0: u32 = 220;
+pub const BETA0: u32 = 226;
+pub const EPSILON: u32 = 232;
+pub const LAMBDA: u32 = 238;
+pub const GAMMA1: u32 = 244;
+pub const OMEGA1: u32 = 250;
+pub const MU: u32 = 256;
+pub const ALPHA_MIN: u32 = 262;
+/// Trajectory parameters.
+pub const U_D: u32 = 268;
+pub const W_D: u32 = 269;
+pub const R_D: u32 = 270;
+pub const ETA_D0: u32 = 271;
+/// The nominal vehicle model, under the plant's parameter names.
+pub const MASS: u32 = 300;
+pub const WEIGHT: u32 = 301;
+pub const BUOYANCY: u32 = 302;
+pub const R_G: u32 = 303;
+pub const R_B: u32 = 306;
+pub const INERTIA: u32 = 309;
+pub const ADDED_MASS: u32 = 312;
+pub const LINEAR_DAMPING: u32 = 318;
+pub const QUADRATIC_DAMPING: u32 = 324;
+/// `thruster_position[i,j]`: `THRUSTER_POSITION + 3 (i − 1) + (j − 1)`.
+pub const THRUSTER_POSITION: u32 = 330;
+/// `thruster_direction[i,j]`: `THRUSTER_DIRECTION + 3 (i − 1) + (j − 1)`.
+pub const THRUSTER_DIRECTION: u32 = 354;
+pub const THRUST_MAX: u32 = 378;
+pub const THRUST_MIN: u32 = 379;
+/// The current the controller is told (0 = unknown, the default).
+pub const CURRENT_SPEED: u32 = 380;
+pub const CURRENT_DIRECTION: u32 = 381;
+
+/// Every Real parameter's value reference, in modelDescription order (for FMU-state serialization).
+pub fn real_parameters() -> impl Iterator<Item = u32> {
+    (K1..=ETA_D0 + 5).chain(MASS..=CURRENT_DIRECTION)
+}
+
+/// `controller` enumeration items.
+pub const BSTSMC: i32 = 1;
+pub const ABSTSMC: i32 = 2;
+/// `trajectory` enumeration items.
+pub const SPIRAL: i32 = 1;
+pub const HOLD: i32 = 2;
+
+const DOF: [&str; 6] = [
+    "surge x / u",
+    "sway y / v",
+    "heave z / w",
+    "roll phi / p",
+    "pitch theta / q",
+    "yaw psi / r",
+];
+
+fn dof_names(what: &str) -> impl Fn(usize) -> String + '_ {
+    move |i| format!("{what}, {} (DOF {i})", DOF[i - 1])
+}
+
+/// Units of the six DOFs: translational then rotational (with deg display units for angles).
+fn per_dof(mut array: VariableArray, linear: &str, angular: &str) -> VariableArray {
+    for (i, v) in array.variables.iter_mut().enumerate() {
+        let u = if i < 3 { linear } else { angular };
+        *v = v.clone().unit(u);
+        if i >= 3 {
+            let display = match angular {
+                "rad" => Some("deg"),
+                "rad/s" => Some("deg/s"),
+                _ => None,
+            };
+            if let Some(d) = display {
+                *v = v.clone().display_unit(d);
+            }
+        }
+    }
+    array
+}
+
+fn base(kg: i32, m: i32, s: i32, rad: i32) -> BaseUnit {
+    BaseUnit {
+        kg,
+        m,
+        s,
+        rad,
+        ..Default::default()
+    }
+}
+
+/// A fixed Real parameter with unit, start value and description.
+fn param(name: &str, vr: u32, start: f64, unit: &str, description: &str) -> Variable {
+    real(name, vr, Parameter, Fixed)
+        .start(start)
+        .unit(unit)
+        .description(description)
+}
+
+/// A per-DOF fixed parameter array with start values.
+fn gains(name: &str, vr: u32, starts: &[f64], what: &str) -> VariableArray {
+    real_array(name, vr, 6, Parameter, Fixed)
+        .starts(starts)
+        .describe_each(dof_names(what))
+}
+
+/// The interface (design.md §4).
+pub fn definition() -> Definition {
+    let c = ControllerConfig::default();
+    let spiral = Spiral::default();
+    let p = &c.nominal;
+    let deg = 180.0 / PI;
+    let positions: Vec<f64> = p
+        .thrusters
+        .iter()
+        .flat_map(|t| t.position.iter().copied())
+        .collect();
+    let directions: Vec<f64> = p
+        .thrusters
+        .iter()
+        .flat_map(|t| t.direction.iter().copied())
+        .collect();
+    let inputs: Vec<u32> = (ETA..NU + 6).collect();
+    let a = &c.adaptation;
+    Definition::new("AuvController")
+        .model_name("AuvController")
+        .description(
+            "Backstepping super-twisting sliding mode controllers of the paper (Section III): BSTSMC (eqs. 4-16) \
+             and ABSTSMC (adaptive alpha, eqs. 17, 27, 28), sampled-data with direct feedthrough: the outputs \
+             for [t, t + h) follow from the inputs at t and the internal state; fmi2DoStep advances the \
+             super-twisting integrator (and alpha) over h.",
+        )
+        .author("auv-fmu")
+        .version(env!("CARGO_PKG_VERSION"))
+        .license("MIT OR Apache-2.0")
+        .simple_type(enumeration_type(
+            "ControllerType",
+            "which of the paper's controllers",
+            &[
+                ("BSTSMC", BSTSMC, "backstepping super-twisting SMC, constant alpha0, beta0"),
+                ("ABSTSMC", ABSTSMC, "adaptive BSTSMC: alpha adapted, beta = 2 epsilon alpha + lambda + 4 epsilon^2"),
+            ],
+        ))
+        .simple_type(enumeration_type(
+            "TrajectoryType",
+            "desired trajectory eta_d(t)",
+            &[
+                ("spiral", SPIRAL, "3D spiral of Section IV (U_d, w_d, r_d, eta_d0)"),
+                ("hold", HOLD, "hold the pose eta_d0"),
+            ],
+        ))
+        .unit(unit("m", base(0, 1, 0, 0)))
+        .unit(unit("m/s", base(0, 1, -1, 0)))
+        .unit(unit("m/s3", base(0, 1, -3, 0)))
+        .unit(unit_with_display("rad", base(0, 0, 0, 1), "deg", deg, 0.0))
+        .unit(unit_with_display("rad/s", base(0, 0, -1, 1), "deg/s", deg, 0.0))
+        .unit(unit("rad/s3", base(0, 0, -3, 1)))
+        .unit(unit("1/s", base(0, 0, -1, 0)))
+        .unit(unit("kg", base(1, 0, 0, 0)))
+        .unit(unit("kg.m2", base(1, 2, 0, 0)))
+        .unit(unit("N", base(1, 1, -2, 0)))
+        .unit(unit("N.m", base(1, 2, -2, 0)))
+        .unit(unit("N.s/m", base(1, 0, -1, 0)))
+        .unit(unit("N.m.s/rad", base(1, 2, -1, -1)))
+        .unit(unit("N.s2/m2", base(1, -1, 0, 0)))
+        .unit(unit("N.m.s2/rad2", base(1, 2, 0, -2)))
+        .default_experiment(0.0, 180.0, 0.01)
+        .variable(per_dof(
+            real_array("eta", ETA, 6, Input, Continuous)
+                .start_all(0.0)
+                .describe_each(dof_names("measured position/attitude in NED")),
+            "m",
+            "rad",
+        ))
+        .variable(per_dof(
+            real_array("nu", NU, 6, Input, Continuous)
+                .start_all(0.0)
+                .describe_each(dof_names("measured body-frame velocity")),
+            "m/s",
+            "rad/s",
+        ))
+        .variable(
+            real_array("thruster_cmd", THRUSTER_CMD, 8, Output, Continuous)
+                .unit("N")
+                .depends_on(&inputs)
+                .describe_each(|i| format!("thrust command of thruster {i}: B+ tau_cmd limited to [thrust_min, thrust_max]")),
+        )
+        .variable(per_dof(
+            real_array("eta_d", ETA_D, 6, Output, Continuous)
+                .depends_on(&[])
+                .describe_each(dof_names("desired pose eta_d(t) (psi continuous, not wrapped)")),
+            "m",
+            "rad",
+        ))
+        .variable(per_dof(
+            real_array("tau_cmd", TAU_CMD, 6, Output, Continuous)
+                .depends_on(&inputs)
+                .describe_each(dof_names("requested generalised force u = u_nc + u_sc (eq. 4), before allocation")),
+            "N",
+            "N.m",
+        ))
+        .variable(per_dof(
+            real_array("sigma", SIGMA, 6, Output, Continuous)
+                .depends_on(&inputs)
+                .describe_each(dof_names("sliding variable sigma = K2 z1 + z2 (eq. 10)")),
+            "m/s",
+            "rad/s",
+        ))
+        .variable(
+            real_array("alpha", ALPHA, 6, Output, Continuous)
+                .depends_on(&[])
+                .describe_each(dof_names("super-twisting gain alpha in force (alpha0, or adapted), units sigma^(1/2)/s")),
+        )
+        .variable(per_dof(
+            real_array("beta", BETA, 6, Output, Continuous)
+                .depends_on(&[])
+                .describe_each(dof_names("super-twisting integrator gain beta in force")),
+            "m/s3",
+            "rad/s3",
+        ))
+        .variable(
+            enumeration("controller", CONTROLLER, "ControllerType", Parameter, Fixed)
+                .start(BSTSMC)
+                .description("1 = BSTSMC, 2 = ABSTSMC"),
+        )
+        .variable(
+            enumeration("trajectory", TRAJECTORY, "TrajectoryType", Parameter, Fixed)
+                .start(SPIRAL)
+                .description("1 = spiral of Section IV, 2 = hold at eta_d0"),
+        )
+        .variable(gains("K1", K1, c.gains.k1.as_slice(), "K1 of eq. (7), diagonal, > 0").unit("1/s"))
+        .variable(gains("K2", K2, c.gains.k2.as_slice(), "K2 of eq. (10), diagonal, > 0").unit("1/s"))
+        .variable(gains("K3", K3, c.gains.k3.as_slice(), "K3 of eq. (15), diagonal, > 0").unit("1/s"))
+        .variable(gains(
+            "alpha0",
+            ALPHA0,
+            c.alpha0.as_slice(),
+            "alpha of the BSTSMC and initial alpha of the ABSTSMC (eq. 16), > 0, units sigma^(1/2)/s",
+        ))
+        .variable(per_dof(
+            gains("beta0", BETA0, c.beta0.as_slice(), "beta of the BSTSMC (eq. 16), > 0; the ABSTSMC computes beta from alpha"),
+            "m/s3",
+            "rad/s3",
+        ))
+        .variable(gains("epsilon", EPSILON, a.epsilon.as_slice(), "epsilon of the ABSTSMC (eq. 17), > 0"))
+        .variable(gains("lambda", LAMBDA, a.lambda.as_slice(), "lambda of the ABSTSMC (eq. 17), > 0"))
+        .variable(gains("gamma1", GAMMA1, a.gamma1.as_slice(), "gamma1 of the ABSTSMC adaptation rate omega1 sqrt(gamma1/2), > 0"))
+        .variable(gains("omega1", OMEGA1, a.omega1.as_slice(), "omega1 of the ABSTSMC adaptation rate, > 0"))
+        .variable(per_dof(
+            gains(
+                "mu",
+                MU,
+                a.mu.as_slice(),
+                "ABSTSMC boundary layer: alpha grows while |sigma| > mu, shrinks inside (Shtessel et al. 2012; the paper's sigma != 0 is mu -> 0), >= 0",
+            ),
+            "m/s",
+            "rad/s",
+        ))
+        .variable(gains("alpha_min", ALPHA_MIN, a.alpha_min.as_slice(), "ABSTSMC: alpha never goes below alpha_min (> 0)"))
+        .variable(param("U_d", U_D, spiral.u_d, "m", "spiral radius U_d (Section IV)"))
+        .variable(param("w_d", W_D, spiral.w_d, "m/s", "spiral vertical speed w_d, positive = descending (NED)"))
+        .variable(param("r_d", R_D, spiral.r_d, "rad/s", "spiral yaw rate r_d").display_unit("deg/s"))
+        .variable(per_dof(
+            real_array("eta_d0", ETA_D0, 6, Parameter, Fixed)
+                .starts(spiral.eta0.as_slice())
+                .describe_each(dof_names("eta_d at t = 0 (spiral) or the pose to hold")),
+            "m",
+            "rad",
+        ))
+        .variable(param("mass", MASS, p.mass, "kg", "nominal model: dry mass m").min(0.0))
+        .variable(param("weight", WEIGHT, p.weight, "N", "nominal model: weight W = m g").min(0.0))
+        .variable(param("buoyancy", BUOYANCY, p.buoyancy, "N", "nominal model: buoyancy B").min(0.0))
+        .variable(
+            real_array("r_g", R_G, 3, Parameter, Fixed)
+                .starts(p.r_g.as_slice())
+                .unit("m")
+                .describe_each(|i| format!("nominal model: centre of gravity r_g relative to CO, body axis {i}")),
+        )
+        .variable(
+            real_array("r_b", R_B, 3, Parameter, Fixed)
+                .starts(p.r_b.as_slice())
+                .unit("m")
+                .describe_each(|i| format!("nominal model: centre of buoyancy r_b relative to CO, body axis {i}")),
+        )
+        .variable(
+            real_array("inertia", INERTIA, 3, Parameter, Fixed)
+                .starts(p.inertia.as_slice())
+                .unit("kg.m2")
+                .min(0.0)
+                .describe_each(|i| format!("nominal model: diagonal element {i} of the inertia about the centre of gravity")),
+        )
+        .variable(per_dof(
+            real_array("added_mass", ADDED_MASS, 6, Parameter, Fixed)
+                .starts(p.added_mass.as_slice())
+                .min(0.0)
+                .describe_each(dof_names("nominal model: added mass, positive magnitude")),
+            "kg",
+            "kg.m2",
+        ))
+        .variable(per_dof(
+            real_array("linear_damping", LINEAR_DAMPING, 6, Parameter, Fixed)
+                .starts(p.linear_damping.as_slice())
+                .min(0.0)
+                .describe_each(dof_names("nominal model: linear damping, positive magnitude")),
+            "N.s/m",
+            "N.m.s/rad",
+        ))
+        .variable(per_dof(
+            real_array("quadratic_damping", QUADRATIC_DAMPING, 6, Parameter, Fixed)
+                .starts(p.quadratic_damping.as_slice())
+                .min(0.0)
+                .describe_each(dof_names("nominal model: quadratic damping, positive magnitude")),
+            "N.s2/m2",
+            "N.m.s2/rad2",
+        ))
+        .variable(
+            real_matrix("thruster_position", THRUSTER_POSITION, 8, 3, Parameter, Fixed)
+                .starts(&positions)
+                .unit("m")
+                .describe_each(|k| {
+                    format!("nominal model: position of thruster {} relative to CO, body axis {}", (k - 1) / 3 + 1, (k - 1) % 3 + 1)
+                }),
+        )
+        .variable(
+            real_matrix("thruster_direction", THRUSTER_DIRECTION, 8, 3, Parameter, Fixed)
+                .starts(&directions)
+                .describe_each(|k| {
+                    format!("nominal model: unit thrust direction of thruster {}, body axis {}", (k - 1) / 3 + 1, (k - 1) % 3 + 1)
+                }),
+        )
+        .variable(param("thrust_max", THRUST_MAX, p.thrust_max, "N", "largest forward thrust command of one thruster").min(0.0))
+        .variable(param("thrust_min", THRUST_MIN, p.thrust_min, "N", "largest reverse thrust command of one thruster (negative)").max(0.0))
+        .variable(
+            param(
+                "current_speed",
+                CURRENT_SPEED,
+                c.current.speed,
+                "m/s",
+                "speed of the ocean current the controller is told (enters a(x)); 0 = unknown current, as in the paper",
+            )
+            .min(0.0),
+        )
+        .variable(
+            param(
+                "current_direction",
+                CURRENT_DIRECTION,
+                c.current.direction,
+                "rad",
+                "direction the told current flows towards, from north clockwise",
+            )
+            .display_unit("deg"),
+        )
+}

@@ -1,0 +1,551 @@
+//! AuvController through its C ABI, as an importer calls it: the exported `fmi2*` functions of this crate's
+//! binary, declared here by their standard signatures. The outputs must equal direct `auv::control` calls bit
+//! for bit, change as soon as an input is set (direct feedthrough), and bad inputs must return fmi2Error and
+//! keep the state.
+
+use std::ffi::{c_char, c_void, CStr, CString};
+use std::sync::Mutex;
+
+use auv::control::{Controller, ControllerConfig, ControllerKind};
+use auv::environment::{Current, Disturbance};
+use auv::plant::{Plant, PlantConfig};
+use auv::reference::{Spiral, Trajectory};
+use auv::thrusters::ThrusterFault;
+use auv::Vector6;
+use fmi2::types::*;
+use fmu_controller::variables::*;
+
+// The symbols come from this package's library (linked into the test binary).
+extern crate fmu_controller;
+
+unsafe extern "C" {
+    fn fmi2Instantiate(
+        instance_name: fmi2String,
+        fmu_type: fmi2Type,
+        guid: fmi2String,
+        resource_location: fmi2String,
+        functions: *const fmi2CallbackFunctions,
+        visible: fmi2Boolean,
+        logging_on: fmi2Boolean,
+    ) -> fmi2Component;
+    fn fmi2FreeInstance(c: fmi2Component);
+    fn fmi2SetupExperiment(
+        c: fmi2Component,
+        tolerance_defined: fmi2Boolean,
+        tolerance: fmi2Real,
+        start_time: fmi2Real,
+        stop_time_defined: fmi2Boolean,
+        stop_time: fmi2Real,
+    ) -> fmi2Status;
+    fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status;
+    fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status;
+    fn fmi2GetReal(
+        c: fmi2Component,
+        vr: *const fmi2ValueReference,
+        n: usize,
+        v: *mut fmi2Real,
+    ) -> fmi2Status;
+    fn fmi2SetReal(
+        c: fmi2Component,
+        vr: *const fmi2ValueReference,
+        n: usize,
+        v: *const fmi2Real,
+    ) -> fmi2Status;
+    fn fmi2SetInteger(
+        c: fmi2Component,
+        vr: *const fmi2ValueReference,
+        n: usize,
+        v: *const fmi2Integer,
+    ) -> fmi2Status;
+    fn fmi2DoStep(
+        c: fmi2Component,
+        t: fmi2Real,
+        h: fmi2Real,
+        no_set_prior: fmi2Boolean,
+    ) -> fmi2Status;
+    fn fmi2GetFMUstate(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status;
+    fn fmi2SetFMUstate(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status;
+    fn fmi2SerializedFMUstateSize(
+        c: fmi2Component,
+        state: fmi2FMUstate,
+        size: *mut usize,
+    ) -> fmi2Status;
+    fn fmi2SerializeFMUstate(
+        c: fmi2Component,
+        state: fmi2FMUstate,
+        bytes: *mut fmi2Byte,
+        size: usize,
+    ) -> fmi2Status;
+    fn fmi2DeSerializeFMUstate(
+        c: fmi2Component,
+        bytes: *const fmi2Byte,
+        size: usize,
+        state: *mut fmi2FMUstate,
+    ) -> fmi2Status;
+}
+
+/// Messages the FMU logged (the logger's componentEnvironment points here).
+#[derive(Default)]
+struct Log(Mutex<Vec<String>>);
+
+/// The layer calls the logger as `(env, name, status, category, "%s", message)`; on x86-64 / AArch64 Linux a
+/// non-variadic function with six pointer/integer arguments receives that call unchanged.
+unsafe extern "C" fn logger(
+    env: fmi2ComponentEnvironment,
+    _name: fmi2String,
+    _status: fmi2Status,
+    _category: fmi2String,
+    _format: fmi2String,
+    message: *const c_char,
+) {
+    // SAFETY: env is the &Log registered below; message is NUL-terminated for this call.
+    unsafe {
+        let log = &*(env as *const Log);
+        log.0
+            .lock()
+            .unwrap()
+            .push(CStr::from_ptr(message).to_string_lossy().into_owned());
+    }
+}
+
+#[cfg(not(all(
+    target_os = "linux",
+    any(target_arch = "x86_64", target_arch = "aarch64")
+)))]
+compile_error!("the test logger relies on the Linux x86-64/AArch64 calling convention");
+
+type Logger6 = unsafe extern "C" fn(
+    fmi2ComponentEnvironment,
+    fmi2String,
+    fmi2Status,
+    fmi2String,
+    fmi2String,
+    *const c_char,
+);
+
+/// One AuvController instance, freed on drop.
+struct Fmu {
+    c: fmi2Component,
+    log: Box<Log>,
+    _callbacks: Box<fmi2CallbackFunctions>,
+}
+
+impl Fmu {
+    fn new() -> Fmu {
+        let log = Box::new(Log::default());
+        // SAFETY: same size and, for the calls the layer makes, the same ABI (see `logger`).
+        let variadic = unsafe {
+            std::mem::transmute::<
+                Logger6,
+                unsafe extern "C" fn(
+                    fmi2ComponentEnvironment,
+                    fmi2String,
+                    fmi2Status,
+                    fmi2String,
+                    fmi2String,
+                    ...
+                ),
+            >(logger)
+        };
+        let callbacks = Box::new(fmi2CallbackFunctions {
+            logger: Some(variadic),
+            allocateMemory: None,
+            freeMemory: None,
+            stepFinished: None,
+            componentEnvironment: &*log as *const Log as *mut c_void,
+        });
+        let guid = CString::new(fmu_controller::model_description().guid).unwrap();
+        // SAFETY: valid strings and callbacks that outlive the instance.
+        let c = unsafe {
+            fmi2Instantiate(
+                c"controller".as_ptr(),
+                fmi2CoSimulation,
+                guid.as_ptr(),
+                c"file:///tmp/resources".as_ptr(),
+                &*callbacks,
+                fmi2False,
+                fmi2True,
+            )
+        };
+        assert!(!c.is_null());
+        Fmu {
+            c,
+            log,
+            _callbacks: callbacks,
+        }
+    }
+    fn set_int(&self, vr: u32, v: i32) -> fmi2Status {
+        // SAFETY: live instance, one value.
+        unsafe { fmi2SetInteger(self.c, &vr, 1, &v) }
+    }
+    fn set(&self, vr: u32, v: f64) -> fmi2Status {
+        // SAFETY: live instance, one value.
+        unsafe { fmi2SetReal(self.c, &vr, 1, &v) }
+    }
+    fn set_all(&self, first: u32, values: &[f64]) {
+        let vrs: Vec<u32> = (first..first + values.len() as u32).collect();
+        // SAFETY: live instance, arrays of equal length.
+        assert_eq!(
+            unsafe { fmi2SetReal(self.c, vrs.as_ptr(), vrs.len(), values.as_ptr()) },
+            fmi2OK
+        );
+    }
+    fn set_all_status(&self, first: u32, value: f64) -> fmi2Status {
+        let vrs: Vec<u32> = (first..first + 6).collect();
+        let values = [value; 6];
+        // SAFETY: live instance, arrays of equal length.
+        unsafe { fmi2SetReal(self.c, vrs.as_ptr(), vrs.len(), values.as_ptr()) }
+    }
+    fn get(&self, first: u32, n: usize) -> Vec<f64> {
+        let vrs: Vec<u32> = (first..first + n as u32).collect();
+        let mut out = vec![f64::NAN; n];
+        // SAFETY: live instance, arrays of equal length.
+        assert_eq!(
+            unsafe { fmi2GetReal(self.c, vrs.as_ptr(), n, out.as_mut_ptr()) },
+            fmi2OK
+        );
+        out
+    }
+    fn enter_initialization(&self) {
+        // SAFETY: live instance.
+        unsafe {
+            assert_eq!(
+                fmi2SetupExperiment(self.c, fmi2False, 0.0, 0.0, fmi2False, 0.0),
+                fmi2OK
+            );
+            assert_eq!(fmi2EnterInitializationMode(self.c), fmi2OK);
+        }
+    }
+    fn exit_initialization(&self) -> fmi2Status {
+        // SAFETY: live instance.
+        unsafe { fmi2ExitInitializationMode(self.c) }
+    }
+    fn initialize(&self) {
+        self.enter_initialization();
+        assert_eq!(
+            self.exit_initialization(),
+            fmi2OK,
+            "{}",
+            self.last_message()
+        );
+    }
+    fn step(&self, t: f64, h: f64) -> fmi2Status {
+        // SAFETY: live instance.
+        unsafe { fmi2DoStep(self.c, t, h, fmi2True) }
+    }
+    fn last_message(&self) -> String {
+        self.log
+            .0
+            .lock()
+            .unwrap()
+            .last()
+            .cloned()
+            .unwrap_or_default()
+    }
+}
+
+impl Drop for Fmu {
+    fn drop(&mut self) {
+        // SAFETY: the instance is live and freed once.
+        unsafe { fmi2FreeInstance(self.c) }
+    }
+}
+
+/// A non-default controller: ABSTSMC, other gains, a nominal model that differs from the plant (mass +10 %),
+/// a smaller spiral.
+fn controller_config() -> ControllerConfig {
+    let mut c = ControllerConfig {
+        kind: ControllerKind::Abstsmc,
+        ..Default::default()
+    };
+    c.gains.k3[0] = 5.0;
+    c.gains.k1[5] = 4.0;
+    c.adaptation.mu = Vector6::from_element(0.02);
+    c.adaptation.omega1[2] = 0.05;
+    c.nominal.mass *= 1.1;
+    c.trajectory = Trajectory::Spiral(Spiral {
+        u_d: 3.0,
+        r_d: 0.25,
+        ..Spiral::default()
+    });
+    c
+}
+
+/// The same configuration through the FMU's parameters.
+fn configure(f: &Fmu, c: &ControllerConfig) {
+    assert_eq!(f.set_int(CONTROLLER, ABSTSMC), fmi2OK);
+    f.set_all(K1, c.gains.k1.as_slice());
+    f.set_all(K3, c.gains.k3.as_slice());
+    f.set_all(MU, c.adaptation.mu.as_slice());
+    f.set_all(OMEGA1, c.adaptation.omega1.as_slice());
+    assert_eq!(f.set(MASS, c.nominal.mass), fmi2OK);
+    let Trajectory::Spiral(s) = c.trajectory else {
+        unreachable!()
+    };
+    assert_eq!(f.set(U_D, s.u_d), fmi2OK);
+    assert_eq!(f.set(R_D, s.r_d), fmi2OK);
+}
+
+fn plant_config() -> PlantConfig {
+    PlantConfig {
+        fault: ThrusterFault {
+            thruster: 3,
+            time: 0.5,
+            effectiveness: 0.0,
+        },
+        current: Current {
+            speed: 0.15,
+            direction: 0.8,
+        },
+        disturbance: Disturbance {
+            bias: Vector6::new(1.0, -1.0, 0.5, 0.05, -0.05, 0.02),
+            amplitude: Vector6::new(2.0, 2.0, 1.0, 0.1, 0.1, 0.05),
+            frequency: Vector6::new(0.1, 0.12, 0.15, 0.2, 0.2, 0.1),
+        },
+        ..Default::default()
+    }
+}
+
+fn bits(v: &[f64]) -> Vec<u64> {
+    v.iter().map(|x| x.to_bits()).collect()
+}
+
+/// thruster_cmd, eta_d, tau_cmd, sigma, alpha, beta read through fmi2GetReal.
+fn outputs(f: &Fmu) -> Vec<u64> {
+    bits(&f.get(THRUSTER_CMD, (LAST_OUTPUT - THRUSTER_CMD + 1) as usize))
+}
+
+fn direct_outputs(c: &Controller, t: f64, eta: &Vector6, nu: &Vector6) -> Vec<u64> {
+    let cmd = c.command(t, eta, nu).unwrap();
+    bits(
+        &[
+            &cmd.thruster_cmd[..],
+            cmd.eta_d.as_slice(),
+            cmd.tau_cmd.as_slice(),
+            cmd.errors.sigma.as_slice(),
+            cmd.alpha.as_slice(),
+            cmd.beta.as_slice(),
+        ]
+        .concat(),
+    )
+}
+
+/// A closed loop: the `auv` plant in Rust, its eta and nu set on the FMU, the FMU's thruster_cmd back to the
+/// plant; a direct `auv::control::Controller` with the same configuration runs alongside. Every output equals
+/// the direct call bit for bit at every communication point, with varying step sizes.
+#[test]
+fn outputs_equal_direct_controller_calls_bit_for_bit() {
+    let config = controller_config();
+    let f = Fmu::new();
+    configure(&f, &config);
+    f.initialize();
+    let mut direct = Controller::new(config).unwrap();
+    let mut plant = Plant::new(&plant_config(), 0.0).unwrap();
+    let mut t = 0.0;
+    for k in 0..600 {
+        let (eta, nu) = (*plant.eta(), *plant.nu());
+        f.set_all(ETA, eta.as_slice());
+        f.set_all(NU, nu.as_slice());
+        assert_eq!(
+            outputs(&f),
+            direct_outputs(&direct, t, &eta, &nu),
+            "step {k}"
+        );
+        let cmd = direct.command(t, &eta, &nu).unwrap();
+        let h = if k % 4 == 0 { 0.02 } else { 0.01 };
+        plant.step(&cmd.thruster_cmd, h).unwrap();
+        direct.advance(&cmd, h).unwrap();
+        assert_eq!(f.step(t, h), fmi2OK, "{}", f.last_message());
+        t = plant.time();
+    }
+    // The run exercised the adaptation: alpha moved away from alpha0.
+    let alpha = f.get(ALPHA, 6);
+    assert!(alpha
+        .iter()
+        .zip(ControllerConfig::default().alpha0.iter())
+        .any(|(a, a0)| a != a0));
+}
+
+/// Direct feedthrough (design.md §4): after the inputs are set, fmi2GetReal already returns the command for
+/// them, before any fmi2DoStep; eta_d, alpha and beta (declared without dependencies) do not move with the
+/// inputs.
+#[test]
+fn outputs_follow_the_inputs_before_any_step() {
+    let f = Fmu::new();
+    f.initialize();
+    let at_rest = f.get(THRUSTER_CMD, 38);
+    let direct = Controller::new(ControllerConfig::default()).unwrap();
+    assert_eq!(
+        bits(&at_rest),
+        direct_outputs(&direct, 0.0, &Vector6::zeros(), &Vector6::zeros())
+    );
+    let eta = Vector6::new(0.3, -0.1, 0.5, 0.05, 0.02, 0.3);
+    f.set_all(ETA, eta.as_slice());
+    let moved = f.get(THRUSTER_CMD, 38);
+    assert_eq!(
+        bits(&moved),
+        direct_outputs(&direct, 0.0, &eta, &Vector6::zeros())
+    );
+    let nu = Vector6::new(0.1, 0.2, 0.0, 0.0, 0.0, 0.1);
+    f.set_all(NU, nu.as_slice());
+    let moved_again = f.get(THRUSTER_CMD, 38);
+    assert_eq!(bits(&moved_again), direct_outputs(&direct, 0.0, &eta, &nu));
+    let span = |v: &[f64], first: u32, n: usize| v[(first - THRUSTER_CMD) as usize..][..n].to_vec();
+    for (first, n) in [(THRUSTER_CMD, 8), (TAU_CMD, 6), (SIGMA, 6)] {
+        assert_ne!(
+            span(&at_rest, first, n),
+            span(&moved, first, n),
+            "output {first} ignores eta"
+        );
+        assert_ne!(
+            span(&moved, first, n),
+            span(&moved_again, first, n),
+            "output {first} ignores nu"
+        );
+    }
+    for (first, n) in [(ETA_D, 6), (ALPHA, 6), (BETA, 6)] {
+        assert_eq!(
+            span(&at_rest, first, n),
+            span(&moved_again, first, n),
+            "output {first}"
+        );
+    }
+    // Getting does not advance anything: the same values again.
+    assert_eq!(f.get(THRUSTER_CMD, 38), moved_again);
+}
+
+/// A NaN or infinite input is rejected with fmi2Error and a message; inputs, outputs and the internal state
+/// stay as they were, and the run continues like one that never saw the bad value.
+#[test]
+fn non_finite_input_is_an_error_and_keeps_the_state() {
+    let f = Fmu::new();
+    f.initialize();
+    let mut direct = Controller::new(ControllerConfig::default()).unwrap();
+    let eta = Vector6::new(0.1, 0.2, 0.1, 0.0, 0.01, 0.05);
+    let nu = Vector6::new(0.2, 0.1, 0.0, 0.0, 0.0, 0.05);
+    let mut t = 0.0;
+    for _ in 0..20 {
+        f.set_all(ETA, eta.as_slice());
+        f.set_all(NU, nu.as_slice());
+        assert_eq!(f.step(t, 0.01), fmi2OK);
+        let cmd = direct.command(t, &eta, &nu).unwrap();
+        direct.advance(&cmd, 0.01).unwrap();
+        t += 0.01;
+    }
+    let before = outputs(&f);
+    for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+        for vr in [ETA + 3, NU + 1] {
+            assert_eq!(f.set(vr, bad), fmi2Error, "vr {vr} = {bad}");
+            assert!(!f.last_message().is_empty());
+            assert_eq!(outputs(&f), before);
+            assert_eq!(f.get(ETA, 6), eta.as_slice());
+            assert_eq!(f.get(NU, 6), nu.as_slice());
+        }
+    }
+    assert_eq!(before, direct_outputs(&direct, t, &eta, &nu));
+    assert_eq!(f.step(t, 0.01), fmi2OK);
+    let cmd = direct.command(t, &eta, &nu).unwrap();
+    direct.advance(&cmd, 0.01).unwrap();
+    assert_eq!(outputs(&f), direct_outputs(&direct, t + 0.01, &eta, &nu));
+}
+
+#[test]
+fn invalid_parameters_are_reported_at_initialization() {
+    let f = Fmu::new();
+    assert_eq!(f.set(K2 + 3, 0.0), fmi2OK);
+    f.enter_initialization();
+    // During initialization the outputs of an invalid parameter set are NaN, not a guess.
+    assert!(f.get(THRUSTER_CMD, 8).iter().all(|x| x.is_nan()));
+    assert_eq!(f.exit_initialization(), fmi2Error);
+    assert!(f.last_message().contains("K2[4]"), "{}", f.last_message());
+
+    let g = Fmu::new();
+    assert_eq!(g.set(MASS, -1.0), fmi2Error, "below min = 0");
+    assert_eq!(
+        g.set_int(CONTROLLER, 3),
+        fmi2Error,
+        "not an enumeration item"
+    );
+    let h = Fmu::new();
+    assert_eq!(h.set_int(CONTROLLER, ABSTSMC), fmi2OK);
+    assert_eq!(h.set_all_status(ALPHA0, 0.01), fmi2OK);
+    h.enter_initialization();
+    assert_eq!(h.exit_initialization(), fmi2Error);
+    assert!(h.last_message().contains("alpha0"), "{}", h.last_message());
+}
+
+/// FMU state get/set and serialize/deserialize continue bit for bit, also in a fresh instance (the state
+/// carries parameters, inputs, time and the controller's v and alpha).
+#[test]
+fn fmu_state_round_trips_bit_for_bit() {
+    let config = controller_config();
+    let f = Fmu::new();
+    configure(&f, &config);
+    f.initialize();
+    let input = |k: usize| {
+        let s = k as f64 * 0.01;
+        (
+            Vector6::new(0.1 * s, 0.7 * s, 0.2 + 0.05 * s, 0.01, -0.02, 0.2 * s),
+            Vector6::new(0.1, 0.7, 0.05, 0.0, 0.0, 0.2),
+        )
+    };
+    let mut t = 0.0;
+    for k in 0..40 {
+        let (eta, nu) = input(k);
+        f.set_all(ETA, eta.as_slice());
+        f.set_all(NU, nu.as_slice());
+        assert_eq!(f.step(t, 0.01), fmi2OK);
+        t += 0.01;
+    }
+    let mut state: fmi2FMUstate = std::ptr::null_mut();
+    // SAFETY: live instance; state is owned by it.
+    assert_eq!(unsafe { fmi2GetFMUstate(f.c, &mut state) }, fmi2OK);
+    let continue_run = |f: &Fmu, t0: f64| {
+        let mut t = t0;
+        (40..90)
+            .map(|k| {
+                if k > 40 {
+                    let (eta, nu) = input(k);
+                    f.set_all(ETA, eta.as_slice());
+                    f.set_all(NU, nu.as_slice());
+                }
+                let out = outputs(f);
+                assert_eq!(f.step(t, 0.01), fmi2OK);
+                t += 0.01;
+                out
+            })
+            .collect::<Vec<_>>()
+    };
+    let first = continue_run(&f, t);
+    // SAFETY: state belongs to f.
+    assert_eq!(unsafe { fmi2SetFMUstate(f.c, state) }, fmi2OK);
+    assert_eq!(continue_run(&f, t), first);
+
+    let mut size = 0;
+    // SAFETY: as above; the buffer has the size the FMU asked for.
+    let bytes = unsafe {
+        assert_eq!(fmi2SerializedFMUstateSize(f.c, state, &mut size), fmi2OK);
+        let mut bytes = vec![0 as fmi2Byte; size];
+        assert_eq!(
+            fmi2SerializeFMUstate(f.c, state, bytes.as_mut_ptr(), size),
+            fmi2OK
+        );
+        bytes
+    };
+    let g = Fmu::new();
+    let mut restored: fmi2FMUstate = std::ptr::null_mut();
+    // SAFETY: live instance, bytes from the same FMU.
+    unsafe {
+        assert_eq!(
+            fmi2DeSerializeFMUstate(g.c, bytes.as_ptr(), size, &mut restored),
+            fmi2OK
+        );
+        assert_eq!(fmi2SetFMUstate(g.c, restored), fmi2OK);
+    }
+    assert_eq!(
+        g.get(MASS, 1),
+        vec![config.nominal.mass],
+        "parameters travel with the state"
+    );
+    assert_eq!(continue_run(&g, t), first);
+}
