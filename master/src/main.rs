@@ -109,10 +109,13 @@ fn run(scenario: &Path, out: Option<PathBuf>, overrides: Overrides) -> anyhow::R
             );
             Ok(())
         }
-        Err(error) => Err(anyhow::Error::new(error).context(format!(
-            "the rows up to the failure are kept in {}",
-            csv_path.display()
-        ))),
+        Err(error) => {
+            eprintln!(
+                "note: the rows up to the failure are kept in {}",
+                csv_path.display()
+            );
+            Err(error.into())
+        }
     }
 }
 

@@ -21,21 +21,34 @@ use crate::schedule::{self, AlgebraicLoop, Transfer};
 pub enum SimulationError {
     #[error(transparent)]
     Scenario(#[from] ScenarioError),
-    #[error("{}: unit `{unit}`: {source}", scenario.display())]
+    // The inner errors are part of the message (not `source`), so that error chains do not repeat them.
+    #[error("{}: unit `{unit}`: {error}", scenario.display())]
     Fmu {
         scenario: PathBuf,
         unit: String,
-        source: Box<FmuError>,
+        error: Box<FmuError>,
     },
-    #[error("{}: {source}", scenario.display())]
+    #[error("{}: {error}", scenario.display())]
     Loop {
         scenario: PathBuf,
-        source: AlgebraicLoop,
+        error: AlgebraicLoop,
     },
     #[error("the run stopped: {0}")]
-    Call(#[from] CallError),
+    Call(CallError),
     #[error("writing results: {0}")]
-    Record(#[from] std::io::Error),
+    Record(std::io::Error),
+}
+
+impl From<CallError> for SimulationError {
+    fn from(error: CallError) -> Self {
+        SimulationError::Call(error)
+    }
+}
+
+impl From<std::io::Error> for SimulationError {
+    fn from(error: std::io::Error) -> Self {
+        SimulationError::Record(error)
+    }
 }
 
 /// A scenario loaded with its FMUs and validated against them.
@@ -58,13 +71,17 @@ pub fn load_scenario(scenario: Scenario, overrides: Overrides) -> Result<Loaded,
         let fmu = Fmu::load(&fmu_path).map_err(|source| SimulationError::Fmu {
             scenario: scenario.path.clone(),
             unit: name.clone(),
-            source: Box::new(source),
+            error: Box::new(source),
         })?;
         fmus.push(fmu);
     }
     let models: Vec<_> = fmus.iter().map(Fmu::model_description).collect();
     let resolved = crate::scenario::resolve(&scenario, &models, overrides)?;
-    Ok(Loaded { scenario, fmus, resolved })
+    Ok(Loaded {
+        scenario,
+        fmus,
+        resolved,
+    })
 }
 
 /// Where a Set takes its values from.
@@ -154,9 +171,9 @@ impl Simulation {
             &resolved.record,
             |u, v| schedule::reads(models[u], v),
         )
-        .map_err(|source| SimulationError::Loop {
+        .map_err(|error| SimulationError::Loop {
             scenario: scenario.path.clone(),
-            source,
+            error,
         })?;
 
         let mut instances = Vec::with_capacity(fmus.len());
@@ -166,8 +183,13 @@ impl Simulation {
                 .map_err(|source| SimulationError::Fmu {
                     scenario: scenario.path.clone(),
                     unit: plan.name.clone(),
-                    source: Box::new(source),
+                    error: Box::new(source),
                 })?;
+            if !plan.log_categories.is_empty() {
+                let categories: Vec<&str> =
+                    plan.log_categories.iter().map(String::as_str).collect();
+                instance.set_debug_logging(true, &categories)?;
+            }
             apply_settings(&mut instance, &plan.settings)?;
             instances.push(instance);
         }

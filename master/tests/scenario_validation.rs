@@ -420,3 +420,19 @@ fn times_and_file_syntax() {
     let error = parse("stop_time = 1\n[units.\"a.b\"]\nfmu = \"fo.fmu\"\n").unwrap_err();
     assert_eq!(error.key, "units.a.b");
 }
+
+#[test]
+fn unknown_log_categories() {
+    assert_error("", "[units.f.x]\n", "", "unknown field `x`");
+    let error = check(
+        "stop_time = 1.0\nstep = 0.1\n[units.f]\nfmu = \"fo.fmu\"\nlog_categories = [\"logAll\"]\n",
+    )
+    .unwrap_err();
+    assert_eq!(error.key, "units.f.log_categories[0]");
+    assert!(
+        error
+            .message
+            .contains("`logAll` is not a log category of the FMU"),
+        "{error}"
+    );
+}

@@ -23,7 +23,8 @@
 //! [units.plant]                           # the unit name is the table key
 //! fmu = "../target/fmu/AuvPlant.fmu"      # relative to this file
 //! # instance = "plant"                    # fmi2Instantiate instanceName, default the unit name
-//! # logging = true                        # loggingOn, and print the FMU's OK messages too
+//! # logging = true                        # loggingOn: the FMU's debug messages (all categories)
+//! # log_categories = ["logStatusWarning"] # or loggingOn with these <LogCategories> only
 //!
 //! [units.plant.parameters]                # causality="parameter", set before initialisation
 //! fault_thruster = 3                      # Integer / Enumeration: an integer (or an item name)
@@ -80,6 +81,8 @@ pub struct UnitFile {
     pub instance: Option<String>,
     #[serde(default)]
     pub logging: bool,
+    #[serde(default)]
+    pub log_categories: Vec<String>,
     #[serde(default)]
     pub parameters: BTreeMap<String, toml::Value>,
     #[serde(default)]

@@ -61,6 +61,8 @@ pub struct UnitPlan {
     pub instance: String,
     pub fmu: PathBuf,
     pub logging: bool,
+    /// Categories for fmi2SetDebugLogging (checked against `<LogCategories>`); empty = all.
+    pub log_categories: Vec<String>,
     pub settings: Vec<Setting>,
 }
 
@@ -213,6 +215,19 @@ pub fn resolve(
                 ));
             }
         }
+        for (c, category) in unit.log_categories.iter().enumerate() {
+            let known = &models[u].log_categories;
+            if !known.iter().any(|k| &k.name == category) {
+                let names: Vec<&str> = known.iter().map(|k| k.name.as_str()).collect();
+                return Err(scenario.error(
+                    format!("units.{name}.log_categories[{c}]"),
+                    format!(
+                        "`{category}` is not a log category of the FMU (it declares: {})",
+                        names.join(", ")
+                    ),
+                ));
+            }
+        }
         let mut settings = Vec::new();
         for (section, entries, wanted) in [
             ("parameters", &unit.parameters, Causality::Parameter),
@@ -237,7 +252,8 @@ pub fn resolve(
             name: name.clone(),
             instance: unit.instance.clone().unwrap_or_else(|| name.clone()),
             fmu,
-            logging: unit.logging,
+            logging: unit.logging || !unit.log_categories.is_empty(),
+            log_categories: unit.log_categories.clone(),
             settings,
         });
     }
