@@ -1,6 +1,73 @@
-//! `fmu-master bench` (being written).
-use std::path::Path;
+//! `fmu-master bench`: the paper's closed loop through the FMUs (the master's hot loop) against the same
+//! loop calling `auv` directly ([`crate::direct`]), in one process, interleaved, fastest of N runs each.
+//!
+//! Timed: initialisation and stepping of one 180 s run (FMU unpacking and dlopen are not: they happen
+//! once per process, not per run). The FMI path records nothing, like the direct loop, so the ratio is
+//! the cost of the FMI layer alone; a third line shows the FMI path recording the scenario's columns to
+//! memory, as `paper` does.
 
-pub fn run(_scenarios: &Path, _runs: usize) -> anyhow::Result<()> {
-    anyhow::bail!("not yet")
+use std::path::Path;
+use std::time::{Duration, Instant};
+
+use crate::direct::DirectLoop;
+use crate::recorder::{MemoryRecorder, NoRecorder, Recorder};
+use crate::scenario::{Overrides, Scenario};
+use crate::simulation::{self, Simulation};
+
+fn time_fmi(scenario: &Scenario, recorder: &mut dyn Recorder) -> anyhow::Result<(Duration, usize)> {
+    let loaded = simulation::load_scenario(scenario.clone(), Overrides::default())?;
+    let mut simulation = Simulation::new(loaded)?;
+    let started = Instant::now();
+    let summary = simulation.run(recorder, None)?;
+    Ok((started.elapsed(), summary.steps))
+}
+
+fn time_direct(scenario: &Scenario) -> anyhow::Result<(Duration, usize)> {
+    let mut direct = DirectLoop::from_scenario(scenario)?;
+    let started = Instant::now();
+    let mut samples = 0usize;
+    direct.run(|_, _, _| samples += 1)?;
+    let elapsed = started.elapsed();
+    std::hint::black_box(samples);
+    Ok((elapsed, direct.steps))
+}
+
+/// `fmu-master bench`.
+pub fn run(scenarios: &Path, runs: usize) -> anyhow::Result<()> {
+    let runs = runs.max(1);
+    println!("{:<20} {:>10} {:>12} {:>14} {:>10}", "loop", "steps", "ms per run", "steps per s", "vs direct");
+    for file in ["paper-bstsmc.toml", "paper-abstsmc.toml"] {
+        let scenario = Scenario::load(&scenarios.join(file))?;
+        let mut quiet = scenario.clone();
+        quiet.file.record.clear();
+        let (mut fmi, mut direct, mut recording) = (Duration::MAX, Duration::MAX, Duration::MAX);
+        let mut steps = 0;
+        for _ in 0..runs {
+            let (d, n) = time_direct(&scenario)?;
+            direct = direct.min(d);
+            steps = n;
+            let (f, _) = time_fmi(&quiet, &mut NoRecorder)?;
+            fmi = fmi.min(f);
+            let mut memory = MemoryRecorder::with_capacity(steps + 1);
+            let (r, _) = time_fmi(&scenario, &mut memory)?;
+            recording = recording.min(r);
+        }
+        let rate = |d: Duration| steps as f64 / d.as_secs_f64();
+        println!("{file}:");
+        for (name, d) in [("direct auv", direct), ("FMI", fmi), ("FMI + recording", recording)] {
+            println!(
+                "  {:<18} {:>10} {:>12.2} {:>14.0} {:>9.3}×",
+                name,
+                steps,
+                d.as_secs_f64() * 1e3,
+                rate(d),
+                d.as_secs_f64() / direct.as_secs_f64()
+            );
+        }
+        println!(
+            "  FMI overhead over direct calls: {:+.1} % (fastest of {runs} runs each)",
+            (fmi.as_secs_f64() / direct.as_secs_f64() - 1.0) * 100.0
+        );
+    }
+    Ok(())
 }

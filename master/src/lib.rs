@@ -12,3 +12,4 @@ pub mod scenario;
 pub mod schedule;
 pub mod simulation;
 pub mod variables;
+pub mod direct;
