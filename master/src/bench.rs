@@ -35,7 +35,10 @@ fn time_direct(scenario: &Scenario) -> anyhow::Result<(Duration, usize)> {
 /// `fmu-master bench`.
 pub fn run(scenarios: &Path, runs: usize) -> anyhow::Result<()> {
     let runs = runs.max(1);
-    println!("{:<20} {:>10} {:>12} {:>14} {:>10}", "loop", "steps", "ms per run", "steps per s", "vs direct");
+    println!(
+        "{:<20} {:>10} {:>12} {:>14} {:>10}",
+        "loop", "steps", "ms per run", "steps per s", "vs direct"
+    );
     for file in ["paper-bstsmc.toml", "paper-abstsmc.toml"] {
         let scenario = Scenario::load(&scenarios.join(file))?;
         let mut quiet = scenario.clone();
@@ -54,7 +57,11 @@ pub fn run(scenarios: &Path, runs: usize) -> anyhow::Result<()> {
         }
         let rate = |d: Duration| steps as f64 / d.as_secs_f64();
         println!("{file}:");
-        for (name, d) in [("direct auv", direct), ("FMI", fmi), ("FMI + recording", recording)] {
+        for (name, d) in [
+            ("direct auv", direct),
+            ("FMI", fmi),
+            ("FMI + recording", recording),
+        ] {
             println!(
                 "  {:<18} {:>10} {:>12.2} {:>14.0} {:>9.3}×",
                 name,

@@ -36,7 +36,9 @@ fn number(name: &str, value: &toml::Value) -> anyhow::Result<f64> {
 }
 
 fn numbers<const N: usize>(name: &str, value: &toml::Value) -> anyhow::Result<[f64; N]> {
-    let items = value.as_array().with_context(|| format!("`{name}` must be an array of {N} numbers"))?;
+    let items = value
+        .as_array()
+        .with_context(|| format!("`{name}` must be an array of {N} numbers"))?;
     if items.len() != N {
         bail!("`{name}` must have {N} values, has {}", items.len());
     }
@@ -57,7 +59,9 @@ fn vector3(name: &str, value: &toml::Value) -> anyhow::Result<Vector3<f64>> {
 
 /// `thruster_position` / `thruster_direction`: 8 rows of 3.
 fn rows(name: &str, value: &toml::Value) -> anyhow::Result<[Vector3<f64>; THRUSTERS]> {
-    let items = value.as_array().with_context(|| format!("`{name}` must be {THRUSTERS} arrays of 3"))?;
+    let items = value
+        .as_array()
+        .with_context(|| format!("`{name}` must be {THRUSTERS} arrays of 3"))?;
     if items.len() != THRUSTERS {
         bail!("`{name}` must have {THRUSTERS} rows");
     }
@@ -70,7 +74,11 @@ fn rows(name: &str, value: &toml::Value) -> anyhow::Result<[Vector3<f64>; THRUST
 
 /// Applies a vehicle parameter (plant and controller's nominal model share the names); false if `name`
 /// is not one.
-fn vehicle_parameter(vehicle: &mut VehicleParams, name: &str, value: &toml::Value) -> anyhow::Result<bool> {
+fn vehicle_parameter(
+    vehicle: &mut VehicleParams,
+    name: &str,
+    value: &toml::Value,
+) -> anyhow::Result<bool> {
     match name {
         "mass" => vehicle.mass = number(name, value)?,
         "weight" => vehicle.weight = number(name, value)?,
@@ -100,7 +108,11 @@ fn vehicle_parameter(vehicle: &mut VehicleParams, name: &str, value: &toml::Valu
 
 /// The plant configuration of `units.plant.parameters`.
 pub fn plant_config(scenario: &Scenario) -> anyhow::Result<PlantConfig> {
-    let unit = scenario.file.units.get("plant").context("the scenario has no unit `plant`")?;
+    let unit = scenario
+        .file
+        .units
+        .get("plant")
+        .context("the scenario has no unit `plant`")?;
     let mut config = PlantConfig::default();
     for (name, value) in &unit.parameters {
         let key = || format!("{}: units.plant.parameters.{name}", scenario.path.display());
@@ -108,18 +120,33 @@ pub fn plant_config(scenario: &Scenario) -> anyhow::Result<PlantConfig> {
             continue;
         }
         match name.as_str() {
-            "fault_thruster" => config.fault.thruster = number(name, value).with_context(key)? as usize,
+            "fault_thruster" => {
+                config.fault.thruster = number(name, value).with_context(key)? as usize
+            }
             "fault_time" => config.fault.time = number(name, value).with_context(key)?,
-            "fault_effectiveness" => config.fault.effectiveness = number(name, value).with_context(key)?,
+            "fault_effectiveness" => {
+                config.fault.effectiveness = number(name, value).with_context(key)?
+            }
             "current_speed" => config.current.speed = number(name, value).with_context(key)?,
-            "current_direction" => config.current.direction = number(name, value).with_context(key)?,
-            "disturbance_bias" => config.disturbance.bias = vector6(name, value).with_context(key)?,
-            "disturbance_amplitude" => config.disturbance.amplitude = vector6(name, value).with_context(key)?,
-            "disturbance_frequency" => config.disturbance.frequency = vector6(name, value).with_context(key)?,
+            "current_direction" => {
+                config.current.direction = number(name, value).with_context(key)?
+            }
+            "disturbance_bias" => {
+                config.disturbance.bias = vector6(name, value).with_context(key)?
+            }
+            "disturbance_amplitude" => {
+                config.disturbance.amplitude = vector6(name, value).with_context(key)?
+            }
+            "disturbance_frequency" => {
+                config.disturbance.frequency = vector6(name, value).with_context(key)?
+            }
             "eta0" => config.eta0 = vector6(name, value).with_context(key)?,
             "nu0" => config.nu0 = vector6(name, value).with_context(key)?,
             "max_step" => config.max_step = number(name, value).with_context(key)?,
-            _ => bail!("{}: the direct loop does not know this plant parameter", key()),
+            _ => bail!(
+                "{}: the direct loop does not know this plant parameter",
+                key()
+            ),
         }
     }
     Ok(config)
@@ -127,13 +154,22 @@ pub fn plant_config(scenario: &Scenario) -> anyhow::Result<PlantConfig> {
 
 /// The controller configuration of `units.controller.parameters`.
 pub fn controller_config(scenario: &Scenario) -> anyhow::Result<ControllerConfig> {
-    let unit = scenario.file.units.get("controller").context("the scenario has no unit `controller`")?;
+    let unit = scenario
+        .file
+        .units
+        .get("controller")
+        .context("the scenario has no unit `controller`")?;
     let mut config = ControllerConfig::default();
     let mut spiral = Spiral::default();
     let mut hold_pose = None;
     let mut trajectory = 1;
     for (name, value) in &unit.parameters {
-        let key = || format!("{}: units.controller.parameters.{name}", scenario.path.display());
+        let key = || {
+            format!(
+                "{}: units.controller.parameters.{name}",
+                scenario.path.display()
+            )
+        };
         if vehicle_parameter(&mut config.nominal, name, value).with_context(key)? {
             continue;
         }
@@ -157,7 +193,9 @@ pub fn controller_config(scenario: &Scenario) -> anyhow::Result<ControllerConfig
             "mu" => config.adaptation.mu = vector6(name, value).with_context(key)?,
             "alpha_min" => config.adaptation.alpha_min = vector6(name, value).with_context(key)?,
             "current_speed" => config.current.speed = number(name, value).with_context(key)?,
-            "current_direction" => config.current.direction = number(name, value).with_context(key)?,
+            "current_direction" => {
+                config.current.direction = number(name, value).with_context(key)?
+            }
             "trajectory" => trajectory = number(name, value).with_context(key)? as i64,
             "U_d" => spiral.u_d = number(name, value).with_context(key)?,
             "w_d" => spiral.w_d = number(name, value).with_context(key)?,
@@ -167,13 +205,21 @@ pub fn controller_config(scenario: &Scenario) -> anyhow::Result<ControllerConfig
                 spiral.eta0 = pose;
                 hold_pose = Some(pose);
             }
-            _ => bail!("{}: the direct loop does not know this controller parameter", key()),
+            _ => bail!(
+                "{}: the direct loop does not know this controller parameter",
+                key()
+            ),
         }
     }
     config.trajectory = match trajectory {
         1 => Trajectory::Spiral(spiral),
-        2 => Trajectory::Hold(Hold { eta0: hold_pose.unwrap_or(spiral.eta0) }),
-        other => bail!("{}: trajectory {other} is neither 1 (spiral) nor 2 (hold)", scenario.path.display()),
+        2 => Trajectory::Hold(Hold {
+            eta0: hold_pose.unwrap_or(spiral.eta0),
+        }),
+        other => bail!(
+            "{}: trajectory {other} is neither 1 (spiral) nor 2 (hold)",
+            scenario.path.display()
+        ),
     };
     Ok(config)
 }
@@ -182,13 +228,23 @@ impl DirectLoop {
     /// Builds the plant and controller of a paper-style scenario (units `plant` and `controller`).
     pub fn from_scenario(scenario: &Scenario) -> anyhow::Result<DirectLoop> {
         let start_time = scenario.file.start_time.unwrap_or(0.0);
-        let stop_time = scenario.file.stop_time.context("the scenario has no stop_time")?;
+        let stop_time = scenario
+            .file
+            .stop_time
+            .context("the scenario has no stop_time")?;
         let step = scenario.file.step.context("the scenario has no step")?;
-        let plant = Plant::new(&plant_config(scenario)?, start_time).map_err(|e| anyhow::anyhow!("plant: {e}"))?;
-        let controller =
-            Controller::new(controller_config(scenario)?).map_err(|e| anyhow::anyhow!("controller: {e:?}"))?;
+        let plant = Plant::new(&plant_config(scenario)?, start_time)
+            .map_err(|e| anyhow::anyhow!("plant: {e}"))?;
+        let controller = Controller::new(controller_config(scenario)?)
+            .map_err(|e| anyhow::anyhow!("controller: {e:?}"))?;
         let steps = ((stop_time - start_time) / step).round() as usize;
-        Ok(DirectLoop { plant, controller, start_time, step, steps })
+        Ok(DirectLoop {
+            plant,
+            controller,
+            start_time,
+            step,
+            steps,
+        })
     }
 
     /// Runs to the stop time; `sample(t, plant, command)` sees every communication point (before the step)
@@ -201,8 +257,12 @@ impl DirectLoop {
                 .command(t, self.plant.eta(), self.plant.nu())
                 .map_err(|e| anyhow::anyhow!("controller at t = {t} s: {e:?}"))?;
             sample(t, &self.plant, &command);
-            self.controller.advance(&command, self.step).map_err(|e| anyhow::anyhow!("controller at t = {t} s: {e:?}"))?;
-            self.plant.step(&command.thruster_cmd, self.step).map_err(|e| anyhow::anyhow!("plant at t = {t} s: {e}"))?;
+            self.controller
+                .advance(&command, self.step)
+                .map_err(|e| anyhow::anyhow!("controller at t = {t} s: {e:?}"))?;
+            self.plant
+                .step(&command.thruster_cmd, self.step)
+                .map_err(|e| anyhow::anyhow!("plant at t = {t} s: {e}"))?;
         }
         let t = self.start_time + self.steps as f64 * self.step;
         let command = self

@@ -4,6 +4,7 @@
 //! comparison ([`paper`]).
 
 pub mod bench;
+pub mod direct;
 pub mod fmu;
 pub mod info;
 pub mod paper;
@@ -12,4 +13,3 @@ pub mod scenario;
 pub mod schedule;
 pub mod simulation;
 pub mod variables;
-pub mod direct;
