@@ -26,7 +26,13 @@ fn table(rows: &[Vec<String>]) -> String {
         out.push_str(line.join("  ").trim_end());
         out.push('\n');
         if i == 0 {
-            let rule: Vec<String> = widths.iter().map(|w| "-".repeat(*w)).collect();
+            // The last column (descriptions) is ragged: its rule stops at 40 characters.
+            let last = widths.len() - 1;
+            let rule: Vec<String> = widths
+                .iter()
+                .enumerate()
+                .map(|(c, w)| "-".repeat(if c == last { (*w).min(40) } else { *w }))
+                .collect();
             out.push_str(&rule.join("  "));
             out.push('\n');
         }
