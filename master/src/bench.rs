@@ -26,7 +26,7 @@ fn time_direct(scenario: &Scenario) -> anyhow::Result<(Duration, usize)> {
     let mut direct = DirectLoop::from_scenario(scenario)?;
     let started = Instant::now();
     let mut samples = 0usize;
-    direct.run(|_, _, _| samples += 1)?;
+    direct.run(|_| samples += 1)?;
     let elapsed = started.elapsed();
     std::hint::black_box(samples);
     Ok((elapsed, direct.steps))

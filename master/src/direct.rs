@@ -1,6 +1,6 @@
-//! The paper's closed loop calling `auv` directly, with the master's timing convention (design.md §4):
-//! at t_k the controller's command is computed from the plant's eta, nu; the controller's state and the
-//! plant advance over [t_k, t_k + h) with that command held. It is the reference the FMI path is
+//! The paper's closed loop calling `auv` directly, with the timing convention of design.md §4: at t_k
+//! the controller's command is computed from the plant's eta, nu; the controller's state and the plant
+//! advance over [t_k, t_k + h) with that command held. It is the reference the FMI path is
 //! measured against (`fmu-master bench`) and checked against (tests/auv_fmus.rs).
 //!
 //! The configuration is read from the scenario's parameter tables by the FMU variable names of
@@ -10,7 +10,8 @@
 use anyhow::{bail, Context};
 use nalgebra::Vector3;
 
-use auv::control::{Command, Controller, ControllerConfig, ControllerKind};
+use auv::control::closed_loop::{self, Sample};
+use auv::control::{Controller, ControllerConfig, ControllerKind};
 use auv::params::VehicleParams;
 use auv::plant::{Plant, PlantConfig};
 use auv::reference::{Hold, Spiral, Trajectory};
@@ -247,29 +248,11 @@ impl DirectLoop {
         })
     }
 
-    /// Runs to the stop time; `sample(t, plant, command)` sees every communication point (before the step)
-    /// and the final one.
-    pub fn run(&mut self, mut sample: impl FnMut(f64, &Plant, &Command)) -> anyhow::Result<()> {
-        for k in 0..self.steps {
-            let t = self.start_time + k as f64 * self.step;
-            let command = self
-                .controller
-                .command(t, self.plant.eta(), self.plant.nu())
-                .map_err(|e| anyhow::anyhow!("controller at t = {t} s: {e:?}"))?;
-            sample(t, &self.plant, &command);
-            self.controller
-                .advance(&command, self.step)
-                .map_err(|e| anyhow::anyhow!("controller at t = {t} s: {e:?}"))?;
-            self.plant
-                .step(&command.thruster_cmd, self.step)
-                .map_err(|e| anyhow::anyhow!("plant at t = {t} s: {e}"))?;
-        }
-        let t = self.start_time + self.steps as f64 * self.step;
-        let command = self
-            .controller
-            .command(t, self.plant.eta(), self.plant.nu())
-            .map_err(|e| anyhow::anyhow!("controller at t = {t} s: {e:?}"))?;
-        sample(t, &self.plant, &command);
-        Ok(())
+    /// Runs to the stop time with `auv::control::closed_loop::run` (the controller owner's reference loop:
+    /// one clock, the plant's, advanced by h per step exactly as both FMUs advance theirs);
+    /// `observe` sees every communication point, the first at the start and the last at the stop time.
+    pub fn run(&mut self, observe: impl FnMut(&Sample)) -> anyhow::Result<()> {
+        closed_loop::run(&mut self.controller, &mut self.plant, self.step, self.steps, observe)
+            .map_err(|e| anyhow::anyhow!("direct auv loop: {e}"))
     }
 }
