@@ -4,6 +4,7 @@
 //! comparison ([`paper`]).
 
 pub mod bench;
+pub mod direct;
 pub mod fmu;
 pub mod info;
 pub mod paper;
