@@ -7,7 +7,6 @@ use anyhow::Result;
 use packaging::{header, package, CargoTarget, FmuSource, Profile, Workspace};
 
 /// The FMUs of this project: (source, its modelDescription from the FMU crate itself).
-#[cfg(feature = "auv-fmus")]
 fn fmus() -> Vec<(FmuSource, model_description::ModelDescription)> {
     let source = |id: &str, package: &str| FmuSource {
         model_identifier: id.into(),
@@ -26,14 +25,7 @@ fn fmus() -> Vec<(FmuSource, model_description::ModelDescription)> {
     ]
 }
 
-#[cfg(not(feature = "auv-fmus"))]
-fn fmus() -> Vec<(FmuSource, model_description::ModelDescription)> {
-    let _ = CargoTarget::Lib;
-    eprintln!("packaging was built without the `auv-fmus` feature: no FMU crates to package");
-    Vec::new()
-}
-
-fn run() -> Result<usize> {
+fn run() -> Result<()> {
     let ws = Workspace::locate()?;
     let profile = Profile::current();
     let h = header::write(&ws.include_dir())?;
@@ -48,13 +40,12 @@ fn run() -> Result<usize> {
             md.guid
         );
     }
-    Ok(list.len())
+    Ok(())
 }
 
 fn main() -> ExitCode {
     match run() {
-        Ok(n) if n > 0 => ExitCode::SUCCESS,
-        Ok(_) => ExitCode::from(2),
+        Ok(_) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("packaging failed: {e:#}");
             ExitCode::FAILURE
