@@ -100,16 +100,25 @@ impl Disturbance {
         Ok(())
     }
 
-    /// tau_dist(t). DOFs with zero amplitude skip the sine (the common case costs no trigonometry).
+    /// tau_dist(t). DOFs with zero amplitude skip the sine, and a DOF with the same frequency as the one
+    /// before reuses its sine (the same argument gives the same value, so this is exact): the common cases
+    /// (no disturbance, one frequency for all DOFs) cost none or one sine instead of six.
     pub fn force(&self, t: f64) -> Vector6 {
-        Vector6::from_fn(|j, _| {
+        let mut out = self.bias;
+        let mut last: Option<(f64, f64)> = None;
+        for j in 0..6 {
             if self.amplitude[j] == 0.0 {
-                self.bias[j]
-            } else {
-                self.bias[j]
-                    + self.amplitude[j] * (std::f64::consts::TAU * self.frequency[j] * t).sin()
+                continue;
             }
-        })
+            let f = self.frequency[j];
+            let sine = match last {
+                Some((frequency, sine)) if frequency == f => sine,
+                _ => (std::f64::consts::TAU * f * t).sin(),
+            };
+            last = Some((f, sine));
+            out[j] += self.amplitude[j] * sine;
+        }
+        out
     }
 }
 
@@ -163,5 +172,23 @@ mod tests {
         // t = 1 s: sin(2 pi 0.25) = 1.
         assert!((d.force(1.0) - Vector6::new(3.0, 0.0, 0.0, 0.0, 0.0, -0.5)).norm() < 1e-15);
         assert!((d.force(2.0)[0] - 1.0).abs() < 1e-15);
+    }
+
+    /// The shared-sine shortcut gives exactly the per-DOF formula.
+    #[test]
+    fn shared_frequencies_give_the_per_dof_formula() {
+        let d = Disturbance {
+            bias: Vector6::new(1.0, 2.0, 3.0, 0.1, 0.2, 0.3),
+            amplitude: Vector6::new(2.0, 0.0, 1.5, 0.2, 0.2, 0.1),
+            frequency: Vector6::new(0.05, 0.05, 0.05, 0.3, 0.3, 0.05),
+        };
+        for t in [0.0, 0.37, 12.5, 179.99] {
+            let f = d.force(t);
+            for j in 0..6 {
+                let hand =
+                    d.bias[j] + d.amplitude[j] * (std::f64::consts::TAU * d.frequency[j] * t).sin();
+                assert_eq!(f[j], hand, "DOF {j} at t = {t}");
+            }
+        }
     }
 }

@@ -5,8 +5,8 @@
 //! equal RK4 substeps no longer than `max_step`. The thruster fault is a discontinuity in time, so a step
 //! that contains `fault_time` is split there: the substeps before it integrate the healthy thrust, those after
 //! it the faulty thrust, and the fault is exact whatever `max_step` is (instead of an O(h) error from
-//! switching inside an RK4 stage). Within a substep the thrust is constant, the disturbance is evaluated at
-//! each RK4 stage time.
+//! switching inside an RK4 stage). Within a substep the thrust is constant; the disturbance, a known function
+//! of time, is evaluated at the three RK4 stage times (start, middle, end) of each substep.
 //!
 //! Like eq. (1), the model has no free surface and no depth dependence: W and B act in full at any z,
 //! including z < 0 (above the surface), and Euler angles are used throughout (theta = ±90° is singular).
@@ -130,19 +130,31 @@ impl From<ParameterError> for PlantError {
     }
 }
 
-/// One classic RK4 step of y' = f(t, y) from (t, y) over h.
+/// One classic RK4 step of y' = f(y, u(t)) over h, for an input known only at the three stage times:
+/// `u = [u(t), u(t + h/2), u(t + h)]`. Lets the plant evaluate its time-dependent disturbance three times per
+/// step (and reuse the end value as the next start) instead of four.
+pub fn rk4_step_with_input<const N: usize, U>(
+    f: impl Fn(&SVector<f64, N>, &U) -> SVector<f64, N>,
+    y: &SVector<f64, N>,
+    h: f64,
+    u: [&U; 3],
+) -> SVector<f64, N> {
+    let half = 0.5 * h;
+    let k1 = f(y, u[0]);
+    let k2 = f(&(y + k1 * half), u[1]);
+    let k3 = f(&(y + k2 * half), u[1]);
+    let k4 = f(&(y + k3 * h), u[2]);
+    y + (k1 + (k2 + k3) * 2.0 + k4) * (h / 6.0)
+}
+
+/// One classic RK4 step of y' = f(t, y) from (t, y) over h (the same formula as [`rk4_step_with_input`]).
 pub fn rk4_step<const N: usize>(
     f: impl Fn(f64, &SVector<f64, N>) -> SVector<f64, N>,
     t: f64,
     y: &SVector<f64, N>,
     h: f64,
 ) -> SVector<f64, N> {
-    let half = 0.5 * h;
-    let k1 = f(t, y);
-    let k2 = f(t + half, &(y + k1 * half));
-    let k3 = f(t + half, &(y + k2 * half));
-    let k4 = f(t + h, &(y + k3 * h));
-    y + (k1 + (k2 + k3) * 2.0 + k4) * (h / 6.0)
+    rk4_step_with_input(|y, t: &f64| f(*t, y), y, h, [&t, &(t + 0.5 * h), &(t + h)])
 }
 
 /// Number of equal substeps no longer than `max_step` covering `length`. A length that is a multiple of
@@ -263,11 +275,15 @@ impl Plant {
 
     /// d/dt [eta; nu] at time t for the thrusters' generalised force `tau_thrust`.
     pub fn derivative(&self, t: f64, x: &State, tau_thrust: &Vector6) -> State {
+        self.rates(x, &(tau_thrust + self.disturbance.force(t)))
+    }
+
+    /// d/dt [eta; nu] for the total external generalised force `tau` = thrusters + disturbance (eq. 1–2).
+    pub fn rates(&self, x: &State, tau: &Vector6) -> State {
         let eta: Vector6 = x.fixed_rows::<6>(0).into_owned();
         let nu: Vector6 = x.fixed_rows::<6>(6).into_owned();
         let (r, eta_dot) = rotation_and_eta_dot(&eta, &nu);
-        let tau = tau_thrust + self.disturbance.force(t);
-        let nu_dot = self.vehicle.acceleration(&r, &nu, &tau, &self.current_ned);
+        let nu_dot = self.vehicle.acceleration(&r, &nu, tau, &self.current_ned);
         let mut dx = State::zeros();
         dx.fixed_rows_mut::<6>(0).copy_from(&eta_dot);
         dx.fixed_rows_mut::<6>(6).copy_from(&nu_dot);
@@ -318,9 +334,26 @@ impl Plant {
             fault_active = active;
             let n = substep_count(b - a, self.max_step);
             let dt = (b - a) / n as f64;
+            // Substep k spans [a + k dt, a + (k + 1) dt] (the last ends exactly at b); the force at its end
+            // is the next one's start, computed from the same expression, so it is reused.
+            let mut start_time = a;
+            let mut start_force = tau + self.disturbance.force(a);
             for k in 0..n {
-                let t = a + dt * k as f64;
-                x = rk4_step(|t, x| self.derivative(t, x, &tau), t, &x, dt);
+                let end_time = if k + 1 == n {
+                    b
+                } else {
+                    a + dt * (k + 1) as f64
+                };
+                let mid_force = tau + self.disturbance.force(0.5 * (start_time + end_time));
+                let end_force = tau + self.disturbance.force(end_time);
+                x = rk4_step_with_input(
+                    |x, f| self.rates(x, f),
+                    &x,
+                    end_time - start_time,
+                    [&start_force, &mid_force, &end_force],
+                );
+                start_time = end_time;
+                start_force = end_force;
             }
         }
         if !x.iter().all(|v| v.is_finite()) {
