@@ -3,6 +3,8 @@
 //! with the PD stand-in of `tests/common/closed_loop.rs` and with the paper's BSTSMC and ABSTSMC.
 //! `cargo run --release -p auv --example max_step_study`
 
+// The example uses only part of the test helpers.
+#[allow(dead_code)]
 #[path = "../tests/common/closed_loop.rs"]
 mod closed_loop;
 
@@ -11,8 +13,9 @@ use auv::environment::{Current, Disturbance};
 use auv::plant::{PlantConfig, PlantState};
 use auv::thrusters::ThrusterFault;
 use auv::Vector6;
+use closed_loop::Perturbation;
 
-type Loop = fn(&PlantConfig) -> Vec<PlantState>;
+type Loop = fn(&PlantConfig, Option<Perturbation>) -> Vec<PlantState>;
 
 fn main() {
     let nominal = PlantConfig::default();
@@ -53,12 +56,14 @@ fn main() {
         ..Default::default()
     };
     let loops: [(&str, Loop); 3] = [
-        ("PD stand-in", |c| closed_loop::run(c, 180.0, 0.01)),
-        ("BSTSMC", |c| {
-            closed_loop::run_paper_controller(c, ControllerKind::Bstsmc, 180.0, 0.01)
+        ("PD stand-in", |c, p| {
+            closed_loop::run_perturbed(c, 180.0, 0.01, p)
         }),
-        ("ABSTSMC", |c| {
-            closed_loop::run_paper_controller(c, ControllerKind::Abstsmc, 180.0, 0.01)
+        ("BSTSMC", |c, p| {
+            closed_loop::run_paper_controller(c, ControllerKind::Bstsmc, 180.0, 0.01, p)
+        }),
+        ("ABSTSMC", |c, p| {
+            closed_loop::run_paper_controller(c, ControllerKind::Abstsmc, 180.0, 0.01, p)
         }),
     ];
     for (controller, run) in loops {
@@ -68,33 +73,39 @@ fn main() {
             ("scenarios/paper-*.toml plant settings", &scenario_file),
         ];
         for (name, base) in cases {
-            let reference = run(base);
+            let reference = run(base, None);
             let (tp, ta) = closed_loop::max_tracking_error(&reference);
             println!("{controller}, {name}: max tracking error {tp:.3} m, {ta:.3} rad");
             println!("  max_step [s]   max |d pos| [m]   max |d att| [rad]   (vs max_step / 10, over 180 s)");
-            for max_step in [0.01, 0.005, 0.0025] {
-                let coarse = run(&PlantConfig {
-                    max_step,
-                    ..base.clone()
-                });
-                let fine = run(&PlantConfig {
-                    max_step: max_step / 10.0,
-                    ..base.clone()
-                });
+            for max_step in [0.01, 0.005, 0.0025, 0.002, 0.001] {
+                let coarse = run(
+                    &PlantConfig {
+                        max_step,
+                        ..base.clone()
+                    },
+                    None,
+                );
+                let fine = run(
+                    &PlantConfig {
+                        max_step: max_step / 10.0,
+                        ..base.clone()
+                    },
+                    None,
+                );
                 let (dp, da) = closed_loop::max_deviation(&coarse, &fine);
                 println!("  {max_step:<13} {dp:<17.3e} {da:.3e}");
             }
-            // Resolution floor of the closed loop itself: the same max_step, eta0 moved by 1e-12 m. A
-            // discontinuous control law (sign functions sampled every step) amplifies any difference, so
-            // below this floor no integrator setting can make two runs agree.
-            let mut eta0 = base.eta0;
-            eta0[0] += 1e-12;
-            let perturbed = run(&PlantConfig {
-                eta0,
-                ..base.clone()
-            });
+            // Resolution floor of the closed loop itself: the same max_step, x moved by 1e-12 m after 1 s
+            // (not at t = 0, where several sliding variables are exactly 0 and any change flips a sign).
+            // A control law with sampled sign functions amplifies any difference; below this floor no
+            // integrator setting can make two runs agree.
+            let kick = Perturbation {
+                after_steps: 100,
+                dx: 1e-12,
+            };
+            let perturbed = run(base, Some(kick));
             let (dp, da) = closed_loop::max_deviation(&reference, &perturbed);
-            println!("  floor: eta0 + 1e-12 m, same max_step: {dp:.3e} m, {da:.3e} rad");
+            println!("  floor: x + 1e-12 m at t = 1 s, same max_step: {dp:.3e} m, {da:.3e} rad");
         }
     }
 }

@@ -28,13 +28,16 @@ use crate::{Vector6, THRUSTERS};
 /// closed loop, communication step 0.01 s, max state error against a run with a 10× finer substep;
 /// criterion 1e-6 m and 1e-6 rad). With a continuous control law (the PD stand-in of
 /// `tests/common/closed_loop.rs`) at 0.01 s: 1.5e-9 m / 6.3e-9 rad nominal, 9.4e-9 m / 3.3e-8 rad with
-/// thruster 3 dead, current and disturbance (16× less per halving); with the paper's BSTSMC, nominal:
-/// 8.4e-10 m / 4.9e-9 rad. So 0.01 s meets the criterion 30× over.
+/// thruster 3 dead, current and disturbance, falling 16× per halving; with the paper's BSTSMC, nominal:
+/// 8.4e-10 m / 4.9e-9 rad. So 0.01 s meets the criterion 30× over for the integrator itself.
 ///
-/// With the sliding-mode controllers in the fault scenarios no substep meets it, and none can: their sampled
-/// sign functions make the closed loop itself amplify any difference — moving eta0 by 1e-12 m changes the
-/// 180 s run by up to 8e-3 m and 1.1 rad (BSTSMC, scenarios/paper-*.toml plant settings; ABSTSMC nominal
-/// 7e-6 m). That floor is the control law's, not the integrator's; a finer substep only costs time.
+/// With the sliding-mode controllers in the fault scenarios the differences are set by the control law, not
+/// the integrator: a sampled sign(sigma) that flips at one sample in one run and not in the other changes the
+/// command by O(alpha), so the error is erratic in max_step (BSTSMC, thruster 3 dead from 60 s: 4.9e-7 rad at
+/// 0.005 s but 2.1e-5 rad at 0.002 s; ABSTSMC, scenarios/paper-*.toml plant settings: 8.8e-7 rad at
+/// 0.0025 s, 1.3e-5 rad at 0.001 s), and 1e-12 m added to x at t = 1 s already moves the ABSTSMC's nominal
+/// run by 8e-7 m. No bound down to 0.001 s meets the criterion in every case, while each halving doubles
+/// the cost, so the default stays at the bound the integrator needs.
 pub const DEFAULT_MAX_STEP: f64 = 0.01;
 
 /// The integrated state: (eta, nu) stacked, 12 numbers.

@@ -283,8 +283,8 @@ pub fn definition() -> Definition {
             "longest RK4 substep inside a communication step. Default 0.01 s from the convergence study on the \
              paper scenario (180 s spiral, closed loop, h = 0.01 s): state error against a 10x finer substep \
              below 1e-8 m and 4e-8 rad with a continuous control law (criterion 1e-6 m, 1e-6 rad); with the \
-             sliding-mode controllers the closed loop's own sensitivity (1e-12 m in eta0 -> up to 1e-2 m) \
-             dominates any substep",
+             sliding-mode controllers the differences come from sign flips of the sampled switching terms and \
+             are erratic in max_step (see auv::plant::DEFAULT_MAX_STEP)",
         ))
 }
 

@@ -67,8 +67,34 @@ impl PdTracker {
     }
 }
 
+/// A kick to the state during a run: `dx` added to x (north position) after the first `after_steps` steps.
+/// Measures how strongly the closed loop itself amplifies a tiny difference.
+#[derive(Clone, Copy, Debug)]
+pub struct Perturbation {
+    pub after_steps: usize,
+    pub dx: f64,
+}
+
+fn perturb(plant: &mut Plant, k: usize, perturbation: Option<Perturbation>) {
+    if let Some(p) = perturbation.filter(|p| p.after_steps == k + 1) {
+        let mut s = *plant.state();
+        s.eta[0] += p.dx;
+        plant.set_state(s).unwrap();
+    }
+}
+
 /// Runs the closed loop for `duration` at communication step `h`; returns the state after every step.
 pub fn run(config: &PlantConfig, duration: f64, h: f64) -> Vec<PlantState> {
+    run_perturbed(config, duration, h, None)
+}
+
+/// [`run`] with an optional [`Perturbation`].
+pub fn run_perturbed(
+    config: &PlantConfig,
+    duration: f64,
+    h: f64,
+    perturbation: Option<Perturbation>,
+) -> Vec<PlantState> {
     let tracker = PdTracker::new(config);
     let mut plant = Plant::new(config, 0.0).unwrap();
     let steps = (duration / h).round() as usize;
@@ -77,6 +103,7 @@ pub fn run(config: &PlantConfig, duration: f64, h: f64) -> Vec<PlantState> {
         let t = k as f64 * h;
         let cmd = tracker.command(t, plant.eta(), plant.nu());
         plant.step(&cmd, h).unwrap();
+        perturb(&mut plant, k, perturbation);
         states.push(*plant.state());
     }
     states
@@ -107,12 +134,14 @@ pub fn max_tracking_error(states: &[PlantState]) -> (f64, f64) {
     })
 }
 
-/// Runs the closed loop with the paper's controller (`auv::control`, default gains) instead of the PD law.
+/// Runs the closed loop with the paper's controller (`auv::control`, default gains) instead of the PD law,
+/// with an optional [`Perturbation`].
 pub fn run_paper_controller(
     config: &PlantConfig,
     kind: auv::control::ControllerKind,
     duration: f64,
     h: f64,
+    perturbation: Option<Perturbation>,
 ) -> Vec<PlantState> {
     let mut controller = auv::control::Controller::new(auv::control::ControllerConfig {
         kind,
@@ -127,6 +156,7 @@ pub fn run_paper_controller(
         let command = controller.command(t, plant.eta(), plant.nu()).unwrap();
         plant.step(&command.thruster_cmd, h).unwrap();
         controller.advance(&command, h).unwrap();
+        perturb(&mut plant, k, perturbation);
         states.push(*plant.state());
     }
     states
