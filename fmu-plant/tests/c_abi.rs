@@ -662,3 +662,33 @@ fn start_values_read_back_through_get_real() {
     );
     assert_eq!(f.get(ETA, 6), vec![0.0; 6]);
 }
+
+/// fmi2Reset returns to the freshly instantiated state: default parameters again, and a new run equals a
+/// fresh instance's bit for bit.
+#[test]
+fn reset_restarts_from_the_defaults() {
+    let f = Fmu::new();
+    configure(&f, &scenario());
+    f.initialize();
+    let mut t = 0.0;
+    for k in 0..50 {
+        f.set_all(THRUSTER_CMD, &command(k));
+        assert_eq!(f.step(t, 0.01), fmi2OK);
+        t += 0.01;
+    }
+    // SAFETY: live instance.
+    assert_eq!(unsafe { fmi2Reset(f.c) }, fmi2OK);
+    f.initialize();
+    let g = Fmu::new();
+    g.initialize();
+    let mut t = 0.0;
+    for k in 0..50 {
+        for x in [&f, &g] {
+            x.set_all(THRUSTER_CMD, &command(k));
+            assert_eq!(x.step(t, 0.01), fmi2OK);
+        }
+        t += 0.01;
+        assert_eq!(outputs(&f), outputs(&g), "step {k}");
+    }
+    assert_eq!(f.get(CURRENT_SPEED, 1), vec![0.0]);
+}
