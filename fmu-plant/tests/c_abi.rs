@@ -36,6 +36,7 @@ unsafe extern "C" {
     ) -> fmi2Status;
     fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status;
     fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status;
+    fn fmi2Reset(c: fmi2Component) -> fmi2Status;
     fn fmi2GetReal(
         c: fmi2Component,
         vr: *const fmi2ValueReference,
