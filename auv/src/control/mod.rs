@@ -342,7 +342,7 @@ impl Controller {
         // u_nc + u_sc = b⁻¹ [bracket of (15) + bracket of (16) − a(x)].
         let w = bstsmc::nominal_acceleration(&errors, gains)
             + super_twisting::switching_term(&alpha, &errors.sigma, &self.state.v);
-        let tau_cmd = self.model.force_for(eta, nu, &k, &w);
+        let tau_cmd = self.model.force_for(nu, &k, &w);
         if tau_cmd.iter().any(|x| !x.is_finite()) {
             return Err(ControlError::NonFiniteCommand);
         }

@@ -11,17 +11,17 @@
 //!
 //! The control law never needs a(x) and b(x) separately, only b⁻¹(w − a) for an acceleration w:
 //! b⁻¹(w − a) = M J⁻¹ (w − J_dot nu) + n(x). That is what [`NominalModel::force_for`] computes, with
-//! J⁻¹ = diag(Rᵀ, T⁻¹) in closed form and no 6×6 inverse at run time.
+//! J⁻¹ = diag(Rᵀ, T⁻¹) in closed form and no 6×6 inverse at run time. J_dot nu is needed only as a vector:
+//! [`KinematicState`] computes it from the same sines and cosines as R and T, so one sample
+//! costs three `sin_cos` for the attitude.
 //!
 //! The current enters a(x) only if the controller is told it (`current_ned`, zero by default, as in the paper
 //! where the current is an unknown perturbation); M_A nu_c_dot and tau_dist are part of the unknown d.
 
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, Vector3};
 
 use crate::dynamics::{coriolis_forces, damping_coefficients, restoring_from_rotation, Vehicle};
-use crate::kinematics::{
-    attitude_transform_inverse, j_matrix, j_matrix_dot, rotation, rotation_and_eta_dot,
-};
+use crate::kinematics::{j_matrix, j_matrix_dot, rotation};
 use crate::{Matrix6, Vector6};
 
 /// The controller's own vehicle model (its parameters may differ from the plant's) and the current it
@@ -34,13 +34,76 @@ pub struct NominalModel {
     pub current_ned: Vector3<f64>,
 }
 
-/// Kinematic quantities of one state that several terms of the law share.
+/// Kinematic quantities of one state that several terms of the law share, from one evaluation of the
+/// attitude's sines and cosines.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct KinematicState {
     /// R_b^n(eta).
-    pub rotation: nalgebra::Matrix3<f64>,
-    /// eta_dot = J(eta) nu.
+    pub rotation: Matrix3<f64>,
+    /// T(Θ)⁻¹ (finite for every attitude).
+    pub attitude_inverse: Matrix3<f64>,
+    /// eta_dot = J(eta) nu (non-finite at theta = ±pi/2).
     pub eta_dot: Vector6,
+    /// J_dot(eta, nu) nu.
+    pub jdot_nu: Vector6,
+}
+
+impl KinematicState {
+    pub fn new(eta: &Vector6, nu: &Vector6) -> Self {
+        let (sphi, cphi) = eta[3].sin_cos();
+        let (sth, cth) = eta[4].sin_cos();
+        let (spsi, cpsi) = eta[5].sin_cos();
+        // R_b^n = R_z(psi) R_y(theta) R_x(phi) and T⁻¹ (Fossen 2021, eqs. 2.18, 2.29), as in `kinematics`.
+        #[rustfmt::skip]
+        let r = Matrix3::new(
+            cpsi * cth, -spsi * cphi + cpsi * sth * sphi, spsi * sphi + cpsi * cphi * sth,
+            spsi * cth, cpsi * cphi + sphi * sth * spsi, -cpsi * sphi + sth * spsi * cphi,
+            -sth, cth * sphi, cth * cphi,
+        );
+        #[rustfmt::skip]
+        let t_inv = Matrix3::new(
+            1.0, 0.0, -sth,
+            0.0, cphi, cth * sphi,
+            0.0, -sphi, cth * cphi,
+        );
+        let v = Vector3::new(nu[0], nu[1], nu[2]);
+        let omega = Vector3::new(nu[3], nu[4], nu[5]);
+        let v_n = r * v;
+        let (p, q, rr) = (nu[3], nu[4], nu[5]);
+        let a = q * sphi + rr * cphi;
+        let b = q * cphi - rr * sphi;
+        let tth = sth / cth;
+        let (phi_dot, theta_dot) = (p + a * tth, b);
+        let eta_dot = Vector6::new(v_n[0], v_n[1], v_n[2], phi_dot, theta_dot, a / cth);
+        let lin = r * omega.cross(&v);
+        let jdot_nu = jdot_nu_angular(a, b, phi_dot, theta_dot, tth, cth);
+        KinematicState {
+            rotation: r,
+            attitude_inverse: t_inv,
+            eta_dot,
+            jdot_nu: Vector6::new(lin[0], lin[1], lin[2], jdot_nu[0], jdot_nu[1], jdot_nu[2]),
+        }
+    }
+}
+
+/// The angular half of J_dot nu, T_dot omega with omega held: differentiating
+/// [phi_dot, theta_dot, psi_dot] = [p + a tan theta, b, a / cos theta] (a = q sin phi + r cos phi,
+/// b = q cos phi − r sin phi, so a_dot = b phi_dot and b_dot = −a phi_dot at constant omega) gives
+/// [b phi_dot tan theta + a theta_dot / cos² theta, −a phi_dot, (b phi_dot + a theta_dot tan theta) / cos theta].
+/// The linear half is dR/dt v = R S(omega) v = R (omega × v). Tested against `kinematics::j_matrix_dot`.
+fn jdot_nu_angular(
+    a: f64,
+    b: f64,
+    phi_dot: f64,
+    theta_dot: f64,
+    tth: f64,
+    cth: f64,
+) -> Vector3<f64> {
+    Vector3::new(
+        b * phi_dot * tth + a * theta_dot / (cth * cth),
+        -a * phi_dot,
+        (b * phi_dot + a * theta_dot * tth) / cth,
+    )
 }
 
 impl NominalModel {
@@ -51,14 +114,13 @@ impl NominalModel {
         }
     }
 
-    /// R_b^n and eta_dot = J(eta) nu (non-finite at theta = ±pi/2).
+    /// R_b^n, T⁻¹, eta_dot = J(eta) nu and J_dot nu (non-finite at theta = ±pi/2).
     pub fn kinematics(&self, eta: &Vector6, nu: &Vector6) -> KinematicState {
-        let (rotation, eta_dot) = rotation_and_eta_dot(eta, nu);
-        KinematicState { rotation, eta_dot }
+        KinematicState::new(eta, nu)
     }
 
     /// nu_r = nu − nu_c with nu_c = [Rᵀ v_c^n; 0].
-    fn relative_velocity(&self, r: &nalgebra::Matrix3<f64>, nu: &Vector6) -> Vector6 {
+    fn relative_velocity(&self, r: &Matrix3<f64>, nu: &Vector6) -> Vector6 {
         let v_c = r.tr_mul(&self.current_ned);
         Vector6::new(
             nu[0] - v_c[0],
@@ -72,7 +134,7 @@ impl NominalModel {
 
     /// n(x) = C_RB(nu) nu + C_A(nu_r) nu_r + D(nu_r) nu_r + g(eta): the body-frame forces the thrusters
     /// must balance to hold nu (see the module docs).
-    pub fn body_forces(&self, r: &nalgebra::Matrix3<f64>, nu: &Vector6) -> Vector6 {
+    pub fn body_forces(&self, r: &Matrix3<f64>, nu: &Vector6) -> Vector6 {
         let v = &self.vehicle;
         let nu_r = self.relative_velocity(r, nu);
         coriolis_forces(&v.m_rb, nu)
@@ -83,16 +145,10 @@ impl NominalModel {
 
     /// u = b(x)⁻¹ (w − a(x)) = M J⁻¹ (w − J_dot nu) + n(x): the generalised force that gives the nominal
     /// model the earth-frame acceleration eta_ddot = w (eq. 5 with d = 0).
-    pub fn force_for(
-        &self,
-        eta: &Vector6,
-        nu: &Vector6,
-        k: &KinematicState,
-        w: &Vector6,
-    ) -> Vector6 {
-        let y = w - j_matrix_dot(eta, nu) * nu;
+    pub fn force_for(&self, nu: &Vector6, k: &KinematicState, w: &Vector6) -> Vector6 {
+        let y = w - k.jdot_nu;
         let lin = k.rotation.tr_mul(&y.fixed_rows::<3>(0));
-        let ang = attitude_transform_inverse(eta[3], eta[4]) * y.fixed_rows::<3>(3);
+        let ang = k.attitude_inverse * y.fixed_rows::<3>(3);
         let body_acc = Vector6::new(lin[0], lin[1], lin[2], ang[0], ang[1], ang[2]);
         self.vehicle.mass_matrix * body_acc + self.body_forces(&k.rotation, nu)
     }
@@ -160,9 +216,28 @@ mod tests {
                 );
                 // force_for inverts it: the force for acceleration a + b tau is tau.
                 let k = model.kinematics(&eta, &nu);
-                let f = model.force_for(&eta, &nu, &k, &(model.a(&eta, &nu) + model.b(&eta) * tau));
+                let f = model.force_for(&nu, &k, &(model.a(&eta, &nu) + model.b(&eta) * tau));
                 assert!((f - tau).amax() < 1e-10, "{f} vs {tau}");
             }
+        }
+    }
+
+    /// The shared-trigonometry kinematics against the physics' functions (J_dot there is tested against a
+    /// finite difference): eta_dot = J nu, J_dot nu, R and T⁻¹.
+    #[test]
+    fn kinematic_state_matches_kinematics_module() {
+        for (eta, nu) in states() {
+            let k = KinematicState::new(&eta, &nu);
+            assert!((k.eta_dot - j_matrix(&eta) * nu).amax() < 1e-13);
+            assert!(
+                (k.jdot_nu - j_matrix_dot(&eta, &nu) * nu).amax() < 1e-12,
+                "{} vs {}",
+                k.jdot_nu,
+                j_matrix_dot(&eta, &nu) * nu
+            );
+            assert!((k.rotation - rotation(eta[3], eta[4], eta[5])).amax() < 1e-15);
+            let t_inv = crate::kinematics::attitude_transform_inverse(eta[3], eta[4]);
+            assert!((k.attitude_inverse - t_inv).amax() < 1e-15);
         }
     }
 
