@@ -47,6 +47,10 @@ struct Record {
     error: [Vec<f64>; 6],
     thrust: [Vec<f64>; THRUSTERS],
     saturated_samples: usize,
+    /// Samples in which a thruster other than the dead T3 was commanded beyond its limits.
+    saturated_healthy: usize,
+    /// Time of the last such sample (s).
+    last_healthy_saturation: f64,
     alpha_end: Vector6,
 }
 
@@ -58,6 +62,8 @@ fn simulate(kind: ControllerKind) -> (Record, f64) {
         error: Default::default(),
         thrust: Default::default(),
         saturated_samples: 0,
+        saturated_healthy: 0,
+        last_healthy_saturation: f64::NAN,
         alpha_end: Vector6::zeros(),
     };
     let mut controller = Controller::new(ControllerConfig {
@@ -77,6 +83,15 @@ fn simulate(kind: ControllerKind) -> (Record, f64) {
         }
         if s.command.saturated.iter().any(|&b| b) {
             rec.saturated_samples += 1;
+        }
+        if s.command
+            .saturated
+            .iter()
+            .enumerate()
+            .any(|(i, &b)| b && i != 2)
+        {
+            rec.saturated_healthy += 1;
+            rec.last_healthy_saturation = s.time;
         }
         rec.alpha_end = s.command.alpha;
     })
@@ -151,8 +166,11 @@ fn main() {
     }
     for (kind, (r, elapsed)) in &runs {
         println!(
-            "{kind:?}: samples with a saturated thruster {:.2} %, alpha at 180 s {:?}, closed loop 180 s in {:.1} ms",
+            "{kind:?}: samples with a command beyond the limits {:.2} % (healthy thrusters only: {:.2} %, the last at \
+             t = {:.2} s), alpha at 180 s {:?}, closed loop 180 s in {:.1} ms",
             100.0 * r.saturated_samples as f64 / r.time.len() as f64,
+            100.0 * r.saturated_healthy as f64 / r.time.len() as f64,
+            r.last_healthy_saturation,
             r.alpha_end.as_slice().iter().map(|a| (a * 1000.0).round() / 1000.0).collect::<Vec<_>>(),
             elapsed * 1e3
         );

@@ -51,7 +51,7 @@ impl ThrustAllocation {
         // test does not depend on the units of the moment rows.
         let eig = bbt.symmetric_eigenvalues();
         let (lo, hi) = (eig.min(), eig.max());
-        if !(lo > 1e-10 * hi) {
+        if lo.is_nan() || lo <= 1e-10 * hi {
             return Err(ControlError::InvalidParameter {
                 name: "thruster_position/thruster_direction",
                 index: None,
@@ -121,13 +121,8 @@ mod tests {
         let alloc = ThrustAllocation::new(&vehicle(p.clone())).unwrap();
         let a = alloc.allocate(&Vector6::new(0.0, 0.0, 40.0, 0.0, 0.0, 0.0));
         let expected = [0.0, 0.0, 0.0, 0.0, -10.0, 10.0, 10.0, -10.0];
-        for i in 0..THRUSTERS {
-            assert!(
-                (a.thrust[i] - expected[i]).abs() < 1e-9,
-                "thruster {}: {}",
-                i + 1,
-                a.thrust[i]
-            );
+        for (i, (f, e)) in a.thrust.iter().zip(expected).enumerate() {
+            assert!((f - e).abs() < 1e-9, "thruster {}: {f}", i + 1);
         }
     }
 

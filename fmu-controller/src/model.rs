@@ -23,6 +23,9 @@ use fmi2::{Definition, Environment, Logger, Model, StepError};
 use crate::variables::*;
 
 /// The cached outputs of the current inputs, parameters and state.
+// One per instance, and fmi2GetReal must not allocate: boxing the large variant would cost an allocation per
+// recomputation to save 500 bytes.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Outputs {
     /// Inputs, parameters or state changed since the last computation.

@@ -123,9 +123,11 @@ mod tests {
     /// rate until it sits on alpha_min, and it is never below alpha_min.
     #[test]
     fn alpha_rises_outside_mu_falls_inside_and_never_below_alpha_min() {
-        let mut a = Adaptation::default();
-        a.mu = Vector6::from_element(0.01);
-        a.alpha_min = Vector6::from_element(0.3);
+        let a = Adaptation {
+            mu: Vector6::from_element(0.01),
+            alpha_min: Vector6::from_element(0.3),
+            ..Default::default()
+        };
         let rate = 0.01 * (0.05f64).sqrt();
         let h = 0.01;
         let alpha0 = 0.5;

@@ -4,8 +4,10 @@
 //! of [`nominal`] and the super-twisting term of [`super_twisting`]:
 //! u = b⁻¹ [−K3 sigma − K2⁻¹ z2 − K2 z1 − a(x) + alpha_virtual_dot − alpha |sigma|^½ sign(sigma) + v],
 //! v_dot = −beta sign(sigma), with constant alpha = `alpha0`, beta = `beta0`.
-//! **ABSTSMC** (eqs. 17, 27, 28): the same law with alpha adapted per DOF and beta = 2 epsilon alpha + lambda
-//! + 4 epsilon² ([`adaptation`]).
+//!
+//! **ABSTSMC** (eqs. 17, 27, 28): the same law with alpha adapted per DOF and
+//! beta = 2 epsilon alpha + lambda + 4 epsilon² ([`adaptation`]).
+//!
 //! The generalised force u (`tau_cmd`) is turned into thruster commands by [`crate::allocation`].
 //!
 //! **Timing** (design.md §4): [`Controller::command`] computes the command for [t_k, t_k + h) from the
