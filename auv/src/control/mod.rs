@@ -4,8 +4,10 @@
 //! of [`nominal`] and the super-twisting term of [`super_twisting`]:
 //! u = b⁻¹ [−K3 sigma − K2⁻¹ z2 − K2 z1 − a(x) + alpha_virtual_dot − alpha |sigma|^½ sign(sigma) + v],
 //! v_dot = −beta sign(sigma), with constant alpha = `alpha0`, beta = `beta0`.
-//! **ABSTSMC** (eqs. 17, 27, 28): the same law with alpha adapted per DOF and beta = 2 epsilon alpha + lambda
-//! + 4 epsilon² ([`adaptation`]).
+//!
+//! **ABSTSMC** (eqs. 17, 27, 28): the same law with alpha adapted per DOF and
+//! beta = 2 epsilon alpha + lambda + 4 epsilon² ([`adaptation`]).
+//!
 //! The generalised force u (`tau_cmd`) is turned into thruster commands by [`crate::allocation`].
 //!
 //! **Timing** (design.md §4): [`Controller::command`] computes the command for [t_k, t_k + h) from the
@@ -342,7 +344,7 @@ impl Controller {
         // u_nc + u_sc = b⁻¹ [bracket of (15) + bracket of (16) − a(x)].
         let w = bstsmc::nominal_acceleration(&errors, gains)
             + super_twisting::switching_term(&alpha, &errors.sigma, &self.state.v);
-        let tau_cmd = self.model.force_for(eta, nu, &k, &w);
+        let tau_cmd = self.model.force_for(nu, &k, &w);
         if tau_cmd.iter().any(|x| !x.is_finite()) {
             return Err(ControlError::NonFiniteCommand);
         }
