@@ -252,7 +252,13 @@ impl DirectLoop {
     /// one clock, the plant's, advanced by h per step exactly as both FMUs advance theirs);
     /// `observe` sees every communication point, the first at the start and the last at the stop time.
     pub fn run(&mut self, observe: impl FnMut(&Sample)) -> anyhow::Result<()> {
-        closed_loop::run(&mut self.controller, &mut self.plant, self.step, self.steps, observe)
-            .map_err(|e| anyhow::anyhow!("direct auv loop: {e}"))
+        closed_loop::run(
+            &mut self.controller,
+            &mut self.plant,
+            self.step,
+            self.steps,
+            observe,
+        )
+        .map_err(|e| anyhow::anyhow!("direct auv loop: {e}"))
     }
 }

@@ -1,0 +1,118 @@
+//! The paper scenarios through the AuvPlant and AuvController FMUs (`fmu-master run`) against the same
+//! loop calling `auv` directly (fmu_master::direct): the FMI path must not change a single number.
+//!
+//! Needs the packaged FMUs (`cargo run --release -p packaging`, as ./run-tests does before the tests).
+mod common;
+
+use std::path::{Path, PathBuf};
+
+use fmu_master::direct::DirectLoop;
+use fmu_master::scenario::Scenario;
+
+fn workspace() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .unwrap()
+        .to_owned()
+}
+
+fn require_fmus() {
+    for name in ["AuvPlant.fmu", "AuvController.fmu"] {
+        let path = workspace().join("target/fmu").join(name);
+        assert!(
+            path.is_file(),
+            "{} is missing: package the FMUs first with `cargo run --release -p packaging` (./run-tests does)",
+            path.display()
+        );
+    }
+}
+
+/// Runs `scenario` for `stop` s through the CLI and directly, and compares every recorded column that
+/// the direct loop has, sample by sample.
+fn compare(file: &str, stop: f64) {
+    require_fmus();
+    let scenario_path = workspace().join("scenarios").join(file);
+    let out = tempfile::tempdir().unwrap();
+    let output = common::fmu_master(
+        &[
+            "run",
+            scenario_path.to_str().unwrap(),
+            "--out",
+            out.path().to_str().unwrap(),
+            "--stop-time",
+            &stop.to_string(),
+        ],
+        &workspace(),
+    );
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let (header, rows) = common::read_csv(&out.path().join("results.csv"));
+    let column = |name: &str| {
+        header
+            .iter()
+            .position(|h| h == name)
+            .unwrap_or_else(|| panic!("no column {name}"))
+    };
+
+    let mut scenario = Scenario::load(&scenario_path).unwrap();
+    scenario.file.stop_time = Some(stop);
+    let mut direct = DirectLoop::from_scenario(&scenario).unwrap();
+    let mut k = 0;
+    let mut previous_thrust = [0.0; auv::THRUSTERS];
+    direct
+        .run(|sample| {
+            let row = &rows[k];
+            let t = sample.time;
+            // The CSV's time is start + k h; both FMUs, like the direct loop, keep their own clock t + h.
+            assert!(
+                (row[0] - t).abs() < 1e-9,
+                "sample {k}: time {} vs {t}",
+                row[0]
+            );
+            let check = |name: String, expected: f64| {
+                let got = row[column(&name)];
+                assert!(
+                    got.to_bits() == expected.to_bits(),
+                    "{file}: {name} at t = {t} s: FMI path {got:e}, direct {expected:e}"
+                );
+            };
+            let command = &sample.command;
+            for i in 0..6 {
+                check(format!("plant.eta[{}]", i + 1), sample.eta[i]);
+                check(format!("plant.nu[{}]", i + 1), sample.nu[i]);
+                check(format!("controller.eta_d[{}]", i + 1), command.eta_d[i]);
+                check(format!("controller.tau_cmd[{}]", i + 1), command.tau_cmd[i]);
+                check(
+                    format!("controller.sigma[{}]", i + 1),
+                    command.errors.sigma[i],
+                );
+                check(format!("controller.alpha[{}]", i + 1), command.alpha[i]);
+                check(format!("controller.beta[{}]", i + 1), command.beta[i]);
+            }
+            for i in 0..auv::THRUSTERS {
+                check(
+                    format!("controller.thruster_cmd[{}]", i + 1),
+                    command.thruster_cmd[i],
+                );
+                // plant.thrust at t_k is what the thrusters produced over the previous step.
+                check(format!("plant.thrust[{}]", i + 1), previous_thrust[i]);
+            }
+            previous_thrust = sample.thrust;
+            k += 1;
+        })
+        .unwrap();
+    assert_eq!(k, rows.len(), "one sample per CSV row");
+}
+
+#[test]
+fn bstsmc_through_the_fmus_equals_direct_auv() {
+    compare("paper-bstsmc.toml", 30.0);
+}
+
+#[test]
+fn abstsmc_through_the_fmus_equals_direct_auv() {
+    compare("paper-abstsmc.toml", 30.0);
+}
