@@ -92,13 +92,10 @@ fn compare(file: &str, stop: f64) {
                 check(format!("controller.alpha[{}]", i + 1), command.alpha[i]);
                 check(format!("controller.beta[{}]", i + 1), command.beta[i]);
             }
-            for i in 0..auv::THRUSTERS {
-                check(
-                    format!("controller.thruster_cmd[{}]", i + 1),
-                    command.thruster_cmd[i],
-                );
+            for (i, (cmd, thrust)) in command.thruster_cmd.iter().zip(previous_thrust).enumerate() {
+                check(format!("controller.thruster_cmd[{}]", i + 1), *cmd);
                 // plant.thrust at t_k is what the thrusters produced over the previous step.
-                check(format!("plant.thrust[{}]", i + 1), previous_thrust[i]);
+                check(format!("plant.thrust[{}]", i + 1), thrust);
             }
             previous_thrust = sample.thrust;
             k += 1;
