@@ -49,6 +49,7 @@ unsafe fn instance<'a, M: Model>(c: fmi2Component) -> Option<&'a mut Instance<M>
 }
 
 /// Runs one entry point: instance check, call logging, state machine, panic guard, failure logging.
+#[inline]
 unsafe fn call<M: Model>(
     c: fmi2Component,
     function: Function,

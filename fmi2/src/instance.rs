@@ -31,6 +31,7 @@ pub(crate) struct Failure {
 
 impl Failure {
     /// Misuse: returns fmi2Error, nothing changes.
+    #[cold]
     pub fn rejected(message: impl Into<String>) -> Self {
         Failure {
             status: fmi2Error,
@@ -39,6 +40,7 @@ impl Failure {
         }
     }
     /// The model failed: fmi2Error and the `error` state.
+    #[cold]
     pub fn error(message: impl Into<String>) -> Self {
         Failure {
             status: fmi2Error,
@@ -93,10 +95,16 @@ impl<M: Model> Instance<M> {
     }
 
     /// Checks the state machine for `function`.
+    #[inline]
     pub fn check_phase(&self, function: Function) -> Result<(), Failure> {
         if function.allowed_in(self.phase) {
             return Ok(());
         }
+        Err(self.illegal_call(function))
+    }
+
+    #[cold]
+    fn illegal_call(&self, function: Function) -> Failure {
         let hint = match function {
             Function::CancelStep => {
                 " (only while an asynchronous step is in progress; this FMU steps synchronously)"
@@ -105,13 +113,11 @@ impl<M: Model> Instance<M> {
             Function::DoStep => " (only after fmi2ExitInitializationMode, in stepComplete)",
             _ => "",
         };
-        Err(Failure::rejected(format!(
-            "illegal call in state {}{hint}",
-            self.phase
-        )))
+        Failure::rejected(format!("illegal call in state {}{hint}", self.phase))
     }
 
     /// Logs a finished call and applies a failure's state change; returns the C status.
+    #[inline]
     pub fn finish(&mut self, function: Function, outcome: Outcome) -> fmi2Status {
         let warned = self.log.take_warned();
         match outcome {
@@ -122,18 +128,19 @@ impl<M: Model> Instance<M> {
                     status
                 }
             }
-            Err(f) => {
-                if let Some(p) = f.phase {
-                    self.phase = p;
-                }
-                self.log.log(
-                    f.status,
-                    Category::of_status(f.status),
-                    &format!("{}: {}", function.name(), f.message),
-                );
-                f.status
-            }
+            Err(f) => self.fail(function, f),
         }
+    }
+
+    #[cold]
+    fn fail(&mut self, function: Function, f: Failure) -> fmi2Status {
+        if let Some(p) = f.phase {
+            self.phase = p;
+        }
+        let message = format!("{}: {}", function.name(), f.message);
+        self.log
+            .log(f.status, Category::of_status(f.status), &message);
+        f.status
     }
 
     pub fn setup_experiment(

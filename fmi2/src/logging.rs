@@ -134,6 +134,18 @@ impl Logger {
         }
     }
 
+    /// A logger without an importer behind it (messages are dropped, warnings still counted):
+    /// for calling a model's hooks directly, e.g. in its own unit tests.
+    pub fn silent(instance_name: &str) -> Self {
+        let name = CString::new(instance_name.replace('\0', "")).unwrap_or_default();
+        Logger::new(None, std::ptr::null_mut(), name, false)
+    }
+
+    /// Whether a warning was issued since the last call of this method (for direct callers).
+    pub fn warned(&self) -> bool {
+        self.take_warned()
+    }
+
     /// `fmi2SetDebugLogging`: `categories` empty = all categories.
     pub(crate) fn set_debug_logging(&self, on: bool, categories: &[Category]) {
         self.debug_logging.set(on);
