@@ -4,7 +4,7 @@ Same scenario file, same FMUs, a different master: any difference comes from the
 master is free to choose (call order within a step, repeated Get/Set, instance naming, ...). The comparison runs
 COMPARE_STOP seconds (the paper's full 180 s; the Rust master gets the same --stop-time, so a shorter
 COMPARE_STOP stays a like-for-like comparison). Differences and timings are written to
-target/fmpy-tests/closed_loop.txt and shown in the terminal summary; timings are never asserted.
+target/fmpy-tests/report.txt and shown in the terminal summary; timings are never asserted.
 """
 
 from __future__ import annotations
@@ -34,3 +34,8 @@ def test_fmpy_master_reproduces_rust_master(law, scenario_paths, archives, maste
                           f"rust master {rust_seconds * 1e6 / steps:.1f} us/step whole process, "
                           f"{(rust_loop or float('nan')) * 1e6 / steps:.2f} us/step loop only")
     assert worst <= 1e-12, f"fmpy and rust masters differ by {worst} at {where}"
+    # Both masters drive the same binaries with the same calls in the same dependency order, and the CSV holds
+    # shortest round-trip decimals (parsed exactly by float()), so nothing but a master-dependent FMU can make a
+    # single bit differ: the bit-identity is asserted, not only the 1e-12 bound of the issue.
+    assert identical == len(rust.columns), (f"only {identical} of {len(rust.columns)} columns are bit-identical; "
+                                            f"largest difference {worst} at {where}")

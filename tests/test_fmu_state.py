@@ -71,8 +71,10 @@ def test_serialized_state_continues_in_new_instances(loop, reference, scenarios,
             st = u.slave.deSerializeFMUstate(blobs[name])
             u.slave.setFMUstate(st)
             u.slave.freeFMUstate(st)
+        # serializing the restored state gives the same bytes back (instance names are not part of a state)
+        for name, u in other.units.items():
+            assert _serialized(u) == blobs[name], f"{name}: the restored state serializes differently"
         assert other.run(k) == reference[k:], "the run from a deserialized FMU state differs"
-        # serializing the restored state gives the same bytes back at the same point
     finally:
         other.free()
     assert loop.run(k) == reference[k:], "serializing disturbed the original instances"
@@ -98,20 +100,35 @@ def _corruptions(blob: bytes) -> dict[str, bytes]:
     # layout of fmi2/src/serialize.rs: magic "FMI2RSST", u16 format version at 8, u16 GUID length at 10, GUID
     assert blob[:8] == b"FMI2RSST", blob[:16]
     out["format version 2"] = blob[:8] + (2).to_bytes(2, "little") + blob[10:]
+    # another version of the same FMU: a well-formed state whose GUID differs in its last hex digit
+    n = int.from_bytes(blob[10:12], "little")
+    guid = blob[12:12 + n]
+    assert guid.startswith(b"{") and guid.endswith(b"}"), guid
+    other = guid[:-2] + (b"0" if guid[-2:-1] != b"0" else b"1") + guid[-1:]
+    out["other FMU version (GUID)"] = blob[:12] + other + blob[12 + n:]
     for i in range(min(16, len(blob))):
         out[f"byte {i} flipped"] = blob[:i] + bytes([blob[i] ^ 0xFF]) + blob[i + 1:]
     return out
 
 
-def _assert_refused(unit, blob: bytes, what: str) -> None:
+# the reasons a refusal may give (the message must name one; some cases must name a particular one)
+REASONS = ("too short", "truncated", "magic", "format version", "guid", "trailing")
+REQUIRED_REASON = {"foreign": "guid", "other FMU version (GUID)": "guid", "format version 2": "format version",
+                   "trailing garbage": "trailing", "truncated body": "truncated", "one byte short": "truncated"}
+
+
+def _assert_refused(unit, blob: bytes, what: str, case: str) -> None:
     unit.log.clear()
     with pytest.raises(FMICallException) as exc:
         unit.slave.deSerializeFMUstate(blob)
     assert exc.value.status == 3, f"{what}: status {exc.value.status}, expected fmi2Error"
     errors = unit.log.errors()
     assert errors, f"{what}: refused without a logged message"
-    assert any("fmi2DeSerializeFMUstate" in r.message or "serialized" in r.message.lower() or "state" in
-               r.message.lower() for r in errors), f"{what}: message does not say what was refused: {errors}"
+    text = " | ".join(r.message for r in errors)
+    assert "fmi2DeSerializeFMUstate" in text, f"{what}: message does not name the refused call: {errors}"
+    assert any(w in text.lower() for w in REASONS), f"{what}: message gives none of the reasons {REASONS}: {text}"
+    if case in REQUIRED_REASON:
+        assert REQUIRED_REASON[case] in text.lower(), f"{what}: message should say {REQUIRED_REASON[case]!r}: {text}"
 
 
 def test_foreign_and_damaged_states_are_refused(loop, reference):
@@ -119,10 +136,10 @@ def test_foreign_and_damaged_states_are_refused(loop, reference):
     loop.run(0, k)
     plant, controller = loop.units["plant"], loop.units["controller"]
     blobs = {"plant": _serialized(plant), "controller": _serialized(controller)}
-    _assert_refused(controller, blobs["plant"], "plant state into the controller")
-    _assert_refused(plant, blobs["controller"], "controller state into the plant")
+    _assert_refused(controller, blobs["plant"], "plant state into the controller", "foreign")
+    _assert_refused(plant, blobs["controller"], "controller state into the plant", "foreign")
     for name, unit in (("plant", plant), ("controller", controller)):
         for what, bad in _corruptions(blobs[name]).items():
-            _assert_refused(unit, bad, f"{name}: {what}")
+            _assert_refused(unit, bad, f"{name}: {what}", what)
     # refused states lose nothing: the instances go on exactly as before
     assert loop.run(k) == reference[k:]

@@ -194,3 +194,77 @@ def test_controller_command_matches_python_bstsmc(controller, law):
         _assert_command(unit, second, "t=h")
     finally:
         unit.free()
+
+
+def _adaptation_reference(controller, overrides: dict) -> dict:
+    """The ABSTSMC adaptation parameters (design.md §6) with the scenario's overrides applied."""
+    out = {}
+    for name in ("epsilon", "lambda", "gamma1", "omega1", "mu", "alpha_min", "alpha0", "beta0"):
+        vec = _vector(controller, name)
+        for i in range(6):
+            key = f"{name}[{i + 1}]"
+            if key in overrides:
+                vec[i] = overrides[key]
+        out[name] = vec
+    return out
+
+
+# ABSTSMC with a fast adaptation rate (omega1 = 1: 0.2236 /s) and two boundary layers: DOFs 1, 3, 5 with the
+# default small mu (alpha follows sign(|sigma| - mu)), DOFs 2, 4, 6 with mu = 100 (|sigma| is always inside, so
+# alpha falls from alpha0 = 1 and must stop on alpha_min = 0.1 after (1 - 0.1) / 0.2236 = 4.02 s).
+MANY_STEPS_STOP = 5.0
+MANY_STEPS_H = 0.01
+ABSTSMC_OVERRIDES = {**{f"omega1[{i}]": 1.0 for i in range(1, 7)}, **{f"mu[{i}]": 100.0 for i in (2, 4, 6)}}
+
+
+@pytest.mark.parametrize("law", [1, 2], ids=["BSTSMC", "ABSTSMC"])
+def test_controller_held_inputs_over_many_steps_in_simulate_fmu(controller, law):
+    """fmpy.simulate_fmu with eta, nu held at a generic point for 500 steps along the spiral.
+
+    The sampled-data convention of design.md §4/§6, derived step by step in Python: the output at t_k is the
+    command from (t_k, eta, nu, v_k, alpha_k); then v_{k+1} = v_k - h beta_k sign(sigma_k) and, for the ABSTSMC,
+    alpha_{k+1} = max(alpha_min, alpha_k + h omega1 sqrt(gamma1/2) sign(|sigma_k| - mu)),
+    beta_k = 2 eps alpha_k + lambda + 4 eps^2. Since eta_d moves and eta does not, sigma, and with it the
+    command, changes from step to step; the thrusters saturate later in the run, which the clamp of B^+ tau must
+    reproduce. Tolerances as in test_controller_command_matches_python_bstsmc.
+    """
+    start = {**dict(zip(indexed("eta", 6) + indexed("nu", 6), list(ETA) + list(NU))), "controller": law}
+    if law == 2:
+        start.update(ABSTSMC_OVERRIDES)
+    r = fmpy.simulate_fmu(str(controller.path), stop_time=MANY_STEPS_STOP, step_size=MANY_STEPS_H,
+                          output_interval=MANY_STEPS_H, start_values=start,
+                          output=indexed("thruster_cmd", 8) + indexed("tau_cmd", 6) + indexed("sigma", 6)
+                          + indexed("alpha", 6) + indexed("beta", 6))
+    assert len(r) == round(MANY_STEPS_STOP / MANY_STEPS_H) + 1
+    p = _adaptation_reference(controller, start)
+    alpha, v = p["alpha0"].copy(), np.zeros(6)
+    saturated_rows = 0
+    for k in range(len(r)):
+        t = float(r["time"][k])
+        expected = _reference_command(controller, t, alpha, v)
+        beta = p["beta0"] if law == 1 else 2 * p["epsilon"] * alpha + p["lambda"] + 4 * p["epsilon"] ** 2
+        got = {name: np.array([r[n][k] for n in indexed(name, n_)]) for name, n_ in
+               (("tau_cmd", 6), ("thruster_cmd", 8), ("sigma", 6), ("alpha", 6), ("beta", 6))}
+        scale = max(1.0, float(np.max(np.abs(expected["tau"]))))
+        assert np.max(np.abs(got["sigma"] - expected["sigma"])) < 1e-12 * max(1.0, np.max(np.abs(expected["sigma"]))), (
+            t, got["sigma"], expected["sigma"])
+        assert np.max(np.abs(got["tau_cmd"] - expected["tau"])) < 1e-10 * scale, (t, got["tau_cmd"], expected["tau"])
+        assert np.max(np.abs(got["thruster_cmd"] - expected["f"])) < 1e-10 * scale, (t, got["thruster_cmd"],
+                                                                                     expected["f"])
+        assert np.max(np.abs(got["alpha"] - alpha)) < 1e-13, (t, got["alpha"], alpha)
+        assert np.max(np.abs(got["beta"] - beta)) < 1e-13, (t, got["beta"], beta)
+        saturated_rows += bool(np.any(np.isin(expected["f"], (ref.THRUST_MIN, ref.THRUST_MAX))))
+        if k + 1 < len(r):
+            h = float(r["time"][k + 1]) - t
+            sigma = expected["sigma"]
+            v = v - h * beta * np.sign(sigma)
+            if law == 2:
+                rate = p["omega1"] * np.sqrt(p["gamma1"] / 2) * np.sign(np.abs(sigma) - p["mu"])
+                alpha = np.maximum(p["alpha_min"], alpha + h * rate)
+    assert saturated_rows > 0, "the run was meant to reach the thrust limits"
+    if law == 2:
+        final = np.array([r[n][-1] for n in indexed("alpha", 6)])
+        # inside the boundary layer alpha sat on its floor before the end, exactly (never below it)
+        assert np.all(final[[1, 3, 5]] == p["alpha_min"][[1, 3, 5]]), final
+        for n in ("alpha[2]", "alpha[4]", "alpha[6]"):
+            assert np.min(r[n]) == 0.1 and r[n][round(4.0 / MANY_STEPS_H)] > 0.1, n
