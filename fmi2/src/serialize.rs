@@ -72,7 +72,7 @@ pub fn decode<'a>(guid: &str, bytes: &'a [u8]) -> Result<(Header, &'a [u8]), Str
     if their_guid != guid.as_bytes() {
         return Err(format!(
             "serialized FMU state belongs to GUID {}, this FMU is {guid}",
-            String::from_utf8_lossy(their_guid)
+            describe_guid(their_guid)
         ));
     }
     let code = r.u8()?;
@@ -98,6 +98,19 @@ pub fn decode<'a>(guid: &str, bytes: &'a [u8]) -> Result<(Header, &'a [u8]), Str
         },
         payload,
     ))
+}
+
+/// The GUID field of a refused state, fit for a log message. It can hold any bytes: a damaged length field
+/// makes it swallow part of the payload, which printed as it is put hundreds of bytes of binary, control
+/// characters included, into the message. Escaped, and cut after `MAX` bytes with the full length stated.
+fn describe_guid(field: &[u8]) -> String {
+    const MAX: usize = 64;
+    let shown = String::from_utf8_lossy(&field[..field.len().min(MAX)]);
+    let mut text = shown.escape_debug().to_string();
+    if field.len() > MAX {
+        text.push_str(&format!("… ({} bytes)", field.len()));
+    }
+    text
 }
 
 /// Little-endian writer for model payloads.
@@ -259,5 +272,46 @@ impl<'a> StateReader<'a> {
                 self.bytes.len() - self.pos
             ))
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn header() -> Header {
+        Header {
+            phase: Phase::from_code(2).unwrap(),
+            time: 1.5,
+            start_time: 0.0,
+            stop_time: None,
+        }
+    }
+
+    #[test]
+    fn round_trip() {
+        let blob = encode("{abc}", &header(), &[1, 2, 3]);
+        let (h, payload) = decode("{abc}", &blob).unwrap();
+        assert_eq!(h, header());
+        assert_eq!(payload, &[1, 2, 3]);
+    }
+
+    /// A damaged GUID length makes the GUID field run into the payload: the message stays short and printable.
+    #[test]
+    fn a_damaged_guid_length_gives_a_short_printable_message() {
+        let guid = "{4c176550-e861-883a-b7e1-daf809ea0174}";
+        let mut blob = encode(guid, &header(), &[0x02, 0x00, 0x14, 0x07, 0x1b].repeat(60));
+        blob[10] ^= 0xFF; // GUID length 38 -> 217
+        let e = decode(guid, &blob).unwrap_err();
+        assert!(e.contains("belongs to GUID"), "{e}");
+        assert!(e.contains("… (217 bytes)"), "{e}");
+        assert!(!e.chars().any(|c| c.is_control()), "{e:?}");
+        assert!(e.len() < 64 * 6 + 120, "{} characters: {e}", e.len());
+        // An intact foreign GUID is shown as it is.
+        let other = encode("{other}", &header(), &[]);
+        assert_eq!(
+            decode(guid, &other).unwrap_err(),
+            format!("serialized FMU state belongs to GUID {{other}}, this FMU is {guid}")
+        );
     }
 }
