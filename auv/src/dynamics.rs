@@ -235,13 +235,17 @@ mod tests {
     fn coriolis_matrices_are_skew_symmetric() {
         let mut rng = rand::rngs::StdRng::seed_from_u64(7);
         let p = offset_cg();
+        let mut worst: f64 = 0.0;
         for _ in 0..1000 {
             let nu = random_nu(&mut rng);
             for c in [c_rb(&p, &nu), c_a(&p, &nu)] {
-                assert!((c + c.transpose()).abs().max() < 1e-12);
-                assert!((nu.dot(&(c * nu))).abs() < 1e-12);
+                worst = worst
+                    .max((c + c.transpose()).abs().max())
+                    .max(nu.dot(&(c * nu)).abs());
             }
         }
+        println!("C_RB, C_A: max |C + C^T|, |nu^T C nu| over 1000 random nu = {worst:e} (tolerance 1e-12)");
+        assert!(worst < 1e-12);
     }
 
     /// The fast C(nu) nu equals the matrix form; and C_RB(nu) nu equals the Newton–Euler rigid-body terms

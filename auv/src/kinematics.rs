@@ -229,6 +229,7 @@ mod tests {
                 / (2.0 * delta);
             let analytic = j_matrix_dot(&eta, &nu);
             let err = (fd - analytic).abs().max();
+            println!("dJ/dt: max |analytic - central difference| = {err:e} (tolerance 1e-8)");
             assert!(err < 1e-8, "max |dJ/dt - FD| = {err:e}");
         }
     }

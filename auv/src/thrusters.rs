@@ -139,6 +139,7 @@ mod tests {
                 worst = worst.max((b[(row, col)] - wu).abs());
             }
         }
+        println!("TCM: max |B - Wu| = {worst:e} (tolerance 1e-3)");
         assert!(worst < 1e-3, "max |B - Wu| = {worst:e}");
     }
 
