@@ -52,6 +52,7 @@ struct Record {
     /// Time of the last such sample (s).
     last_healthy_saturation: f64,
     alpha_end: Vector6,
+    eta_end: Vector6,
 }
 
 fn simulate(kind: ControllerKind) -> (Record, f64) {
@@ -65,6 +66,7 @@ fn simulate(kind: ControllerKind) -> (Record, f64) {
         saturated_healthy: 0,
         last_healthy_saturation: f64::NAN,
         alpha_end: Vector6::zeros(),
+        eta_end: Vector6::zeros(),
     };
     let mut controller = Controller::new(ControllerConfig {
         kind,
@@ -94,6 +96,7 @@ fn simulate(kind: ControllerKind) -> (Record, f64) {
             rec.last_healthy_saturation = s.time;
         }
         rec.alpha_end = s.command.alpha;
+        rec.eta_end = s.eta;
     })
     .unwrap();
     let elapsed = start.elapsed().as_secs_f64();
@@ -174,5 +177,7 @@ fn main() {
             r.alpha_end.as_slice().iter().map(|a| (a * 1000.0).round() / 1000.0).collect::<Vec<_>>(),
             elapsed * 1e3
         );
+        // Full precision, to compare with a co-simulation of the FMUs (fmu-master run …/results.csv, last row).
+        println!("{kind:?}: eta(180 s) = {:?}", r.eta_end.as_slice());
     }
 }
