@@ -139,14 +139,16 @@ impl Default for ControllerConfig {
     /// - Translation, k1 = k2 = 2, k3 = 4: ωn ≈ 4.4 rad/s, ζ ≈ 0.75. The limit is thrust: the vehicle starts at
     ///   rest while the spiral moves at 0.8 m/s and 0.2 m away, and higher gains only lengthen the initial
     ///   saturation (k3 = 8 saturates the vertical thrusters as well) for a few millimetres less error.
-    /// - Rotation, k1 = k2 = 5, k3 = 30: ωn ≈ 17.5 rad/s, ζ ≈ 1. The rotational inertia (0.28 kg m² with added
-    ///   mass) is ~70 times smaller than the translational mass, while the unknown fault injects a yaw moment of
-    ///   0.19 N m per newton that thruster 3 fails to give (its moment arm): with the translational gains heading
-    ///   was lost entirely. The thrusters have tens of N m of moment to spare, so the rotational bandwidth is
-    ///   limited by the sampling instead: the fastest pole, ≈ 20 rad/s, gives ω h = 0.2 at h = 0.01 s.
+    /// - Rotation, k1 = k2 = 5, k3 = 30: ωn ≈ 17.5 rad/s, ζ ≈ 1. The rotational inertia (0.28 kg m² with
+    ///   added mass) is 60–100 times smaller than the translational mass (17–27 kg), while the unknown fault
+    ///   injects a yaw moment of 0.19 N m per newton that thruster 3 fails to give (its moment arm): with the
+    ///   translational gains the heading was lost entirely. The thrusters have tens of N m of moment to spare,
+    ///   so the rotational bandwidth is limited by the sampling instead: the fastest pole, ≈ 20 rad/s, gives
+    ///   ω h = 0.2 at h = 0.01 s.
     /// - alpha0 = 1: near sigma = 0 the sampled super-twisting term chatters with an amplitude that grows like
-    ///   alpha² h; alpha0 = 3 multiplied the step-to-step thrust change by ~10 on the vertical thrusters for a
-    ///   few per cent less error, alpha0 = 0.3 gave ~40 % more position error.
+    ///   alpha² h. alpha0 = 3 more than halved the position error but multiplied the step-to-step thrust
+    ///   change of the vertical thrusters by ~14 (0.03 → 0.4 N per 0.01 s step, i.e. chattering); alpha0 = 0.3
+    ///   gave ~40 % more position error (vertical thrust change 0.03 → 0.012 N per step, horizontal unchanged).
     /// - beta0 = 2 epsilon alpha0 + lambda + 4 epsilon² (the ABSTSMC's initial beta), so the two controllers
     ///   start identical and differ by the adaptation only; mu = 0.01 (m/s, rad/s), the accuracy asked of
     ///   sigma (well above the O(h²) the sampled algorithm can reach, so alpha can settle); alpha_min = 0.1.
