@@ -11,6 +11,10 @@
 //! the smallest value that keeps |sigma| ≈ mu; we keep that. alpha never goes below alpha_min: where Shtessel
 //! et al. switch to a small positive rate at alpha ≤ alpha_min, the sampled update here simply stops at the
 //! floor (`max(alpha + h alpha_dot, alpha_min)`), which has the same effect without a second tuning constant.
+//!
+//! beta is not integrated separately (the paper's beta_dot of eq. 27 with omega2, gamma2): with epsilon tied to
+//! them by eq. (28), beta = 2 epsilon alpha + lambda + 4 epsilon² follows alpha algebraically, as in
+//! Shtessel et al., so omega2 and gamma2 never need values of their own.
 
 use super::super_twisting::sign;
 use super::ControlError;
