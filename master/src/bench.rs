@@ -16,14 +16,29 @@ use crate::simulation::{self, Simulation};
 
 fn time_fmi(scenario: &Scenario, recorder: &mut dyn Recorder) -> anyhow::Result<(Duration, usize)> {
     let loaded = simulation::load_scenario(scenario.clone(), Overrides::default())?;
-    let mut simulation = Simulation::new(loaded)?;
+    let simulation = Simulation::new(loaded)?;
+    timed_fmi_run(simulation, recorder)
+}
+
+/// The timed part of the FMI path (a function of its own, so that profilers can select it:
+/// `valgrind --tool=callgrind --toggle-collect='*timed_fmi_run*'`).
+#[inline(never)]
+fn timed_fmi_run(
+    mut simulation: Simulation,
+    recorder: &mut dyn Recorder,
+) -> anyhow::Result<(Duration, usize)> {
     let started = Instant::now();
     let summary = simulation.run(recorder, None)?;
     Ok((started.elapsed(), summary.steps))
 }
 
 fn time_direct(scenario: &Scenario) -> anyhow::Result<(Duration, usize)> {
-    let mut direct = DirectLoop::from_scenario(scenario)?;
+    timed_direct_run(DirectLoop::from_scenario(scenario)?)
+}
+
+/// The timed part of the direct loop (`--toggle-collect='*timed_direct_run*'`).
+#[inline(never)]
+fn timed_direct_run(mut direct: DirectLoop) -> anyhow::Result<(Duration, usize)> {
     let started = Instant::now();
     let mut samples = 0usize;
     direct.run(|_| samples += 1)?;
