@@ -76,7 +76,8 @@ fn compare(file: &str, stop: f64) {
                 let got = row[column(&name)];
                 assert!(
                     got.to_bits() == expected.to_bits(),
-                    "{file}: {name} at t = {t} s: FMI path {got:e}, direct {expected:e}"
+                    "{file}: {name} at t = {t} s: FMI path {got:e}, direct {expected:e} \
+                     (are target/fmu/*.fmu packaged from the current sources? cargo run --release -p packaging)"
                 );
             };
             let command = &sample.command;

@@ -54,8 +54,8 @@ fn try_array<const N: usize>(
     Ok(items.try_into().unwrap_or_else(|_| unreachable!("N items")))
 }
 
-/// Runs a scenario into memory.
-pub fn simulate(scenario: &Path) -> anyhow::Result<MemoryRecorder> {
+/// Runs a scenario into memory; also returns how long the run took (without loading the FMUs).
+pub fn simulate(scenario: &Path) -> anyhow::Result<(MemoryRecorder, std::time::Duration)> {
     let loaded = simulation::load(scenario, Overrides::default())?;
     for warning in &loaded.resolved.warnings {
         eprintln!("warning: {warning}");
@@ -63,8 +63,9 @@ pub fn simulate(scenario: &Path) -> anyhow::Result<MemoryRecorder> {
     let mut simulation = Simulation::new(loaded)?;
     let (count, _, _) = simulation.step_plan();
     let mut recording = MemoryRecorder::with_capacity(count + 1);
+    let started = std::time::Instant::now();
     simulation.run(&mut recording, None)?;
-    Ok(recording)
+    Ok((recording, started.elapsed()))
 }
 
 /// The two scenarios must share the plant: the comparison is about the controller.
@@ -113,9 +114,7 @@ pub fn run(scenarios: &Path, out: &Path) -> anyhow::Result<()> {
 
     let mut runs = Vec::new();
     for (path, csv_name) in paths.iter().zip(["bstsmc.csv", "abstsmc.csv"]) {
-        let started = std::time::Instant::now();
-        let recording = simulate(path)?;
-        let elapsed = started.elapsed();
+        let (recording, elapsed) = simulate(path)?;
         let csv = out.join(csv_name);
         let file =
             std::fs::File::create(&csv).with_context(|| format!("creating {}", csv.display()))?;
@@ -123,7 +122,7 @@ pub fn run(scenarios: &Path, out: &Path) -> anyhow::Result<()> {
             .write_csv(file)
             .with_context(|| format!("writing {}", csv.display()))?;
         eprintln!(
-            "{}: {} samples in {:.1} ms -> {}",
+            "{}: {} samples, run in {:.1} ms -> {}",
             path.display(),
             recording.time.len(),
             elapsed.as_secs_f64() * 1e3,
