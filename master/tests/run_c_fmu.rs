@@ -227,3 +227,46 @@ fn info_prints_variables_and_capabilities() {
     );
     assert!(text.contains("ku                       u"), "{text}");
 }
+
+/// Simulations on several threads at once (no global state in the master): each gets its own
+/// parameters and must match its own analytic solution.
+#[test]
+fn simulations_run_side_by_side_on_threads() {
+    use fmu_master::recorder::MemoryRecorder;
+    use fmu_master::scenario::Overrides;
+    use fmu_master::simulation::{self, Simulation};
+
+    let dir = tempfile::tempdir().unwrap();
+    first_order_fmu(dir.path());
+    let handles: Vec<_> = (1..=4)
+        .map(|n| {
+            let path = dir.path().join(format!("thread{n}.toml"));
+            std::fs::write(
+                &path,
+                format!(
+                    "stop_time = 2.0\nstep = 0.01\nrecord = [\"p.y\"]\n[units.p]\nfmu = \"first_order.fmu\"\n\
+                     parameters = {{ k = {n}.0, T = 0.5 }}\nstart = {{ u = 1.0 }}\n"
+                ),
+            )
+            .unwrap();
+            std::thread::spawn(move || {
+                let mut simulation = Simulation::new(simulation::load(&path, Overrides::default()).unwrap()).unwrap();
+                let mut recording = MemoryRecorder::with_capacity(201);
+                simulation.run(&mut recording, None).unwrap();
+                (n, recording)
+            })
+        })
+        .collect();
+    for handle in handles {
+        let (n, recording) = handle.join().unwrap();
+        let y = recording.column("p.y").unwrap();
+        assert_eq!(y.len(), 201);
+        for (t, y) in recording.time.iter().zip(y) {
+            let expected = n as f64 * (1.0 - (-t / 0.5f64).exp());
+            assert!(
+                (y - expected).abs() < 1e-12,
+                "thread {n}: y({t}) = {y} vs {expected}"
+            );
+        }
+    }
+}
