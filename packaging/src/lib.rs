@@ -8,13 +8,18 @@
 //!
 //! ```no_run
 //! use packaging::{package, CargoTarget, FmuSource, Profile, Workspace};
-//! let ws = Workspace::locate()?;
-//! let source = FmuSource { model_identifier: "Integrator".into(), package: "fmi2".into(),
-//!                          target: CargoTarget::Example("integrator_fmu".into()) };
-//! let md = fmi2::describe::<MyModel>().map_err(anyhow::Error::msg)?;
-//! # struct MyModel;
-//! let fmu = package(&ws, &source, &md, Profile::current())?;
-//! # Ok::<(), anyhow::Error>(())
+//!
+//! /// Packages the FMU that crate `my-fmu` exports for model `M` (its `[lib]` is a cdylib).
+//! fn package_my_fmu<M: fmi2::Model>() -> anyhow::Result<std::path::PathBuf> {
+//!     let ws = Workspace::locate()?;
+//!     let source = FmuSource {
+//!         model_identifier: "MyFmu".into(),
+//!         package: "my-fmu".into(),
+//!         target: CargoTarget::Lib,
+//!     };
+//!     let md = fmi2::describe::<M>().map_err(anyhow::Error::msg)?;
+//!     package(&ws, &source, &md, Profile::current())
+//! }
 //! ```
 
 pub mod archive;
