@@ -2,7 +2,9 @@
 
 Plant: fmpy.simulate_fmu under a constant pure-surge thruster command must settle at the steady state solved in
 Python from design.md §7's vehicle (the balance of rows X, Z and M). Controller: the spiral of the paper (NED),
-and the BSTSMC/ABSTSMC command of eqs. (4)-(17) computed in numpy, before and after one communication step.
+and the BSTSMC/ABSTSMC command of eqs. (4)-(17) computed in numpy, before and after one communication step, and
+over 500 steps of fmpy.simulate_fmu with the inputs held (the sampled-data recursion of v and alpha, the floor
+alpha_min, the thrust clamp).
 """
 
 from __future__ import annotations
