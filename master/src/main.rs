@@ -1,7 +1,8 @@
 //! `fmu-master`: run FMI 2.0 co-simulation scenarios, reproduce the paper's Section IV, describe FMUs.
 //!
 //! ```text
-//! fmu-master run SCENARIO.toml [--out DIR] [--stop-time T] [--step H]   # DIR/results.csv
+//! fmu-master run SCENARIO.toml [--out DIR] [--stop-time T] [--step H] [--realtime]   # DIR/results.csv
+//! fmu-master serve FMU --bind 127.0.0.1:PORT [--once]                  # an FMU as a remote (HIL) unit
 //! fmu-master paper [--out results/paper]                                # Tables I–VI, Figures 3–7
 //! fmu-master info FMU                                                   # variables and capabilities
 //! fmu-master bench [--runs N]                                           # FMI path vs direct auv calls
@@ -44,6 +45,28 @@ enum Command {
         /// Communication step in s (overrides the scenario's step).
         #[arg(long)]
         step: Option<f64>,
+        /// Pace communication points to the wall clock; report the lateness (mean, p99, max) and deadline
+        /// misses, and add the column `wallclock_lateness` (s) to results.csv.
+        #[arg(long)]
+        realtime: bool,
+        /// With --realtime: busy-wait this many µs before each communication point instead of sleeping.
+        #[arg(long, default_value_t = 100, requires = "realtime")]
+        spin_us: u64,
+    },
+    /// Expose an FMU as a remote unit on UDP (the peer side of docs/hil-protocol.md): answers INIT,
+    /// STEP_REQUEST and TERMINATE from a master whose scenario declares the unit with [units.NAME.udp].
+    Serve {
+        /// The .fmu file.
+        fmu: PathBuf,
+        /// The local address to listen on (port 0: the OS picks one; the address is printed).
+        #[arg(long)]
+        bind: std::net::SocketAddr,
+        /// Exit after the first session terminates.
+        #[arg(long)]
+        once: bool,
+        /// Turn on the FMU's logging (loggingOn) and print its OK messages too.
+        #[arg(long)]
+        logging: bool,
     },
     /// Run the paper's two scenarios, print Tables I–VI, write tables.md, the CSVs and Figures 3–7.
     Paper {
@@ -71,7 +94,12 @@ enum Command {
     },
 }
 
-fn run(scenario: &Path, out: Option<PathBuf>, overrides: Overrides) -> anyhow::Result<()> {
+fn run(
+    scenario: &Path,
+    out: Option<PathBuf>,
+    overrides: Overrides,
+    realtime: Option<std::time::Duration>,
+) -> anyhow::Result<()> {
     let loaded = simulation::load(scenario, overrides)?;
     for warning in &loaded.resolved.warnings {
         eprintln!("warning: {warning}");
@@ -85,6 +113,9 @@ fn run(scenario: &Path, out: Option<PathBuf>, overrides: Overrides) -> anyhow::R
         .with_context(|| format!("creating {}", csv_path.display()))?;
     let mut recorder = CsvRecorder::new(file);
     let mut simulation = Simulation::new(loaded)?;
+    if let Some(spin) = realtime {
+        simulation.set_realtime(spin);
+    }
     let (count, _, _) = simulation.step_plan();
     let bar = progress_bar(count as u64);
     let mut report = |k: usize, _n: usize| {
@@ -96,6 +127,14 @@ fn run(scenario: &Path, out: Option<PathBuf>, overrides: Overrides) -> anyhow::R
     let outcome = simulation.run(&mut recorder, Some(&mut report));
     if let Some(bar) = &bar {
         bar.finish_and_clear();
+    }
+    for unit in simulation.units() {
+        if let Some(link) = unit.link() {
+            eprintln!("link `{}` ({}): {}", link.name(), link.peer(), link.stats());
+        }
+    }
+    if let Some(pacing) = simulation.pacing() {
+        eprintln!("{pacing}");
     }
     match outcome {
         Ok(summary) => {
@@ -114,6 +153,24 @@ fn run(scenario: &Path, out: Option<PathBuf>, overrides: Overrides) -> anyhow::R
             csv_path.display()
         ))),
     }
+}
+
+/// `serve`: prints `listening on ADDRESS` (stdout, flushed: scripts read the OS-assigned port from it),
+/// then answers until killed (or, with --once, until the first session terminates).
+fn serve(fmu: &Path, bind: std::net::SocketAddr, once: bool, logging: bool) -> anyhow::Result<()> {
+    use std::io::Write;
+    let loaded = fmu_master::fmu::Fmu::load(fmu)?;
+    let name = loaded.model_description().model_name.clone();
+    let mut server = fmu_master::remote::serve::Server::bind(loaded, bind, logging)
+        .with_context(|| format!("binding {bind}"))?;
+    let address = server.local_addr()?;
+    println!("listening on {address}");
+    std::io::stdout().flush()?;
+    eprintln!("serve: {} ({name}) on udp {address}", fmu.display());
+    let stop = std::sync::atomic::AtomicBool::new(false);
+    let outcome = server.run(&stop, once);
+    eprintln!("serve: {}", server.stats);
+    Ok(outcome?)
 }
 
 /// A progress bar on a terminal; nothing when stderr is not one (CI, pipes).
@@ -138,7 +195,20 @@ fn main() -> ExitCode {
             out,
             stop_time,
             step,
-        } => run(&scenario, out, Overrides { stop_time, step }),
+            realtime,
+            spin_us,
+        } => run(
+            &scenario,
+            out,
+            Overrides { stop_time, step },
+            realtime.then(|| std::time::Duration::from_micros(spin_us)),
+        ),
+        Command::Serve {
+            fmu,
+            bind,
+            once,
+            logging,
+        } => serve(&fmu, bind, once, logging),
         Command::Info { fmu } => fmu_master::fmu::Fmu::load(&fmu)
             .map(|fmu| print!("{}", fmu_master::info::describe(fmu.model_description())))
             .map_err(anyhow::Error::from),

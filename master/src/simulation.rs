@@ -11,10 +11,15 @@
 use std::ops::Range;
 use std::path::{Path, PathBuf};
 
-use crate::fmu::{CallError, Fmu, FmuError, Instance};
+use model_description::ModelDescription;
+
+use crate::fmu::{CallError, Fmu, FmuError};
 use crate::recorder::Recorder;
+use crate::remote::pacing::{Pacer, PacingReport};
+use crate::remote::{RemoteError, RemoteSpec, RemoteUnit};
 use crate::scenario::{Overrides, Resolved, Scenario, ScenarioError, SettingValue, ValueKind};
 use crate::schedule::{self, AlgebraicLoop, Transfer};
+use crate::unit::{Unit, UnitError};
 
 /// Why a run could not start or did not finish.
 #[derive(Debug, thiserror::Error)]
@@ -34,35 +39,68 @@ pub enum SimulationError {
     },
     #[error("the run stopped: {0}")]
     Call(#[from] CallError),
+    #[error("the run stopped: {0}")]
+    Remote(#[from] RemoteError),
     #[error("writing results: {0}")]
     Record(#[from] std::io::Error),
 }
 
-/// A scenario loaded with its FMUs and validated against them.
+impl From<UnitError> for SimulationError {
+    fn from(error: UnitError) -> Self {
+        match error {
+            UnitError::Call(e) => SimulationError::Call(e),
+            UnitError::Remote(e) => SimulationError::Remote(*e),
+        }
+    }
+}
+
+/// A unit as loaded: an FMU, or the declared interface of a remote unit.
+pub enum LoadedUnit {
+    Fmu(Fmu),
+    Remote(RemoteSpec),
+}
+
+impl LoadedUnit {
+    pub fn model_description(&self) -> &ModelDescription {
+        match self {
+            LoadedUnit::Fmu(fmu) => fmu.model_description(),
+            LoadedUnit::Remote(spec) => spec.model_description(),
+        }
+    }
+}
+
+/// A scenario loaded with its FMUs (and remote units' interfaces) and validated against them.
 pub struct Loaded {
     pub scenario: Scenario,
-    pub fmus: Vec<Fmu>,
+    /// In the order of the scenario's units (= `resolved.units`).
+    pub units: Vec<LoadedUnit>,
     pub resolved: Resolved,
 }
 
 /// Reads `path`, loads every unit's FMU and validates the scenario against them.
 pub fn load(path: &Path, overrides: Overrides) -> Result<Loaded, SimulationError> {
     let scenario = Scenario::load(path)?;
-    let mut fmus = Vec::with_capacity(scenario.file.units.len());
+    let mut units = Vec::with_capacity(scenario.file.units.len());
     for (name, unit) in &scenario.file.units {
+        if unit.udp.is_some() {
+            units.push(LoadedUnit::Remote(RemoteSpec::from_scenario(
+                &scenario, name, unit,
+            )?));
+            continue;
+        }
         let fmu_path = scenario.fmu_path(unit);
         let fmu = Fmu::load(&fmu_path).map_err(|source| SimulationError::Fmu {
             scenario: path.to_owned(),
             unit: name.clone(),
             source,
         })?;
-        fmus.push(fmu);
+        units.push(LoadedUnit::Fmu(fmu));
     }
-    let models: Vec<_> = fmus.iter().map(Fmu::model_description).collect();
+    let models: Vec<_> = units.iter().map(LoadedUnit::model_description).collect();
     let resolved = crate::scenario::resolve(&scenario, &models, overrides)?;
     Ok(Loaded {
         scenario,
-        fmus,
+        units,
         resolved,
     })
 }
@@ -117,8 +155,10 @@ enum Step {
 pub struct Simulation {
     // Instances before FMUs: an instance is freed before its library is closed (both are also tied by an
     // Arc, this just keeps the order obvious).
-    instances: Vec<Instance>,
+    units: Vec<Unit>,
     _fmus: Vec<Fmu>,
+    /// Real-time pacing (`run --realtime`); its lateness is the last CSV column.
+    pacer: Option<Pacer>,
     steps: Vec<Step>,
     values: Vec<f64>,
     record_slots: Vec<usize>,
@@ -130,6 +170,9 @@ pub struct Simulation {
     tolerance: Option<f64>,
     initialized: bool,
 }
+
+/// The CSV column of a paced run: how late each communication point started, s.
+pub const WALLCLOCK_LATENESS: &str = "wallclock_lateness";
 
 /// What a finished run did.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -144,10 +187,13 @@ impl Simulation {
     pub fn new(loaded: Loaded) -> Result<Simulation, SimulationError> {
         let Loaded {
             scenario,
-            fmus,
+            units: loaded_units,
             resolved,
         } = loaded;
-        let models: Vec<_> = fmus.iter().map(Fmu::model_description).collect();
+        let models: Vec<_> = loaded_units
+            .iter()
+            .map(LoadedUnit::model_description)
+            .collect();
         let schedule = schedule::plan(
             resolved.units.len(),
             &resolved.connections,
@@ -159,17 +205,25 @@ impl Simulation {
             source,
         })?;
 
-        let mut instances = Vec::with_capacity(fmus.len());
-        for (plan, fmu) in resolved.units.iter().zip(&fmus) {
-            let mut instance = fmu
-                .instantiate(&plan.instance, plan.logging)
-                .map_err(|source| SimulationError::Fmu {
-                    scenario: scenario.path.clone(),
-                    unit: plan.name.clone(),
-                    source,
-                })?;
-            apply_settings(&mut instance, &plan.settings)?;
-            instances.push(instance);
+        let mut units = Vec::with_capacity(loaded_units.len());
+        let mut fmus = Vec::new();
+        for (plan, loaded) in resolved.units.iter().zip(loaded_units) {
+            let mut unit = match loaded {
+                LoadedUnit::Fmu(fmu) => {
+                    let instance =
+                        fmu.instantiate(&plan.instance, plan.logging)
+                            .map_err(|source| SimulationError::Fmu {
+                                scenario: scenario.path.clone(),
+                                unit: plan.name.clone(),
+                                source,
+                            })?;
+                    fmus.push(fmu);
+                    Unit::Fmu(instance)
+                }
+                LoadedUnit::Remote(spec) => Unit::Remote(RemoteUnit::connect(spec, resolved.step)?),
+            };
+            apply_settings(&mut unit, &plan.settings)?;
+            units.push(unit);
         }
 
         let steps = schedule
@@ -235,8 +289,9 @@ impl Simulation {
 
         let columns = resolved.record.iter().map(|p| p.label.clone()).collect();
         Ok(Simulation {
-            instances,
+            units,
             _fmus: fmus,
+            pacer: None,
             steps,
             values: vec![0.0; schedule.slots],
             row: vec![0.0; schedule.record_slots.len()],
@@ -248,6 +303,28 @@ impl Simulation {
             tolerance: resolved.tolerance,
             initialized: false,
         })
+    }
+
+    /// Paces the run to the wall clock from now on (`run --realtime`, see
+    /// [`crate::remote::pacing`]), spinning the last `spin` before each communication point, and adds
+    /// the column `wallclock_lateness` (s) to the recorded ones.
+    pub fn set_realtime(&mut self, spin: std::time::Duration) {
+        if self.pacer.is_none() {
+            let (count, _, _) = self.step_plan();
+            self.pacer = Some(Pacer::new(count + 1, spin));
+            self.columns.push(WALLCLOCK_LATENESS.to_owned());
+            self.row.push(0.0);
+        }
+    }
+
+    /// The lateness statistics of a paced run.
+    pub fn pacing(&self) -> Option<PacingReport> {
+        self.pacer.as_ref().map(Pacer::report)
+    }
+
+    /// The units, in scenario order (for link statistics of remote units).
+    pub fn units(&self) -> &[Unit] {
+        &self.units
     }
 
     /// The recorded column names (`unit.variable`), in CSV order after `time`.
@@ -275,15 +352,15 @@ impl Simulation {
     /// during initialisation), fmi2ExitInitializationMode.
     pub fn initialize(&mut self) -> Result<(), SimulationError> {
         let (start, stop, tolerance) = (self.start_time, self.stop_time, self.tolerance);
-        for instance in &mut self.instances {
-            instance.setup_experiment(tolerance, start, Some(stop))?;
+        for unit in &mut self.units {
+            unit.setup_experiment(tolerance, start, Some(stop))?;
         }
-        for instance in &mut self.instances {
-            instance.enter_initialization_mode()?;
+        for unit in &mut self.units {
+            unit.enter_initialization_mode()?;
         }
         self.propagate()?;
-        for instance in &mut self.instances {
-            instance.exit_initialization_mode()?;
+        for unit in &mut self.units {
+            unit.exit_initialization_mode()?;
         }
         self.initialized = true;
         Ok(())
@@ -317,11 +394,12 @@ impl Simulation {
         let start = self.start_time;
         for k in 0..count {
             let t = start + k as f64 * h;
+            let step = if k + 1 == count { last } else { h };
+            self.communication_point(t, step);
             self.propagate()?;
             self.record(t, recorder)?;
-            let step = if k + 1 == count { last } else { h };
-            for instance in &mut self.instances {
-                instance.do_step(t, step)?;
+            for unit in &mut self.units {
+                unit.do_step(t, step)?;
             }
             if k % 1024 == 0 {
                 if let Some(report) = progress.as_mut() {
@@ -334,13 +412,14 @@ impl Simulation {
         } else {
             self.stop_time
         };
+        self.communication_point(end, 0.0);
         self.propagate()?;
         self.record(end, recorder)?;
         if let Some(report) = progress.as_mut() {
             report(count, count);
         }
-        for instance in &mut self.instances {
-            instance.terminate()?;
+        for unit in &mut self.units {
+            unit.terminate()?;
         }
         Ok(Summary {
             steps: count,
@@ -349,10 +428,24 @@ impl Simulation {
         })
     }
 
+    /// Paces to the wall clock (with `--realtime`) and tells the units which point and step follow.
+    #[inline]
+    fn communication_point(&mut self, time: f64, step: f64) {
+        if let Some(pacer) = &mut self.pacer {
+            pacer.wait(time);
+        }
+        for unit in &mut self.units {
+            unit.communication_point(time, step);
+        }
+    }
+
     #[inline]
     fn record(&mut self, time: f64, recorder: &mut dyn Recorder) -> Result<(), SimulationError> {
         for (value, &slot) in self.row.iter_mut().zip(&self.record_slots) {
             *value = self.values[slot];
+        }
+        if let (Some(pacer), Some(cell)) = (&self.pacer, self.row.last_mut()) {
+            *cell = pacer.lateness().last().copied().unwrap_or(0.0);
         }
         recorder.sample(time, &self.row)?;
         Ok(())
@@ -360,22 +453,22 @@ impl Simulation {
 
     /// One pass of the schedule.
     #[inline]
-    fn propagate(&mut self) -> Result<(), CallError> {
+    fn propagate(&mut self) -> Result<(), UnitError> {
         let values = &mut self.values;
         for step in &mut self.steps {
             match step {
                 Step::GetReal { unit, vrs, slots } => {
-                    self.instances[*unit].get_real(vrs, &mut values[slots.clone()])?;
+                    self.units[*unit].get_real(vrs, &mut values[slots.clone()])?;
                 }
                 Step::SetReal { unit, vrs, source } => match source {
                     Source::Range(range) => {
-                        self.instances[*unit].set_real(vrs, &values[range.clone()])?
+                        self.units[*unit].set_real(vrs, &values[range.clone()])?
                     }
                     Source::Gather { slots, buffer } => {
                         for (b, &s) in buffer.iter_mut().zip(slots.iter()) {
                             *b = values[s];
                         }
-                        self.instances[*unit].set_real(vrs, buffer)?;
+                        self.units[*unit].set_real(vrs, buffer)?;
                     }
                 },
                 Step::GetInteger {
@@ -384,7 +477,7 @@ impl Simulation {
                     slots,
                     buffer,
                 } => {
-                    self.instances[*unit].get_integer(vrs, buffer)?;
+                    self.units[*unit].get_integer(vrs, buffer)?;
                     for (v, &b) in values[slots.clone()].iter_mut().zip(buffer.iter()) {
                         *v = f64::from(b);
                     }
@@ -398,7 +491,7 @@ impl Simulation {
                     for (b, &s) in buffer.iter_mut().zip(slots.iter()) {
                         *b = values[s] as i32; // exact: the slot holds an fmi2Integer read as f64
                     }
-                    self.instances[*unit].set_integer(vrs, buffer)?;
+                    self.units[*unit].set_integer(vrs, buffer)?;
                 }
                 Step::GetBoolean {
                     unit,
@@ -406,7 +499,7 @@ impl Simulation {
                     slots,
                     buffer,
                 } => {
-                    self.instances[*unit].get_boolean(vrs, buffer)?;
+                    self.units[*unit].get_boolean(vrs, buffer)?;
                     for (v, &b) in values[slots.clone()].iter_mut().zip(buffer.iter()) {
                         *v = if b != 0 { 1.0 } else { 0.0 };
                     }
@@ -420,7 +513,7 @@ impl Simulation {
                     for (b, &s) in buffer.iter_mut().zip(slots.iter()) {
                         *b = i32::from(values[s] != 0.0);
                     }
-                    self.instances[*unit].set_boolean(vrs, buffer)?;
+                    self.units[*unit].set_boolean(vrs, buffer)?;
                 }
             }
         }
@@ -430,9 +523,9 @@ impl Simulation {
 
 /// Sets parameters and start values before initialisation, one call per type.
 fn apply_settings(
-    instance: &mut Instance,
+    instance: &mut Unit,
     settings: &[crate::scenario::Setting],
-) -> Result<(), CallError> {
+) -> Result<(), UnitError> {
     let mut reals = (Vec::new(), Vec::new());
     let mut integers = (Vec::new(), Vec::new());
     let mut booleans = (Vec::new(), Vec::new());

@@ -33,6 +33,9 @@
 //!
 //! [units.plant.start]                     # start values of inputs (used where not connected)
 //! thruster_cmd = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
+//!
+//! [units.controller.udp]                  # instead of `fmu`: a remote (hardware) unit over UDP,
+//! peer = "127.0.0.1:40000"                # see crate::remote for the keys
 //! ```
 //!
 //! Checks (each error names the file and the key): unknown unit or variable; a connection whose source
@@ -75,7 +78,12 @@ pub struct ScenarioFile {
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct UnitFile {
+    /// The .fmu; empty for a remote unit.
+    #[serde(default)]
     pub fmu: PathBuf,
+    /// A remote (hardware-in-the-loop) unit instead of an FMU: see [`crate::remote`].
+    #[serde(default)]
+    pub udp: Option<crate::remote::RemoteFile>,
     #[serde(default)]
     pub instance: Option<String>,
     #[serde(default)]
@@ -130,10 +138,14 @@ impl Scenario {
                 });
             }
         }
-        Ok(Scenario {
+        let scenario = Scenario {
             path: path.to_owned(),
             file,
-        })
+        };
+        for (name, unit) in &scenario.file.units {
+            crate::remote::check_unit_kind(&scenario, name, unit)?;
+        }
+        Ok(scenario)
     }
 
     /// The FMU path of a unit, resolved against the scenario file's directory.

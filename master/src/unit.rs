@@ -1,0 +1,168 @@
+//! A unit of the co-simulation: an FMU instance in this process, or a remote unit reached over UDP
+//! ([`crate::remote`]). The simulation loop drives both through the same handful of calls; for an FMU
+//! each is a direct, inlined forward to [`Instance`], so the in-process path costs what it did.
+
+use crate::fmu::{CallError, Instance};
+use crate::remote::{LinkStats, RemoteError, RemoteUnit};
+
+/// Why a call to a unit failed.
+#[derive(Debug, Clone, thiserror::Error)]
+pub enum UnitError {
+    #[error(transparent)]
+    Call(#[from] CallError),
+    #[error(transparent)]
+    Remote(Box<RemoteError>),
+}
+
+impl From<RemoteError> for UnitError {
+    fn from(error: RemoteError) -> Self {
+        UnitError::Remote(Box::new(error))
+    }
+}
+
+pub enum Unit {
+    Fmu(Instance),
+    Remote(RemoteUnit),
+}
+
+/// A remote unit carries Real values only (the declared interface has nothing else to set or get).
+#[cold]
+fn real_only(unit: &RemoteUnit, what: &str) -> UnitError {
+    UnitError::from(RemoteError::Usage {
+        unit: unit.name().to_owned(),
+        peer: unit.peer(),
+        message: format!("{what}: a remote unit carries Real values only"),
+    })
+}
+
+impl Unit {
+    pub fn name(&self) -> &str {
+        match self {
+            Unit::Fmu(instance) => instance.name(),
+            Unit::Remote(remote) => remote.name(),
+        }
+    }
+
+    /// The link statistics of a remote unit.
+    pub fn link(&self) -> Option<&RemoteUnit> {
+        match self {
+            Unit::Fmu(_) => None,
+            Unit::Remote(remote) => Some(remote),
+        }
+    }
+
+    pub fn link_stats(&self) -> Option<&LinkStats> {
+        self.link().map(RemoteUnit::stats)
+    }
+
+    pub fn setup_experiment(
+        &mut self,
+        tolerance: Option<f64>,
+        start: f64,
+        stop: Option<f64>,
+    ) -> Result<(), UnitError> {
+        match self {
+            Unit::Fmu(instance) => Ok(instance.setup_experiment(tolerance, start, stop)?),
+            Unit::Remote(remote) => {
+                remote.setup_experiment(tolerance, start, stop);
+                Ok(())
+            }
+        }
+    }
+
+    pub fn enter_initialization_mode(&mut self) -> Result<(), UnitError> {
+        match self {
+            Unit::Fmu(instance) => Ok(instance.enter_initialization_mode()?),
+            Unit::Remote(remote) => {
+                remote.enter_initialization_mode();
+                Ok(())
+            }
+        }
+    }
+
+    pub fn exit_initialization_mode(&mut self) -> Result<(), UnitError> {
+        match self {
+            Unit::Fmu(instance) => Ok(instance.exit_initialization_mode()?),
+            Unit::Remote(remote) => Ok(remote.exit_initialization_mode()?),
+        }
+    }
+
+    /// Announces communication point `time` and the step `step` that follows it (0 at the stop time).
+    /// Nothing for an FMU; a feedthrough remote unit sends both with its inputs.
+    #[inline]
+    pub fn communication_point(&mut self, time: f64, step: f64) {
+        if let Unit::Remote(remote) = self {
+            remote.communication_point(time, step);
+        }
+    }
+
+    #[inline]
+    pub fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Result<(), UnitError> {
+        match self {
+            Unit::Fmu(instance) => Ok(instance.get_real(vrs, values)?),
+            Unit::Remote(remote) => Ok(remote.get_real(vrs, values)?),
+        }
+    }
+
+    #[inline]
+    pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), UnitError> {
+        match self {
+            Unit::Fmu(instance) => Ok(instance.set_real(vrs, values)?),
+            Unit::Remote(remote) => Ok(remote.set_real(vrs, values)?),
+        }
+    }
+
+    #[inline]
+    pub fn get_integer(&mut self, vrs: &[u32], values: &mut [i32]) -> Result<(), UnitError> {
+        match self {
+            Unit::Fmu(instance) => Ok(instance.get_integer(vrs, values)?),
+            Unit::Remote(remote) => Err(real_only(remote, "fmi2GetInteger")),
+        }
+    }
+
+    #[inline]
+    pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Result<(), UnitError> {
+        match self {
+            Unit::Fmu(instance) => Ok(instance.set_integer(vrs, values)?),
+            Unit::Remote(remote) => Err(real_only(remote, "fmi2SetInteger")),
+        }
+    }
+
+    #[inline]
+    pub fn get_boolean(&mut self, vrs: &[u32], values: &mut [i32]) -> Result<(), UnitError> {
+        match self {
+            Unit::Fmu(instance) => Ok(instance.get_boolean(vrs, values)?),
+            Unit::Remote(remote) => Err(real_only(remote, "fmi2GetBoolean")),
+        }
+    }
+
+    #[inline]
+    pub fn set_boolean(&mut self, vrs: &[u32], values: &[i32]) -> Result<(), UnitError> {
+        match self {
+            Unit::Fmu(instance) => Ok(instance.set_boolean(vrs, values)?),
+            Unit::Remote(remote) => Err(real_only(remote, "fmi2SetBoolean")),
+        }
+    }
+
+    pub fn set_string(&mut self, vrs: &[u32], values: &[&str]) -> Result<(), UnitError> {
+        match self {
+            Unit::Fmu(instance) => Ok(instance.set_string(vrs, values)?),
+            Unit::Remote(remote) => Err(real_only(remote, "fmi2SetString")),
+        }
+    }
+
+    #[inline]
+    pub fn do_step(&mut self, time: f64, step: f64) -> Result<(), UnitError> {
+        match self {
+            Unit::Fmu(instance) => Ok(instance.do_step(time, step)?),
+            Unit::Remote(remote) => Ok(remote.do_step(time, step)?),
+        }
+    }
+
+    pub fn terminate(&mut self) -> Result<(), UnitError> {
+        match self {
+            Unit::Fmu(instance) => Ok(instance.terminate()?),
+            Unit::Remote(remote) => Ok(remote.terminate()?),
+        }
+    }
+}
