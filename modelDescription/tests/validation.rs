@@ -74,11 +74,45 @@ fn model_identifier_is_a_c_identifier() {
 }
 
 #[test]
+fn serializing_needs_get_and_set() {
+    let mut md = rich();
+    md.co_simulation.as_mut().unwrap().can_get_and_set_fmu_state = false;
+    assert_eq!(
+        expect_one(&md, Rule::Capabilities),
+        "CoSimulation: canSerializeFMUstate is true, so canGetAndSetFMUstate must be true as well"
+    );
+}
+
+#[test]
 fn xml_characters() {
     let mut md = rich();
     var(&mut md, "y").description = Some("bell \u{7}".into());
     let m = expect_one(&md, Rule::XmlCharacters);
     assert!(m.contains("variable 'y' (index 5): description"), "{m}");
+}
+
+#[test]
+fn normalized_strings() {
+    let mut md = rich();
+    md.unit_definitions[1].name = "m\n".into();
+    real_attrs(&mut md, "y").unit = Some("m\n".into());
+    md.type_definitions[0].name = "Angle\t".into();
+    real_attrs(&mut md, "u").declared_type = Some("Angle\t".into());
+    let m = expect(&md, &[Rule::NormalizedString]);
+    assert_eq!(m.len(), 4, "{m:#?}");
+    assert!(
+        m.iter()
+            .any(|m| m
+                .starts_with("variable 'y' (index 5): unit \"m\\n\" contains a tab or line break")),
+        "{m:#?}"
+    );
+}
+
+#[test]
+fn generation_date_and_time() {
+    let mut md = rich();
+    md.generation_date_and_time = Some("13.12.2026 12:00".into());
+    assert!(expect_one(&md, Rule::DateTime).contains("'13.12.2026 12:00' is not an xs:dateTime"));
 }
 
 #[test]
