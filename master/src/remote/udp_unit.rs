@@ -516,7 +516,6 @@ impl RemoteUnit {
             }),
             OnTimeout::Hold => {
                 self.consecutive_lost += 1;
-                self.stats.held += 1;
                 if self.consecutive_lost >= self.spec.max_lost {
                     return Err(RemoteError::PeerGone {
                         unit: self.spec.unit.clone(),
@@ -528,6 +527,7 @@ impl RemoteUnit {
                         ),
                     });
                 }
+                self.stats.held += 1;
                 self.warn(format_args!(
                     "t = {time} s: no STEP_REPLY to sequence {sequence}; holding the last outputs"
                 ));
