@@ -39,10 +39,17 @@ pub enum SimulationError {
     },
     #[error("the run stopped: {0}")]
     Call(#[from] CallError),
+    /// Not a `#[source]`: the message already includes the remote error's (no repetition in chains).
     #[error("the run stopped: {0}")]
-    Remote(#[from] RemoteError),
+    Remote(RemoteError),
     #[error("writing results: {0}")]
     Record(#[from] std::io::Error),
+}
+
+impl From<RemoteError> for SimulationError {
+    fn from(error: RemoteError) -> Self {
+        SimulationError::Remote(error)
+    }
 }
 
 impl From<UnitError> for SimulationError {

@@ -6,6 +6,8 @@
 //! The fake peer is a counting plant without feedthrough: its output `y` after STEP_REQUEST(t, h) is
 //! the number of the step, round((t + h) / h), so row k of the results holds k unless a value was held.
 
+mod common;
+
 use std::collections::HashSet;
 use std::net::{SocketAddr, UdpSocket};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -435,4 +437,36 @@ fn nothing_listening_fails_init_at_once() {
     let error = outcome.unwrap_err().to_string();
     assert!(error.contains("the peer is gone"), "{error}");
     assert!(y.is_empty());
+}
+
+/// `fmu-master run` against a peer that disappears: a clear error, and the CSV rows so far are kept.
+#[test]
+fn the_cli_keeps_the_csv_when_the_peer_disappears() {
+    let peer = FakePeer::start(Faults {
+        vanish_after: Some(6),
+        ..Faults::default()
+    });
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("vanish.toml"),
+        format!(
+            "stop_time = 2.0\nstep = {STEP}\nrecord = [\"hw.y\"]\n[units.hw]\n[units.hw.udp]\npeer = \"{}\"\ninputs = [\"u\"]\noutputs = [\"y\"]\n",
+            peer.address
+        ),
+    )
+    .unwrap();
+    let output = common::fmu_master(&["run", "vanish.toml", "--out", "out"], dir.path());
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(!output.status.success());
+    assert!(
+        stderr.contains("the run stopped: unit `hw`")
+            && stderr.contains("at t = 0.5 s: the peer is gone")
+            && stderr.contains("the rows up to the failure are kept in out/results.csv"),
+        "{stderr}"
+    );
+    // The link summary is printed also for a failed run.
+    assert!(stderr.contains("link `hw`"), "{stderr}");
+    let (header, rows) = common::read_csv(&dir.path().join("out/results.csv"));
+    assert_eq!(header, ["time", "hw.y"]);
+    assert_eq!(rows.iter().map(|r| r[1]).collect::<Vec<_>>(), counting(6));
 }

@@ -254,3 +254,88 @@ fn remote_units_are_validated_like_fmus() {
         "not both",
     );
 }
+
+/// A served FMU that fails (FirstOrder's doStep returns fmi2Error from `fail_at` on) answers ERROR with
+/// the FMU's message; the master stops with it, naming the unit, and keeps the CSV rows so far.
+#[test]
+fn a_failing_served_fmu_stops_the_run_and_the_csv_is_kept() {
+    let dir = tempfile::tempdir().unwrap();
+    let fmu = first_order_fmu(dir.path());
+    let served = Served::start(&fmu);
+    let text = format!(
+        r#"{TIMES}{CONNECTIONS}{CONTROLLER_FMU}
+[units.plant]
+[units.plant.parameters]
+k = 1.0
+T = 0.5
+y0 = 1.0
+fail_at = 0.5
+[units.plant.udp]
+peer = "{}"
+inputs = ["u"]
+outputs = ["y"]
+timeout = 5000
+"#,
+        served.address
+    );
+    std::fs::write(dir.path().join("failing.toml"), text).unwrap();
+    let output = fmu_master(&["run", "failing.toml", "--out", "failing"], dir.path());
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(!output.status.success());
+    assert!(
+        stderr.contains("unit `plant`")
+            && stderr.contains(
+                "with ERROR: unit `served_FirstOrder` at t = 0.5 s: fmi2DoStep returned fmi2Error"
+            )
+            && stderr.contains("the rows up to the failure are kept in failing/results.csv"),
+        "{stderr}"
+    );
+    let (_, rows) = read_csv(&dir.path().join("failing/results.csv"));
+    assert_eq!(rows.len(), 51, "rows t = 0 … 0.5");
+    drop(served);
+}
+
+/// `run --realtime` paces the loop, adds `wallclock_lateness` (s, never negative) to the CSV and prints
+/// the lateness statistics (their values are the machine's: reported, not asserted).
+#[test]
+fn a_paced_run_reports_its_lateness() {
+    let dir = tempfile::tempdir().unwrap();
+    let fmu = first_order_fmu(dir.path());
+    let served = Served::start(&fmu);
+    let remote_controller = format!(
+        "[units.controller]\n[units.controller.parameters]\nk = -0.8\nT = 0.3\n[units.controller.udp]\npeer = \"{}\"\ninputs = [\"u\"]\noutputs = [\"y\", \"ku\"]\nfeedthrough = true\ntimeout = 5000\n",
+        served.address
+    );
+    std::fs::write(
+        dir.path().join("paced.toml"),
+        format!("stop_time = 0.5\nstep = 0.01\n{CONNECTIONS}{PLANT_FMU}{remote_controller}"),
+    )
+    .unwrap();
+    let started = Instant::now();
+    let output = fmu_master(
+        &["run", "paced.toml", "--out", "paced", "--realtime"],
+        dir.path(),
+    );
+    let elapsed = started.elapsed();
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(output.status.success(), "{stderr}");
+    // Paced: the wall clock covered at least the simulated 0.5 s.
+    assert!(elapsed >= Duration::from_millis(500), "{elapsed:?}");
+    assert!(
+        stderr.contains("real time: 51 communication points, lateness mean "),
+        "{stderr}"
+    );
+    assert!(stderr.contains(" deadline miss"), "{stderr}");
+    let (header, rows) = read_csv(&dir.path().join("paced/results.csv"));
+    assert_eq!(
+        header.last().map(String::as_str),
+        Some("wallclock_lateness")
+    );
+    assert_eq!(rows.len(), 51);
+    assert!(rows.iter().all(|r| r[r.len() - 1] >= 0.0));
+    assert_eq!(
+        rows[0][rows[0].len() - 1],
+        0.0,
+        "the first point defines the clock"
+    );
+}
