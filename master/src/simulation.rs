@@ -86,7 +86,12 @@ pub struct Loaded {
 
 /// Reads `path`, loads every unit's FMU and validates the scenario against them.
 pub fn load(path: &Path, overrides: Overrides) -> Result<Loaded, SimulationError> {
-    let scenario = Scenario::load(path)?;
+    load_scenario(Scenario::load(path)?, overrides)
+}
+
+/// Loads every unit's FMU of a parsed scenario (or the declared interface of a remote unit) and
+/// validates the scenario against them.
+pub fn load_scenario(scenario: Scenario, overrides: Overrides) -> Result<Loaded, SimulationError> {
     let mut units = Vec::with_capacity(scenario.file.units.len());
     for (name, unit) in &scenario.file.units {
         if unit.udp.is_some() {
@@ -97,7 +102,7 @@ pub fn load(path: &Path, overrides: Overrides) -> Result<Loaded, SimulationError
         }
         let fmu_path = scenario.fmu_path(unit);
         let fmu = Fmu::load(&fmu_path).map_err(|source| SimulationError::Fmu {
-            scenario: path.to_owned(),
+            scenario: scenario.path.clone(),
             unit: name.clone(),
             source: Box::new(source),
         })?;
