@@ -246,6 +246,24 @@ fn remote_units_are_validated_like_fmus() {
         "unknown variant `retry`",
     );
     fails(
+        "twice",
+        remote("", "").replace("outputs = [\"ku\"]", "outputs = [\"ku\", \"u\"]"),
+        "`u` is declared twice (first by units.controller.udp.inputs[0])",
+    );
+    fails(
+        "port",
+        remote("", "").replace("127.0.0.1:9", "127.0.0.1:0"),
+        "port 0 is not a peer's port",
+    );
+    fails(
+        "instance",
+        remote("", "").replace(
+            "[units.controller]\n",
+            "[units.controller]\ninstance = \"c\"\n",
+        ),
+        "a remote unit has no FMU instance name",
+    );
+    fails(
         "both",
         remote("", "").replace(
             "[units.controller]\n",
