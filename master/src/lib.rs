@@ -5,6 +5,7 @@
 //! process — reached over UDP ([`remote`], [`unit`]), and a run may be paced to the wall clock.
 
 pub mod bench;
+pub mod direct;
 pub mod fmu;
 pub mod info;
 pub mod paper;

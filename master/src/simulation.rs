@@ -26,24 +26,37 @@ use crate::unit::{Unit, UnitError};
 pub enum SimulationError {
     #[error(transparent)]
     Scenario(#[from] ScenarioError),
-    #[error("{}: unit `{unit}`: {source}", scenario.display())]
+    // The inner errors are part of the message (not `source`), so that error chains do not repeat them.
+    #[error("{}: unit `{unit}`: {error}", scenario.display())]
     Fmu {
         scenario: PathBuf,
         unit: String,
-        source: Box<FmuError>,
+        error: Box<FmuError>,
     },
-    #[error("{}: {source}", scenario.display())]
+    #[error("{}: {error}", scenario.display())]
     Loop {
         scenario: PathBuf,
-        source: AlgebraicLoop,
+        error: AlgebraicLoop,
     },
     #[error("the run stopped: {0}")]
-    Call(#[from] CallError),
+    Call(CallError),
     /// Not a `#[source]`: the message already includes the remote error's (no repetition in chains).
     #[error("the run stopped: {0}")]
     Remote(RemoteError),
     #[error("writing results: {0}")]
-    Record(#[from] std::io::Error),
+    Record(std::io::Error),
+}
+
+impl From<CallError> for SimulationError {
+    fn from(error: CallError) -> Self {
+        SimulationError::Call(error)
+    }
+}
+
+impl From<std::io::Error> for SimulationError {
+    fn from(error: std::io::Error) -> Self {
+        SimulationError::Record(error)
+    }
 }
 
 impl From<RemoteError> for SimulationError {
@@ -104,7 +117,7 @@ pub fn load_scenario(scenario: Scenario, overrides: Overrides) -> Result<Loaded,
         let fmu = Fmu::load(&fmu_path).map_err(|source| SimulationError::Fmu {
             scenario: scenario.path.clone(),
             unit: name.clone(),
-            source: Box::new(source),
+            error: Box::new(source),
         })?;
         units.push(LoadedUnit::Fmu(fmu));
     }
@@ -212,9 +225,9 @@ impl Simulation {
             &resolved.record,
             |u, v| schedule::reads(models[u], v),
         )
-        .map_err(|source| SimulationError::Loop {
+        .map_err(|error| SimulationError::Loop {
             scenario: scenario.path.clone(),
-            source,
+            error,
         })?;
 
         let mut units = Vec::with_capacity(loaded_units.len());
@@ -222,13 +235,18 @@ impl Simulation {
         for (plan, loaded) in resolved.units.iter().zip(loaded_units) {
             let mut unit = match loaded {
                 LoadedUnit::Fmu(fmu) => {
-                    let instance =
+                    let mut instance =
                         fmu.instantiate(&plan.instance, plan.logging)
                             .map_err(|source| SimulationError::Fmu {
                                 scenario: scenario.path.clone(),
                                 unit: plan.name.clone(),
-                                source: Box::new(source),
+                                error: Box::new(source),
                             })?;
+                    if !plan.log_categories.is_empty() {
+                        let categories: Vec<&str> =
+                            plan.log_categories.iter().map(String::as_str).collect();
+                        instance.set_debug_logging(true, &categories)?;
+                    }
                     fmus.push(fmu);
                     Unit::Fmu(instance)
                 }

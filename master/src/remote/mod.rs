@@ -136,7 +136,7 @@ pub fn check_unit_kind(
             format!("units.{name}.instance"),
             "a remote unit has no FMU instance name (remove `instance`)",
         )),
-        (false, Some(_)) if unit.logging => Err(scenario.error(
+        (false, Some(_)) if unit.logging || !unit.log_categories.is_empty() => Err(scenario.error(
             format!("units.{name}.logging"),
             "`logging` is for FMU units; a remote unit's link is reported at the end of the run",
         )),
