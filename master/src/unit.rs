@@ -1,6 +1,8 @@
 //! A unit of the co-simulation: an FMU instance in this process, or a remote unit reached over UDP
 //! ([`crate::remote`]). The simulation loop drives both through the same handful of calls; for an FMU
-//! each is a direct, inlined forward to [`Instance`], so the in-process path costs what it did.
+//! each is a direct forward to [`Instance`], forced inline (`#[inline(always)]`: with plain `#[inline]`
+//! the extra level kept LLVM from inlining `Instance`'s calls into the loop, measured at +25 %
+//! instructions on a FirstOrder loop), so the in-process path costs what it did.
 
 use crate::fmu::{CallError, Instance};
 use crate::remote::{LinkStats, RemoteError, RemoteUnit};
@@ -89,14 +91,14 @@ impl Unit {
 
     /// Announces communication point `time` and the step `step` that follows it (0 at the stop time).
     /// Nothing for an FMU; a feedthrough remote unit sends both with its inputs.
-    #[inline]
+    #[inline(always)]
     pub fn communication_point(&mut self, time: f64, step: f64) {
         if let Unit::Remote(remote) = self {
             remote.communication_point(time, step);
         }
     }
 
-    #[inline]
+    #[inline(always)]
     pub fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Result<(), UnitError> {
         match self {
             Unit::Fmu(instance) => Ok(instance.get_real(vrs, values)?),
@@ -104,7 +106,7 @@ impl Unit {
         }
     }
 
-    #[inline]
+    #[inline(always)]
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), UnitError> {
         match self {
             Unit::Fmu(instance) => Ok(instance.set_real(vrs, values)?),
@@ -151,7 +153,7 @@ impl Unit {
         }
     }
 
-    #[inline]
+    #[inline(always)]
     pub fn do_step(&mut self, time: f64, step: f64) -> Result<(), UnitError> {
         match self {
             Unit::Fmu(instance) => Ok(instance.do_step(time, step)?),

@@ -242,7 +242,7 @@ impl Instance {
     }
 
     /// `fmi2GetReal` of `vrs` into `values` (same length).
-    #[inline]
+    #[inline(always)]
     pub fn get_real(
         &mut self,
         vrs: &[fmi2ValueReference],
@@ -258,7 +258,7 @@ impl Instance {
     }
 
     /// `fmi2SetReal` of `vrs` from `values` (same length).
-    #[inline]
+    #[inline(always)]
     pub fn set_real(
         &mut self,
         vrs: &[fmi2ValueReference],
@@ -400,7 +400,7 @@ impl Instance {
 
     /// `fmi2DoStep(t, h, noSetFMUStatePriorToCurrentPoint = true)`; on success the instance's time is
     /// `t + h`.
-    #[inline]
+    #[inline(always)]
     pub fn do_step(&mut self, t: f64, h: f64) -> Result<(), CallError> {
         self.refuse_after_fatal("fmi2DoStep")?;
         // SAFETY: component is live; plain values.

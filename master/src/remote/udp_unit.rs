@@ -319,7 +319,9 @@ impl RemoteUnit {
     }
 
     /// Stores parameters (before INIT) and inputs.
-    #[inline]
+    // Not inlined: keeps the remote branch of the simulation loop a plain call, so that the FMU branch
+    // stays small enough for LLVM to inline `Instance`'s calls as before.
+    #[inline(never)]
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), RemoteError> {
         for (&vr, &value) in vrs.iter().zip(values) {
             match self.slot(vr) {
@@ -343,7 +345,9 @@ impl RemoteUnit {
     }
 
     /// Reads outputs (exchanging with the peer first if this point needs it), inputs or parameters.
-    #[inline]
+    // Not inlined: keeps the remote branch of the simulation loop a plain call, so that the FMU branch
+    // stays small enough for LLVM to inline `Instance`'s calls as before.
+    #[inline(never)]
     pub fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Result<(), RemoteError> {
         let wants_outputs = vrs.iter().any(|&vr| matches!(self.slot(vr), Some((2, _))));
         if wants_outputs {
@@ -368,7 +372,9 @@ impl RemoteUnit {
 
     /// Advances over [t, t + h): the exchange for a unit without feedthrough; for a feedthrough unit
     /// only if its outputs were not read at this point (the peer must step all the same).
-    #[inline]
+    // Not inlined: keeps the remote branch of the simulation loop a plain call, so that the FMU branch
+    // stays small enough for LLVM to inline `Instance`'s calls as before.
+    #[inline(never)]
     pub fn do_step(&mut self, time: f64, step: f64) -> Result<(), RemoteError> {
         if self.phase != Phase::Running {
             return Err(self.usage("doStep before initialisation"));
