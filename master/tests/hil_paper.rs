@@ -2,9 +2,8 @@
 //! lockstep gives the in-process results bit for bit: the controller (feedthrough, mode 1), then the
 //! plant (no feedthrough, mode 0).
 //!
-//! These need the AUV FMUs: `cargo run --release -p packaging` writes target/fmu/AuvPlant.fmu and
-//! AuvController.fmu. They are ignored by default and run with
-//! `cargo test -p fmu-master --test hil_paper -- --ignored`; without the FMUs they fail and say so.
+//! These need the AUV FMUs: `cargo run --release -p packaging` (which ./run-tests runs before the tests)
+//! writes target/fmu/AuvPlant.fmu and AuvController.fmu; without them the tests fail and say so.
 use std::net::SocketAddr;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -144,7 +143,6 @@ fn assert_identical(local: &MemoryRecorder, remote: &MemoryRecorder) {
 }
 
 #[test]
-#[ignore = "needs target/fmu/*.fmu (cargo run --release -p packaging)"]
 fn the_paper_loop_with_the_controller_served_is_identical() {
     let dir = tempfile::tempdir().unwrap();
     let local = run(&scenario(dir.path(), None));
@@ -154,7 +152,6 @@ fn the_paper_loop_with_the_controller_served_is_identical() {
 }
 
 #[test]
-#[ignore = "needs target/fmu/*.fmu (cargo run --release -p packaging)"]
 fn the_paper_loop_with_the_plant_served_is_identical() {
     let dir = tempfile::tempdir().unwrap();
     let local = run(&scenario(dir.path(), None));
