@@ -1,32 +1,24 @@
-//! The AuvPlant FMU (packaged here with the `packaging` library) run open loop by the master, against
+//! The AuvPlant FMU (target/fmu, from `cargo run --release -p packaging`) run open loop by the master, against
 //! `auv::plant::Plant` stepped directly with the configuration the master's independent parameter
 //! mapping (fmu_master::direct::plant_config) reads from the same scenario: every number must agree
 //! bit for bit, which checks the FMU's variable table, the master's value transport and the mapping.
 mod common;
 
 use std::path::{Path, PathBuf};
-use std::sync::OnceLock;
 
 use auv::plant::Plant;
 use fmu_master::scenario::Scenario;
-use packaging::{package, CargoTarget, FmuSource, Profile, Workspace};
 
-fn auv_plant() -> &'static PathBuf {
-    static FMU: OnceLock<PathBuf> = OnceLock::new();
-    FMU.get_or_init(|| {
-        let source = FmuSource {
-            model_identifier: "AuvPlant".into(),
-            package: "fmu-plant".into(),
-            target: CargoTarget::Lib,
-        };
-        package(
-            &Workspace::locate().unwrap(),
-            &source,
-            &fmu_plant::model_description(),
-            Profile::current(),
-        )
-        .unwrap()
-    })
+/// The packaged AuvPlant (`cargo run --release -p packaging`, as ./run-tests does before the tests).
+/// Not packaged here: a test build would replace the release FMU that `paper` uses with a debug one.
+fn auv_plant() -> PathBuf {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../target/fmu/AuvPlant.fmu");
+    assert!(
+        path.is_file(),
+        "{} is missing: package the FMUs first with `cargo run --release -p packaging` (./run-tests does)",
+        path.display()
+    );
+    path
 }
 
 const SCENARIO: &str = r#"
