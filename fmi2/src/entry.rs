@@ -142,14 +142,50 @@ fn name_of(table: &Table, slot: &Slot) -> String {
     format!("{:?} (vr {})", v.name, v.value_reference)
 }
 
-/// Validates one element of an fmi2Set* call before anything is applied.
+/// Checks that every element of an fmi2Get*/fmi2Set* call is declared and of the function's family,
+/// before anything is read or written.
+#[inline]
+fn check_family(
+    table: &Table,
+    vrs: &[fmi2ValueReference],
+    family: BaseType,
+) -> Result<(), Failure> {
+    for &vr in vrs {
+        if !table.access(vr).is(family) {
+            return Err(lookup(table, vr, family).err().unwrap_or_else(|| {
+                Failure::rejected(format!("value reference {vr} cannot be accessed"))
+            }));
+        }
+    }
+    Ok(())
+}
+
+/// Validates one element of an fmi2Set* call before anything is applied. The common case (a
+/// settable variable without bounds, a number that is not NaN) is one 16-bit table read; everything
+/// else goes through [`explain_set`].
+#[inline]
 fn check_set(
     inst: &Instance<impl Model>,
     vr: fmi2ValueReference,
-    access: BaseType,
+    family: BaseType,
     number: Option<f64>,
 ) -> Result<(), Failure> {
-    let slot = lookup(inst.table, vr, access)?;
+    let free = inst.table.access(vr).freely_settable(family, inst.phase);
+    if free && number.is_none_or(|x| !x.is_nan()) {
+        return Ok(());
+    }
+    explain_set(inst, vr, family, number)
+}
+
+/// The full check of one set element, with the reason of a refusal.
+#[inline(never)]
+fn explain_set(
+    inst: &Instance<impl Model>,
+    vr: fmi2ValueReference,
+    family: BaseType,
+    number: Option<f64>,
+) -> Result<(), Failure> {
+    let slot = lookup(inst.table, vr, family)?;
     if let Some(reason) = set_forbidden(slot, inst.phase) {
         return Err(Failure::rejected(format!(
             "cannot set {} in state {}: {reason}",
@@ -435,6 +471,97 @@ pub unsafe fn reset<M: Model>(c: fmi2Component) -> fmi2Status {
 
 // ---- Getting and setting values -------------------------------------------------------------------
 
+/// The body of fmi2GetReal/Integer/Boolean: all value references checked first, then `read` fills
+/// the values (`Err((i, reason))`: the model refused element `i`).
+#[inline]
+#[allow(clippy::too_many_arguments)]
+unsafe fn get_values<M: Model, T>(
+    c: fmi2Component,
+    function: Function,
+    family: BaseType,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut T,
+    read: impl FnOnce(&M, &[fmi2ValueReference], &mut [T]) -> Result<(), (usize, String)>,
+) -> fmi2Status {
+    // SAFETY: module contract.
+    unsafe {
+        call::<M>(
+            c,
+            function,
+            || format!("nvr={nvr}"),
+            |inst| {
+                let vrs = slice(vr, nvr, "vr[]")?;
+                let out = slice_mut(value, nvr, "value[]")?;
+                check_family(inst.table, vrs, family)?;
+                read(&inst.model, vrs, out).map_err(|(i, e)| model_rejected(inst, vrs[i], e))?;
+                Ok(fmi2OK)
+            },
+        )
+    }
+}
+
+/// `out[i] = read(vrs[i])`, stopping at the first refusal.
+#[inline]
+fn each<T>(
+    vrs: &[fmi2ValueReference],
+    out: &mut [T],
+    read: impl Fn(fmi2ValueReference) -> Result<T, String>,
+) -> Result<(), (usize, String)> {
+    for (i, (r, o)) in vrs.iter().zip(out.iter_mut()).enumerate() {
+        *o = read(*r).map_err(|e| (i, e))?;
+    }
+    Ok(())
+}
+
+/// The body of fmi2SetReal/Integer/Boolean: every element validated before any is applied, so a
+/// refused call changes nothing the layer can check; `write` applies them (`Err((i, reason))`: the
+/// model refused element `i`).
+#[inline]
+#[allow(clippy::too_many_arguments)]
+unsafe fn set_values<M: Model, T: Copy>(
+    c: fmi2Component,
+    function: Function,
+    family: BaseType,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const T,
+    number: impl Fn(T) -> Option<f64>,
+    write: impl FnOnce(&mut M, &[fmi2ValueReference], &[T]) -> Result<(), (usize, String)>,
+) -> fmi2Status {
+    // SAFETY: module contract.
+    unsafe {
+        call::<M>(
+            c,
+            function,
+            || format!("nvr={nvr}"),
+            |inst| {
+                let vrs = slice(vr, nvr, "vr[]")?;
+                let vals = slice(value, nvr, "value[]")?;
+                for (r, v) in vrs.iter().zip(vals) {
+                    check_set(inst, *r, family, number(*v))?;
+                }
+                write(&mut inst.model, vrs, vals)
+                    .map_err(|(i, e)| model_rejected(inst, vrs[i], e))?;
+                Ok(fmi2OK)
+            },
+        )
+    }
+}
+
+/// `write(vrs[i], vals[i])`, stopping at the first refusal.
+#[inline]
+fn apply<T: Copy>(
+    vrs: &[fmi2ValueReference],
+    vals: &[T],
+    mut write: impl FnMut(fmi2ValueReference, T) -> Result<(), String>,
+) -> Result<(), (usize, String)> {
+    for (i, (r, v)) in vrs.iter().zip(vals).enumerate() {
+        write(*r, *v).map_err(|e| (i, e))?;
+    }
+    Ok(())
+}
+
 pub unsafe fn get_real<M: Model>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
@@ -443,18 +570,16 @@ pub unsafe fn get_real<M: Model>(
 ) -> fmi2Status {
     // SAFETY: module contract.
     unsafe {
-        call::<M>(
+        get_values::<M, _>(
             c,
             Function::GetReal,
-            || format!("nvr={nvr}"),
-            |inst| {
-                let vrs = slice(vr, nvr, "vr[]")?;
-                let out = slice_mut(value, nvr, "value[]")?;
-                for (r, o) in vrs.iter().zip(out.iter_mut()) {
-                    lookup(inst.table, *r, BaseType::Real)?;
-                    *o = inst.model.get_real(*r);
-                }
-                Ok(fmi2OK)
+            BaseType::Real,
+            vr,
+            nvr,
+            value,
+            |m, vrs, out| {
+                m.get_reals(vrs, out);
+                Ok(())
             },
         )
     }
@@ -468,22 +593,14 @@ pub unsafe fn get_integer<M: Model>(
 ) -> fmi2Status {
     // SAFETY: module contract.
     unsafe {
-        call::<M>(
+        get_values::<M, _>(
             c,
             Function::GetInteger,
-            || format!("nvr={nvr}"),
-            |inst| {
-                let vrs = slice(vr, nvr, "vr[]")?;
-                let out = slice_mut(value, nvr, "value[]")?;
-                for (r, o) in vrs.iter().zip(out.iter_mut()) {
-                    lookup(inst.table, *r, BaseType::Integer)?;
-                    *o = inst
-                        .model
-                        .get_integer(*r)
-                        .map_err(|e| model_rejected(inst, *r, e))?;
-                }
-                Ok(fmi2OK)
-            },
+            BaseType::Integer,
+            vr,
+            nvr,
+            value,
+            |m, vrs, out| each(vrs, out, |r| m.get_integer(r)),
         )
     }
 }
@@ -496,22 +613,21 @@ pub unsafe fn get_boolean<M: Model>(
 ) -> fmi2Status {
     // SAFETY: module contract.
     unsafe {
-        call::<M>(
+        get_values::<M, _>(
             c,
             Function::GetBoolean,
-            || format!("nvr={nvr}"),
-            |inst| {
-                let vrs = slice(vr, nvr, "vr[]")?;
-                let out = slice_mut(value, nvr, "value[]")?;
-                for (r, o) in vrs.iter().zip(out.iter_mut()) {
-                    lookup(inst.table, *r, BaseType::Boolean)?;
-                    let b = inst
-                        .model
-                        .get_boolean(*r)
-                        .map_err(|e| model_rejected(inst, *r, e))?;
-                    *o = if b { fmi2True } else { fmi2False };
-                }
-                Ok(fmi2OK)
+            BaseType::Boolean,
+            vr,
+            nvr,
+            value,
+            |m, vrs, out| {
+                each(vrs, out, |r| {
+                    Ok(if m.get_boolean(r)? {
+                        fmi2True
+                    } else {
+                        fmi2False
+                    })
+                })
             },
         )
     }
@@ -532,9 +648,9 @@ pub unsafe fn get_string<M: Model>(
             |inst| {
                 let vrs = slice(vr, nvr, "vr[]")?;
                 let out = slice_mut(value, nvr, "value[]")?;
+                check_family(inst.table, vrs, BaseType::String)?;
                 let mut strings = Vec::with_capacity(vrs.len());
                 for r in vrs {
-                    lookup(inst.table, *r, BaseType::String)?;
                     let s = inst
                         .model
                         .get_string(*r)
@@ -562,23 +678,15 @@ pub unsafe fn set_real<M: Model>(
 ) -> fmi2Status {
     // SAFETY: module contract.
     unsafe {
-        call::<M>(
+        set_values::<M, _>(
             c,
             Function::SetReal,
-            || format!("nvr={nvr}"),
-            |inst| {
-                let vrs = slice(vr, nvr, "vr[]")?;
-                let vals = slice(value, nvr, "value[]")?;
-                for (r, v) in vrs.iter().zip(vals) {
-                    check_set(inst, *r, BaseType::Real, Some(*v))?;
-                }
-                for (r, v) in vrs.iter().zip(vals) {
-                    inst.model
-                        .set_real(*r, *v)
-                        .map_err(|e| model_rejected(inst, *r, e))?;
-                }
-                Ok(fmi2OK)
-            },
+            BaseType::Real,
+            vr,
+            nvr,
+            value,
+            Some,
+            |m, vrs, vals| m.set_reals(vrs, vals),
         )
     }
 }
@@ -591,23 +699,15 @@ pub unsafe fn set_integer<M: Model>(
 ) -> fmi2Status {
     // SAFETY: module contract.
     unsafe {
-        call::<M>(
+        set_values::<M, _>(
             c,
             Function::SetInteger,
-            || format!("nvr={nvr}"),
-            |inst| {
-                let vrs = slice(vr, nvr, "vr[]")?;
-                let vals = slice(value, nvr, "value[]")?;
-                for (r, v) in vrs.iter().zip(vals) {
-                    check_set(inst, *r, BaseType::Integer, Some(f64::from(*v)))?;
-                }
-                for (r, v) in vrs.iter().zip(vals) {
-                    inst.model
-                        .set_integer(*r, *v)
-                        .map_err(|e| model_rejected(inst, *r, e))?;
-                }
-                Ok(fmi2OK)
-            },
+            BaseType::Integer,
+            vr,
+            nvr,
+            value,
+            |v| Some(f64::from(v)),
+            |m, vrs, vals| apply(vrs, vals, |r, v| m.set_integer(r, v)),
         )
     }
 }
@@ -620,23 +720,15 @@ pub unsafe fn set_boolean<M: Model>(
 ) -> fmi2Status {
     // SAFETY: module contract.
     unsafe {
-        call::<M>(
+        set_values::<M, _>(
             c,
             Function::SetBoolean,
-            || format!("nvr={nvr}"),
-            |inst| {
-                let vrs = slice(vr, nvr, "vr[]")?;
-                let vals = slice(value, nvr, "value[]")?;
-                for r in vrs {
-                    check_set(inst, *r, BaseType::Boolean, None)?;
-                }
-                for (r, v) in vrs.iter().zip(vals) {
-                    inst.model
-                        .set_boolean(*r, *v != fmi2False)
-                        .map_err(|e| model_rejected(inst, *r, e))?;
-                }
-                Ok(fmi2OK)
-            },
+            BaseType::Boolean,
+            vr,
+            nvr,
+            value,
+            |_| None,
+            |m, vrs, vals| apply(vrs, vals, |r, v| m.set_boolean(r, v != fmi2False)),
         )
     }
 }

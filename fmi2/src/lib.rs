@@ -89,6 +89,7 @@
 //!   is described in [`serialize`]. Restoring a state taken after initialization is valid straight
 //!   after `fmi2Instantiate` and leaves the instance in `stepComplete` at the saved time.
 
+mod arrays;
 pub mod entry;
 mod export;
 mod instance;
@@ -104,6 +105,7 @@ mod variables;
 pub use model_description;
 pub use model_description::{BaseUnit, Causality, Initial, Variability};
 
+pub use arrays::{from_element, from_element_mut, gather, scatter};
 pub use export::EXPORTED_FUNCTIONS;
 pub use instance::TIME_TOLERANCE;
 pub use logging::{Category, Logger};

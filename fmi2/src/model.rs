@@ -205,6 +205,28 @@ pub trait Model: Sized + Send + 'static {
     /// Sets an input or parameter (already validated as settable now).
     fn set_real(&mut self, vr: ValueReference, value: f64) -> Result<(), String>;
 
+    /// `values[i] = get_real(vrs[i])` for a whole fmi2GetReal call (same lengths, every reference a
+    /// declared Real). Override it with [`crate::gather`] to copy array variables as slices: called
+    /// one value at a time, the FMI layer cost more per step than the closed loop's own arithmetic.
+    #[inline]
+    fn get_reals(&self, vrs: &[ValueReference], values: &mut [f64]) {
+        for (vr, value) in vrs.iter().zip(values) {
+            *value = self.get_real(*vr);
+        }
+    }
+
+    /// `set_real(vrs[i], values[i])` for a whole fmi2SetReal call, already validated by the layer;
+    /// on `Err((i, reason))` element `i` was refused. The default stops there with the elements
+    /// before it set; an override (with [`crate::scatter`]) should check every value first and set
+    /// none when one is refused.
+    #[inline]
+    fn set_reals(&mut self, vrs: &[ValueReference], values: &[f64]) -> Result<(), (usize, String)> {
+        for (i, (vr, value)) in vrs.iter().zip(values).enumerate() {
+            self.set_real(*vr, *value).map_err(|e| (i, e))?;
+        }
+        Ok(())
+    }
+
     /// Integer and Enumeration variables. The default reports the definition bug (a declared
     /// Integer without an implementation) as an error.
     fn get_integer(&self, vr: ValueReference) -> Result<i32, String> {

@@ -34,7 +34,7 @@ impl Phase {
         Phase::Fatal,
     ];
 
-    const fn bit(self) -> u16 {
+    pub(crate) const fn bit(self) -> u16 {
         1 << self as u16
     }
 
@@ -180,6 +180,7 @@ impl Function {
     }
 
     /// Whether the standard allows calling this function in `phase`.
+    #[inline]
     pub fn allowed_in(self, phase: Phase) -> bool {
         self.allowed_mask() & phase.bit() != 0
     }

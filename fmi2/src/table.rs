@@ -35,6 +35,59 @@ pub struct Slot {
     pub items: Option<Vec<i32>>,
 }
 
+/// What fmi2Get*/fmi2Set* check for every element, packed in 16 bits per value reference so that
+/// each check is one load, one mask and one compare: bits 0–8 the states ([`Phase`] bits) in which
+/// the variable can be set, bits 9–11 its function family, bit 12 whether a set value must be
+/// checked against min, max or enumeration items. [`Slot`] and [`set_forbidden`] answer the same
+/// questions; they only run to explain a refusal.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Access(u16);
+
+const SETTABLE: u16 = 0x1ff;
+const FAMILY_SHIFT: u16 = 9;
+const FAMILY: u16 = 0b111 << FAMILY_SHIFT;
+const BOUNDED: u16 = 1 << 12;
+
+/// The family bits of the functions that access `family` (never 0: 0 is "not declared").
+#[inline]
+const fn family_bits(family: BaseType) -> u16 {
+    let code = match family {
+        BaseType::Real => 1,
+        BaseType::Integer | BaseType::Enumeration => 2,
+        BaseType::Boolean => 3,
+        BaseType::String => 4,
+    };
+    code << FAMILY_SHIFT
+}
+
+impl Access {
+    /// A value reference the model does not declare: matches no family, never settable.
+    const UNDECLARED: Access = Access(0);
+
+    fn of(slot: &Slot) -> Access {
+        let settable = Phase::ALL
+            .iter()
+            .filter(|&&p| set_forbidden(slot, p).is_none())
+            .fold(0, |mask, &p| mask | p.bit());
+        debug_assert_eq!(settable & !SETTABLE, 0);
+        let bounded = slot.min.is_some() || slot.max.is_some() || slot.items.is_some();
+        Access(settable | family_bits(slot.base_type) | if bounded { BOUNDED } else { 0 })
+    }
+
+    /// Declared, and read and written by the `family` functions.
+    #[inline]
+    pub fn is(self, family: BaseType) -> bool {
+        self.0 & FAMILY == family_bits(family)
+    }
+
+    /// Declared as a `family` variable, settable in `phase`, and without bounds to check a value
+    /// against: a set needs no further check of the variable (the common case, one compare).
+    #[inline]
+    pub fn freely_settable(self, family: BaseType, phase: Phase) -> bool {
+        self.0 & (FAMILY | BOUNDED | phase.bit()) == family_bits(family) | phase.bit()
+    }
+}
+
 /// The validated interface of one FMU.
 #[derive(Debug)]
 pub struct Table {
@@ -42,6 +95,8 @@ pub struct Table {
     model_description: ModelDescription,
     guid_c: CString,
     slots: Vec<Option<Slot>>,
+    /// `access[vr]`, dense like `slots`.
+    access: Vec<Access>,
 }
 
 impl Table {
@@ -92,11 +147,16 @@ impl Table {
             )
         })?;
         let guid_c = CString::new(guid).map_err(|e| e.to_string())?;
+        let access = slots
+            .iter()
+            .map(|s| s.as_ref().map_or(Access::UNDECLARED, Access::of))
+            .collect();
         Ok(Table {
             definition,
             model_description,
             guid_c,
             slots,
+            access,
         })
     }
 
@@ -117,6 +177,15 @@ impl Table {
     #[inline]
     pub fn slot(&self, vr: ValueReference) -> Option<&Slot> {
         self.slots.get(vr as usize).and_then(Option::as_ref)
+    }
+
+    /// What the get/set checks need to know of `vr` (undeclared ones included: they match no family).
+    #[inline]
+    pub fn access(&self, vr: ValueReference) -> Access {
+        self.access
+            .get(vr as usize)
+            .copied()
+            .unwrap_or(Access::UNDECLARED)
     }
 
     /// The variable declared with `vr`.
@@ -555,5 +624,87 @@ fn scalar_variable(v: &Variable) -> ScalarVariable {
         initial: v.initial,
         can_handle_multiple_set_per_time_instant: None,
         kind,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn slot(base_type: BaseType, causality: Causality, variability: Variability) -> Slot {
+        Slot {
+            index: 0,
+            base_type,
+            causality,
+            variability,
+            initial: None,
+            min: None,
+            max: None,
+            items: None,
+        }
+    }
+
+    /// The packed bits give the same answers as the Slot they were made from, for every base type,
+    /// causality, variability, state and bound: `is` is the family rule of fmi2Get*/fmi2Set* (an
+    /// enumeration is an Integer), `freely_settable` is `set_forbidden(..).is_none()` and no bound.
+    #[test]
+    fn packed_access_agrees_with_the_slot() {
+        use BaseType as B;
+        use Causality as C;
+        use Variability as V;
+        let types = [B::Real, B::Integer, B::Boolean, B::String, B::Enumeration];
+        let causalities = [
+            C::Parameter,
+            C::CalculatedParameter,
+            C::Input,
+            C::Output,
+            C::Local,
+            C::Independent,
+        ];
+        let variabilities = [
+            V::Constant,
+            V::Fixed,
+            V::Tunable,
+            V::Discrete,
+            V::Continuous,
+        ];
+        let mut checked = 0;
+        for t in types {
+            for c in causalities {
+                for v in variabilities {
+                    for bounded in [false, true] {
+                        let mut s = slot(t, c, v);
+                        if bounded {
+                            s.max = Some(1.0);
+                        }
+                        let a = Access::of(&s);
+                        for family in [B::Real, B::Integer, B::Boolean, B::String] {
+                            let same_family = match t {
+                                B::Enumeration => family == B::Integer,
+                                other => other == family,
+                            };
+                            assert_eq!(a.is(family), same_family, "{t:?} as {family:?}");
+                            for phase in Phase::ALL {
+                                let expected =
+                                    same_family && !bounded && set_forbidden(&s, phase).is_none();
+                                assert_eq!(
+                                    a.freely_settable(family, phase),
+                                    expected,
+                                    "{t:?} {c:?} {v:?} bounded={bounded} as {family:?} in {phase}"
+                                );
+                                checked += 1;
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        assert_eq!(checked, 5 * 6 * 5 * 2 * 4 * 9);
+        for family in types {
+            assert!(!Access::UNDECLARED.is(family));
+            for phase in Phase::ALL {
+                assert!(!Access::UNDECLARED.freely_settable(family, phase));
+            }
+        }
     }
 }

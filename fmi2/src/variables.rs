@@ -19,6 +19,14 @@ pub enum BaseType {
 }
 
 impl BaseType {
+    /// The type whose C function family accesses this one (`Integer` for `Enumeration`).
+    pub fn family(self) -> BaseType {
+        match self {
+            BaseType::Enumeration => BaseType::Integer,
+            other => other,
+        }
+    }
+
     /// Name of the C function family that accesses this type (`Real` for `fmi2GetReal`, …).
     pub fn access_name(self) -> &'static str {
         match self {

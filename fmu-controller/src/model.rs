@@ -10,7 +10,7 @@
 //! a controller built from the parameters set so far (NaN while they are invalid). A non-finite input is
 //! rejected by fmi2SetReal with fmi2Error and changes nothing.
 
-use std::cell::Cell;
+use std::cell::OnceCell;
 
 use auv::control::{
     Command, ControlError, Controller, ControllerConfig, ControllerKind, ControllerState,
@@ -22,14 +22,12 @@ use fmi2::{Definition, Environment, Logger, Model, StepError};
 
 use crate::variables::*;
 
-/// The cached outputs of the current inputs, parameters and state.
+/// The outputs of the current inputs, parameters and state, once computed.
 // One per instance, and fmi2GetReal must not allocate: boxing the large variant would cost an allocation per
 // recomputation to save 500 bytes.
 #[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Outputs {
-    /// Inputs, parameters or state changed since the last computation.
-    Stale,
     Valid(Command),
     /// The parameters are invalid (before initialization) or the law failed; the outputs read NaN.
     Failed,
@@ -46,7 +44,10 @@ pub struct AuvController {
     nu: Vector6,
     time: f64,
     controller: Option<Controller>,
-    outputs: Cell<Outputs>,
+    /// Empty when inputs, parameters or state changed since the last computation. Read by reference:
+    /// fmi2GetReal reads one value at a time, and copying the whole command for each was a third of
+    /// the FMU's cost per step.
+    outputs: OnceCell<Outputs>,
 }
 
 impl Default for AuvController {
@@ -59,7 +60,7 @@ impl Default for AuvController {
             nu: Vector6::zeros(),
             time: 0.0,
             controller: None,
-            outputs: Cell::new(Outputs::Stale),
+            outputs: OnceCell::new(),
         }
     }
 }
@@ -145,21 +146,50 @@ impl AuvController {
     }
 
     /// The cached command, computed if stale (O(1), no allocation: all of `auv` is statically sized).
-    fn outputs(&self) -> Option<Command> {
-        if self.outputs.get() == Outputs::Stale {
-            self.outputs.set(match self.command() {
-                Ok(c) => Outputs::Valid(c),
-                Err(_) => Outputs::Failed,
-            });
-        }
-        match self.outputs.get() {
+    fn outputs(&self) -> Option<&Command> {
+        let outputs = self.outputs.get_or_init(|| match self.command() {
+            Ok(c) => Outputs::Valid(c),
+            Err(_) => Outputs::Failed,
+        });
+        match outputs {
             Outputs::Valid(c) => Some(c),
+            Outputs::Failed => None,
+        }
+    }
+
+    /// The array variable holding Real `vr`, from `vr` to its end (for [`fmi2::gather`]); `None` for
+    /// the outputs while they read NaN.
+    fn real_block(&self, vr: u32) -> Option<&[f64]> {
+        let from = |array, first| fmi2::from_element(array, first, vr);
+        match vr {
+            ETA..=5 => from(self.eta.as_slice(), ETA),
+            NU..=11 => from(self.nu.as_slice(), NU),
+            THRUSTER_CMD..=LAST_OUTPUT => {
+                let c = self.outputs()?;
+                match vr {
+                    THRUSTER_CMD..=107 => from(&c.thruster_cmd, THRUSTER_CMD),
+                    ETA_D..=113 => from(c.eta_d.as_slice(), ETA_D),
+                    TAU_CMD..=119 => from(c.tau_cmd.as_slice(), TAU_CMD),
+                    SIGMA..=125 => from(c.errors.sigma.as_slice(), SIGMA),
+                    ALPHA..=131 => from(c.alpha.as_slice(), ALPHA),
+                    _ => from(c.beta.as_slice(), BETA),
+                }
+            }
             _ => None,
         }
     }
 
-    fn invalidate(&self) {
-        self.outputs.set(Outputs::Stale);
+    /// The input array holding `vr`, from `vr` to its end (for [`fmi2::scatter`]).
+    fn input_block(&mut self, vr: u32) -> Option<&mut [f64]> {
+        match vr {
+            ETA..=5 => fmi2::from_element_mut(self.eta.as_mut_slice(), ETA, vr),
+            NU..=11 => fmi2::from_element_mut(self.nu.as_mut_slice(), NU, vr),
+            _ => None,
+        }
+    }
+
+    fn invalidate(&mut self) {
+        self.outputs = OnceCell::new();
     }
 }
 
@@ -195,6 +225,27 @@ impl Model for AuvController {
             // The layer only passes declared Real references; every other one is a parameter.
             _ => parameter_slot!(*self, vr).copied().unwrap_or(f64::NAN),
         }
+    }
+
+    fn get_reals(&self, vrs: &[u32], values: &mut [f64]) {
+        fmi2::gather(
+            vrs,
+            values,
+            |vr| self.real_block(vr),
+            |vr| self.get_real(vr),
+        );
+    }
+
+    /// All values checked first: a non-finite one sets none. The outputs are recomputed once per call.
+    fn set_reals(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), (usize, String)> {
+        if let Some(i) = values.iter().position(|v| !v.is_finite()) {
+            return Err((
+                i,
+                format!("value {} is not finite; nothing was changed", values[i]),
+            ));
+        }
+        self.invalidate();
+        fmi2::scatter(self, vrs, values, Self::input_block, Self::set_real)
     }
 
     fn set_real(&mut self, vr: u32, value: f64) -> Result<(), String> {
@@ -263,17 +314,15 @@ impl Model for AuvController {
             return Err("doStep before initialization ended".into());
         }
         // The command the master read for [t, t + h) (or would have read): inputs held over the step.
-        let command = match self.outputs() {
-            Some(c) => c,
-            None => {
-                return Err(StepError::Error(
-                    self.command().map(|_| ()).unwrap_err().to_string(),
-                ))
-            }
+        self.outputs();
+        let Some(Outputs::Valid(command)) = self.outputs.get() else {
+            return Err(StepError::Error(
+                self.command().map(|_| ()).unwrap_err().to_string(),
+            ));
         };
         let controller = self.controller.as_mut().expect("checked above");
         controller
-            .advance(&command, h)
+            .advance(command, h)
             .map_err(|e| StepError::Error(e.to_string()))?;
         // One clock with the plant: t_{k+1} = t_k + h.
         self.time += h;

@@ -391,8 +391,14 @@ fn a_peer_that_disappears_ends_the_run_at_once() {
         vanish_after: Some(6),
         ..Faults::default()
     });
-    // Even under "hold" with a long timeout: ECONNREFUSED is not a lost reply, the run ends at once.
-    let (outcome, y, _) = run(peer.address, "timeout = 10000\non_timeout = \"hold\"\n");
+    // Even under "hold": ECONNREFUSED is not a lost reply, the run ends at once. The request that
+    // follows the last reply can reach the peer's socket before the peer thread has closed it (then
+    // it is dropped with the socket, and no ICMP comes back): a retransmission after a short timeout
+    // then meets the closed port, whichever way that race went.
+    let (outcome, y, _) = run(
+        peer.address,
+        "timeout = 200\nretries = 3\non_timeout = \"hold\"\n",
+    );
     let error = outcome.unwrap_err().to_string();
     assert!(
         error.contains(
@@ -450,7 +456,8 @@ fn the_cli_keeps_the_csv_when_the_peer_disappears() {
     std::fs::write(
         dir.path().join("vanish.toml"),
         format!(
-            "stop_time = 2.0\nstep = {STEP}\nrecord = [\"hw.y\"]\n[units.hw]\n[units.hw.udp]\npeer = \"{}\"\ninputs = [\"u\"]\noutputs = [\"y\"]\n",
+            // retries: see a_peer_that_disappears_ends_the_run_at_once (the close races the next request).
+            "stop_time = 2.0\nstep = {STEP}\nrecord = [\"hw.y\"]\n[units.hw]\n[units.hw.udp]\npeer = \"{}\"\ninputs = [\"u\"]\noutputs = [\"y\"]\ntimeout = 200\nretries = 3\n",
             peer.address
         ),
     )
