@@ -464,3 +464,51 @@ fn model_failures_and_panics_become_error_states_never_aborts() {
     assert_eq!(f.last_successful_time(), Ok(0.1));
     assert_eq!(f.terminate(), fmi2OK);
 }
+
+/// fmi2GetReal/fmi2SetReal remember the last list of references that passed their checks; a
+/// remembered list is still refused where the state forbids it, values are still checked, and a
+/// different list is checked afresh.
+#[test]
+fn remembered_reference_lists_are_checked_again_where_it_matters() {
+    let f = Fmu::new("memo");
+    let set = |vrs: &[u32], values: &[f64]| {
+        // SAFETY: live instance; arrays of the same length.
+        unsafe { crate::fmi2SetReal(f.c, vrs.as_ptr(), vrs.len(), values.as_ptr()) }
+    };
+    let free = [RATE, ANGLE0];
+    // Remembered in `instantiated`, where the fixed parameter angle0 is settable…
+    assert_eq!(set(&free, &[1.0, 0.5]), fmi2OK);
+    assert_eq!(set(&free, &[2.0, 0.25]), fmi2OK);
+    f.initialize();
+    assert_eq!(f.real(ANGLE0), 0.25);
+    // …but not in `stepComplete`: the same list is refused, and nothing is applied.
+    assert_eq!(set(&free, &[3.0, 0.75]), fmi2Error);
+    let m = f.errors().last().unwrap().clone();
+    assert!(
+        m.contains("cannot set \"angle0\"") && m.contains("fixed"),
+        "{m}"
+    );
+    assert_eq!((f.real(RATE), f.real(ANGLE0)), (2.0, 0.25));
+    // A list that passes in stepComplete, remembered, still has its values checked.
+    assert_eq!(set(&[RATE], &[4.0]), fmi2OK);
+    assert_eq!(set(&[RATE], &[5.0]), fmi2OK);
+    assert_eq!(set(&[RATE], &[f64::NAN]), fmi2Error);
+    assert!(f.errors().last().unwrap().contains("value NaN"));
+    assert_eq!(f.real(RATE), 5.0);
+    // Reads: the remembered list, then one that differs in its last reference.
+    let get = |vrs: &[u32]| {
+        let mut out = vec![f64::NAN; vrs.len()];
+        // SAFETY: live instance; arrays of the same length.
+        let s = unsafe { crate::fmi2GetReal(f.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) };
+        (s, out)
+    };
+    assert_eq!(get(&[RATE, ANGLE0]), (fmi2OK, vec![5.0, 0.25]));
+    assert_eq!(get(&[RATE, ANGLE0]).0, fmi2OK);
+    assert_eq!(get(&[RATE, 99]).0, fmi2Error);
+    assert_eq!(
+        f.errors().last().unwrap(),
+        "fmi2GetReal: unknown value reference 99"
+    );
+    assert_eq!(get(&[RATE, FAULT]).0, fmi2Error);
+    assert_eq!(get(&[RATE]), (fmi2OK, vec![5.0]));
+}

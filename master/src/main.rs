@@ -15,7 +15,7 @@ use std::process::ExitCode;
 use anyhow::Context;
 use clap::{Parser, Subcommand};
 
-use fmu_master::recorder::CsvRecorder;
+use fmu_master::recorder::{BackgroundRecorder, CsvRecorder};
 use fmu_master::scenario::Overrides;
 use fmu_master::simulation::{self, Simulation};
 
@@ -111,7 +111,10 @@ fn run(
     let csv_path = out.join("results.csv");
     let file = std::fs::File::create(&csv_path)
         .with_context(|| format!("creating {}", csv_path.display()))?;
-    let mut recorder = CsvRecorder::new(file);
+    // Formatting the CSV on a second thread overlaps it with the run (and keeps it off a paced run's
+    // deadline path); it writes the same bytes (recorder::background).
+    let mut recorder = BackgroundRecorder::new(CsvRecorder::new(file))
+        .context("starting the CSV writer thread")?;
     let mut simulation = Simulation::new(loaded)?;
     if let Some(spin) = realtime {
         simulation.set_realtime(spin);

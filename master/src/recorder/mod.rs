@@ -4,6 +4,9 @@
 
 use std::io::{self, BufWriter, Write};
 
+mod background;
+pub use background::{BackgroundRecorder, BLOCKS_IN_FLIGHT, ROWS_PER_BLOCK};
+
 /// A sink for samples at communication points. `sample` is called in the hot loop: implementations
 /// must not allocate there.
 pub trait Recorder {
