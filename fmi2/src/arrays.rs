@@ -22,6 +22,19 @@ pub fn from_element_mut(
     array.get_mut(vr.checked_sub(first)? as usize..)
 }
 
+/// For models whose Reals must be finite: `Err((i, reason))` for the first value that is NaN or
+/// infinite, so that [`scatter`] runs only when every value can be set.
+#[inline]
+pub fn check_finite(values: &[f64]) -> Result<(), (usize, String)> {
+    match values.iter().position(|v| !v.is_finite()) {
+        None => Ok(()),
+        Some(i) => Err((
+            i,
+            format!("value {} is not finite; nothing was set", values[i]),
+        )),
+    }
+}
+
 /// How many of `vrs` continue `first` consecutively (`vrs[0] == first`), at most `limit`.
 #[inline]
 fn run_length(vrs: &[ValueReference], limit: usize) -> usize {

@@ -80,6 +80,11 @@
 //!   NaN or out-of-`min`/`max` values, enumeration values that are not items, GUID mismatch,
 //!   fmuType not co-simulation, step size ≤ 0 or not finite, a communication point other than the
 //!   FMU's time (relative tolerance [`TIME_TOLERANCE`]), a step past a defined stopTime.
+//! - Cost per call (what a master pays at every communication point): the checks above read one
+//!   16-bit entry per value reference ([`Table::access`]), and fmi2GetReal/fmi2SetReal skip even that
+//!   when a call repeats the previous call's list of references in the same state (values are still
+//!   checked). A model that overrides [`Model::get_reals`]/[`Model::set_reals`] with [`gather`] and
+//!   [`scatter`] moves its array variables as slices. No allocation on these paths.
 //! - Unsupported functions (directional derivatives, input/output derivatives, CancelStep without
 //!   asynchronous steps) return `fmi2Error` with a message; `fmi2Get*Status` answer
 //!   `fmi2LastSuccessfulTime` (Real) and `fmi2Terminated` (Boolean, always false) and return
@@ -105,7 +110,7 @@ mod variables;
 pub use model_description;
 pub use model_description::{BaseUnit, Causality, Initial, Variability};
 
-pub use arrays::{from_element, from_element_mut, gather, scatter};
+pub use arrays::{check_finite, from_element, from_element_mut, gather, scatter};
 pub use export::EXPORTED_FUNCTIONS;
 pub use instance::TIME_TOLERANCE;
 pub use logging::{Category, Logger};

@@ -205,14 +205,24 @@ pub trait Model: Sized + Send + 'static {
     /// Sets an input or parameter (already validated as settable now).
     fn set_real(&mut self, vr: ValueReference, value: f64) -> Result<(), String>;
 
+    /// The array variable holding Real `vr`, from `vr` to its end, where the model keeps it as one
+    /// slice (the values [`Model::get_real`] returns). Lets fmi2GetReal copy arrays instead of calling
+    /// `get_real` per value: called one value at a time, the layer cost more per step than a closed
+    /// loop's own arithmetic. The default keeps none.
+    fn real_block(&self, _vr: ValueReference) -> Option<&[f64]> {
+        None
+    }
+
     /// `values[i] = get_real(vrs[i])` for a whole fmi2GetReal call (same lengths, every reference a
-    /// declared Real). Override it with [`crate::gather`] to copy array variables as slices: called
-    /// one value at a time, the FMI layer cost more per step than the closed loop's own arithmetic.
+    /// declared Real), copying the [`Model::real_block`]s as slices ([`crate::gather`]).
     #[inline]
     fn get_reals(&self, vrs: &[ValueReference], values: &mut [f64]) {
-        for (vr, value) in vrs.iter().zip(values) {
-            *value = self.get_real(*vr);
-        }
+        crate::gather(
+            vrs,
+            values,
+            |vr| self.real_block(vr),
+            |vr| self.get_real(vr),
+        );
     }
 
     /// `set_real(vrs[i], values[i])` for a whole fmi2SetReal call, already validated by the layer;

@@ -157,28 +157,6 @@ impl AuvController {
         }
     }
 
-    /// The array variable holding Real `vr`, from `vr` to its end (for [`fmi2::gather`]); `None` for
-    /// the outputs while they read NaN.
-    fn real_block(&self, vr: u32) -> Option<&[f64]> {
-        let from = |array, first| fmi2::from_element(array, first, vr);
-        match vr {
-            ETA..=5 => from(self.eta.as_slice(), ETA),
-            NU..=11 => from(self.nu.as_slice(), NU),
-            THRUSTER_CMD..=LAST_OUTPUT => {
-                let c = self.outputs()?;
-                match vr {
-                    THRUSTER_CMD..=107 => from(&c.thruster_cmd, THRUSTER_CMD),
-                    ETA_D..=113 => from(c.eta_d.as_slice(), ETA_D),
-                    TAU_CMD..=119 => from(c.tau_cmd.as_slice(), TAU_CMD),
-                    SIGMA..=125 => from(c.errors.sigma.as_slice(), SIGMA),
-                    ALPHA..=131 => from(c.alpha.as_slice(), ALPHA),
-                    _ => from(c.beta.as_slice(), BETA),
-                }
-            }
-            _ => None,
-        }
-    }
-
     /// The input array holding `vr`, from `vr` to its end (for [`fmi2::scatter`]).
     fn input_block(&mut self, vr: u32) -> Option<&mut [f64]> {
         match vr {
@@ -227,23 +205,31 @@ impl Model for AuvController {
         }
     }
 
-    fn get_reals(&self, vrs: &[u32], values: &mut [f64]) {
-        fmi2::gather(
-            vrs,
-            values,
-            |vr| self.real_block(vr),
-            |vr| self.get_real(vr),
-        );
+    /// The array variable holding Real `vr`, from `vr` to its end (read by fmi2GetReal as one slice); `None` for
+    /// the outputs while they read NaN.
+    fn real_block(&self, vr: u32) -> Option<&[f64]> {
+        let from = |array, first| fmi2::from_element(array, first, vr);
+        match vr {
+            ETA..=5 => from(self.eta.as_slice(), ETA),
+            NU..=11 => from(self.nu.as_slice(), NU),
+            THRUSTER_CMD..=LAST_OUTPUT => {
+                let c = self.outputs()?;
+                match vr {
+                    THRUSTER_CMD..=107 => from(&c.thruster_cmd, THRUSTER_CMD),
+                    ETA_D..=113 => from(c.eta_d.as_slice(), ETA_D),
+                    TAU_CMD..=119 => from(c.tau_cmd.as_slice(), TAU_CMD),
+                    SIGMA..=125 => from(c.errors.sigma.as_slice(), SIGMA),
+                    ALPHA..=131 => from(c.alpha.as_slice(), ALPHA),
+                    _ => from(c.beta.as_slice(), BETA),
+                }
+            }
+            _ => None,
+        }
     }
 
     /// All values checked first: a non-finite one sets none. The outputs are recomputed once per call.
     fn set_reals(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), (usize, String)> {
-        if let Some(i) = values.iter().position(|v| !v.is_finite()) {
-            return Err((
-                i,
-                format!("value {} is not finite; nothing was changed", values[i]),
-            ));
-        }
+        fmi2::check_finite(values)?;
         self.invalidate();
         fmi2::scatter(self, vrs, values, Self::input_block, Self::set_real)
     }

@@ -441,12 +441,53 @@ fn non_finite_input_is_an_error_and_keeps_the_state() {
             assert_eq!(f.get(ETA, 6), eta.as_slice());
             assert_eq!(f.get(NU, 6), nu.as_slice());
         }
+        // One call with all twelve inputs, the bad one last: none is applied.
+        let vrs: Vec<u32> = (ETA..NU + 6).collect();
+        let mut values = [0.5; 12];
+        values[11] = bad;
+        // SAFETY: live instance, arrays of twelve.
+        let status = unsafe { fmi2SetReal(f.c, vrs.as_ptr(), 12, values.as_ptr()) };
+        assert_eq!(status, fmi2Error);
+        assert_eq!(outputs(&f), before);
+        assert_eq!(f.get(ETA, 6), eta.as_slice(), "nothing of the call is set");
     }
     assert_eq!(before, direct_outputs(&direct, t, &eta, &nu));
     assert_eq!(f.step(t, 0.01), fmi2OK);
     let cmd = direct.command(t, &eta, &nu).unwrap();
     direct.advance(&cmd, 0.01).unwrap();
     assert_eq!(outputs(&f), direct_outputs(&direct, t + 0.01, &eta, &nu));
+}
+
+/// One fmi2GetReal of references in any order — reversed, across array ends, repeated, mixed with
+/// parameters — gives what one call per reference gives, and an input set in the same call sequence
+/// reaches the outputs (the cache of the command is renewed by a batch set).
+#[test]
+fn batch_reads_in_any_order_equal_single_reads() {
+    let f = Fmu::new();
+    f.initialize();
+    let eta = [0.1, 0.2, 0.1, 0.0, 0.01, 0.05];
+    let nu = [0.2, 0.1, 0.0, 0.0, 0.0, 0.05];
+    let vrs_in: Vec<u32> = (ETA..NU + 6).collect();
+    let inputs = [eta, nu].concat();
+    // SAFETY: live instance, arrays of twelve.
+    let status = unsafe { fmi2SetReal(f.c, vrs_in.as_ptr(), 12, inputs.as_ptr()) };
+    assert_eq!(status, fmi2OK);
+    let mut vrs: Vec<u32> = (THRUSTER_CMD..THRUSTER_CMD + 8).rev().collect();
+    vrs.extend(ETA + 4..NU + 2);
+    vrs.extend(THRUSTER_CMD + 6..LAST_OUTPUT + 1); // every output array, one run
+    vrs.extend([BETA, ALPHA + 5, SIGMA, SIGMA, K1, ETA_D + 2]);
+    let mut batch = vec![f64::NAN; vrs.len()];
+    // SAFETY: live instance, arrays of equal length.
+    let status = unsafe { fmi2GetReal(f.c, vrs.as_ptr(), vrs.len(), batch.as_mut_ptr()) };
+    assert_eq!(status, fmi2OK);
+    let single: Vec<f64> = vrs.iter().map(|&vr| f.get(vr, 1)[0]).collect();
+    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+    assert_eq!(bits(&batch), bits(&single));
+    assert!(single.iter().all(|x| x.is_finite()));
+    // A new input through the batch path changes the command.
+    let before = f.get(THRUSTER_CMD, 8);
+    f.set_all(ETA, &[0.5, 0.2, 0.1, 0.0, 0.01, 0.05]);
+    assert_ne!(f.get(THRUSTER_CMD, 8), before);
 }
 
 #[test]

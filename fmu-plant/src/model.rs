@@ -101,19 +101,6 @@ impl AuvPlant {
         self.plant.as_ref().map_or(&self.config.nu0, |p| p.nu())
     }
 
-    /// The array variable holding Real `vr`, from `vr` to its end (for [`fmi2::gather`]).
-    fn real_block(&self, vr: u32) -> Option<&[f64]> {
-        let from = |array, first| fmi2::from_element(array, first, vr);
-        match vr {
-            THRUSTER_CMD..=7 => from(&self.thruster_cmd, THRUSTER_CMD),
-            ETA..=105 => from(self.eta().as_slice(), ETA),
-            NU..=111 => from(self.nu().as_slice(), NU),
-            THRUST..=119 => from(self.plant.as_ref()?.thrust(), THRUST),
-            TAU..=125 => from(self.plant.as_ref()?.tau().as_slice(), TAU),
-            _ => None,
-        }
-    }
-
     /// The input array holding `vr`, from `vr` to its end (for [`fmi2::scatter`]).
     fn input_block(&mut self, vr: u32) -> Option<&mut [f64]> {
         match vr {
@@ -154,23 +141,22 @@ impl Model for AuvPlant {
         }
     }
 
-    fn get_reals(&self, vrs: &[u32], values: &mut [f64]) {
-        fmi2::gather(
-            vrs,
-            values,
-            |vr| self.real_block(vr),
-            |vr| self.get_real(vr),
-        );
+    /// The array variable holding Real `vr`, from `vr` to its end (read by fmi2GetReal as one slice).
+    fn real_block(&self, vr: u32) -> Option<&[f64]> {
+        let from = |array, first| fmi2::from_element(array, first, vr);
+        match vr {
+            THRUSTER_CMD..=7 => from(&self.thruster_cmd, THRUSTER_CMD),
+            ETA..=105 => from(self.eta().as_slice(), ETA),
+            NU..=111 => from(self.nu().as_slice(), NU),
+            THRUST..=119 => from(self.plant.as_ref()?.thrust(), THRUST),
+            TAU..=125 => from(self.plant.as_ref()?.tau().as_slice(), TAU),
+            _ => None,
+        }
     }
 
     /// All values checked first: a non-finite one sets none.
     fn set_reals(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), (usize, String)> {
-        if let Some(i) = values.iter().position(|v| !v.is_finite()) {
-            return Err((
-                i,
-                format!("value {} is not finite; nothing was set", values[i]),
-            ));
-        }
+        fmi2::check_finite(values)?;
         fmi2::scatter(self, vrs, values, Self::input_block, Self::set_real)
     }
 

@@ -334,6 +334,42 @@ fn outputs_equal_direct_plant_calls_bit_for_bit() {
     assert_eq!(f.get(THRUST, 8)[2], plant.thrust()[2]);
 }
 
+/// One fmi2GetReal of references in any order — reversed, across array ends, repeated, mixed with
+/// parameters — gives what one call per reference gives (the arrays are copied as slices).
+#[test]
+fn batch_reads_in_any_order_equal_single_reads() {
+    let f = Fmu::new();
+    configure(&f, &scenario());
+    f.initialize();
+    let mut t = 0.0;
+    for k in 0..10 {
+        f.set_all(THRUSTER_CMD, &command(k));
+        assert_eq!(f.step(t, 0.01), fmi2OK);
+        t += 0.01;
+    }
+    let mut vrs: Vec<u32> = (THRUSTER_CMD..THRUSTER_CMD + 8).rev().collect();
+    vrs.extend(ETA + 3..NU + 6); // eta[4..6] then nu, one run across two arrays
+    vrs.extend([
+        TAU + 5,
+        THRUST,
+        THRUST + 1,
+        THRUST + 1,
+        ETA,
+        MASS,
+        TAU,
+        TAU + 1,
+    ]);
+    vrs.extend(THRUST..TAU + 6); // thrust then tau, one run
+    let mut batch = vec![f64::NAN; vrs.len()];
+    // SAFETY: live instance, arrays of equal length.
+    let status = unsafe { fmi2GetReal(f.c, vrs.as_ptr(), vrs.len(), batch.as_mut_ptr()) };
+    assert_eq!(status, fmi2OK);
+    let single: Vec<f64> = vrs.iter().map(|&vr| f.get(vr, 1)[0]).collect();
+    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+    assert_eq!(bits(&batch), bits(&single));
+    assert!(single.iter().all(|x| x.is_finite()));
+}
+
 #[test]
 fn non_finite_input_is_an_error_and_keeps_the_state() {
     let f = Fmu::new();
@@ -358,6 +394,18 @@ fn non_finite_input_is_an_error_and_keeps_the_state() {
             f.get(THRUSTER_CMD, 8),
             cmd_before,
             "the rejected value must not be stored"
+        );
+        // In a call setting all eight, the valid ones are not applied either.
+        let mut all = [1.0; 8];
+        all[4] = bad;
+        let vrs: Vec<u32> = (THRUSTER_CMD..THRUSTER_CMD + 8).collect();
+        // SAFETY: live instance, arrays of eight.
+        let status = unsafe { fmi2SetReal(f.c, vrs.as_ptr(), 8, all.as_ptr()) };
+        assert_eq!(status, fmi2Error);
+        assert_eq!(
+            f.get(THRUSTER_CMD, 8),
+            cmd_before,
+            "nothing of the call is set"
         );
     }
     // The instance is still usable and continues exactly like a plant that never saw the bad value.
