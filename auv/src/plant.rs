@@ -176,6 +176,9 @@ pub struct Plant {
     disturbance: Disturbance,
     max_step: f64,
     state: PlantState,
+    /// tau_dist at the end of the last substep, with its time: the next step starts there, so its first
+    /// RK4 stage reuses it (the same t gives the same bits; 5 of the paper scenario's 15 sines per step).
+    disturbance_at_end: Option<(f64, Vector6)>,
 }
 
 impl Plant {
@@ -213,6 +216,7 @@ impl Plant {
             current_ned: config.current.velocity_ned(),
             disturbance: config.disturbance,
             max_step: config.max_step,
+            disturbance_at_end: None,
             state: PlantState {
                 time: start_time,
                 eta: config.eta0,
@@ -340,7 +344,10 @@ impl Plant {
             // Substep k spans [a + k dt, a + (k + 1) dt] (the last ends exactly at b); the force at its end
             // is the next one's start, computed from the same expression, so it is reused.
             let mut start_time = a;
-            let mut start_force = tau + self.disturbance.force(a);
+            let mut start_disturbance = match self.disturbance_at_end {
+                Some((time, force)) if time.to_bits() == a.to_bits() => force,
+                _ => self.disturbance.force(a),
+            };
             for k in 0..n {
                 let end_time = if k + 1 == n {
                     b
@@ -348,16 +355,21 @@ impl Plant {
                     a + dt * (k + 1) as f64
                 };
                 let mid_force = tau + self.disturbance.force(0.5 * (start_time + end_time));
-                let end_force = tau + self.disturbance.force(end_time);
+                let end_disturbance = self.disturbance.force(end_time);
                 x = rk4_step_with_input(
                     |x, f| self.rates(x, f),
                     &x,
                     end_time - start_time,
-                    [&start_force, &mid_force, &end_force],
+                    [
+                        &(tau + start_disturbance),
+                        &mid_force,
+                        &(tau + end_disturbance),
+                    ],
                 );
                 start_time = end_time;
-                start_force = end_force;
+                start_disturbance = end_disturbance;
             }
+            self.disturbance_at_end = Some((b, start_disturbance));
         }
         if !x.iter().all(|v| v.is_finite()) {
             return Err(PlantError::NonFiniteState { time: t0 });

@@ -389,3 +389,41 @@ fn psi_is_not_wrapped() {
     run(&mut plant, &[-f, f, f, -f, 0.0, 0.0, 0.0, 0.0], 0.01, 1000);
     assert!(plant.eta()[5] > 9.0, "psi = {}", plant.eta()[5]);
 }
+
+/// Each step starts with the disturbance the previous one ended with (reused, not re-evaluated). A
+/// second integration that evaluates tau_dist(t) afresh at every RK4 stage (`Plant::derivative` with
+/// `rk4_step`) follows the same trajectory: a reused value from any other time would be off by
+/// ~1e-6 m/s after one step (3 N at 0.1 Hz moves by 0.02 N in 0.01 s); the two integrations differ only
+/// in round-off (2e-11 after 500 steps: the mid-stage time is computed differently), the test allows 1e-9.
+#[test]
+fn the_reused_disturbance_is_the_one_at_the_step_start() {
+    let config = PlantConfig {
+        disturbance: Disturbance {
+            bias: Vector6::new(2.0, -1.5, 1.0, 0.1, -0.1, 0.05),
+            amplitude: Vector6::new(3.0, 3.0, 2.0, 0.2, 0.2, 0.1),
+            frequency: Vector6::new(0.1, 0.125, 0.15, 0.2, 0.2, 0.1),
+        },
+        ..PlantConfig::default()
+    };
+    let h = 0.01;
+    let cmd = [5.0, -3.0, 4.0, 2.0, 1.0, -1.0, 0.5, 3.0];
+    let mut plant = Plant::new(&config, 0.0).unwrap();
+    plant.step(&cmd, h).unwrap();
+    let tau_thrust = *plant.tau();
+    let reference = Plant::new(&config, 0.0).unwrap();
+    let mut x = auv::plant::State::zeros();
+    x = rk4_step(|t, x| reference.derivative(t, x, &tau_thrust), 0.0, &x, h);
+    let mut t = h;
+    let mut worst = 0.0_f64;
+    for _ in 1..500 {
+        plant.step(&cmd, h).unwrap();
+        x = rk4_step(|t, x| reference.derivative(t, x, &tau_thrust), t, &x, h);
+        t += h;
+        let state = [plant.eta().as_slice(), plant.nu().as_slice()].concat();
+        for (a, b) in state.iter().zip(x.iter()) {
+            worst = worst.max((a - b).abs());
+        }
+    }
+    println!("reused vs fresh disturbance, 500 steps: max |difference| {worst:e}");
+    assert!(worst < 1e-9, "{worst:e}");
+}

@@ -35,15 +35,19 @@ pub fn check_finite(values: &[f64]) -> Result<(), (usize, String)> {
     }
 }
 
-/// How many of `vrs` continue `first` consecutively (`vrs[0] == first`), at most `limit`.
+/// Copies along a run: `to[k] = from[k]` while `vrs[k]` continues `vrs[0]` consecutively, for at most
+/// `to.len().min(from.len())` elements; returns how many were copied (at least 1). One pass that finds
+/// the run and copies it (arrays of 6–8 values: cheaper than a memcpy call after a separate scan).
 #[inline]
-fn run_length(vrs: &[ValueReference], limit: usize) -> usize {
+fn copy_run(vrs: &[ValueReference], to: &mut [f64], from: &[f64]) -> usize {
     let first = vrs[0];
-    let mut n = 1;
-    while n < limit && n < vrs.len() && vrs[n] == first.wrapping_add(n as ValueReference) {
-        n += 1;
+    let n = to.len().min(from.len()).min(vrs.len());
+    let mut k = 0;
+    while k < n && vrs[k] == first.wrapping_add(k as ValueReference) {
+        to[k] = from[k];
+        k += 1;
     }
-    n
+    k
 }
 
 /// Fills `values[i]` with the value of `vrs[i]`. `block(vr)` is the array variable holding `vr`, from
@@ -55,14 +59,13 @@ pub fn gather<'a>(
     block: impl Fn(ValueReference) -> Option<&'a [f64]>,
     one: impl Fn(ValueReference) -> f64,
 ) {
+    let n = vrs.len().min(values.len());
     let mut i = 0;
-    while i < vrs.len().min(values.len()) {
+    while i < n {
         let vr = vrs[i];
         match block(vr) {
             Some(source) if !source.is_empty() => {
-                let n = run_length(&vrs[i..], source.len().min(values.len() - i));
-                values[i..i + n].copy_from_slice(&source[..n]);
-                i += n;
+                i += copy_run(&vrs[i..n], &mut values[i..n], source);
             }
             _ => {
                 values[i] = one(vr);
@@ -83,14 +86,13 @@ pub fn scatter<M: ?Sized>(
     block: impl Fn(&mut M, ValueReference) -> Option<&mut [f64]>,
     one: impl Fn(&mut M, ValueReference, f64) -> Result<(), String>,
 ) -> Result<(), (usize, String)> {
+    let n = vrs.len().min(values.len());
     let mut i = 0;
-    while i < vrs.len().min(values.len()) {
+    while i < n {
         let vr = vrs[i];
         match block(model, vr) {
             Some(target) if !target.is_empty() => {
-                let n = run_length(&vrs[i..], target.len().min(values.len() - i));
-                target[..n].copy_from_slice(&values[i..i + n]);
-                i += n;
+                i += copy_run(&vrs[i..n], target, &values[i..n]);
             }
             _ => {
                 one(model, vr, values[i]).map_err(|e| (i, e))?;
