@@ -18,7 +18,7 @@ use std::ffi::{c_char, CStr, CString};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::ptr;
 
-use crate::instance::{CheckedList, Failure, Instance, Outcome, Snapshot, INSTANCE_MAGIC};
+use crate::instance::{Failure, Instance, Outcome, Snapshot, INSTANCE_MAGIC};
 use crate::logging::{Category, Logger};
 use crate::model::{Environment, Model};
 use crate::resource::resource_dir_from_uri;
@@ -494,29 +494,19 @@ unsafe fn get_values<M: Model, T>(
                 let vrs = slice(vr, nvr, "vr[]")?;
                 let out = slice_mut(value, nvr, "value[]")?;
                 let phase = inst.phase;
-                match memo::<M>(function) {
-                    Some(list) if list(inst).matches(vrs, phase) => {}
-                    Some(list) => {
-                        check_family(inst.table, vrs, family)?;
-                        list(inst).remember(vrs, phase);
+                let remembered = inst
+                    .checked_list(function)
+                    .is_some_and(|list| list.matches(vrs, phase));
+                if !remembered {
+                    check_family(inst.table, vrs, family)?;
+                    if let Some(list) = inst.checked_list(function) {
+                        list.remember(vrs, phase);
                     }
-                    None => check_family(inst.table, vrs, family)?,
                 }
                 read(&inst.model, vrs, out).map_err(|(i, e)| model_rejected(inst, vrs[i], e))?;
                 Ok(fmi2OK)
             },
         )
-    }
-}
-
-/// Where `function` remembers its last checked list of value references, if it does (the Real
-/// functions: those a master calls at every communication point).
-#[inline]
-fn memo<M: Model>(function: Function) -> Option<fn(&mut Instance<M>) -> &mut CheckedList> {
-    match function {
-        Function::GetReal => Some(|inst| &mut inst.checked_get_real),
-        Function::SetReal => Some(|inst| &mut inst.checked_set_real),
-        _ => None,
     }
 }
 
@@ -557,8 +547,11 @@ unsafe fn set_values<M: Model, T: Copy>(
             |inst| {
                 let vrs = slice(vr, nvr, "vr[]")?;
                 let vals = slice(value, nvr, "value[]")?;
-                let (list, phase) = (memo::<M>(function), inst.phase);
-                if list.is_some_and(|list| list(inst).matches(vrs, phase)) {
+                let phase = inst.phase;
+                let remembered = inst
+                    .checked_list(function)
+                    .is_some_and(|list| list.matches(vrs, phase));
+                if remembered {
                     // Every reference freely settable in this state: only the values are left to check.
                     for (r, v) in vrs.iter().zip(vals) {
                         if number(*v).is_some_and(f64::is_nan) {
@@ -569,11 +562,13 @@ unsafe fn set_values<M: Model, T: Copy>(
                     for (r, v) in vrs.iter().zip(vals) {
                         check_set(inst, *r, family, number(*v))?;
                     }
-                    let free = |r: &fmi2ValueReference| {
-                        inst.table.access(*r).freely_settable(family, phase)
-                    };
-                    if let Some(list) = list.filter(|_| vrs.iter().all(free)) {
-                        list(inst).remember(vrs, phase);
+                    let table = inst.table;
+                    let free =
+                        |r: &fmi2ValueReference| table.access(*r).freely_settable(family, phase);
+                    if vrs.iter().all(free) {
+                        if let Some(list) = inst.checked_list(function) {
+                            list.remember(vrs, phase);
+                        }
                     }
                 }
                 write(&mut inst.model, vrs, vals)

@@ -146,6 +146,17 @@ impl<M: Model> Instance<M> {
         }
     }
 
+    /// The list of value references `function` remembers as checked, for the functions that keep one
+    /// (fmi2GetReal and fmi2SetReal: a master calls them at every communication point).
+    #[inline]
+    pub fn checked_list(&mut self, function: Function) -> Option<&mut CheckedList> {
+        match function {
+            Function::GetReal => Some(&mut self.checked_get_real),
+            Function::SetReal => Some(&mut self.checked_set_real),
+            _ => None,
+        }
+    }
+
     /// Checks the state machine for `function`.
     #[inline]
     pub fn check_phase(&self, function: Function) -> Result<(), Failure> {
