@@ -104,6 +104,8 @@ pub mod resource;
 pub mod serialize;
 pub mod state_machine;
 mod table;
+#[cfg(feature = "testing")]
+pub mod testing;
 pub mod types;
 mod variables;
 

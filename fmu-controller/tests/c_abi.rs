@@ -1,10 +1,7 @@
 //! AuvController through its C ABI, as an importer calls it: the exported `fmi2*` functions of this crate's
-//! binary, declared here by their standard signatures. The outputs must equal direct `auv::control` calls bit
-//! for bit, change as soon as an input is set (direct feedthrough), and bad inputs must return fmi2Error and
-//! keep the state.
-
-use std::ffi::{c_char, c_void, CStr, CString};
-use std::sync::Mutex;
+//! binary, through `fmi2::testing` (an instance with a logger that keeps the messages). The outputs must
+//! equal direct `auv::control` calls bit for bit, change as soon as an input is set (direct feedthrough), and
+//! bad inputs must return fmi2Error and keep the state.
 
 use auv::control::{Controller, ControllerConfig, ControllerKind};
 use auv::environment::{Current, Disturbance};
@@ -15,240 +12,20 @@ use auv::Vector6;
 use fmi2::types::*;
 use fmu_controller::variables::*;
 
-// The symbols come from this package's library (linked into the test binary).
-extern crate fmu_controller;
-
-unsafe extern "C" {
-    fn fmi2Instantiate(
-        instance_name: fmi2String,
-        fmu_type: fmi2Type,
-        guid: fmi2String,
-        resource_location: fmi2String,
-        functions: *const fmi2CallbackFunctions,
-        visible: fmi2Boolean,
-        logging_on: fmi2Boolean,
-    ) -> fmi2Component;
-    fn fmi2FreeInstance(c: fmi2Component);
-    fn fmi2SetupExperiment(
-        c: fmi2Component,
-        tolerance_defined: fmi2Boolean,
-        tolerance: fmi2Real,
-        start_time: fmi2Real,
-        stop_time_defined: fmi2Boolean,
-        stop_time: fmi2Real,
-    ) -> fmi2Status;
-    fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status;
-    fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status;
-    fn fmi2GetReal(
-        c: fmi2Component,
-        vr: *const fmi2ValueReference,
-        n: usize,
-        v: *mut fmi2Real,
-    ) -> fmi2Status;
-    fn fmi2SetReal(
-        c: fmi2Component,
-        vr: *const fmi2ValueReference,
-        n: usize,
-        v: *const fmi2Real,
-    ) -> fmi2Status;
-    fn fmi2SetInteger(
-        c: fmi2Component,
-        vr: *const fmi2ValueReference,
-        n: usize,
-        v: *const fmi2Integer,
-    ) -> fmi2Status;
-    fn fmi2DoStep(
-        c: fmi2Component,
-        t: fmi2Real,
-        h: fmi2Real,
-        no_set_prior: fmi2Boolean,
-    ) -> fmi2Status;
-    fn fmi2GetFMUstate(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status;
-    fn fmi2SetFMUstate(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status;
-    fn fmi2SerializedFMUstateSize(
-        c: fmi2Component,
-        state: fmi2FMUstate,
-        size: *mut usize,
-    ) -> fmi2Status;
-    fn fmi2SerializeFMUstate(
-        c: fmi2Component,
-        state: fmi2FMUstate,
-        bytes: *mut fmi2Byte,
-        size: usize,
-    ) -> fmi2Status;
-    fn fmi2DeSerializeFMUstate(
-        c: fmi2Component,
-        bytes: *const fmi2Byte,
-        size: usize,
-        state: *mut fmi2FMUstate,
-    ) -> fmi2Status;
-}
-
-/// Messages the FMU logged (the logger's componentEnvironment points here).
-#[derive(Default)]
-struct Log(Mutex<Vec<String>>);
-
-/// The layer calls the logger as `(env, name, status, category, "%s", message)`; on x86-64 / AArch64 Linux a
-/// non-variadic function with six pointer/integer arguments receives that call unchanged.
-unsafe extern "C" fn logger(
-    env: fmi2ComponentEnvironment,
-    _name: fmi2String,
-    _status: fmi2Status,
-    _category: fmi2String,
-    _format: fmi2String,
-    message: *const c_char,
-) {
-    // SAFETY: env is the &Log registered below; message is NUL-terminated for this call.
-    unsafe {
-        let log = &*(env as *const Log);
-        log.0
-            .lock()
-            .unwrap()
-            .push(CStr::from_ptr(message).to_string_lossy().into_owned());
-    }
-}
-
-#[cfg(not(all(
-    target_os = "linux",
-    any(target_arch = "x86_64", target_arch = "aarch64")
-)))]
-compile_error!("the test logger relies on the Linux x86-64/AArch64 calling convention");
-
-type Logger6 = unsafe extern "C" fn(
-    fmi2ComponentEnvironment,
-    fmi2String,
-    fmi2Status,
-    fmi2String,
-    fmi2String,
-    *const c_char,
-);
+// The entry points are this package's library's (linked into the test binary); the harness is fmi2's.
+use fmi2::testing::Instance as Fmu;
+use fmu_controller::{
+    fmi2DeSerializeFMUstate, fmi2GetFMUstate, fmi2SerializeFMUstate, fmi2SerializedFMUstateSize,
+    fmi2SetFMUstate, fmi2SetReal,
+};
 
 /// One AuvController instance, freed on drop.
-struct Fmu {
-    c: fmi2Component,
-    log: Box<Log>,
-    _callbacks: Box<fmi2CallbackFunctions>,
-}
-
-impl Fmu {
-    fn new() -> Fmu {
-        let log = Box::new(Log::default());
-        // SAFETY: same size and, for the calls the layer makes, the same ABI (see `logger`).
-        let variadic = unsafe {
-            std::mem::transmute::<
-                Logger6,
-                unsafe extern "C" fn(
-                    fmi2ComponentEnvironment,
-                    fmi2String,
-                    fmi2Status,
-                    fmi2String,
-                    fmi2String,
-                    ...
-                ),
-            >(logger)
-        };
-        let callbacks = Box::new(fmi2CallbackFunctions {
-            logger: Some(variadic),
-            allocateMemory: None,
-            freeMemory: None,
-            stepFinished: None,
-            componentEnvironment: &*log as *const Log as *mut c_void,
-        });
-        let guid = CString::new(fmu_controller::model_description().guid).unwrap();
-        // SAFETY: valid strings and callbacks that outlive the instance.
-        let c = unsafe {
-            fmi2Instantiate(
-                c"controller".as_ptr(),
-                fmi2CoSimulation,
-                guid.as_ptr(),
-                c"file:///tmp/resources".as_ptr(),
-                &*callbacks,
-                fmi2False,
-                fmi2True,
-            )
-        };
-        assert!(!c.is_null());
-        Fmu {
-            c,
-            log,
-            _callbacks: callbacks,
-        }
-    }
-    fn set_int(&self, vr: u32, v: i32) -> fmi2Status {
-        // SAFETY: live instance, one value.
-        unsafe { fmi2SetInteger(self.c, &vr, 1, &v) }
-    }
-    fn set(&self, vr: u32, v: f64) -> fmi2Status {
-        // SAFETY: live instance, one value.
-        unsafe { fmi2SetReal(self.c, &vr, 1, &v) }
-    }
-    fn set_all(&self, first: u32, values: &[f64]) {
-        let vrs: Vec<u32> = (first..first + values.len() as u32).collect();
-        // SAFETY: live instance, arrays of equal length.
-        assert_eq!(
-            unsafe { fmi2SetReal(self.c, vrs.as_ptr(), vrs.len(), values.as_ptr()) },
-            fmi2OK
-        );
-    }
-    fn set_all_status(&self, first: u32, value: f64) -> fmi2Status {
-        let vrs: Vec<u32> = (first..first + 6).collect();
-        let values = [value; 6];
-        // SAFETY: live instance, arrays of equal length.
-        unsafe { fmi2SetReal(self.c, vrs.as_ptr(), vrs.len(), values.as_ptr()) }
-    }
-    fn get(&self, first: u32, n: usize) -> Vec<f64> {
-        let vrs: Vec<u32> = (first..first + n as u32).collect();
-        let mut out = vec![f64::NAN; n];
-        // SAFETY: live instance, arrays of equal length.
-        assert_eq!(
-            unsafe { fmi2GetReal(self.c, vrs.as_ptr(), n, out.as_mut_ptr()) },
-            fmi2OK
-        );
-        out
-    }
-    fn enter_initialization(&self) {
-        // SAFETY: live instance.
-        unsafe {
-            assert_eq!(
-                fmi2SetupExperiment(self.c, fmi2False, 0.0, 0.0, fmi2False, 0.0),
-                fmi2OK
-            );
-            assert_eq!(fmi2EnterInitializationMode(self.c), fmi2OK);
-        }
-    }
-    fn exit_initialization(&self) -> fmi2Status {
-        // SAFETY: live instance.
-        unsafe { fmi2ExitInitializationMode(self.c) }
-    }
-    fn initialize(&self) {
-        self.enter_initialization();
-        assert_eq!(
-            self.exit_initialization(),
-            fmi2OK,
-            "{}",
-            self.last_message()
-        );
-    }
-    fn step(&self, t: f64, h: f64) -> fmi2Status {
-        // SAFETY: live instance.
-        unsafe { fmi2DoStep(self.c, t, h, fmi2True) }
-    }
-    fn last_message(&self) -> String {
-        self.log
-            .0
-            .lock()
-            .unwrap()
-            .last()
-            .cloned()
-            .unwrap_or_default()
-    }
-}
-
-impl Drop for Fmu {
-    fn drop(&mut self) {
-        // SAFETY: the instance is live and freed once.
-        unsafe { fmi2FreeInstance(self.c) }
-    }
+fn new_fmu() -> Fmu {
+    Fmu::new(
+        fmi2::api!(fmu_controller),
+        "controller",
+        &fmu_controller::model_description().guid,
+    )
 }
 
 /// A non-default controller: ABSTSMC, other gains, a nominal model that differs from the plant (mass +10 %),
@@ -336,7 +113,7 @@ fn direct_outputs(c: &Controller, t: f64, eta: &Vector6, nu: &Vector6) -> Vec<u6
 #[test]
 fn outputs_equal_direct_controller_calls_bit_for_bit() {
     let config = controller_config();
-    let f = Fmu::new();
+    let f = new_fmu();
     configure(&f, &config);
     f.initialize();
     let mut direct = Controller::new(config).unwrap();
@@ -371,7 +148,7 @@ fn outputs_equal_direct_controller_calls_bit_for_bit() {
 /// inputs.
 #[test]
 fn outputs_follow_the_inputs_before_any_step() {
-    let f = Fmu::new();
+    let f = new_fmu();
     f.initialize();
     let at_rest = f.get(THRUSTER_CMD, 38);
     let direct = Controller::new(ControllerConfig::default()).unwrap();
@@ -418,7 +195,7 @@ fn outputs_follow_the_inputs_before_any_step() {
 /// stay as they were, and the run continues like one that never saw the bad value.
 #[test]
 fn non_finite_input_is_an_error_and_keeps_the_state() {
-    let f = Fmu::new();
+    let f = new_fmu();
     f.initialize();
     let mut direct = Controller::new(ControllerConfig::default()).unwrap();
     let eta = Vector6::new(0.1, 0.2, 0.1, 0.0, 0.01, 0.05);
@@ -463,7 +240,7 @@ fn non_finite_input_is_an_error_and_keeps_the_state() {
 /// reaches the outputs (the cache of the command is renewed by a batch set).
 #[test]
 fn batch_reads_in_any_order_equal_single_reads() {
-    let f = Fmu::new();
+    let f = new_fmu();
     f.initialize();
     let eta = [0.1, 0.2, 0.1, 0.0, 0.01, 0.05];
     let nu = [0.2, 0.1, 0.0, 0.0, 0.0, 0.05];
@@ -476,10 +253,7 @@ fn batch_reads_in_any_order_equal_single_reads() {
     vrs.extend(ETA + 4..NU + 2);
     vrs.extend(THRUSTER_CMD + 6..LAST_OUTPUT + 1); // every output array, one run
     vrs.extend([BETA, ALPHA + 5, SIGMA, SIGMA, K1, ETA_D + 2]);
-    let mut batch = vec![f64::NAN; vrs.len()];
-    // SAFETY: live instance, arrays of equal length.
-    let status = unsafe { fmi2GetReal(f.c, vrs.as_ptr(), vrs.len(), batch.as_mut_ptr()) };
-    assert_eq!(status, fmi2OK);
+    let batch = f.get_list(&vrs);
     let single: Vec<f64> = vrs.iter().map(|&vr| f.get(vr, 1)[0]).collect();
     let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
     assert_eq!(bits(&batch), bits(&single));
@@ -492,7 +266,7 @@ fn batch_reads_in_any_order_equal_single_reads() {
 
 #[test]
 fn invalid_parameters_are_reported_at_initialization() {
-    let f = Fmu::new();
+    let f = new_fmu();
     assert_eq!(f.set(K2 + 3, 0.0), fmi2OK);
     f.enter_initialization();
     // During initialization the outputs of an invalid parameter set are NaN, not a guess.
@@ -500,16 +274,16 @@ fn invalid_parameters_are_reported_at_initialization() {
     assert_eq!(f.exit_initialization(), fmi2Error);
     assert!(f.last_message().contains("K2[4]"), "{}", f.last_message());
 
-    let g = Fmu::new();
+    let g = new_fmu();
     assert_eq!(g.set(MASS, -1.0), fmi2Error, "below min = 0");
     assert_eq!(
         g.set_int(CONTROLLER, 3),
         fmi2Error,
         "not an enumeration item"
     );
-    let h = Fmu::new();
+    let h = new_fmu();
     assert_eq!(h.set_int(CONTROLLER, ABSTSMC), fmi2OK);
-    assert_eq!(h.set_all_status(ALPHA0, 0.01), fmi2OK);
+    assert_eq!(h.set_all_status(ALPHA0, &[0.01; 6]), fmi2OK);
     h.enter_initialization();
     assert_eq!(h.exit_initialization(), fmi2Error);
     assert!(h.last_message().contains("alpha0"), "{}", h.last_message());
@@ -520,7 +294,7 @@ fn invalid_parameters_are_reported_at_initialization() {
 #[test]
 fn fmu_state_round_trips_bit_for_bit() {
     let config = controller_config();
-    let f = Fmu::new();
+    let f = new_fmu();
     configure(&f, &config);
     f.initialize();
     let input = |k: usize| {
@@ -573,7 +347,7 @@ fn fmu_state_round_trips_bit_for_bit() {
         );
         bytes
     };
-    let g = Fmu::new();
+    let g = new_fmu();
     let mut restored: fmi2FMUstate = std::ptr::null_mut();
     // SAFETY: live instance, bytes from the same FMU.
     unsafe {

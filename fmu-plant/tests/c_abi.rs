@@ -1,9 +1,7 @@
 //! AuvPlant through its C ABI, as an importer calls it: the exported `fmi2*` functions of this crate's
-//! binary, declared here by their standard signatures. The outputs must equal direct `auv::plant` calls bit
-//! for bit; bad inputs must return fmi2Error and keep the last good state.
-
-use std::ffi::{c_char, c_void, CStr, CString};
-use std::sync::Mutex;
+//! binary, through `fmi2::testing` (an instance with a logger that keeps the messages). The outputs must
+//! equal direct `auv::plant` calls bit for bit; bad inputs must return fmi2Error and keep the last good
+//! state.
 
 use auv::environment::{Current, Disturbance};
 use auv::plant::{Plant, PlantConfig};
@@ -12,219 +10,21 @@ use auv::Vector6;
 use fmi2::types::*;
 use fmu_plant::variables::*;
 
-// The symbols come from this package's library (linked into the test binary).
-extern crate fmu_plant;
-
-unsafe extern "C" {
-    fn fmi2Instantiate(
-        instance_name: fmi2String,
-        fmu_type: fmi2Type,
-        guid: fmi2String,
-        resource_location: fmi2String,
-        functions: *const fmi2CallbackFunctions,
-        visible: fmi2Boolean,
-        logging_on: fmi2Boolean,
-    ) -> fmi2Component;
-    fn fmi2FreeInstance(c: fmi2Component);
-    fn fmi2SetupExperiment(
-        c: fmi2Component,
-        tolerance_defined: fmi2Boolean,
-        tolerance: fmi2Real,
-        start_time: fmi2Real,
-        stop_time_defined: fmi2Boolean,
-        stop_time: fmi2Real,
-    ) -> fmi2Status;
-    fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status;
-    fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status;
-    fn fmi2Reset(c: fmi2Component) -> fmi2Status;
-    fn fmi2GetReal(
-        c: fmi2Component,
-        vr: *const fmi2ValueReference,
-        n: usize,
-        v: *mut fmi2Real,
-    ) -> fmi2Status;
-    fn fmi2SetReal(
-        c: fmi2Component,
-        vr: *const fmi2ValueReference,
-        n: usize,
-        v: *const fmi2Real,
-    ) -> fmi2Status;
-    fn fmi2SetInteger(
-        c: fmi2Component,
-        vr: *const fmi2ValueReference,
-        n: usize,
-        v: *const fmi2Integer,
-    ) -> fmi2Status;
-    fn fmi2DoStep(
-        c: fmi2Component,
-        t: fmi2Real,
-        h: fmi2Real,
-        no_set_prior: fmi2Boolean,
-    ) -> fmi2Status;
-    fn fmi2GetFMUstate(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status;
-    fn fmi2SetFMUstate(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status;
-    fn fmi2SerializedFMUstateSize(
-        c: fmi2Component,
-        state: fmi2FMUstate,
-        size: *mut usize,
-    ) -> fmi2Status;
-    fn fmi2SerializeFMUstate(
-        c: fmi2Component,
-        state: fmi2FMUstate,
-        bytes: *mut fmi2Byte,
-        size: usize,
-    ) -> fmi2Status;
-    fn fmi2DeSerializeFMUstate(
-        c: fmi2Component,
-        bytes: *const fmi2Byte,
-        size: usize,
-        state: *mut fmi2FMUstate,
-    ) -> fmi2Status;
-}
-
-/// Messages the FMU logged (the logger's componentEnvironment points here).
-#[derive(Default)]
-struct Log(Mutex<Vec<String>>);
-
-/// The layer calls the logger as `(env, name, status, category, "%s", message)`; on x86-64 / AArch64 Linux a
-/// non-variadic function with six pointer/integer arguments receives that call unchanged.
-unsafe extern "C" fn logger(
-    env: fmi2ComponentEnvironment,
-    _name: fmi2String,
-    _status: fmi2Status,
-    _category: fmi2String,
-    _format: fmi2String,
-    message: *const c_char,
-) {
-    // SAFETY: env is the &Log registered below; message is NUL-terminated for this call.
-    unsafe {
-        let log = &*(env as *const Log);
-        log.0
-            .lock()
-            .unwrap()
-            .push(CStr::from_ptr(message).to_string_lossy().into_owned());
-    }
-}
-
-#[cfg(not(all(
-    target_os = "linux",
-    any(target_arch = "x86_64", target_arch = "aarch64")
-)))]
-compile_error!("the test logger relies on the Linux x86-64/AArch64 calling convention");
-
-type Logger6 = unsafe extern "C" fn(
-    fmi2ComponentEnvironment,
-    fmi2String,
-    fmi2Status,
-    fmi2String,
-    fmi2String,
-    *const c_char,
-);
+// The entry points are this package's library's (linked into the test binary); the harness is fmi2's.
+use fmi2::testing::Instance as Fmu;
+use fmu_plant::{
+    fmi2DeSerializeFMUstate, fmi2EnterInitializationMode, fmi2ExitInitializationMode,
+    fmi2GetFMUstate, fmi2Reset, fmi2SerializeFMUstate, fmi2SerializedFMUstateSize, fmi2SetFMUstate,
+    fmi2SetInteger, fmi2SetReal, fmi2SetupExperiment,
+};
 
 /// One AuvPlant instance, freed on drop.
-struct Fmu {
-    c: fmi2Component,
-    log: Box<Log>,
-    _callbacks: Box<fmi2CallbackFunctions>,
-}
-
-impl Fmu {
-    fn new() -> Fmu {
-        let log = Box::new(Log::default());
-        // SAFETY: same size and, for the calls the layer makes, the same ABI (see `logger`).
-        let variadic = unsafe {
-            std::mem::transmute::<
-                Logger6,
-                unsafe extern "C" fn(
-                    fmi2ComponentEnvironment,
-                    fmi2String,
-                    fmi2Status,
-                    fmi2String,
-                    fmi2String,
-                    ...
-                ),
-            >(logger)
-        };
-        let callbacks = Box::new(fmi2CallbackFunctions {
-            logger: Some(variadic),
-            allocateMemory: None,
-            freeMemory: None,
-            stepFinished: None,
-            componentEnvironment: &*log as *const Log as *mut c_void,
-        });
-        let guid = CString::new(fmu_plant::model_description().guid).unwrap();
-        // SAFETY: valid strings and callbacks that outlive the instance.
-        let c = unsafe {
-            fmi2Instantiate(
-                c"plant".as_ptr(),
-                fmi2CoSimulation,
-                guid.as_ptr(),
-                c"file:///tmp/resources".as_ptr(),
-                &*callbacks,
-                fmi2False,
-                fmi2True,
-            )
-        };
-        assert!(!c.is_null());
-        Fmu {
-            c,
-            log,
-            _callbacks: callbacks,
-        }
-    }
-    fn set(&self, vr: u32, v: f64) -> fmi2Status {
-        // SAFETY: live instance, one value.
-        unsafe { fmi2SetReal(self.c, &vr, 1, &v) }
-    }
-    fn set_all(&self, first: u32, values: &[f64]) {
-        let vrs: Vec<u32> = (first..first + values.len() as u32).collect();
-        // SAFETY: live instance, arrays of equal length.
-        assert_eq!(
-            unsafe { fmi2SetReal(self.c, vrs.as_ptr(), vrs.len(), values.as_ptr()) },
-            fmi2OK
-        );
-    }
-    fn get(&self, first: u32, n: usize) -> Vec<f64> {
-        let vrs: Vec<u32> = (first..first + n as u32).collect();
-        let mut out = vec![f64::NAN; n];
-        // SAFETY: live instance, arrays of equal length.
-        assert_eq!(
-            unsafe { fmi2GetReal(self.c, vrs.as_ptr(), n, out.as_mut_ptr()) },
-            fmi2OK
-        );
-        out
-    }
-    fn initialize(&self) {
-        // SAFETY: live instance.
-        unsafe {
-            assert_eq!(
-                fmi2SetupExperiment(self.c, fmi2False, 0.0, 0.0, fmi2False, 0.0),
-                fmi2OK
-            );
-            assert_eq!(fmi2EnterInitializationMode(self.c), fmi2OK);
-            assert_eq!(fmi2ExitInitializationMode(self.c), fmi2OK);
-        }
-    }
-    fn step(&self, t: f64, h: f64) -> fmi2Status {
-        // SAFETY: live instance.
-        unsafe { fmi2DoStep(self.c, t, h, fmi2True) }
-    }
-    fn last_message(&self) -> String {
-        self.log
-            .0
-            .lock()
-            .unwrap()
-            .last()
-            .cloned()
-            .unwrap_or_default()
-    }
-}
-
-impl Drop for Fmu {
-    fn drop(&mut self) {
-        // SAFETY: the instance is live and freed once.
-        unsafe { fmi2FreeInstance(self.c) }
-    }
+fn new_fmu() -> Fmu {
+    Fmu::new(
+        fmi2::api!(fmu_plant),
+        "plant",
+        &fmu_plant::model_description().guid,
+    )
 }
 
 /// A scenario with every feature on, set through FMU parameters and directly.
@@ -300,7 +100,7 @@ fn direct_outputs(p: &Plant) -> Vec<u64> {
 #[test]
 fn outputs_equal_direct_plant_calls_bit_for_bit() {
     let config = scenario();
-    let f = Fmu::new();
+    let f = new_fmu();
     configure(&f, &config);
     // Initial outputs, already in initialization mode.
     // SAFETY: live instance.
@@ -338,7 +138,7 @@ fn outputs_equal_direct_plant_calls_bit_for_bit() {
 /// parameters — gives what one call per reference gives (the arrays are copied as slices).
 #[test]
 fn batch_reads_in_any_order_equal_single_reads() {
-    let f = Fmu::new();
+    let f = new_fmu();
     configure(&f, &scenario());
     f.initialize();
     let mut t = 0.0;
@@ -360,10 +160,7 @@ fn batch_reads_in_any_order_equal_single_reads() {
         TAU + 1,
     ]);
     vrs.extend(THRUST..TAU + 6); // thrust then tau, one run
-    let mut batch = vec![f64::NAN; vrs.len()];
-    // SAFETY: live instance, arrays of equal length.
-    let status = unsafe { fmi2GetReal(f.c, vrs.as_ptr(), vrs.len(), batch.as_mut_ptr()) };
-    assert_eq!(status, fmi2OK);
+    let batch = f.get_list(&vrs);
     let single: Vec<f64> = vrs.iter().map(|&vr| f.get(vr, 1)[0]).collect();
     let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
     assert_eq!(bits(&batch), bits(&single));
@@ -372,7 +169,7 @@ fn batch_reads_in_any_order_equal_single_reads() {
 
 #[test]
 fn non_finite_input_is_an_error_and_keeps_the_state() {
-    let f = Fmu::new();
+    let f = new_fmu();
     f.initialize();
     let mut t = 0.0;
     for k in 0..20 {
@@ -421,7 +218,7 @@ fn non_finite_input_is_an_error_and_keeps_the_state() {
 
 #[test]
 fn non_finite_state_is_an_error_and_keeps_the_last_good_state() {
-    let f = Fmu::new();
+    let f = new_fmu();
     // u = 1e160: the quadratic damping overflows in the first step.
     assert_eq!(f.set(NU0, 1e160), fmi2OK);
     f.initialize();
@@ -441,7 +238,7 @@ fn non_finite_state_is_an_error_and_keeps_the_last_good_state() {
 
 #[test]
 fn invalid_parameters_are_reported_at_initialization() {
-    let f = Fmu::new();
+    let f = new_fmu();
     assert_eq!(f.set(MAX_STEP, 0.0), fmi2OK);
     // SAFETY: live instance.
     unsafe {
@@ -457,7 +254,7 @@ fn invalid_parameters_are_reported_at_initialization() {
         "{}",
         f.last_message()
     );
-    let g = Fmu::new();
+    let g = new_fmu();
     assert_eq!(g.set(FAULT_EFFECTIVENESS, 2.0), fmi2Error, "above max = 1");
 }
 
@@ -466,7 +263,7 @@ fn invalid_parameters_are_reported_at_initialization() {
 #[test]
 fn fmu_state_round_trips_bit_for_bit() {
     let config = scenario();
-    let f = Fmu::new();
+    let f = new_fmu();
     configure(&f, &config);
     f.initialize();
     let mut t = 0.0;
@@ -508,7 +305,7 @@ fn fmu_state_round_trips_bit_for_bit() {
         );
         bytes
     };
-    let g = Fmu::new();
+    let g = new_fmu();
     let mut restored: fmi2FMUstate = std::ptr::null_mut();
     // SAFETY: live instance, bytes from the same FMU.
     unsafe {
@@ -540,7 +337,7 @@ fn instances_run_independently_on_threads() {
                     },
                     ..scenario()
                 };
-                let f = Fmu::new();
+                let f = new_fmu();
                 configure(&f, &config);
                 f.initialize();
                 let mut plant = Plant::new(&config, 0.0).unwrap();
@@ -599,7 +396,7 @@ fn every_vehicle_parameter_set_by_name_reaches_the_plant() {
         let tilt = nalgebra::Rotation3::from_euler_angles(0.01 * k as f64, -0.02, 0.03);
         t.direction = tilt * t.direction;
     }
-    let f = Fmu::new();
+    let f = new_fmu();
     let scalars: [(&str, f64); 5] = [
         ("mass", p.mass),
         ("weight", p.weight),
@@ -674,7 +471,7 @@ fn every_vehicle_parameter_set_by_name_reaches_the_plant() {
 #[test]
 fn start_values_read_back_through_get_real() {
     let md = fmu_plant::model_description();
-    let f = Fmu::new();
+    let f = new_fmu();
     // SAFETY: live instance (fmi2GetReal is allowed from initialization mode on).
     unsafe {
         assert_eq!(
@@ -716,7 +513,7 @@ fn start_values_read_back_through_get_real() {
 /// fresh instance's bit for bit.
 #[test]
 fn reset_restarts_from_the_defaults() {
-    let f = Fmu::new();
+    let f = new_fmu();
     configure(&f, &scenario());
     f.initialize();
     let mut t = 0.0;
@@ -728,7 +525,7 @@ fn reset_restarts_from_the_defaults() {
     // SAFETY: live instance.
     assert_eq!(unsafe { fmi2Reset(f.c) }, fmi2OK);
     f.initialize();
-    let g = Fmu::new();
+    let g = new_fmu();
     g.initialize();
     let mut t = 0.0;
     for k in 0..50 {

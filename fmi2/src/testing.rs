@@ -1,0 +1,235 @@
+//! Driving an exported FMU through its C ABI in its crate's tests, as an importer calls it (feature
+//! `testing`): the entry points the harness needs, as a table ([`api!`](crate::api) fills it from an FMU
+//! crate's `fmi2*` functions), a logger that keeps the messages, and an instance freed on drop.
+//! The tests call further entry points directly, as `fmu_crate::fmi2Xxx`.
+
+use std::ffi::{c_char, c_void, CStr, CString};
+use std::sync::Mutex;
+
+use crate::types::*;
+
+/// The entry points [`Instance`] calls, by the standard's function types.
+#[derive(Clone, Copy)]
+pub struct Api {
+    pub instantiate: fmi2InstantiateTYPE,
+    pub free_instance: fmi2FreeInstanceTYPE,
+    pub setup_experiment: fmi2SetupExperimentTYPE,
+    pub enter_initialization_mode: fmi2EnterInitializationModeTYPE,
+    pub exit_initialization_mode: fmi2ExitInitializationModeTYPE,
+    pub get_real: fmi2GetRealTYPE,
+    pub set_real: fmi2SetRealTYPE,
+    pub set_integer: fmi2SetIntegerTYPE,
+    pub do_step: fmi2DoStepTYPE,
+}
+
+/// The [`Api`] of an FMU crate (the crate's name, which has invoked [`crate::export_fmu!`]).
+#[macro_export]
+macro_rules! api {
+    ($fmu:ident) => {
+        $crate::testing::Api {
+            instantiate: $fmu::fmi2Instantiate,
+            free_instance: $fmu::fmi2FreeInstance,
+            setup_experiment: $fmu::fmi2SetupExperiment,
+            enter_initialization_mode: $fmu::fmi2EnterInitializationMode,
+            exit_initialization_mode: $fmu::fmi2ExitInitializationMode,
+            get_real: $fmu::fmi2GetReal,
+            set_real: $fmu::fmi2SetReal,
+            set_integer: $fmu::fmi2SetInteger,
+            do_step: $fmu::fmi2DoStep,
+        }
+    };
+}
+
+/// The messages an instance logged, in order.
+#[derive(Default)]
+struct Log(Mutex<Vec<String>>);
+
+/// The layer calls the logger as `(env, name, status, category, "%s", message)`; on x86-64 / AArch64 Linux a
+/// non-variadic function with six pointer/integer arguments receives that call unchanged.
+unsafe extern "C" fn logger(
+    env: fmi2ComponentEnvironment,
+    _name: fmi2String,
+    _status: fmi2Status,
+    _category: fmi2String,
+    _format: fmi2String,
+    message: *const c_char,
+) {
+    // SAFETY: env is the &Log registered by `Instance::new`; message is NUL-terminated for this call.
+    unsafe {
+        let log = &*(env as *const Log);
+        log.0
+            .lock()
+            .unwrap()
+            .push(CStr::from_ptr(message).to_string_lossy().into_owned());
+    }
+}
+
+#[cfg(not(all(
+    target_os = "linux",
+    any(target_arch = "x86_64", target_arch = "aarch64")
+)))]
+compile_error!("the test logger relies on the Linux x86-64/AArch64 calling convention");
+
+type Logger6 = unsafe extern "C" fn(
+    fmi2ComponentEnvironment,
+    fmi2String,
+    fmi2Status,
+    fmi2String,
+    fmi2String,
+    *const c_char,
+);
+
+/// One co-simulation instance, with call logging on, freed on drop.
+pub struct Instance {
+    pub api: Api,
+    /// The component, for calls the harness does not wrap.
+    pub c: fmi2Component,
+    log: Box<Log>,
+    _callbacks: Box<fmi2CallbackFunctions>,
+}
+
+impl Instance {
+    /// `fmi2Instantiate(name, fmi2CoSimulation, guid, "file:///tmp/resources", …)`; panics if it fails.
+    pub fn new(api: Api, name: &str, guid: &str) -> Instance {
+        let log = Box::new(Log::default());
+        // SAFETY: same size and, for the calls the layer makes, the same ABI (see `logger`).
+        let variadic = unsafe {
+            std::mem::transmute::<
+                Logger6,
+                unsafe extern "C" fn(
+                    fmi2ComponentEnvironment,
+                    fmi2String,
+                    fmi2Status,
+                    fmi2String,
+                    fmi2String,
+                    ...
+                ),
+            >(logger)
+        };
+        let callbacks = Box::new(fmi2CallbackFunctions {
+            logger: Some(variadic),
+            allocateMemory: None,
+            freeMemory: None,
+            stepFinished: None,
+            componentEnvironment: &*log as *const Log as *mut c_void,
+        });
+        let name = CString::new(name).unwrap();
+        let guid = CString::new(guid).unwrap();
+        // SAFETY: valid strings and callbacks that outlive the instance.
+        let c = unsafe {
+            (api.instantiate)(
+                name.as_ptr(),
+                fmi2CoSimulation,
+                guid.as_ptr(),
+                c"file:///tmp/resources".as_ptr(),
+                &*callbacks,
+                fmi2False,
+                fmi2True,
+            )
+        };
+        assert!(!c.is_null(), "fmi2Instantiate failed");
+        Instance {
+            api,
+            c,
+            log,
+            _callbacks: callbacks,
+        }
+    }
+
+    /// fmi2SetReal of one value.
+    pub fn set(&self, vr: u32, v: f64) -> fmi2Status {
+        // SAFETY: live instance, one value.
+        unsafe { (self.api.set_real)(self.c, &vr, 1, &v) }
+    }
+
+    /// fmi2SetInteger of one value.
+    pub fn set_int(&self, vr: u32, v: i32) -> fmi2Status {
+        // SAFETY: live instance, one value.
+        unsafe { (self.api.set_integer)(self.c, &vr, 1, &v) }
+    }
+
+    /// fmi2SetReal of `values` to `first`, `first + 1`, …
+    pub fn set_all_status(&self, first: u32, values: &[f64]) -> fmi2Status {
+        let vrs: Vec<u32> = (first..first + values.len() as u32).collect();
+        // SAFETY: live instance, arrays of equal length.
+        unsafe { (self.api.set_real)(self.c, vrs.as_ptr(), vrs.len(), values.as_ptr()) }
+    }
+
+    /// [`Instance::set_all_status`], which must succeed.
+    pub fn set_all(&self, first: u32, values: &[f64]) {
+        assert_eq!(
+            self.set_all_status(first, values),
+            fmi2OK,
+            "{}",
+            self.last_message()
+        );
+    }
+
+    /// fmi2GetReal of `first`, `first + 1`, … (`n` values), which must succeed.
+    pub fn get(&self, first: u32, n: usize) -> Vec<f64> {
+        let vrs: Vec<u32> = (first..first + n as u32).collect();
+        self.get_list(&vrs)
+    }
+
+    /// fmi2GetReal of `vrs` in one call, which must succeed.
+    pub fn get_list(&self, vrs: &[u32]) -> Vec<f64> {
+        let mut out = vec![f64::NAN; vrs.len()];
+        // SAFETY: live instance, arrays of equal length.
+        let status =
+            unsafe { (self.api.get_real)(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) };
+        assert_eq!(status, fmi2OK, "{}", self.last_message());
+        out
+    }
+
+    /// fmi2SetupExperiment(start 0, no tolerance, no stop time) and fmi2EnterInitializationMode.
+    pub fn enter_initialization(&self) {
+        // SAFETY: live instance.
+        unsafe {
+            assert_eq!(
+                (self.api.setup_experiment)(self.c, fmi2False, 0.0, 0.0, fmi2False, 0.0),
+                fmi2OK
+            );
+            assert_eq!((self.api.enter_initialization_mode)(self.c), fmi2OK);
+        }
+    }
+
+    pub fn exit_initialization(&self) -> fmi2Status {
+        // SAFETY: live instance.
+        unsafe { (self.api.exit_initialization_mode)(self.c) }
+    }
+
+    /// Setup, enter and exit initialization, which must succeed.
+    pub fn initialize(&self) {
+        self.enter_initialization();
+        assert_eq!(
+            self.exit_initialization(),
+            fmi2OK,
+            "{}",
+            self.last_message()
+        );
+    }
+
+    /// fmi2DoStep(t, h, noSetFMUStatePriorToCurrentPoint = true).
+    pub fn step(&self, t: f64, h: f64) -> fmi2Status {
+        // SAFETY: live instance.
+        unsafe { (self.api.do_step)(self.c, t, h, fmi2True) }
+    }
+
+    /// The last message logged (empty if none).
+    pub fn last_message(&self) -> String {
+        self.log
+            .0
+            .lock()
+            .unwrap()
+            .last()
+            .cloned()
+            .unwrap_or_default()
+    }
+}
+
+impl Drop for Instance {
+    fn drop(&mut self) {
+        // SAFETY: the instance is live and freed once.
+        unsafe { (self.api.free_instance)(self.c) }
+    }
+}
