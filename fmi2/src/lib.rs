@@ -85,6 +85,8 @@
 //!   when a call repeats the previous call's list of references in the same state (values are still
 //!   checked). A model that overrides [`Model::get_reals`]/[`Model::set_reals`] with [`gather`] and
 //!   [`scatter`] moves its array variables as slices. No allocation on these paths.
+//! - Testing an FMU crate through its C ABI: the feature `testing` adds [`testing`] (an instance
+//!   with a message-keeping logger over a table of the crate's entry points, `fmi2::api!(crate)`).
 //! - Unsupported functions (directional derivatives, input/output derivatives, CancelStep without
 //!   asynchronous steps) return `fmi2Error` with a message; `fmi2Get*Status` answer
 //!   `fmi2LastSuccessfulTime` (Real) and `fmi2Terminated` (Boolean, always false) and return
