@@ -20,6 +20,11 @@ pub struct Api {
     pub set_real: fmi2SetRealTYPE,
     pub set_integer: fmi2SetIntegerTYPE,
     pub do_step: fmi2DoStepTYPE,
+    pub get_fmu_state: fmi2GetFMUstateTYPE,
+    pub set_fmu_state: fmi2SetFMUstateTYPE,
+    pub serialized_fmu_state_size: fmi2SerializedFMUstateSizeTYPE,
+    pub serialize_fmu_state: fmi2SerializeFMUstateTYPE,
+    pub de_serialize_fmu_state: fmi2DeSerializeFMUstateTYPE,
 }
 
 /// The [`Api`] of an FMU crate (the crate's name, which has invoked [`crate::export_fmu!`]).
@@ -36,6 +41,11 @@ macro_rules! api {
             set_real: $fmu::fmi2SetReal,
             set_integer: $fmu::fmi2SetInteger,
             do_step: $fmu::fmi2DoStep,
+            get_fmu_state: $fmu::fmi2GetFMUstate,
+            set_fmu_state: $fmu::fmi2SetFMUstate,
+            serialized_fmu_state_size: $fmu::fmi2SerializedFMUstateSize,
+            serialize_fmu_state: $fmu::fmi2SerializeFMUstate,
+            de_serialize_fmu_state: $fmu::fmi2DeSerializeFMUstate,
         }
     };
 }
@@ -213,6 +223,59 @@ impl Instance {
     pub fn step(&self, t: f64, h: f64) -> fmi2Status {
         // SAFETY: live instance.
         unsafe { (self.api.do_step)(self.c, t, h, fmi2True) }
+    }
+
+    /// fmi2GetFMUstate into a new state (owned by the instance), which must succeed.
+    pub fn get_state(&self) -> fmi2FMUstate {
+        let mut state: fmi2FMUstate = std::ptr::null_mut();
+        // SAFETY: live instance; the state pointer is written by the call.
+        let status = unsafe { (self.api.get_fmu_state)(self.c, &mut state) };
+        assert_eq!(status, fmi2OK, "{}", self.last_message());
+        state
+    }
+
+    /// fmi2SetFMUstate.
+    // Not `unsafe`: the layer looks a state up among those it handed out before it touches it.
+    #[allow(clippy::not_unsafe_ptr_arg_deref)]
+    pub fn set_state(&self, state: fmi2FMUstate) -> fmi2Status {
+        // SAFETY: live instance; the layer checks that it owns `state`.
+        unsafe { (self.api.set_fmu_state)(self.c, state) }
+    }
+
+    /// fmi2SerializedFMUstateSize and fmi2SerializeFMUstate of `state`, which must succeed.
+    // Not `unsafe`: the layer looks a state up among those it handed out before it touches it.
+    #[allow(clippy::not_unsafe_ptr_arg_deref)]
+    pub fn serialize(&self, state: fmi2FMUstate) -> Vec<u8> {
+        let mut size = 0;
+        // SAFETY: live instance; the buffer has the size the FMU asked for.
+        unsafe {
+            assert_eq!(
+                (self.api.serialized_fmu_state_size)(self.c, state, &mut size),
+                fmi2OK
+            );
+            let mut bytes = vec![0 as fmi2Byte; size];
+            assert_eq!(
+                (self.api.serialize_fmu_state)(self.c, state, bytes.as_mut_ptr(), size),
+                fmi2OK
+            );
+            bytes.iter().map(|&b| b as u8).collect()
+        }
+    }
+
+    /// fmi2DeSerializeFMUstate of `bytes` into a new state, which must succeed.
+    pub fn deserialize(&self, bytes: &[u8]) -> fmi2FMUstate {
+        let mut state: fmi2FMUstate = std::ptr::null_mut();
+        // SAFETY: live instance; `bytes` is valid for its length (fmi2Byte is a byte).
+        let status = unsafe {
+            (self.api.de_serialize_fmu_state)(
+                self.c,
+                bytes.as_ptr().cast::<fmi2Byte>(),
+                bytes.len(),
+                &mut state,
+            )
+        };
+        assert_eq!(status, fmi2OK, "{}", self.last_message());
+        state
     }
 
     /// The last message logged (empty if none).

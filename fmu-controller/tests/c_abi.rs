@@ -12,12 +12,8 @@ use auv::Vector6;
 use fmi2::types::*;
 use fmu_controller::variables::*;
 
-// The entry points are this package's library's (linked into the test binary); the harness is fmi2's.
+// The entry points are this package's library's (linked into the test binary), driven through fmi2's harness.
 use fmi2::testing::Instance as Fmu;
-use fmu_controller::{
-    fmi2DeSerializeFMUstate, fmi2GetFMUstate, fmi2SerializeFMUstate, fmi2SerializedFMUstateSize,
-    fmi2SetFMUstate, fmi2SetReal,
-};
 
 /// One AuvController instance, freed on drop.
 fn new_fmu() -> Fmu {
@@ -219,12 +215,9 @@ fn non_finite_input_is_an_error_and_keeps_the_state() {
             assert_eq!(f.get(NU, 6), nu.as_slice());
         }
         // One call with all twelve inputs, the bad one last: none is applied.
-        let vrs: Vec<u32> = (ETA..NU + 6).collect();
         let mut values = [0.5; 12];
         values[11] = bad;
-        // SAFETY: live instance, arrays of twelve.
-        let status = unsafe { fmi2SetReal(f.c, vrs.as_ptr(), 12, values.as_ptr()) };
-        assert_eq!(status, fmi2Error);
+        assert_eq!(f.set_all_status(ETA, &values), fmi2Error);
         assert_eq!(outputs(&f), before);
         assert_eq!(f.get(ETA, 6), eta.as_slice(), "nothing of the call is set");
     }
@@ -244,11 +237,7 @@ fn batch_reads_in_any_order_equal_single_reads() {
     f.initialize();
     let eta = [0.1, 0.2, 0.1, 0.0, 0.01, 0.05];
     let nu = [0.2, 0.1, 0.0, 0.0, 0.0, 0.05];
-    let vrs_in: Vec<u32> = (ETA..NU + 6).collect();
-    let inputs = [eta, nu].concat();
-    // SAFETY: live instance, arrays of twelve.
-    let status = unsafe { fmi2SetReal(f.c, vrs_in.as_ptr(), 12, inputs.as_ptr()) };
-    assert_eq!(status, fmi2OK);
+    f.set_all(ETA, &[eta, nu].concat()); // eta then nu: one call of twelve
     let mut vrs: Vec<u32> = (THRUSTER_CMD..THRUSTER_CMD + 8).rev().collect();
     vrs.extend(ETA + 4..NU + 2);
     vrs.extend(THRUSTER_CMD + 6..LAST_OUTPUT + 1); // every output array, one run
@@ -312,9 +301,7 @@ fn fmu_state_round_trips_bit_for_bit() {
         assert_eq!(f.step(t, 0.01), fmi2OK);
         t += 0.01;
     }
-    let mut state: fmi2FMUstate = std::ptr::null_mut();
-    // SAFETY: live instance; state is owned by it.
-    assert_eq!(unsafe { fmi2GetFMUstate(f.c, &mut state) }, fmi2OK);
+    let state = f.get_state();
     let continue_run = |f: &Fmu, t0: f64| {
         let mut t = t0;
         (40..90)
@@ -332,31 +319,13 @@ fn fmu_state_round_trips_bit_for_bit() {
             .collect::<Vec<_>>()
     };
     let first = continue_run(&f, t);
-    // SAFETY: state belongs to f.
-    assert_eq!(unsafe { fmi2SetFMUstate(f.c, state) }, fmi2OK);
+    assert_eq!(f.set_state(state), fmi2OK);
     assert_eq!(continue_run(&f, t), first);
 
-    let mut size = 0;
-    // SAFETY: as above; the buffer has the size the FMU asked for.
-    let bytes = unsafe {
-        assert_eq!(fmi2SerializedFMUstateSize(f.c, state, &mut size), fmi2OK);
-        let mut bytes = vec![0 as fmi2Byte; size];
-        assert_eq!(
-            fmi2SerializeFMUstate(f.c, state, bytes.as_mut_ptr(), size),
-            fmi2OK
-        );
-        bytes
-    };
+    let bytes = f.serialize(state);
     let g = new_fmu();
-    let mut restored: fmi2FMUstate = std::ptr::null_mut();
-    // SAFETY: live instance, bytes from the same FMU.
-    unsafe {
-        assert_eq!(
-            fmi2DeSerializeFMUstate(g.c, bytes.as_ptr(), size, &mut restored),
-            fmi2OK
-        );
-        assert_eq!(fmi2SetFMUstate(g.c, restored), fmi2OK);
-    }
+    let restored = g.deserialize(&bytes);
+    assert_eq!(g.set_state(restored), fmi2OK);
     assert_eq!(
         g.get(MASS, 1),
         vec![config.nominal.mass],

@@ -12,11 +12,7 @@ use fmu_plant::variables::*;
 
 // The entry points are this package's library's (linked into the test binary); the harness is fmi2's.
 use fmi2::testing::Instance as Fmu;
-use fmu_plant::{
-    fmi2DeSerializeFMUstate, fmi2EnterInitializationMode, fmi2ExitInitializationMode,
-    fmi2GetFMUstate, fmi2Reset, fmi2SerializeFMUstate, fmi2SerializedFMUstateSize, fmi2SetFMUstate,
-    fmi2SetInteger, fmi2SetReal, fmi2SetupExperiment,
-};
+use fmu_plant::fmi2Reset;
 
 /// One AuvPlant instance, freed on drop.
 fn new_fmu() -> Fmu {
@@ -52,11 +48,7 @@ fn scenario() -> PlantConfig {
 }
 
 fn configure(f: &Fmu, c: &PlantConfig) {
-    // SAFETY: live instance, one value.
-    assert_eq!(
-        unsafe { fmi2SetInteger(f.c, &FAULT_THRUSTER, 1, &(c.fault.thruster as i32)) },
-        fmi2OK
-    );
+    assert_eq!(f.set_int(FAULT_THRUSTER, c.fault.thruster as i32), fmi2OK);
     assert_eq!(f.set(FAULT_TIME, c.fault.time), fmi2OK);
     assert_eq!(f.set(FAULT_EFFECTIVENESS, c.fault.effectiveness), fmi2OK);
     assert_eq!(f.set(CURRENT_SPEED, c.current.speed), fmi2OK);
@@ -103,19 +95,11 @@ fn outputs_equal_direct_plant_calls_bit_for_bit() {
     let f = new_fmu();
     configure(&f, &config);
     // Initial outputs, already in initialization mode.
-    // SAFETY: live instance.
-    unsafe {
-        assert_eq!(
-            fmi2SetupExperiment(f.c, fmi2False, 0.0, 0.0, fmi2False, 0.0),
-            fmi2OK
-        );
-        assert_eq!(fmi2EnterInitializationMode(f.c), fmi2OK);
-    }
+    f.enter_initialization();
     assert_eq!(f.get(ETA, 6), config.eta0.as_slice());
     assert_eq!(f.get(NU, 6), config.nu0.as_slice());
     assert_eq!(f.get(THRUST, 8), vec![0.0; 8]);
-    // SAFETY: live instance.
-    assert_eq!(unsafe { fmi2ExitInitializationMode(f.c) }, fmi2OK);
+    assert_eq!(f.exit_initialization(), fmi2OK);
 
     let mut plant = Plant::new(&config, 0.0).unwrap();
     assert_eq!(outputs(&f), direct_outputs(&plant));
@@ -195,10 +179,7 @@ fn non_finite_input_is_an_error_and_keeps_the_state() {
         // In a call setting all eight, the valid ones are not applied either.
         let mut all = [1.0; 8];
         all[4] = bad;
-        let vrs: Vec<u32> = (THRUSTER_CMD..THRUSTER_CMD + 8).collect();
-        // SAFETY: live instance, arrays of eight.
-        let status = unsafe { fmi2SetReal(f.c, vrs.as_ptr(), 8, all.as_ptr()) };
-        assert_eq!(status, fmi2Error);
+        assert_eq!(f.set_all_status(THRUSTER_CMD, &all), fmi2Error);
         assert_eq!(
             f.get(THRUSTER_CMD, 8),
             cmd_before,
@@ -240,15 +221,8 @@ fn non_finite_state_is_an_error_and_keeps_the_last_good_state() {
 fn invalid_parameters_are_reported_at_initialization() {
     let f = new_fmu();
     assert_eq!(f.set(MAX_STEP, 0.0), fmi2OK);
-    // SAFETY: live instance.
-    unsafe {
-        assert_eq!(
-            fmi2SetupExperiment(f.c, fmi2False, 0.0, 0.0, fmi2False, 0.0),
-            fmi2OK
-        );
-        assert_eq!(fmi2EnterInitializationMode(f.c), fmi2OK);
-        assert_eq!(fmi2ExitInitializationMode(f.c), fmi2Error);
-    }
+    f.enter_initialization();
+    assert_eq!(f.exit_initialization(), fmi2Error);
     assert!(
         f.last_message().contains("max_step"),
         "{}",
@@ -272,9 +246,7 @@ fn fmu_state_round_trips_bit_for_bit() {
         assert_eq!(f.step(t, 0.01), fmi2OK);
         t += 0.01;
     }
-    let mut state: fmi2FMUstate = std::ptr::null_mut();
-    // SAFETY: live instance; state is owned by it.
-    assert_eq!(unsafe { fmi2GetFMUstate(f.c, &mut state) }, fmi2OK);
+    let state = f.get_state();
     let continue_run = |f: &Fmu, t0: f64| {
         let mut t = t0;
         (30..80)
@@ -290,31 +262,13 @@ fn fmu_state_round_trips_bit_for_bit() {
             .collect::<Vec<_>>()
     };
     let first = continue_run(&f, t);
-    // SAFETY: state belongs to f.
-    assert_eq!(unsafe { fmi2SetFMUstate(f.c, state) }, fmi2OK);
+    assert_eq!(f.set_state(state), fmi2OK);
     assert_eq!(continue_run(&f, t), first);
 
-    let mut size = 0;
-    // SAFETY: as above; the buffer has the size the FMU asked for.
-    let bytes = unsafe {
-        assert_eq!(fmi2SerializedFMUstateSize(f.c, state, &mut size), fmi2OK);
-        let mut bytes = vec![0 as fmi2Byte; size];
-        assert_eq!(
-            fmi2SerializeFMUstate(f.c, state, bytes.as_mut_ptr(), size),
-            fmi2OK
-        );
-        bytes
-    };
+    let bytes = f.serialize(state);
     let g = new_fmu();
-    let mut restored: fmi2FMUstate = std::ptr::null_mut();
-    // SAFETY: live instance, bytes from the same FMU.
-    unsafe {
-        assert_eq!(
-            fmi2DeSerializeFMUstate(g.c, bytes.as_ptr(), size, &mut restored),
-            fmi2OK
-        );
-        assert_eq!(fmi2SetFMUstate(g.c, restored), fmi2OK);
-    }
+    let restored = g.deserialize(&bytes);
+    assert_eq!(g.set_state(restored), fmi2OK);
     assert_eq!(
         g.get(CURRENT_SPEED, 1),
         vec![config.current.speed],
@@ -472,14 +426,7 @@ fn every_vehicle_parameter_set_by_name_reaches_the_plant() {
 fn start_values_read_back_through_get_real() {
     let md = fmu_plant::model_description();
     let f = new_fmu();
-    // SAFETY: live instance (fmi2GetReal is allowed from initialization mode on).
-    unsafe {
-        assert_eq!(
-            fmi2SetupExperiment(f.c, fmi2False, 0.0, 0.0, fmi2False, 0.0),
-            fmi2OK
-        );
-        assert_eq!(fmi2EnterInitializationMode(f.c), fmi2OK);
-    }
+    f.enter_initialization();
     let mut checked = 0;
     for v in &md.model_variables {
         if let model_description::VariableKind::Real(a) = &v.kind {
