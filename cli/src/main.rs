@@ -15,9 +15,9 @@ use std::process::ExitCode;
 use anyhow::Context;
 use clap::{Parser, Subcommand};
 
-use fmu_master::recorder::{BackgroundRecorder, CsvRecorder};
-use fmu_master::scenario::Overrides;
-use fmu_master::simulation::{self, Simulation};
+use cosim::recorder::{BackgroundRecorder, CsvRecorder};
+use cosim::scenario::Overrides;
+use cosim::simulation::{self, Simulation};
 
 #[derive(Parser)]
 #[command(
@@ -165,9 +165,9 @@ fn run(
 /// then answers until killed (or, with --once, until the first session terminates).
 fn serve(fmu: &Path, bind: std::net::SocketAddr, once: bool, logging: bool) -> anyhow::Result<()> {
     use std::io::Write;
-    let loaded = fmu_master::fmu::Fmu::load(fmu)?;
+    let loaded = cosim::fmu::Fmu::load(fmu)?;
     let name = loaded.model_description().model_name.clone();
-    let mut server = fmu_master::remote::serve::Server::bind(loaded, bind, logging)
+    let mut server = cosim::remote::serve::Server::bind(loaded, bind, logging)
         .with_context(|| format!("binding {bind}"))?;
     let address = server.local_addr()?;
     println!("listening on {address}");
@@ -215,11 +215,11 @@ fn main() -> ExitCode {
             once,
             logging,
         } => serve(&fmu, bind, once, logging),
-        Command::Info { fmu } => fmu_master::fmu::Fmu::load(&fmu)
-            .map(|fmu| print!("{}", fmu_master::info::describe(fmu.model_description())))
+        Command::Info { fmu } => cosim::fmu::Fmu::load(&fmu)
+            .map(|fmu| print!("{}", cosim::info::describe(fmu.model_description())))
             .map_err(anyhow::Error::from),
-        Command::Paper { out, scenarios } => fmu_master::paper::run(&scenarios, &out),
-        Command::Bench { runs, scenarios } => fmu_master::bench::run(&scenarios, runs),
+        Command::Paper { out, scenarios } => auv_study::paper::run(&scenarios, &out),
+        Command::Bench { runs, scenarios } => auv_study::bench::run(&scenarios, runs),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -15,11 +15,11 @@ use std::sync::Arc;
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
-use fmu_master::recorder::MemoryRecorder;
-use fmu_master::remote::protocol::{self, MessageType, Reject};
-use fmu_master::remote::LinkStats;
-use fmu_master::scenario::Overrides;
-use fmu_master::simulation::{self, Simulation, SimulationError};
+use cosim::recorder::MemoryRecorder;
+use cosim::remote::protocol::{self, MessageType, Reject};
+use cosim::remote::LinkStats;
+use cosim::scenario::Overrides;
+use cosim::simulation::{self, Simulation, SimulationError};
 
 const STEP: f64 = 0.1;
 const STEPS: usize = 20;

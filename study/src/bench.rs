@@ -10,9 +10,9 @@ use std::path::Path;
 use std::time::{Duration, Instant};
 
 use crate::direct::DirectLoop;
-use crate::recorder::{MemoryRecorder, NoRecorder, Recorder};
-use crate::scenario::{Overrides, Scenario};
-use crate::simulation::{self, Simulation};
+use cosim::recorder::{MemoryRecorder, NoRecorder, Recorder};
+use cosim::scenario::{Overrides, Scenario};
+use cosim::simulation::{self, Simulation};
 
 fn time_fmi(scenario: &Scenario, recorder: &mut dyn Recorder) -> anyhow::Result<(Duration, usize)> {
     let loaded = simulation::load_scenario(scenario.clone(), Overrides::default())?;

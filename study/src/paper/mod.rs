@@ -12,9 +12,9 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context};
 
-use crate::recorder::MemoryRecorder;
-use crate::scenario::{Overrides, Scenario};
-use crate::simulation::{self, Simulation};
+use cosim::recorder::MemoryRecorder;
+use cosim::scenario::{Overrides, Scenario};
+use cosim::simulation::{self, Simulation};
 
 /// The signals the tables and figures need, from one run.
 pub struct Trajectories {

@@ -10,9 +10,9 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 use std::time::Duration;
 
-use fmu_master::fmu::Fmu;
-use fmu_master::remote::protocol::{self, MessageType, ReplyTiming};
-use fmu_master::remote::serve::{ServeStats, Server};
+use cosim::fmu::Fmu;
+use cosim::remote::protocol::{self, MessageType, ReplyTiming};
+use cosim::remote::serve::{ServeStats, Server};
 
 /// Sends `datagram` and returns the reply, or `None` if nothing comes within 300 ms.
 fn exchange(client: &UdpSocket, server: SocketAddr, datagram: &[u8]) -> Option<Vec<u8>> {

@@ -232,9 +232,9 @@ fn info_prints_variables_and_capabilities() {
 /// parameters and must match its own analytic solution.
 #[test]
 fn simulations_run_side_by_side_on_threads() {
-    use fmu_master::recorder::MemoryRecorder;
-    use fmu_master::scenario::Overrides;
-    use fmu_master::simulation::{self, Simulation};
+    use cosim::recorder::MemoryRecorder;
+    use cosim::scenario::Overrides;
+    use cosim::simulation::{self, Simulation};
 
     let dir = tempfile::tempdir().unwrap();
     first_order_fmu(dir.path());

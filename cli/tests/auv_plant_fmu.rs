@@ -1,13 +1,13 @@
 //! The AuvPlant FMU (target/fmu, from `cargo run --release -p packaging`) run open loop by the master, against
 //! `auv::plant::Plant` stepped directly with the configuration the master's independent parameter
-//! mapping (fmu_master::direct::plant_config) reads from the same scenario: every number must agree
+//! mapping (auv_study::direct::plant_config) reads from the same scenario: every number must agree
 //! bit for bit, which checks the FMU's variable table, the master's value transport and the mapping.
 mod common;
 
 use std::path::{Path, PathBuf};
 
 use auv::plant::Plant;
-use fmu_master::scenario::Scenario;
+use cosim::scenario::Scenario;
 
 /// The packaged AuvPlant (`cargo run --release -p packaging`, as ./run-tests does before the tests).
 /// Not packaged here: a test build would replace the release FMU that `paper` uses with a debug one.
@@ -67,7 +67,7 @@ fn auv_plant_fmu_equals_auv_plant_bit_for_bit() {
     };
 
     let scenario = Scenario::parse(&path, SCENARIO).unwrap();
-    let config = fmu_master::direct::plant_config(&scenario).unwrap();
+    let config = auv_study::direct::plant_config(&scenario).unwrap();
     let mut plant = Plant::new(&config, 0.0).unwrap();
     let command = [10.0, 8.0, 60.0, -6.0, 3.0, -3.0, 2.0, -45.0];
     for (k, row) in rows.iter().enumerate() {

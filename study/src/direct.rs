@@ -17,7 +17,7 @@ use auv::plant::{Plant, PlantConfig};
 use auv::reference::{Hold, Spiral, Trajectory};
 use auv::{Vector6, THRUSTERS};
 
-use crate::scenario::Scenario;
+use cosim::scenario::Scenario;
 
 /// The two models and the times of a scenario.
 pub struct DirectLoop {

@@ -4,7 +4,7 @@ mod common;
 
 use std::path::Path;
 
-use fmu_master::scenario::{resolve, Overrides, Resolved, Scenario, ScenarioError, SettingValue};
+use cosim::scenario::{resolve, Overrides, Resolved, Scenario, ScenarioError, SettingValue};
 use model_description::ModelDescription;
 
 const VEHICLE: &str = r#"<?xml version="1.0" encoding="UTF-8"?>

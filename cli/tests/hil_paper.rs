@@ -9,11 +9,11 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 
-use fmu_master::fmu::Fmu;
-use fmu_master::recorder::MemoryRecorder;
-use fmu_master::remote::serve::Server;
-use fmu_master::scenario::Overrides;
-use fmu_master::simulation::{self, Simulation};
+use cosim::fmu::Fmu;
+use cosim::recorder::MemoryRecorder;
+use cosim::remote::serve::Server;
+use cosim::scenario::Overrides;
+use cosim::simulation::{self, Simulation};
 
 fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("..")

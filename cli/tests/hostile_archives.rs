@@ -5,7 +5,7 @@ mod common;
 use std::path::{Path, PathBuf};
 
 use common::*;
-use fmu_master::fmu::{Fmu, Limits};
+use cosim::fmu::{Fmu, Limits};
 
 struct Case {
     dir: tempfile::TempDir,

@@ -1,13 +1,13 @@
 //! The paper scenarios through the AuvPlant and AuvController FMUs (`fmu-master run`) against the same
-//! loop calling `auv` directly (fmu_master::direct): the FMI path must not change a single number.
+//! loop calling `auv` directly (auv_study::direct): the FMI path must not change a single number.
 //!
 //! Needs the packaged FMUs (`cargo run --release -p packaging`, as ./run-tests does before the tests).
 mod common;
 
 use std::path::{Path, PathBuf};
 
-use fmu_master::direct::DirectLoop;
-use fmu_master::scenario::Scenario;
+use auv_study::direct::DirectLoop;
+use cosim::scenario::Scenario;
 
 fn workspace() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
