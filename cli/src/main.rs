@@ -3,6 +3,8 @@
 //! ```text
 //! fmu-master run SCENARIO.toml [--out DIR] [--stop-time T] [--step H] [--realtime]   # DIR/results.csv
 //! fmu-master serve FMU --bind 127.0.0.1:PORT [--once]                  # an FMU as a remote (HIL) unit
+//! fmu-master serve FMU --dcp --bind 127.0.0.1:PORT [--description F]  # an FMU as a DCP 1.0 slave
+//! fmu-master dcp-description FMU [--bind ADDR] [--out F]                # its DCP slave description
 //! fmu-master paper [--out results/paper]                                # Tables I–VI, Figures 3–7
 //! fmu-master info FMU                                                   # variables and capabilities
 //! fmu-master bench [--runs N]                                           # FMI path vs direct auv calls
@@ -64,9 +66,28 @@ enum Command {
         /// Exit after the first session terminates.
         #[arg(long)]
         once: bool,
+        /// Serve DCP 1.0 (the Modelica Association's Distributed Co-Simulation Protocol) instead of
+        /// HILP: a DCP slave for a master whose scenario declares the unit with [units.NAME.dcp].
+        #[arg(long)]
+        dcp: bool,
+        /// With --dcp: write the DCP slave description (with the bound address) to this file.
+        #[arg(long, requires = "dcp")]
+        description: Option<PathBuf>,
         /// Turn on the FMU's logging (loggingOn) and print its OK messages too.
         #[arg(long)]
         logging: bool,
+    },
+    /// Write the DCP slave description of an FMU (what `serve --dcp` exposes): its uuid, operating
+    /// modes, variables with value references, types, start values and dependencies.
+    DcpDescription {
+        /// The .fmu file.
+        fmu: PathBuf,
+        /// The address the slave will be served on (written into the description).
+        #[arg(long)]
+        bind: Option<std::net::SocketAddr>,
+        /// Write to this file instead of stdout.
+        #[arg(long)]
+        out: Option<PathBuf>,
     },
     /// Run the paper's two scenarios, print Tables I–VI, write tables.md, the CSVs and Figures 3–7.
     Paper {
@@ -132,8 +153,8 @@ fn run(
         bar.finish_and_clear();
     }
     for unit in simulation.units() {
-        if let Some(link) = unit.link() {
-            eprintln!("link `{}` ({}): {}", link.name(), link.peer(), link.stats());
+        if let Some(report) = unit.link_report() {
+            eprintln!("{report}");
         }
     }
     if let Some(pacing) = simulation.pacing() {
@@ -179,6 +200,54 @@ fn serve(fmu: &Path, bind: std::net::SocketAddr, once: bool, logging: bool) -> a
     Ok(outcome?)
 }
 
+/// `serve --dcp`: like `serve`, for DCP; writes the slave description first if asked.
+fn serve_dcp(
+    fmu: &Path,
+    bind: std::net::SocketAddr,
+    once: bool,
+    logging: bool,
+    description: Option<&Path>,
+) -> anyhow::Result<()> {
+    use std::io::Write;
+    let loaded = cosim::fmu::Fmu::load(fmu)?;
+    let name = loaded.model_description().model_name.clone();
+    let mut server = cosim::remote::dcp_slave::DcpServer::bind(loaded, bind, logging)
+        .with_context(|| format!("binding {bind}"))?;
+    let address = server.local_addr()?;
+    if let Some(path) = description {
+        std::fs::write(path, server.description().to_xml())
+            .with_context(|| format!("writing {}", path.display()))?;
+    }
+    println!("listening on {address}");
+    std::io::stdout().flush()?;
+    eprintln!(
+        "serve --dcp: {} ({name}) as DCP slave {} on udp {address}",
+        fmu.display(),
+        dcp::description::uuid_text(&server.description().uuid)
+    );
+    let stop = std::sync::atomic::AtomicBool::new(false);
+    let outcome = server.run(&stop, once);
+    eprintln!("serve --dcp: {}", server.counters());
+    Ok(outcome?)
+}
+
+/// `dcp-description`: the DCP slave description of an FMU.
+fn dcp_description(
+    fmu: &Path,
+    bind: Option<std::net::SocketAddr>,
+    out: Option<&Path>,
+) -> anyhow::Result<()> {
+    let loaded = cosim::fmu::Fmu::load(fmu)?;
+    let xml = cosim::remote::dcp_slave::describe(loaded.model_description(), bind).to_xml();
+    match out {
+        Some(path) => {
+            std::fs::write(path, xml).with_context(|| format!("writing {}", path.display()))?
+        }
+        None => print!("{xml}"),
+    }
+    Ok(())
+}
+
 /// A progress bar on a terminal; nothing when stderr is not one (CI, pipes).
 fn progress_bar(length: u64) -> Option<indicatif::ProgressBar> {
     if !std::io::stderr().is_terminal() {
@@ -214,7 +283,17 @@ fn main() -> ExitCode {
             bind,
             once,
             logging,
+            dcp: true,
+            description,
+        } => serve_dcp(&fmu, bind, once, logging, description.as_deref()),
+        Command::Serve {
+            fmu,
+            bind,
+            once,
+            logging,
+            ..
         } => serve(&fmu, bind, once, logging),
+        Command::DcpDescription { fmu, bind, out } => dcp_description(&fmu, bind, out.as_deref()),
         Command::Info { fmu } => cosim::fmu::Fmu::load(&fmu)
             .map(|fmu| print!("{}", cosim::info::describe(fmu.model_description())))
             .map_err(anyhow::Error::from),

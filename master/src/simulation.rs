@@ -16,7 +16,7 @@ use model_description::ModelDescription;
 use crate::fmu::{CallError, Fmu, FmuError};
 use crate::recorder::Recorder;
 use crate::remote::pacing::{Pacer, PacingReport};
-use crate::remote::{RemoteError, RemoteSpec, RemoteUnit};
+use crate::remote::{DcpSpec, DcpUnit, RemoteError, RemoteSpec, RemoteUnit};
 use crate::scenario::{Overrides, Resolved, Scenario, ScenarioError, SettingValue, ValueKind};
 use crate::schedule::{self, AlgebraicLoop, Transfer};
 use crate::unit::{Unit, UnitError};
@@ -78,6 +78,7 @@ impl From<UnitError> for SimulationError {
 pub enum LoadedUnit {
     Fmu(Fmu),
     Remote(RemoteSpec),
+    Dcp(DcpSpec),
 }
 
 impl LoadedUnit {
@@ -85,6 +86,7 @@ impl LoadedUnit {
         match self {
             LoadedUnit::Fmu(fmu) => fmu.model_description(),
             LoadedUnit::Remote(spec) => spec.model_description(),
+            LoadedUnit::Dcp(spec) => spec.model_description(),
         }
     }
 }
@@ -107,6 +109,10 @@ pub fn load(path: &Path, overrides: Overrides) -> Result<Loaded, SimulationError
 pub fn load_scenario(scenario: Scenario, overrides: Overrides) -> Result<Loaded, SimulationError> {
     let mut units = Vec::with_capacity(scenario.file.units.len());
     for (name, unit) in &scenario.file.units {
+        if unit.dcp.is_some() {
+            units.push(LoadedUnit::Dcp(DcpSpec::from_scenario(&scenario, name, unit)?));
+            continue;
+        }
         if unit.udp.is_some() {
             units.push(LoadedUnit::Remote(RemoteSpec::from_scenario(
                 &scenario, name, unit,
@@ -251,6 +257,12 @@ impl Simulation {
                     Unit::Fmu(instance)
                 }
                 LoadedUnit::Remote(spec) => Unit::Remote(RemoteUnit::connect(spec, resolved.step)?),
+                LoadedUnit::Dcp(spec) => Unit::Dcp(DcpUnit::connect(
+                    spec,
+                    resolved.start_time,
+                    resolved.stop_time,
+                    resolved.step,
+                )?),
             };
             apply_settings(&mut unit, &plan.settings)?;
             units.push(unit);

@@ -5,7 +5,7 @@
 //! instructions on a FirstOrder loop), so the in-process path costs what it did.
 
 use crate::fmu::{CallError, Instance};
-use crate::remote::{LinkStats, RemoteError, RemoteUnit};
+use crate::remote::{DcpUnit, LinkStats, RemoteError, RemoteUnit};
 
 /// Why a call to a unit failed.
 #[derive(Debug, Clone, thiserror::Error)]
@@ -25,14 +25,16 @@ impl From<RemoteError> for UnitError {
 pub enum Unit {
     Fmu(Instance),
     Remote(RemoteUnit),
+    /// A DCP 1.0 slave ([`crate::remote::dcp_unit`]).
+    Dcp(DcpUnit),
 }
 
-/// A remote unit carries Real values only (the declared interface has nothing else to set or get).
+/// A remote unit carries Real values only (a DCP unit also takes Integer parameters) (the declared interface has nothing else to set or get).
 #[cold]
-fn real_only(unit: &RemoteUnit, what: &str) -> UnitError {
+fn real_only(unit: &str, peer: std::net::SocketAddr, what: &str) -> UnitError {
     UnitError::from(RemoteError::Usage {
-        unit: unit.name().to_owned(),
-        peer: unit.peer(),
+        unit: unit.to_owned(),
+        peer,
         message: format!("{what}: a remote unit carries Real values only"),
     })
 }
@@ -42,13 +44,23 @@ impl Unit {
         match self {
             Unit::Fmu(instance) => instance.name(),
             Unit::Remote(remote) => remote.name(),
+            Unit::Dcp(dcp) => dcp.name(),
+        }
+    }
+
+    /// One line on a remote unit's link for the end of a run: `link `NAME` (PEER): statistics`.
+    pub fn link_report(&self) -> Option<String> {
+        match self {
+            Unit::Fmu(_) => None,
+            Unit::Remote(r) => Some(format!("link `{}` ({}): {}", r.name(), r.peer(), r.stats())),
+            Unit::Dcp(d) => Some(format!("link `{}` ({}): {}", d.name(), d.peer(), d.stats())),
         }
     }
 
     /// The link statistics of a remote unit.
     pub fn link(&self) -> Option<&RemoteUnit> {
         match self {
-            Unit::Fmu(_) => None,
+            Unit::Fmu(_) | Unit::Dcp(_) => None,
             Unit::Remote(remote) => Some(remote),
         }
     }
@@ -69,6 +81,7 @@ impl Unit {
                 remote.setup_experiment(tolerance, start, stop);
                 Ok(())
             }
+            Unit::Dcp(dcp) => Ok(dcp.setup_experiment(start)?),
         }
     }
 
@@ -79,6 +92,7 @@ impl Unit {
                 remote.enter_initialization_mode();
                 Ok(())
             }
+            Unit::Dcp(_) => Ok(()),
         }
     }
 
@@ -86,6 +100,7 @@ impl Unit {
         match self {
             Unit::Fmu(instance) => Ok(instance.exit_initialization_mode()?),
             Unit::Remote(remote) => Ok(remote.exit_initialization_mode()?),
+            Unit::Dcp(dcp) => Ok(dcp.exit_initialization_mode()?),
         }
     }
 
@@ -93,8 +108,10 @@ impl Unit {
     /// Nothing for an FMU; a feedthrough remote unit sends both with its inputs.
     #[inline(always)]
     pub fn communication_point(&mut self, time: f64, step: f64) {
-        if let Unit::Remote(remote) = self {
-            remote.communication_point(time, step);
+        match self {
+            Unit::Fmu(_) => {}
+            Unit::Remote(remote) => remote.communication_point(time, step),
+            Unit::Dcp(dcp) => dcp.communication_point(time, step),
         }
     }
 
@@ -103,6 +120,7 @@ impl Unit {
         match self {
             Unit::Fmu(instance) => Ok(instance.get_real(vrs, values)?),
             Unit::Remote(remote) => Ok(remote.get_real(vrs, values)?),
+            Unit::Dcp(dcp) => Ok(dcp.get_real(vrs, values)?),
         }
     }
 
@@ -111,6 +129,7 @@ impl Unit {
         match self {
             Unit::Fmu(instance) => Ok(instance.set_real(vrs, values)?),
             Unit::Remote(remote) => Ok(remote.set_real(vrs, values)?),
+            Unit::Dcp(dcp) => Ok(dcp.set_real(vrs, values)?),
         }
     }
 
@@ -118,7 +137,8 @@ impl Unit {
     pub fn get_integer(&mut self, vrs: &[u32], values: &mut [i32]) -> Result<(), UnitError> {
         match self {
             Unit::Fmu(instance) => Ok(instance.get_integer(vrs, values)?),
-            Unit::Remote(remote) => Err(real_only(remote, "fmi2GetInteger")),
+            Unit::Remote(remote) => Err(real_only(remote.name(), remote.peer(), "fmi2GetInteger")),
+            Unit::Dcp(dcp) => Err(real_only(dcp.name(), dcp.peer(), "fmi2GetInteger")),
         }
     }
 
@@ -126,7 +146,8 @@ impl Unit {
     pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Result<(), UnitError> {
         match self {
             Unit::Fmu(instance) => Ok(instance.set_integer(vrs, values)?),
-            Unit::Remote(remote) => Err(real_only(remote, "fmi2SetInteger")),
+            Unit::Remote(remote) => Err(real_only(remote.name(), remote.peer(), "fmi2SetInteger")),
+            Unit::Dcp(dcp) => Ok(dcp.set_integer(vrs, values)?),
         }
     }
 
@@ -134,7 +155,8 @@ impl Unit {
     pub fn get_boolean(&mut self, vrs: &[u32], values: &mut [i32]) -> Result<(), UnitError> {
         match self {
             Unit::Fmu(instance) => Ok(instance.get_boolean(vrs, values)?),
-            Unit::Remote(remote) => Err(real_only(remote, "fmi2GetBoolean")),
+            Unit::Remote(remote) => Err(real_only(remote.name(), remote.peer(), "fmi2GetBoolean")),
+            Unit::Dcp(dcp) => Err(real_only(dcp.name(), dcp.peer(), "fmi2GetBoolean")),
         }
     }
 
@@ -142,14 +164,16 @@ impl Unit {
     pub fn set_boolean(&mut self, vrs: &[u32], values: &[i32]) -> Result<(), UnitError> {
         match self {
             Unit::Fmu(instance) => Ok(instance.set_boolean(vrs, values)?),
-            Unit::Remote(remote) => Err(real_only(remote, "fmi2SetBoolean")),
+            Unit::Remote(remote) => Err(real_only(remote.name(), remote.peer(), "fmi2SetBoolean")),
+            Unit::Dcp(dcp) => Err(real_only(dcp.name(), dcp.peer(), "fmi2SetBoolean")),
         }
     }
 
     pub fn set_string(&mut self, vrs: &[u32], values: &[&str]) -> Result<(), UnitError> {
         match self {
             Unit::Fmu(instance) => Ok(instance.set_string(vrs, values)?),
-            Unit::Remote(remote) => Err(real_only(remote, "fmi2SetString")),
+            Unit::Remote(remote) => Err(real_only(remote.name(), remote.peer(), "fmi2SetString")),
+            Unit::Dcp(dcp) => Err(real_only(dcp.name(), dcp.peer(), "fmi2SetString")),
         }
     }
 
@@ -158,6 +182,7 @@ impl Unit {
         match self {
             Unit::Fmu(instance) => Ok(instance.do_step(time, step)?),
             Unit::Remote(remote) => Ok(remote.do_step(time, step)?),
+            Unit::Dcp(dcp) => Ok(dcp.do_step(time, step)?),
         }
     }
 
@@ -165,6 +190,7 @@ impl Unit {
         match self {
             Unit::Fmu(instance) => Ok(instance.terminate()?),
             Unit::Remote(remote) => Ok(remote.terminate()?),
+            Unit::Dcp(dcp) => Ok(dcp.terminate()?),
         }
     }
 }

@@ -35,6 +35,8 @@
 //! feedthrough exactly as it does for an FMU. Only Real (f64) variables travel; Integer or Boolean
 //! signals of the hardware must be carried as f64.
 
+pub mod dcp_slave;
+pub mod dcp_unit;
 pub mod pacing;
 pub mod protocol;
 pub mod serve;
@@ -51,6 +53,7 @@ use serde::Deserialize;
 
 use crate::scenario::{Scenario, ScenarioError, UnitFile};
 pub use protocol::ReplyTiming;
+pub use dcp_unit::{DcpFile, DcpSpec, DcpStats, DcpUnit};
 pub use udp_unit::{LinkStats, RemoteError, RemoteUnit};
 
 /// What to do when a reply does not come (after the retries).
@@ -115,33 +118,41 @@ pub const DEFAULT_INIT_TIMEOUT_MS: u64 = 5000;
 /// Default number of consecutive lost replies after which the peer is taken as gone.
 pub const DEFAULT_MAX_LOST: u32 = 10;
 
-/// Checks that a unit is either an FMU (`fmu = "…"`) or remote (`[units.NAME.udp]`), not both, not
-/// neither, and that FMU-only keys are not given to a remote unit.
+/// Checks that a unit is exactly one of an FMU (`fmu = "…"`), a HILP remote unit
+/// (`[units.NAME.udp]`) or a DCP slave (`[units.NAME.dcp]`), and that FMU-only keys are not given to
+/// a remote unit.
 pub fn check_unit_kind(
     scenario: &Scenario,
     name: &str,
     unit: &UnitFile,
 ) -> Result<(), ScenarioError> {
     let has_fmu = !unit.fmu.as_os_str().is_empty();
-    match (has_fmu, &unit.udp) {
-        (true, Some(_)) => Err(scenario.error(
+    let kinds = usize::from(has_fmu) + usize::from(unit.udp.is_some()) + usize::from(unit.dcp.is_some());
+    if kinds > 1 {
+        return Err(scenario.error(
             format!("units.{name}"),
-            "give either `fmu = \"…\"` (an FMU) or a [units.NAME.udp] table (a remote unit), not both",
-        )),
-        (false, None) => Err(scenario.error(
+            "give one of `fmu = \"…\"` (an FMU), a [units.NAME.udp] table (a HILP remote unit) or a [units.NAME.dcp] table (a DCP slave)",
+        ));
+    }
+    if kinds == 0 {
+        return Err(scenario.error(
             format!("units.{name}"),
-            "missing `fmu = \"path.fmu\"` (or a [units.NAME.udp] table for a remote unit)",
-        )),
-        (false, Some(_)) if unit.instance.is_some() => Err(scenario.error(
+            "missing `fmu = \"path.fmu\"` (or a [units.NAME.udp] or [units.NAME.dcp] table for a remote unit)",
+        ));
+    }
+    if !has_fmu && unit.instance.is_some() {
+        return Err(scenario.error(
             format!("units.{name}.instance"),
             "a remote unit has no FMU instance name (remove `instance`)",
-        )),
-        (false, Some(_)) if unit.logging || !unit.log_categories.is_empty() => Err(scenario.error(
+        ));
+    }
+    if !has_fmu && (unit.logging || !unit.log_categories.is_empty()) {
+        return Err(scenario.error(
             format!("units.{name}.logging"),
             "`logging` is for FMU units; a remote unit's link is reported at the end of the run",
-        )),
-        _ => Ok(()),
+        ));
     }
+    Ok(())
 }
 
 /// Expands a declared signal: `"name"`, `"name[3]"`, or `"name[a..b]"` (= name[a] … name[b]).

@@ -75,6 +75,14 @@ pub enum RemoteError {
         peer: SocketAddr,
         message: String,
     },
+    /// A DCP slave (see [`super::dcp_unit`]) refused a request, reported an error, or stopped answering.
+    #[error("DCP unit `{unit}` ({peer}) at t = {time} s: {message}")]
+    Dcp {
+        unit: String,
+        peer: SocketAddr,
+        time: f64,
+        message: String,
+    },
 }
 
 fn policy_note(request: MessageType, policy: OnTimeout) -> &'static str {

@@ -85,6 +85,9 @@ pub struct UnitFile {
     /// A remote (hardware-in-the-loop) unit instead of an FMU: see [`crate::remote`].
     #[serde(default)]
     pub udp: Option<crate::remote::RemoteFile>,
+    /// A DCP 1.0 slave instead of an FMU: see [`crate::remote::dcp_unit`].
+    #[serde(default)]
+    pub dcp: Option<crate::remote::DcpFile>,
     #[serde(default)]
     pub instance: Option<String>,
     #[serde(default)]
