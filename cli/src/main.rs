@@ -243,7 +243,10 @@ fn dcp_description(
         Some(path) => {
             std::fs::write(path, xml).with_context(|| format!("writing {}", path.display()))?
         }
-        None => print!("{xml}"),
+        None => {
+            use std::io::Write;
+            std::io::stdout().write_all(xml.as_bytes())?
+        }
     }
     Ok(())
 }

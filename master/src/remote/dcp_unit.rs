@@ -1048,7 +1048,9 @@ impl DcpUnit {
         match self.spec.mode {
             OpMode::Srt | OpMode::Hrt => self.send_inputs(),
             OpMode::Nrt => {
-                let expected = self.resolution.time(self.ticks);
+                // A feedthrough slave was already stepped when its outputs were read at this point.
+                let pending = u64::from(self.spec.feedthrough && self.exchanged);
+                let expected = self.resolution.time(self.ticks - pending);
                 if time.to_bits() != expected.to_bits() || step.to_bits() != self.resolution.seconds().to_bits() {
                     return Err(self.error(format!(
                         "do_step({time}, {step}): a DCP NRT slave steps by whole resolution intervals from {expected} s by {} s",
