@@ -150,7 +150,14 @@ impl SlaveDescription {
             "denominator",
             self.resolution.denominator.to_string().as_str(),
         ));
-        res.push_attribute(("fixed", if self.resolution_fixed { "true" } else { "false" }));
+        res.push_attribute((
+            "fixed",
+            if self.resolution_fixed {
+                "true"
+            } else {
+                "false"
+            },
+        ));
         io(w.write_event(Event::Empty(res)));
         io(w.write_event(Event::End(BytesEnd::new("TimeRes"))));
 
@@ -251,9 +258,9 @@ impl SlaveDescription {
         let mut root_seen = false;
         let mut current: Option<Variable> = None;
         loop {
-            let event = reader
-                .read_event()
-                .map_err(|e| DescriptionError::Xml(format!("at byte {}: {e}", reader.error_position())))?;
+            let event = reader.read_event().map_err(|e| {
+                DescriptionError::Xml(format!("at byte {}: {e}", reader.error_position()))
+            })?;
             let (start, empty) = match &event {
                 Event::Start(e) => (Some(e.clone()), false),
                 Event::Empty(e) => (Some(e.clone()), true),
@@ -277,19 +284,17 @@ impl SlaveDescription {
                 let value = a
                     .normalized_value(quick_xml::XmlVersion::Implicit1_0)
                     .map_err(|err| DescriptionError::Xml(format!("{name}: {err}")))?;
-                attributes.insert(
-                    a.key.as_ref().to_owned(),
-                    value.into_owned(),
-                );
+                attributes.insert(a.key.as_ref().to_owned(), value.into_owned());
             }
             let at = |k: &str| attributes.get(k).cloned();
             let number = |k: &str| -> Result<Option<u64>, DescriptionError> {
-                at(k).map(|v| {
-                    v.trim()
-                        .parse::<u64>()
-                        .map_err(|_| invalid(&name, format!("{k} = \"{v}\" is not an unsigned integer")))
-                })
-                .transpose()
+                at(k)
+                    .map(|v| {
+                        v.trim().parse::<u64>().map_err(|_| {
+                            invalid(&name, format!("{k} = \"{v}\" is not an unsigned integer"))
+                        })
+                    })
+                    .transpose()
             };
             let parent = path.last().map(String::as_str).unwrap_or("");
             match (parent, name.as_str()) {
@@ -297,15 +302,26 @@ impl SlaveDescription {
                     root_seen = true;
                     let major = number("dcpMajorVersion")?;
                     if major != Some(u64::from(crate::MAJOR_VERSION)) {
-                        return Err(invalid(&name, format!("dcpMajorVersion {major:?}: only DCP 1 is supported")));
+                        return Err(invalid(
+                            &name,
+                            format!("dcpMajorVersion {major:?}: only DCP 1 is supported"),
+                        ));
                     }
-                    d.name = at("dcpSlaveName").ok_or_else(|| invalid(&name, "missing dcpSlaveName"))?;
+                    d.name =
+                        at("dcpSlaveName").ok_or_else(|| invalid(&name, "missing dcpSlaveName"))?;
                     let uuid = at("uuid").ok_or_else(|| invalid(&name, "missing uuid"))?;
-                    d.uuid = parse_uuid(&uuid).ok_or_else(|| invalid(&name, format!("uuid \"{uuid}\" is not 32 hex digits")))?;
+                    d.uuid = parse_uuid(&uuid).ok_or_else(|| {
+                        invalid(&name, format!("uuid \"{uuid}\" is not 32 hex digits"))
+                    })?;
                     d.description = at("description");
                     d.generation_tool = at("generationTool");
                 }
-                ("", other) => return Err(invalid(other, "the root element must be dcpSlaveDescription")),
+                ("", other) => {
+                    return Err(invalid(
+                        other,
+                        "the root element must be dcpSlaveDescription",
+                    ))
+                }
                 ("OpMode", "SoftRealTime") => d.op_modes.push(OpMode::Srt),
                 ("OpMode", "NonRealTime") => d.op_modes.push(OpMode::Nrt),
                 ("OpMode", "HardRealTime") => d.op_modes.push(OpMode::Hrt),
@@ -313,9 +329,15 @@ impl SlaveDescription {
                     let n = number("numerator")?.unwrap_or(1);
                     let den = number("denominator")?.unwrap_or(1000);
                     if n == 0 || den == 0 || n > u64::from(u32::MAX) || den > u64::from(u32::MAX) {
-                        return Err(invalid(&name, "numerator and denominator must be in 1..=4294967295"));
+                        return Err(invalid(
+                            &name,
+                            "numerator and denominator must be in 1..=4294967295",
+                        ));
                     }
-                    d.resolution = Resolution { numerator: n as u32, denominator: den as u32 };
+                    d.resolution = Resolution {
+                        numerator: n as u32,
+                        denominator: den as u32,
+                    };
                     d.resolution_fixed = at("fixed").is_none_or(|v| v == "true" || v == "1");
                 }
                 ("UDP_IPv4", "Control") => {
@@ -331,8 +353,9 @@ impl SlaveDescription {
                 }
                 ("Variables", "Variable") => {
                     let var_name = at("name").ok_or_else(|| invalid(&name, "missing name"))?;
-                    let vr = number("valueReference")?
-                        .ok_or_else(|| invalid(&format!("Variable {var_name}"), "missing valueReference"))?;
+                    let vr = number("valueReference")?.ok_or_else(|| {
+                        invalid(&format!("Variable {var_name}"), "missing valueReference")
+                    })?;
                     current = Some(Variable {
                         name: var_name,
                         value_reference: vr,
@@ -387,10 +410,19 @@ impl SlaveDescription {
 fn finish_variable(d: &mut SlaveDescription, v: Variable) -> Result<(), DescriptionError> {
     let element = format!("Variable {}", v.name);
     if v.data_type == DataType::Binary && v.start.is_none() {
-        return Err(invalid(&element, "no Input, Output or Parameter with a type element"));
+        return Err(invalid(
+            &element,
+            "no Input, Output or Parameter with a type element",
+        ));
     }
-    if d.variables.iter().any(|o| o.value_reference == v.value_reference) {
-        return Err(invalid(&element, format!("valueReference {} is used twice", v.value_reference)));
+    if d.variables
+        .iter()
+        .any(|o| o.value_reference == v.value_reference)
+    {
+        return Err(invalid(
+            &element,
+            format!("valueReference {} is used twice", v.value_reference),
+        ));
     }
     if d.variables.iter().any(|o| o.name == v.name) {
         return Err(invalid(&element, "the name is used twice"));
@@ -432,7 +464,13 @@ mod tests {
         let d = SlaveDescription::from_xml(xml).unwrap();
         assert_eq!(d.name, "dcpslave");
         assert_eq!(d.op_modes, vec![OpMode::Srt]);
-        assert_eq!(d.resolution, Resolution { numerator: 1, denominator: 100 });
+        assert_eq!(
+            d.resolution,
+            Resolution {
+                numerator: 1,
+                denominator: 100
+            }
+        );
         assert_eq!(d.control_port, Some(8080));
         assert_eq!(d.variables.len(), 2);
         assert_eq!(d.variables[0].causality, Causality::Output);

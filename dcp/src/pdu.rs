@@ -467,7 +467,10 @@ pub enum NetworkInformation {
     /// is the first octet (127.0.0.1 = 0x7F000001, sent 01 00 00 7F).
     UdpIpv4 { port: u16, ip: Ipv4Addr },
     /// Another transport protocol: its number and the bytes after it.
-    Other { transport_protocol: u8, data: Vec<u8> },
+    Other {
+        transport_protocol: u8,
+        data: Vec<u8>,
+    },
 }
 
 /// A PDU. Field names are the spec's (Table 57); `seq` is `pdu_seq_id` in requests and data PDUs and

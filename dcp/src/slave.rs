@@ -258,7 +258,12 @@ impl Slave {
     }
 
     /// Handles one datagram from `from`, with `model` behind the slave.
-    pub fn handle(&mut self, bytes: &[u8], from: SocketAddr, model: &mut dyn Model) -> Vec<Outgoing> {
+    pub fn handle(
+        &mut self,
+        bytes: &[u8],
+        from: SocketAddr,
+        model: &mut dyn Model,
+    ) -> Vec<Outgoing> {
         self.counters.datagrams += 1;
         let mut out = Vec::new();
         match bytes.first().and_then(|&id| PduType::from_id(id)) {
@@ -328,7 +333,10 @@ impl Slave {
         let pdu = match Pdu::decode(bytes) {
             Ok(pdu) => pdu,
             Err(_) => {
-                reply(self, nack(header.seq, sender, exp, ErrorCode::InvalidLength));
+                reply(
+                    self,
+                    nack(header.seq, sender, exp, ErrorCode::InvalidLength),
+                );
                 return out;
             }
         };
@@ -556,15 +564,19 @@ impl Slave {
         if self.mode != OpMode::Nrt && c.outputs.keys().any(|id| !c.steps.contains_key(id)) {
             return Err(ErrorCode::IncompleteConfigSteps);
         }
-        if c
-            .inputs
+        if c.inputs
             .keys()
             .chain(c.outputs.keys())
             .any(|id| !c.scope.contains_key(id))
         {
             return Err(ErrorCode::IncompleteConfigScope);
         }
-        let size: usize = c.outputs.values().map(|e| 5 + 8 * e.len()).max().unwrap_or(0);
+        let size: usize = c
+            .outputs
+            .values()
+            .map(|e| 5 + 8 * e.len())
+            .max()
+            .unwrap_or(0);
         if size > crate::MAX_PDU_SIZE {
             return Err(ErrorCode::NotSupportedPduSize);
         }
@@ -760,8 +772,8 @@ impl Slave {
                 payload,
                 ..
             } => {
-                if let Some(value) = DataType::from_id(source_data_type)
-                    .and_then(|t| parameter_value(t, &payload))
+                if let Some(value) =
+                    DataType::from_id(source_data_type).and_then(|t| parameter_value(t, &payload))
                 {
                     c.parameters.retain(|(vr, _)| *vr != parameter_vr);
                     c.parameters.push((parameter_vr, value));

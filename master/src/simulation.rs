@@ -110,7 +110,9 @@ pub fn load_scenario(scenario: Scenario, overrides: Overrides) -> Result<Loaded,
     let mut units = Vec::with_capacity(scenario.file.units.len());
     for (name, unit) in &scenario.file.units {
         if unit.dcp.is_some() {
-            units.push(LoadedUnit::Dcp(DcpSpec::from_scenario(&scenario, name, unit)?));
+            units.push(LoadedUnit::Dcp(DcpSpec::from_scenario(
+                &scenario, name, unit,
+            )?));
             continue;
         }
         if unit.udp.is_some() {

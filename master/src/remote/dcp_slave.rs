@@ -140,17 +140,29 @@ pub fn describe(model: &ModelDescription, address: Option<SocketAddr>) -> SlaveD
 
 /// The engine's fixed side for a description, served on `port`.
 pub fn slave_config(description: &SlaveDescription, port: u16) -> SlaveConfig {
-    let of = |c: DcpCausality| description.variables.iter().filter(move |v| v.causality == c);
+    let of = |c: DcpCausality| {
+        description
+            .variables
+            .iter()
+            .filter(move |v| v.causality == c)
+    };
     let inputs: Vec<u64> = of(DcpCausality::Input).map(|v| v.value_reference).collect();
     let feedthrough = of(DcpCausality::Output).any(|v| !v.depends_on.is_empty());
     SlaveConfig {
         uuid: description.uuid,
         op_modes: description.op_modes.clone(),
         input_starts: of(DcpCausality::Input)
-            .map(|v| v.start.as_deref().and_then(|s| s.parse().ok()).unwrap_or(0.0))
+            .map(|v| {
+                v.start
+                    .as_deref()
+                    .and_then(|s| s.parse().ok())
+                    .unwrap_or(0.0)
+            })
             .collect(),
         inputs,
-        outputs: of(DcpCausality::Output).map(|v| v.value_reference).collect(),
+        outputs: of(DcpCausality::Output)
+            .map(|v| v.value_reference)
+            .collect(),
         parameters: of(DcpCausality::Parameter)
             .map(|v| (v.value_reference, v.data_type))
             .collect(),
@@ -172,7 +184,8 @@ pub struct FmuModel {
 impl FmuModel {
     pub fn new(fmu: Fmu, description: &SlaveDescription, logging: bool) -> FmuModel {
         let model = fmu.model_description();
-        let fmi_vr = |v: &Variable| model.model_variables[v.value_reference as usize - 1].value_reference;
+        let fmi_vr =
+            |v: &Variable| model.model_variables[v.value_reference as usize - 1].value_reference;
         let of = |c: DcpCausality| {
             description
                 .variables
@@ -232,7 +245,12 @@ impl Model for FmuModel {
                     booleans.0.push(fmi);
                     booleans.1.push(i32::from(*v != 0));
                 }
-                _ => return Err(format!("`{}`: value {value:?} of the wrong type", variable.name)),
+                _ => {
+                    return Err(format!(
+                        "`{}`: value {value:?} of the wrong type",
+                        variable.name
+                    ))
+                }
             }
         }
         let mut instance = self

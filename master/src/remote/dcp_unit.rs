@@ -117,16 +117,21 @@ impl DcpSpec {
         let key = |k: &str| format!("units.{name}.dcp.{k}");
         let v4 = |text: &str, k: &str| -> Result<SocketAddrV4, ScenarioError> {
             use std::net::ToSocketAddrs;
-            let addresses = text
-                .to_socket_addrs()
-                .map_err(|e| scenario.error(key(k), format!("`{text}` is not a host:port address: {e}")))?;
+            let addresses = text.to_socket_addrs().map_err(|e| {
+                scenario.error(key(k), format!("`{text}` is not a host:port address: {e}"))
+            })?;
             addresses
                 .filter_map(|a| match a {
                     SocketAddr::V4(a) => Some(a),
                     SocketAddr::V6(_) => None,
                 })
                 .next()
-                .ok_or_else(|| scenario.error(key(k), format!("`{text}` has no IPv4 address (DCP runs over UDP/IPv4)")))
+                .ok_or_else(|| {
+                    scenario.error(
+                        key(k),
+                        format!("`{text}` has no IPv4 address (DCP runs over UDP/IPv4)"),
+                    )
+                })
         };
         let peer = v4(&file.peer, "peer")?;
         if peer.port() == 0 {
@@ -162,7 +167,10 @@ impl DcpSpec {
             )
         })?;
         let description = SlaveDescription::from_xml(&text).map_err(|e| {
-            scenario.error(key("description"), format!("{}: {e}", description_path.display()))
+            scenario.error(
+                key("description"),
+                format!("{}: {e}", description_path.display()),
+            )
         })?;
         if !description.op_modes.contains(&mode) {
             return Err(scenario.error(
@@ -170,12 +178,22 @@ impl DcpSpec {
                 format!(
                     "the slave description {} offers {}, not {}",
                     description_path.display(),
-                    description.op_modes.iter().map(|m| m.name()).collect::<Vec<_>>().join(", "),
+                    description
+                        .op_modes
+                        .iter()
+                        .map(|m| m.name())
+                        .collect::<Vec<_>>()
+                        .join(", "),
                     mode.name()
                 ),
             ));
         }
-        let of = |c: DcpCausality| description.variables.iter().filter(move |v| v.causality == c);
+        let of = |c: DcpCausality| {
+            description
+                .variables
+                .iter()
+                .filter(move |v| v.causality == c)
+        };
         for v in of(DcpCausality::Input).chain(of(DcpCausality::Output)) {
             if v.data_type != DataType::Float64 {
                 return Err(scenario.error(
@@ -199,7 +217,9 @@ impl DcpSpec {
             }
         }
         let inputs: Vec<u64> = of(DcpCausality::Input).map(|v| v.value_reference).collect();
-        let outputs: Vec<u64> = of(DcpCausality::Output).map(|v| v.value_reference).collect();
+        let outputs: Vec<u64> = of(DcpCausality::Output)
+            .map(|v| v.value_reference)
+            .collect();
         let feedthrough = of(DcpCausality::Output).any(|v| !v.depends_on.is_empty());
         let model = interface_model(name, &description, &parameters, &inputs, &outputs);
         let ms = file.timeout.unwrap_or(DEFAULT_TIMEOUT_MS);
@@ -249,7 +269,12 @@ fn interface_model(
         let v = find(*vr);
         let kind = match data_type {
             DataType::Float64 | DataType::Float32 => VariableKind::Real(RealAttributes {
-                start: Some(v.start.as_deref().and_then(|s| s.parse().ok()).unwrap_or(0.0)),
+                start: Some(
+                    v.start
+                        .as_deref()
+                        .and_then(|s| s.parse().ok())
+                        .unwrap_or(0.0),
+                ),
                 ..RealAttributes::default()
             }),
             _ => VariableKind::Integer(IntegerAttributes {
@@ -257,17 +282,33 @@ fn interface_model(
                 ..IntegerAttributes::default()
             }),
         };
-        model_variables.push(scalar(&v.name, model_variables.len(), Causality::Parameter, kind, v.description.clone()));
+        model_variables.push(scalar(
+            &v.name,
+            model_variables.len(),
+            Causality::Parameter,
+            kind,
+            v.description.clone(),
+        ));
     }
     let first_input = model_variables.len() + 1;
     for vr in inputs {
         let v = find(*vr);
-        let start = v.start.as_deref().and_then(|s| s.parse().ok()).unwrap_or(0.0);
+        let start = v
+            .start
+            .as_deref()
+            .and_then(|s| s.parse().ok())
+            .unwrap_or(0.0);
         let kind = VariableKind::Real(RealAttributes {
             start: Some(start),
             ..RealAttributes::default()
         });
-        model_variables.push(scalar(&v.name, model_variables.len(), Causality::Input, kind, v.description.clone()));
+        model_variables.push(scalar(
+            &v.name,
+            model_variables.len(),
+            Causality::Input,
+            kind,
+            v.description.clone(),
+        ));
     }
     let mut structure = Vec::new();
     for vr in outputs {
@@ -279,7 +320,13 @@ fn interface_model(
             .filter_map(|d| inputs.iter().position(|i| i == d))
             .map(|i| (first_input + i) as u32)
             .collect();
-        model_variables.push(scalar(&v.name, model_variables.len(), Causality::Output, kind, v.description.clone()));
+        model_variables.push(scalar(
+            &v.name,
+            model_variables.len(),
+            Causality::Output,
+            kind,
+            v.description.clone(),
+        ));
         structure.push(Unknown {
             index: model_variables.len() as u32,
             dependencies: Some(dependencies),
@@ -427,7 +474,12 @@ impl DcpUnit {
     /// Opens the socket and registers the slave. `start`, `stop` and `step` are the scenario's: NRT
     /// needs start 0, a step with an exact resolution and a whole number of steps (the slave
     /// computes its times from integers).
-    pub fn connect(spec: DcpSpec, start: f64, stop: f64, step: f64) -> Result<DcpUnit, RemoteError> {
+    pub fn connect(
+        spec: DcpSpec,
+        start: f64,
+        stop: f64,
+        step: f64,
+    ) -> Result<DcpUnit, RemoteError> {
         let usage = |message: String| RemoteError::Usage {
             unit: spec.unit.clone(),
             peer: SocketAddr::V4(spec.peer),
@@ -438,7 +490,9 @@ impl DcpUnit {
         })?;
         if spec.mode == OpMode::Nrt {
             if start != 0.0 {
-                return Err(usage(format!("start_time = {start}: DCP simulation time starts at 0 (give start_time = 0)")));
+                return Err(usage(format!(
+                    "start_time = {start}: DCP simulation time starts at 0 (give start_time = 0)"
+                )));
             }
             let steps = (stop - start) / step;
             if (steps - steps.round()).abs() > 1e-9 * steps.max(1.0) {
@@ -553,12 +607,20 @@ impl DcpUnit {
     fn warn(&mut self, message: String) {
         self.warnings += 1;
         if self.warnings <= WARNINGS_SHOWN {
-            eprintln!("warning: unit `{}` ({}): {message}", self.spec.unit, self.peer());
+            eprintln!(
+                "warning: unit `{}` ({}): {message}",
+                self.spec.unit,
+                self.peer()
+            );
         }
     }
 
     /// One datagram within `deadline`; `None` on timeout.
-    fn receive_one(&mut self, deadline: Instant, what: PduType) -> Result<Option<Pdu>, RemoteError> {
+    fn receive_one(
+        &mut self,
+        deadline: Instant,
+        what: PduType,
+    ) -> Result<Option<Pdu>, RemoteError> {
         let now = Instant::now();
         if now >= deadline {
             return Ok(None);
@@ -568,7 +630,9 @@ impl DcpUnit {
             .map_err(|e| self.error(format!("socket: {e}")))?;
         let length = match self.socket.recv(&mut self.receive) {
             Ok(n) => n,
-            Err(e) if matches!(e.kind(), ErrorKind::WouldBlock | ErrorKind::TimedOut) => return Ok(None),
+            Err(e) if matches!(e.kind(), ErrorKind::WouldBlock | ErrorKind::TimedOut) => {
+                return Ok(None)
+            }
             Err(e) if e.kind() == ErrorKind::Interrupted => return Ok(None),
             Err(e) if e.kind() == ErrorKind::ConnectionRefused => return Err(self.gone(what)),
             Err(e) => return Err(self.error(format!("receiving: {e}"))),
@@ -596,7 +660,9 @@ impl DcpUnit {
             Pdu::NtfStateChanged { sender, state_id } => {
                 let Some(state) = State::from_id(state_id).filter(|_| sender == SLAVE_ID) else {
                     self.stats.rejected += 1;
-                    self.warn(format!("discarded NTF_state_changed from sender {sender}, state {state_id}"));
+                    self.warn(format!(
+                        "discarded NTF_state_changed from sender {sender}, state {state_id}"
+                    ));
                     return Ok(());
                 };
                 self.stats.notifications += 1;
@@ -634,7 +700,10 @@ impl DcpUnit {
                 self.fresh_outputs = true;
                 Ok(())
             }
-            Pdu::RspAck { .. } | Pdu::RspNack { .. } | Pdu::RspStateAck { .. } | Pdu::RspErrorAck { .. } => {
+            Pdu::RspAck { .. }
+            | Pdu::RspNack { .. }
+            | Pdu::RspStateAck { .. }
+            | Pdu::RspErrorAck { .. } => {
                 self.stats.stale += 1;
                 Ok(())
             }
@@ -660,7 +729,10 @@ impl DcpUnit {
         if self.socket.send(&bytes).is_ok() {
             let deadline = Instant::now() + self.spec.timeout;
             while let Ok(Some(pdu)) = self.receive_one(deadline, PduType::InfError) {
-                if let Pdu::RspErrorAck { seq: s, error_code, .. } = pdu {
+                if let Pdu::RspErrorAck {
+                    seq: s, error_code, ..
+                } = pdu
+                {
                     if s == seq {
                         code = Some(error_code);
                         break;
@@ -740,7 +812,12 @@ impl DcpUnit {
     }
 
     /// Waits until the slave reports `state` (and, with `outputs`, sent its outputs).
-    fn await_until(&mut self, state: State, outputs: bool, after: PduType) -> Result<(), RemoteError> {
+    fn await_until(
+        &mut self,
+        state: State,
+        outputs: bool,
+        after: PduType,
+    ) -> Result<(), RemoteError> {
         let deadline = Instant::now() + self.spec.timeout;
         while self.slave_state != state || (outputs && !self.fresh_outputs) {
             match self.receive_one(deadline, after)? {
@@ -879,8 +956,12 @@ impl DcpUnit {
             let Some(value) = self.parameter_values[i] else {
                 continue;
             };
-            let payload = parameter_payload(*data_type, value)
-                .map_err(|m| self.error(format!("parameter `{}`: {m}", self.spec.model.model_variables[i].name)))?;
+            let payload = parameter_payload(*data_type, value).map_err(|m| {
+                self.error(format!(
+                    "parameter `{}`: {m}",
+                    self.spec.model.model_variables[i].name
+                ))
+            })?;
             self.request(Pdu::CfgParameter {
                 seq: 0,
                 receiver: SLAVE_ID,
@@ -1022,13 +1103,19 @@ impl DcpUnit {
             let vr = vr as usize;
             if vr < p {
                 if self.phase != Phase::Registered {
-                    return Err(self.error(format!("parameter `{}` set after configuration", self.spec.model.model_variables[vr].name)));
+                    return Err(self.error(format!(
+                        "parameter `{}` set after configuration",
+                        self.spec.model.model_variables[vr].name
+                    )));
                 }
                 self.parameter_values[vr] = Some(value);
             } else if vr < p + self.inputs.len() {
                 self.inputs[vr - p] = value;
             } else {
-                return Err(self.error(format!("`{}` is an output", self.spec.model.model_variables[vr].name)));
+                return Err(self.error(format!(
+                    "`{}` is an output",
+                    self.spec.model.model_variables[vr].name
+                )));
             }
         }
         Ok(())
@@ -1037,7 +1124,10 @@ impl DcpUnit {
     /// Integer parameters (carried as f64 here, exact for 32-bit values).
     pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Result<(), RemoteError> {
         let reals: Vec<f64> = values.iter().map(|&v| f64::from(v)).collect();
-        if vrs.iter().any(|&vr| vr as usize >= self.spec.parameters.len()) {
+        if vrs
+            .iter()
+            .any(|&vr| vr as usize >= self.spec.parameters.len())
+        {
             return Err(self.error("only parameters of a DCP unit are Integer".into()));
         }
         self.set_real(vrs, &reals)
@@ -1051,7 +1141,9 @@ impl DcpUnit {
                 // A feedthrough slave was already stepped when its outputs were read at this point.
                 let pending = u64::from(self.spec.feedthrough && self.exchanged);
                 let expected = self.resolution.time(self.ticks - pending);
-                if time.to_bits() != expected.to_bits() || step.to_bits() != self.resolution.seconds().to_bits() {
+                if time.to_bits() != expected.to_bits()
+                    || step.to_bits() != self.resolution.seconds().to_bits()
+                {
                     return Err(self.error(format!(
                         "do_step({time}, {step}): a DCP NRT slave steps by whole resolution intervals from {expected} s by {} s",
                         self.resolution.seconds()

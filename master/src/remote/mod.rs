@@ -52,8 +52,8 @@ use model_description::{
 use serde::Deserialize;
 
 use crate::scenario::{Scenario, ScenarioError, UnitFile};
-pub use protocol::ReplyTiming;
 pub use dcp_unit::{DcpFile, DcpSpec, DcpStats, DcpUnit};
+pub use protocol::ReplyTiming;
 pub use udp_unit::{LinkStats, RemoteError, RemoteUnit};
 
 /// What to do when a reply does not come (after the retries).
@@ -127,7 +127,8 @@ pub fn check_unit_kind(
     unit: &UnitFile,
 ) -> Result<(), ScenarioError> {
     let has_fmu = !unit.fmu.as_os_str().is_empty();
-    let kinds = usize::from(has_fmu) + usize::from(unit.udp.is_some()) + usize::from(unit.dcp.is_some());
+    let kinds =
+        usize::from(has_fmu) + usize::from(unit.udp.is_some()) + usize::from(unit.dcp.is_some());
     if kinds > 1 {
         return Err(scenario.error(
             format!("units.{name}"),
