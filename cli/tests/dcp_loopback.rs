@@ -1,0 +1,313 @@
+//! DCP 1.0 master ↔ slave on loopback: the paper's closed loop (scenarios/paper-abstsmc.toml) with
+//! one unit served as a DCP slave (`serve --dcp`, here its library `DcpServer` on a thread, or the
+//! binary as a child process) gives the in-process results bit for bit in NRT; SRT runs paced; a
+//! slave killed mid-run and a refused registration end the run with a clear message and the rows so
+//! far kept.
+//!
+//! These need the AUV FMUs: `cargo run --release -p packaging` (which ./run-tests runs before the
+//! tests) writes target/fmu/AuvPlant.fmu and AuvController.fmu; without them the tests fail and say so.
+use std::io::{BufRead, BufReader};
+use std::net::SocketAddr;
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Stdio};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+
+use cosim::fmu::Fmu;
+use cosim::recorder::{CsvRecorder, MemoryRecorder};
+use cosim::remote::dcp_slave::DcpServer;
+use cosim::scenario::Overrides;
+use cosim::simulation::{self, Simulation};
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
+}
+
+fn fmu(name: &str) -> PathBuf {
+    let path = root().join("target/fmu").join(format!("{name}.fmu"));
+    assert!(
+        path.is_file(),
+        "{} is missing: run `cargo run --release -p packaging` first",
+        path.display()
+    );
+    path
+}
+
+/// An FMU served as a DCP slave on 127.0.0.1:0 by the library, on its own thread; its slave
+/// description written to `dir/NAME.dcpx`.
+struct Served {
+    address: SocketAddr,
+    description: PathBuf,
+    stop: Arc<AtomicBool>,
+    thread: Option<std::thread::JoinHandle<dcp::slave::Counters>>,
+}
+
+impl Served {
+    fn start(dir: &Path, name: &str) -> Served {
+        let server = DcpServer::bind(
+            Fmu::load(&fmu(name)).unwrap(),
+            "127.0.0.1:0".parse().unwrap(),
+            false,
+        )
+        .unwrap()
+        .quiet();
+        let address = server.local_addr().unwrap();
+        let description = dir.join(format!("{name}.dcpx"));
+        std::fs::write(&description, server.description().to_xml()).unwrap();
+        let stop = Arc::new(AtomicBool::new(false));
+        let flag = Arc::clone(&stop);
+        let thread = std::thread::spawn(move || {
+            let mut server = server;
+            server.run(&flag, true).unwrap();
+            server.counters().clone()
+        });
+        Served {
+            address,
+            description,
+            stop,
+            thread: Some(thread),
+        }
+    }
+
+    /// Waits for the slave to finish its session (it was deregistered).
+    fn finish(mut self) -> dcp::slave::Counters {
+        self.thread.take().unwrap().join().unwrap()
+    }
+}
+
+impl Drop for Served {
+    fn drop(&mut self) {
+        self.stop.store(true, Ordering::Relaxed);
+        if let Some(thread) = self.thread.take() {
+            let _ = thread.join();
+        }
+    }
+}
+
+/// The paper scenario with absolute FMU paths; `dcp` (unit, peer, description, extra keys) turns
+/// that unit into a DCP unit.
+fn scenario(dir: &Path, dcp: Option<(&str, SocketAddr, &Path, &[(&str, toml::Value)])>) -> PathBuf {
+    let text = std::fs::read_to_string(root().join("scenarios/paper-abstsmc.toml")).unwrap();
+    let mut table: toml::Table = toml::from_str(&text).unwrap();
+    let units = table["units"].as_table_mut().unwrap();
+    for (unit, name) in [("plant", "AuvPlant"), ("controller", "AuvController")] {
+        units[unit].as_table_mut().unwrap().insert(
+            "fmu".into(),
+            fmu(name).to_string_lossy().into_owned().into(),
+        );
+    }
+    if let Some((unit, peer, description, extra)) = dcp {
+        let mut t = toml::Table::new();
+        t.insert("peer".into(), peer.to_string().into());
+        t.insert(
+            "description".into(),
+            description.to_string_lossy().into_owned().into(),
+        );
+        for (k, v) in extra {
+            t.insert((*k).into(), v.clone());
+        }
+        let entry = units[unit].as_table_mut().unwrap();
+        entry.remove("fmu");
+        entry.insert("dcp".into(), toml::Value::Table(t));
+    }
+    let path = dir.join(format!("{}.toml", dcp.map_or("local", |d| d.0)));
+    std::fs::write(&path, toml::to_string(&table).unwrap()).unwrap();
+    path
+}
+
+fn run(path: &Path) -> MemoryRecorder {
+    let loaded = simulation::load(path, Overrides::default()).unwrap();
+    let mut simulation = Simulation::new(loaded).unwrap();
+    let mut recorder = MemoryRecorder::with_capacity(18_001);
+    simulation.run(&mut recorder, None).unwrap();
+    recorder
+}
+
+fn assert_identical(local: &MemoryRecorder, remote: &MemoryRecorder) {
+    assert_eq!(local.columns, remote.columns);
+    assert_eq!(local.time.len(), 18_001);
+    assert_eq!(local.time.len(), remote.time.len());
+    for (c, name) in local.columns.iter().enumerate() {
+        for (k, (a, b)) in local.values[c].iter().zip(&remote.values[c]).enumerate() {
+            assert_eq!(
+                a.to_bits(),
+                b.to_bits(),
+                "{name} at t = {}: in process {a}, over DCP {b}",
+                local.time[k]
+            );
+        }
+    }
+}
+
+#[test]
+fn the_paper_loop_with_the_controller_as_a_dcp_slave_is_identical() {
+    let dir = tempfile::tempdir().unwrap();
+    let local = run(&scenario(dir.path(), None));
+    let served = Served::start(dir.path(), "AuvController");
+    let path = scenario(
+        dir.path(),
+        Some(("controller", served.address, &served.description.clone(), &[])),
+    );
+    let remote = run(&path);
+    assert_identical(&local, &remote);
+    let counters = served.finish();
+    // 18 000 steps plus the one that gives the outputs at the stop time (feedthrough).
+    assert_eq!(counters.steps, 18_001);
+    assert_eq!(counters.dropped + counters.nacks_total() + counters.data_dropped, 0);
+}
+
+#[test]
+fn the_paper_loop_with_the_plant_as_a_dcp_slave_is_identical() {
+    let dir = tempfile::tempdir().unwrap();
+    let local = run(&scenario(dir.path(), None));
+    let served = Served::start(dir.path(), "AuvPlant");
+    let path = scenario(
+        dir.path(),
+        Some(("plant", served.address, &served.description.clone(), &[])),
+    );
+    let remote = run(&path);
+    assert_identical(&local, &remote);
+    assert_eq!(served.finish().steps, 18_000);
+}
+
+#[test]
+fn an_srt_run_is_paced_and_exchanges_data_every_step() {
+    let dir = tempfile::tempdir().unwrap();
+    let served = Served::start(dir.path(), "AuvController");
+    let path = scenario(
+        dir.path(),
+        Some((
+            "controller",
+            served.address,
+            &served.description.clone(),
+            &[("mode", "SRT".into())],
+        )),
+    );
+    let loaded = simulation::load(
+        &path,
+        Overrides {
+            stop_time: Some(1.0),
+            step: None,
+        },
+    )
+    .unwrap();
+    let mut simulation = Simulation::new(loaded).unwrap();
+    simulation.set_realtime(std::time::Duration::from_micros(100));
+    let mut recorder = MemoryRecorder::with_capacity(101);
+    let started = std::time::Instant::now();
+    simulation.run(&mut recorder, None).unwrap();
+    let elapsed = started.elapsed().as_secs_f64();
+    // Paced: 1 s of simulated time takes about 1 s.
+    assert!(elapsed >= 0.95, "{elapsed} s");
+    assert_eq!(recorder.time.len(), 101);
+    let pacing = simulation.pacing().unwrap();
+    assert!(pacing.to_string().contains("lateness"), "{pacing}");
+    eprintln!("{pacing}");
+    let report = simulation.units()[0]
+        .link_report()
+        .or_else(|| simulation.units()[1].link_report())
+        .unwrap();
+    assert!(report.contains("DAT received"), "{report}");
+    drop(simulation);
+    let counters = served.finish();
+    // The slave stepped on its own clock, about once per 10 ms.
+    assert!(
+        (80..=110).contains(&counters.steps),
+        "{} real-time steps",
+        counters.steps
+    );
+    // The controller's commands went to the plant: thruster commands are not all zero.
+    let column = recorder
+        .columns
+        .iter()
+        .position(|c| c == "controller.thruster_cmd[1]")
+        .unwrap();
+    assert!(recorder.values[column].iter().any(|v| *v != 0.0));
+}
+
+/// `fmu-master serve FMU --dcp --bind 127.0.0.1:0 --description FILE` as a child process.
+fn spawn_slave(fmu_path: &Path, description: &Path) -> (Child, SocketAddr) {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_fmu-master"))
+        .arg("serve")
+        .arg(fmu_path)
+        .args(["--dcp", "--bind", "127.0.0.1:0", "--description"])
+        .arg(description)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let mut line = String::new();
+    BufReader::new(child.stdout.take().unwrap())
+        .read_line(&mut line)
+        .unwrap();
+    let address = line
+        .trim()
+        .strip_prefix("listening on ")
+        .unwrap_or_else(|| panic!("unexpected first line {line:?}"))
+        .parse()
+        .unwrap();
+    (child, address)
+}
+
+#[test]
+fn a_slave_killed_mid_run_ends_the_run_with_a_clear_message_and_the_csv_kept() {
+    let dir = tempfile::tempdir().unwrap();
+    let description = dir.path().join("controller.dcpx");
+    let (mut child, address) = spawn_slave(&fmu("AuvController"), &description);
+    let path = scenario(
+        dir.path(),
+        Some((
+            "controller",
+            address,
+            &description,
+            &[("timeout", 300.into()), ("retries", 1.into())],
+        )),
+    );
+    let loaded = simulation::load(&path, Overrides::default()).unwrap();
+    let mut simulation = Simulation::new(loaded).unwrap();
+    let csv = dir.path().join("results.csv");
+    let mut recorder = CsvRecorder::new(std::fs::File::create(&csv).unwrap());
+    let mut killed = false;
+    let mut kill = |k: usize, _n: usize| {
+        if k >= 4096 && !killed {
+            child.kill().unwrap();
+            child.wait().unwrap();
+            killed = true;
+        }
+    };
+    let error = simulation
+        .run(&mut recorder, Some(&mut kill))
+        .unwrap_err()
+        .to_string();
+    assert!(killed);
+    assert!(
+        error.contains("controller") && (error.contains("gone") || error.contains("no response")),
+        "{error}"
+    );
+    let rows = std::fs::read_to_string(&csv).unwrap().lines().count() - 1;
+    assert!((4097..18_001).contains(&rows), "{rows} rows kept");
+}
+
+#[test]
+fn a_slave_refusing_registration_names_the_error_code() {
+    let dir = tempfile::tempdir().unwrap();
+    let served = Served::start(dir.path(), "AuvPlant");
+    // The description of another slave: its uuid differs.
+    let text = std::fs::read_to_string(&served.description).unwrap();
+    let uuid = dcp::description::SlaveDescription::from_xml(&text)
+        .unwrap()
+        .uuid;
+    let wrong = text.replace(
+        &dcp::description::uuid_text(&uuid),
+        "00000000-0000-0000-0000-000000000001",
+    );
+    let description = dir.path().join("other.dcpx");
+    std::fs::write(&description, wrong).unwrap();
+    let path = scenario(dir.path(), Some(("plant", served.address, &description, &[])));
+    let loaded = simulation::load(&path, Overrides::default()).unwrap();
+    let error = Simulation::new(loaded).err().unwrap().to_string();
+    assert!(
+        error.contains("STC_register") && error.contains("INVALID_UUID"),
+        "{error}"
+    );
+}
