@@ -84,9 +84,11 @@ impl Drop for Served {
     }
 }
 
-/// The paper scenario with absolute FMU paths; `dcp` (unit, peer, description, extra keys) turns
-/// that unit into a DCP unit.
-fn scenario(dir: &Path, dcp: Option<(&str, SocketAddr, &Path, &[(&str, toml::Value)])>) -> PathBuf {
+/// A unit turned into a DCP unit: its name, the slave's address, the description, extra keys.
+type DcpUnit<'a> = (&'a str, SocketAddr, &'a Path, &'a [(&'a str, toml::Value)]);
+
+/// The paper scenario with absolute FMU paths, and `dcp` (if any) turned into a DCP unit.
+fn scenario(dir: &Path, dcp: Option<DcpUnit>) -> PathBuf {
     let text = std::fs::read_to_string(root().join("scenarios/paper-abstsmc.toml")).unwrap();
     let mut table: toml::Table = toml::from_str(&text).unwrap();
     let units = table["units"].as_table_mut().unwrap();
@@ -146,14 +148,22 @@ fn the_paper_loop_with_the_controller_as_a_dcp_slave_is_identical() {
     let served = Served::start(dir.path(), "AuvController");
     let path = scenario(
         dir.path(),
-        Some(("controller", served.address, &served.description.clone(), &[])),
+        Some((
+            "controller",
+            served.address,
+            &served.description.clone(),
+            &[],
+        )),
     );
     let remote = run(&path);
     assert_identical(&local, &remote);
     let counters = served.finish();
     // 18 000 steps plus the one that gives the outputs at the stop time (feedthrough).
     assert_eq!(counters.steps, 18_001);
-    assert_eq!(counters.dropped + counters.nacks_total() + counters.data_dropped, 0);
+    assert_eq!(
+        counters.dropped + counters.nacks_total() + counters.data_dropped,
+        0
+    );
 }
 
 #[test]
@@ -303,7 +313,10 @@ fn a_slave_refusing_registration_names_the_error_code() {
     );
     let description = dir.path().join("other.dcpx");
     std::fs::write(&description, wrong).unwrap();
-    let path = scenario(dir.path(), Some(("plant", served.address, &description, &[])));
+    let path = scenario(
+        dir.path(),
+        Some(("plant", served.address, &description, &[])),
+    );
     let loaded = simulation::load(&path, Overrides::default()).unwrap();
     let error = Simulation::new(loaded).err().unwrap().to_string();
     assert!(

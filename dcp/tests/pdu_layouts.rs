@@ -406,11 +406,9 @@ fn data_pdus_tables_98_99_with_the_specs_float_examples() {
             payload: value.to_le_bytes().to_vec(),
         },
     );
-    // §3.1.12.2, Table 4: 7256.2568359375 as float32 is sent 0E C2 E2 45.
-    assert_eq!(
-        7256.256_835_937_5_f32.to_le_bytes(),
-        [0x0E, 0xC2, 0xE2, 0x45]
-    );
+    // §3.1.12.2, Table 4: 7256.2568359375 as float32 is 0x45E2C20E, sent 0E C2 E2 45.
+    let float32 = f32::from_le_bytes([0x0E, 0xC2, 0xE2, 0x45]);
+    assert_eq!(f64::from(float32), 7_256.256_835_937_5);
     check(
         &[0xF1, 0x02, 0x00, 0x03, 0x00, 0x0E, 0xC2, 0xE2, 0x45],
         Pdu::Dat {

@@ -1185,10 +1185,9 @@ impl Drop for DcpUnit {
         if !matches!(
             self.slave_state,
             State::Configuration | State::Stopped | State::ErrorResolved | State::Alive
-        ) {
-            if self.stc(PduType::StcStop).is_ok() {
-                let _ = self.await_state(State::Stopped, PduType::StcStop);
-            }
+        ) && self.stc(PduType::StcStop).is_ok()
+        {
+            let _ = self.await_state(State::Stopped, PduType::StcStop);
         }
         if matches!(
             self.slave_state,
