@@ -324,3 +324,51 @@ fn a_slave_refusing_registration_names_the_error_code() {
         "{error}"
     );
 }
+
+#[test]
+fn dcp_description_describes_the_fmu_interface() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("c.dcpx");
+    let status = Command::new(env!("CARGO_BIN_EXE_fmu-master"))
+        .arg("dcp-description")
+        .arg(fmu("AuvController"))
+        .args(["--bind", "127.0.0.1:40000", "--out"])
+        .arg(&out)
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let d = dcp::description::SlaveDescription::from_xml(&std::fs::read_to_string(&out).unwrap())
+        .unwrap();
+    let model = Fmu::load(&fmu("AuvController")).unwrap();
+    let model = model.model_description();
+    use dcp::description::Causality as C;
+    let count = |c: C| d.variables.iter().filter(|v| v.causality == c).count();
+    let fmi_count = |c: model_description::Causality| {
+        model
+            .model_variables
+            .iter()
+            .filter(|v| v.causality == c)
+            .count()
+    };
+    assert_eq!(
+        count(C::Input),
+        fmi_count(model_description::Causality::Input)
+    );
+    assert_eq!(
+        count(C::Output),
+        fmi_count(model_description::Causality::Output)
+    );
+    assert_eq!(d.control_port, Some(40000));
+    // Value references are ModelVariables indices; the controller's outputs depend on eta and nu.
+    let eta1 = d.variable("eta[1]").unwrap();
+    assert_eq!(
+        model.model_variables[eta1.value_reference as usize - 1].name,
+        "eta[1]"
+    );
+    let cmd = d.variable("thruster_cmd[1]").unwrap();
+    assert!(cmd.depends_on.contains(&eta1.value_reference));
+    assert_eq!(
+        d.variable("controller").unwrap().data_type,
+        dcp::DataType::Int32
+    );
+}

@@ -1352,3 +1352,123 @@ fn parameter_payload(data_type: DataType, value: f64) -> Result<Vec<u8>, String>
         other => return Err(format!("{} parameters are not supported", other.element())),
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn description() -> SlaveDescription {
+        SlaveDescription {
+            name: "s".into(),
+            uuid: [1; 16],
+            description: None,
+            generation_tool: None,
+            op_modes: vec![OpMode::Nrt],
+            resolution: Resolution {
+                numerator: 1,
+                denominator: 1000,
+            },
+            resolution_fixed: false,
+            control_host: None,
+            control_port: None,
+            data_port: None,
+            variables: vec![
+                dcp::description::Variable {
+                    name: "u".into(),
+                    value_reference: 5,
+                    description: None,
+                    causality: DcpCausality::Input,
+                    data_type: DataType::Float64,
+                    start: Some("0.5".into()),
+                    depends_on: vec![],
+                },
+                dcp::description::Variable {
+                    name: "y".into(),
+                    value_reference: 6,
+                    description: None,
+                    causality: DcpCausality::Output,
+                    data_type: DataType::Float64,
+                    start: None,
+                    depends_on: vec![5],
+                },
+                dcp::description::Variable {
+                    name: "n".into(),
+                    value_reference: 7,
+                    description: None,
+                    causality: DcpCausality::Parameter,
+                    data_type: DataType::Int32,
+                    start: Some("2".into()),
+                    depends_on: vec![],
+                },
+            ],
+        }
+    }
+
+    /// Parses a scenario with unit `s` whose table is `table`, the description beside it.
+    fn spec(table: &str) -> Result<DcpSpec, ScenarioError> {
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::write(dir.path().join("s.dcpx"), description().to_xml()).unwrap();
+        let path = dir.path().join("x.toml");
+        let text = format!("[units.s]\n{table}\n");
+        let scenario = Scenario::parse(&path, &text)?;
+        DcpSpec::from_scenario(&scenario, "s", &scenario.file.units["s"])
+    }
+
+    #[test]
+    fn the_interface_comes_from_the_description() {
+        let spec =
+            spec("[units.s.dcp]\npeer = \"127.0.0.1:4000\"\ndescription = \"s.dcpx\"").unwrap();
+        let model = spec.model_description();
+        if let Err(violations) = model.validate() {
+            panic!("{violations:?}");
+        }
+        let names: Vec<&str> = model
+            .model_variables
+            .iter()
+            .map(|v| v.name.as_str())
+            .collect();
+        assert_eq!(names, ["n", "u", "y"]);
+        assert!(matches!(
+            model.model_variables[0].kind,
+            VariableKind::Integer(_)
+        ));
+        // y depends on u (index 2, 1-based) in the interface's ModelStructure: feedthrough.
+        assert_eq!(model.model_structure.outputs[0].dependencies, Some(vec![2]));
+        assert!(spec.feedthrough);
+        assert_eq!(spec.mode, OpMode::Nrt);
+    }
+
+    #[test]
+    fn bad_tables_name_the_key() {
+        let cases = [
+            ("[units.s.dcp]\npeer = \"127.0.0.1:4000\"\ndescription = \"s.dcpx\"\nmode = \"HRT\"", "units.s.dcp.mode"),
+            ("[units.s.dcp]\npeer = \"127.0.0.1:4000\"\ndescription = \"s.dcpx\"\nmode = \"SRT\"", "units.s.dcp.mode"),
+            ("[units.s.dcp]\npeer = \"127.0.0.1:4000\"\ndescription = \"missing.dcpx\"", "units.s.dcp.description"),
+            ("[units.s.dcp]\npeer = \"[::1]:4000\"\ndescription = \"s.dcpx\"", "units.s.dcp.peer"),
+            ("[units.s.dcp]\npeer = \"127.0.0.1:0\"\ndescription = \"s.dcpx\"", "units.s.dcp.peer"),
+            ("[units.s.dcp]\npeer = \"127.0.0.1:4000\"\ndescription = \"s.dcpx\"\ntimeout = 0", "units.s.dcp.timeout"),
+            ("fmu = \"a.fmu\"\n[units.s.dcp]\npeer = \"127.0.0.1:4000\"\ndescription = \"s.dcpx\"", "units.s"),
+        ];
+        for (table, key) in cases {
+            let error = spec(table).unwrap_err();
+            assert_eq!(error.key, key, "{table}: {error}");
+        }
+    }
+
+    #[test]
+    fn nrt_needs_exact_times() {
+        let spec =
+            spec("[units.s.dcp]\npeer = \"127.0.0.1:4000\"\ndescription = \"s.dcpx\"").unwrap();
+        for (start, stop, step, what) in [
+            (0.0, 1.0, 1.0 / 3.0, "exact resolution"),
+            (1.0, 2.0, 0.01, "start_time"),
+            (0.0, 1.005, 0.01, "whole number of steps"),
+        ] {
+            let error = DcpUnit::connect(spec.clone(), start, stop, step)
+                .err()
+                .unwrap()
+                .to_string();
+            assert!(error.contains(what), "{error}");
+        }
+    }
+}
