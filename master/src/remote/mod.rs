@@ -132,7 +132,7 @@ pub fn check_unit_kind(
     if kinds > 1 {
         return Err(scenario.error(
             format!("units.{name}"),
-            "give one of `fmu = \"…\"` (an FMU), a [units.NAME.udp] table (a HILP remote unit) or a [units.NAME.dcp] table (a DCP slave)",
+            "give one of `fmu = \"…\"` (an FMU), a [units.NAME.udp] table (a HILP remote unit) or a [units.NAME.dcp] table (a DCP slave), not both",
         ));
     }
     if kinds == 0 {
