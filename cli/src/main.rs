@@ -139,6 +139,17 @@ fn run(
     let mut simulation = Simulation::new(loaded)?;
     if let Some(spin) = realtime {
         simulation.set_realtime(spin);
+    } else {
+        for unit in simulation.units() {
+            if let cosim::unit::Unit::Dcp(dcp) = unit {
+                if dcp.mode() == dcp::OpMode::Srt {
+                    eprintln!(
+                        "warning: DCP unit `{}` runs in SRT (on its own clock) but this run is not paced: add --realtime",
+                        dcp.name()
+                    );
+                }
+            }
+        }
     }
     let (count, _, _) = simulation.step_plan();
     let bar = progress_bar(count as u64);
