@@ -912,3 +912,41 @@ fn a_failing_model_goes_through_the_error_superstate() {
     assert_eq!(rig.slave.state(), State::Alive);
     assert_eq!(rig.model.calls.last().map(String::as_str), Some("stop"));
 }
+
+/// The byte-level example of one NRT step in the README ("One NRT step, byte by byte"), replayed
+/// against the engine: the same bytes in, the same bytes out.
+#[test]
+fn the_readme_step_example_is_what_the_slave_does() {
+    let mut rig = Rig::at(State::Running);
+    assert_eq!(rig.seq, 0x0E, "the README's pdu_seq_id");
+    let hex = |text: &str| -> Vec<u8> {
+        text.split_whitespace()
+            .map(|b| u8::from_str_radix(b, 16).unwrap())
+            .collect()
+    };
+    assert!(rig
+        .send_raw(&hex("F0 01 00 01 00 00 00 00 00 00 00 F8 3F"))
+        .is_empty());
+    let out: Vec<Vec<u8>> = rig
+        .slave
+        .handle(&hex("07 0E 00 01 0B 01 00 00 00"), master(), &mut rig.model)
+        .into_iter()
+        .map(|o| o.bytes)
+        .collect();
+    assert_eq!(out, [hex("B0 0E 00 01"), hex("E0 01 0C"), hex("E0 01 0D")]);
+    let out: Vec<Vec<u8>> = rig
+        .slave
+        .handle(&hex("08 0F 00 01 0D"), master(), &mut rig.model)
+        .into_iter()
+        .map(|o| o.bytes)
+        .collect();
+    assert_eq!(
+        out,
+        [
+            hex("B0 0F 00 01"),
+            hex("E0 01 0E"),
+            hex("F0 01 00 02 00 00 00 00 00 00 00 08 40"),
+            hex("E0 01 0B")
+        ]
+    );
+}
