@@ -160,10 +160,19 @@ pub fn rk4_step<const N: usize>(
     rk4_step_with_input(|y, t: &f64| f(*t, y), y, h, [&t, &(t + 0.5 * h), &(t + h)])
 }
 
-/// Number of equal substeps no longer than `max_step` covering `length`. A length that is a multiple of
-/// `max_step` up to round-off (0.01 / 0.005) gets exactly that multiple, not one more.
+/// Relative tolerance of [`substep_count`]: a step up to this fraction longer than a multiple of
+/// `max_step` still gets that multiple. Importers make their step sizes from accumulated time
+/// (OMSimulator's t += 0.01 gives h between 0.009999999999999787 and 0.010000000000005116, 5e-13
+/// relative), and the plant's own segment length t1 − t0 carries the rounding of t0 + h; the
+/// discretisation must not depend on that. 1e-9, like the FMU layer's `TIME_TOLERANCE`: far above
+/// round-off after 10^4 steps (≈ 1e-12), far below any step size a master means to differ.
+pub const SUBSTEP_TOLERANCE: f64 = 1e-9;
+
+/// Number of equal substeps no longer than `max_step` (within [`SUBSTEP_TOLERANCE`]) covering `length`.
+/// A length that is a multiple of `max_step` up to round-off (0.01 / 0.005, 0.010000000000005116 / 0.01)
+/// gets exactly that multiple, not one more; a substep is then at most 1e-9 relative longer than `max_step`.
 pub fn substep_count(length: f64, max_step: f64) -> usize {
-    let n = (length / max_step * (1.0 - 8.0 * f64::EPSILON)).ceil();
+    let n = (length / max_step * (1.0 - SUBSTEP_TOLERANCE)).ceil();
     n.max(1.0) as usize
 }
 

@@ -37,6 +37,15 @@ fn panic_message(payload: &(dyn Any + Send)) -> String {
     }
 }
 
+/// An `fmi2Type` by its C name.
+fn fmu_type_name(t: fmi2Type) -> String {
+    match t {
+        fmi2ModelExchange => "fmi2ModelExchange".to_owned(),
+        fmi2CoSimulation => "fmi2CoSimulation".to_owned(),
+        other => other.0.to_string(),
+    }
+}
+
 /// The instance behind `c`, or `None` for NULL or a pointer without the instance magic.
 unsafe fn instance<'a, M: Model>(c: fmi2Component) -> Option<&'a mut Instance<M>> {
     if c.is_null() {
@@ -129,7 +138,7 @@ fn lookup(table: &Table, vr: fmi2ValueReference, access: BaseType) -> Result<&Sl
     } else {
         let v = &table.definition().variables[slot.index];
         Err(Failure::rejected(format!(
-            "{:?} (vr {vr}) is a {:?} variable, not {}",
+            "'{}' (valueReference {vr}) is of type {}, not {}",
             v.name,
             slot.base_type,
             access.access_name()
@@ -139,7 +148,7 @@ fn lookup(table: &Table, vr: fmi2ValueReference, access: BaseType) -> Result<&Sl
 
 fn name_of(table: &Table, slot: &Slot) -> String {
     let v = &table.definition().variables[slot.index];
-    format!("{:?} (vr {})", v.name, v.value_reference)
+    format!("'{}' (valueReference {})", v.name, v.value_reference)
 }
 
 /// Checks that every element of an fmi2Get*/fmi2Set* call is declared and of the function's family,
@@ -207,8 +216,13 @@ fn explain_set(
         if let Some(items) = &slot.items {
             if !items.contains(&(x as i32)) {
                 return Err(Failure::rejected(format!(
-                    "value {x} for {} is not an item of its enumeration {items:?}",
-                    name_of(inst.table, slot)
+                    "value {x} for {} is not an item of its enumeration ({})",
+                    name_of(inst.table, slot),
+                    items
+                        .iter()
+                        .map(i32::to_string)
+                        .collect::<Vec<_>>()
+                        .join(", ")
                 )));
             }
         }
@@ -220,8 +234,8 @@ fn model_rejected(inst: &Instance<impl Model>, vr: fmi2ValueReference, e: String
     let name = inst
         .table
         .variable(vr)
-        .map_or_else(|| vr.to_string(), |v| format!("{:?}", v.name));
-    Failure::rejected(format!("{name} (vr {vr}): {e}"))
+        .map_or_else(|| "a variable".to_owned(), |v| format!("'{}'", v.name));
+    Failure::rejected(format!("{name} (valueReference {vr}): {e}"))
 }
 
 // ---- Common functions -------------------------------------------------------------------------
@@ -260,7 +274,9 @@ pub unsafe fn set_debug_logging<M: Model>(
                         None => {
                             let known: Vec<&str> = Category::ALL.iter().map(|c| c.name()).collect();
                             return Err(Failure::rejected(format!(
-                                "unknown log category {name:?} (this FMU has {known:?} and logAll)"
+                                "unknown log category '{name}' (this FMU has {} and {})",
+                                known.join(", "),
+                                crate::logging::LOG_ALL
                             )));
                         }
                     }
@@ -310,7 +326,7 @@ unsafe fn instantiate_checked<M: Model>(
     guid: fmi2String,
     resource_location: fmi2String,
     functions: *const fmi2CallbackFunctions,
-    visible: fmi2Boolean,
+    _visible: fmi2Boolean,
     logging_on: fmi2Boolean,
 ) -> fmi2Component {
     if functions.is_null() {
@@ -339,25 +355,14 @@ unsafe fn instantiate_checked<M: Model>(
         Err(e) => return fail(format!("the model definition is invalid: {e}")),
     };
     let resource = text(resource_location);
-    if log.enabled(Category::Calls) {
-        log.log(
-            fmi2OK,
-            Category::Calls,
-            &format!(
-                "fmi2Instantiate(instanceName={name:?}, fmuType={}, fmuGUID={:?}, fmuResourceLocation={resource:?}, visible={visible}, loggingOn={logging_on})",
-                fmu_type.0,
-                text(guid)
-            ),
-        );
-    }
+    // No call trace here: logCalls is enabled only by fmi2SetDebugLogging, after this call.
     let Some(name) = name.filter(|n| !n.is_empty()) else {
         return fail("instanceName is NULL or empty".into());
     };
     if fmu_type != fmi2CoSimulation {
         return fail(format!(
-            "fmuType {} is not fmi2CoSimulation ({}): {} implements co-simulation only",
-            fmu_type.0,
-            fmi2CoSimulation.0,
+            "fmuType {} is not fmi2CoSimulation: {} implements co-simulation only",
+            fmu_type_name(fmu_type),
             table.definition().model_identifier
         ));
     }
@@ -373,7 +378,7 @@ unsafe fn instantiate_checked<M: Model>(
     let resource_dir = resource.as_deref().and_then(resource_dir_from_uri);
     if let (Some(uri), None) = (&resource, &resource_dir) {
         log.info(&format!(
-            "fmuResourceLocation {uri:?} is not a local file URI; no resource directory"
+            "fmuResourceLocation '{uri}' is not a local file URI; no resource directory"
         ));
     }
     let env = Environment {

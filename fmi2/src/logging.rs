@@ -3,8 +3,12 @@
 //!
 //! Error and fatal messages are always delivered (a master must learn why a call failed, even with
 //! debug logging off); every other category is delivered only while debug logging is on and the
-//! category is enabled. `fmi2SetDebugLogging(c, fmi2True, 0, NULL)` and the category `logAll`
-//! enable all categories.
+//! category is enabled. `loggingOn = fmi2True` at `fmi2Instantiate` enables the [default
+//! categories](Category::DEFAULT): everything but the verbose per-call trace `logCalls`. Some masters
+//! (OMSimulator) always instantiate with `loggingOn = fmi2True` and never call `fmi2SetDebugLogging`;
+//! formatting one message per call for them multiplied the cost of a step by five to seven. The trace
+//! is on only when a master asks for it with `fmi2SetDebugLogging`: by naming `logCalls`, `logAll`, or
+//! with `nCategories = 0` (the standard's "all categories").
 
 #![allow(non_upper_case_globals)] // the C names of the standard
 
@@ -26,7 +30,7 @@ pub enum Category {
     StatusFatal,
     /// Informative messages of the model and the layer (e.g. the experiment set up).
     Info,
-    /// Every fmi2 function call with its arguments (verbose).
+    /// Every fmi2 function call with its arguments (verbose: only when named in fmi2SetDebugLogging).
     Calls,
 }
 
@@ -40,6 +44,20 @@ impl Category {
         Category::Info,
         Category::Calls,
     ];
+
+    /// The categories `loggingOn = fmi2True` enables at fmi2Instantiate: all but the verbose ones.
+    pub const DEFAULT: [Category; 5] = [
+        Category::StatusWarning,
+        Category::StatusDiscard,
+        Category::StatusError,
+        Category::StatusFatal,
+        Category::Info,
+    ];
+
+    /// Categories that log at every call: enabled only by fmi2SetDebugLogging.
+    pub fn is_verbose(self) -> bool {
+        self == Category::Calls
+    }
 
     pub fn name(self) -> &'static str {
         match self {
@@ -59,7 +77,7 @@ impl Category {
             Category::StatusError => "calls that return fmi2Error (always logged)",
             Category::StatusFatal => "calls that return fmi2Fatal (always logged)",
             Category::Info => "information from the model and the FMI layer",
-            Category::Calls => "every fmi2 function call with its arguments",
+            Category::Calls => "every fmi2 function call with its arguments (verbose: only when named in fmi2SetDebugLogging, not by loggingOn alone)",
         }
     }
 
@@ -76,6 +94,10 @@ impl Category {
 
     fn bit(self) -> u32 {
         1 << (self as u32)
+    }
+
+    fn mask(categories: &[Category]) -> u32 {
+        categories.iter().fold(0, |m, c| m | c.bit())
     }
 
     /// The category a message of this status is logged under.
@@ -123,13 +145,12 @@ impl Logger {
         instance_name: CString,
         logging_on: bool,
     ) -> Self {
-        let all = Category::ALL.iter().fold(0, |m, c| m | c.bit());
         Logger {
             callback,
             environment,
             instance_name,
             debug_logging: Cell::new(logging_on),
-            enabled: Cell::new(all),
+            enabled: Cell::new(Category::mask(&Category::DEFAULT)),
             warned: Cell::new(false),
         }
     }
@@ -146,14 +167,15 @@ impl Logger {
         self.take_warned()
     }
 
-    /// `fmi2SetDebugLogging`: `categories` empty = all categories.
+    /// `fmi2SetDebugLogging`: on with `categories` empty = all categories (the verbose ones too, as
+    /// the standard's "all debug messages" asks); on with categories = only those; off = none but errors.
     pub(crate) fn set_debug_logging(&self, on: bool, categories: &[Category]) {
         self.debug_logging.set(on);
         if on {
             let mask = if categories.is_empty() {
-                Category::ALL.iter().fold(0, |m, c| m | c.bit())
+                Category::mask(&Category::ALL)
             } else {
-                categories.iter().fold(0, |m, c| m | c.bit())
+                Category::mask(categories)
             };
             self.enabled.set(mask);
         }

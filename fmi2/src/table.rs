@@ -279,7 +279,7 @@ fn is_c_identifier(s: &str) -> bool {
 fn validate(d: &Definition) -> Result<(), String> {
     if !is_c_identifier(&d.model_identifier) {
         return Err(format!(
-            "modelIdentifier {:?} is not a C identifier",
+            "modelIdentifier '{}' is not a C identifier",
             d.model_identifier
         ));
     }
@@ -296,7 +296,10 @@ fn validate(d: &Definition) -> Result<(), String> {
     let mut names = HashSet::new();
     let mut vrs = HashMap::new();
     for v in &d.variables {
-        let at = format!("variable {:?} (vr {})", v.name, v.value_reference);
+        let at = format!(
+            "variable '{}' (valueReference {})",
+            v.name, v.value_reference
+        );
         if v.name.is_empty() {
             return Err(format!("{at}: empty name"));
         }
@@ -308,7 +311,7 @@ fn validate(d: &Definition) -> Result<(), String> {
         }
         if let Some(other) = vrs.insert(v.value_reference, v) {
             return Err(format!(
-                "{at}: value reference already used by {:?}",
+                "{at}: value reference already used by '{}'",
                 other.name
             ));
         }
@@ -325,13 +328,13 @@ fn validate(d: &Definition) -> Result<(), String> {
         if let Some(unit) = &v.unit {
             let Some(u) = units.get(unit.as_str()) else {
                 return Err(format!(
-                    "{at}: unit {unit:?} is not in the unit definitions"
+                    "{at}: unit '{unit}' is not in the unit definitions"
                 ));
             };
             if let Some(du) = &v.display_unit {
                 if !u.display_units.iter().any(|x| &x.name == du) {
                     return Err(format!(
-                        "{at}: displayUnit {du:?} is not defined for unit {unit:?}"
+                        "{at}: displayUnit '{du}' is not defined for unit '{unit}'"
                     ));
                 }
             }
@@ -349,7 +352,7 @@ fn validate(d: &Definition) -> Result<(), String> {
             (Some(t), base) => {
                 let Some(kind) = types.get(t.as_str()) else {
                     return Err(format!(
-                        "{at}: declared type {t:?} is not in the type definitions"
+                        "{at}: declared type '{t}' is not in the type definitions"
                     ));
                 };
                 let matches = matches!(
@@ -362,7 +365,7 @@ fn validate(d: &Definition) -> Result<(), String> {
                 );
                 if !matches {
                     return Err(format!(
-                        "{at}: declared type {t:?} is not of base type {:?}",
+                        "{at}: declared type '{t}' is not of base type {}",
                         base
                     ));
                 }
@@ -400,7 +403,7 @@ fn validate(d: &Definition) -> Result<(), String> {
             );
             if !ok {
                 return Err(format!(
-                    "{at}: start value {start:?} does not match base type {:?}",
+                    "{at}: start value {start} does not match base type {}",
                     v.base_type
                 ));
             }
@@ -412,8 +415,9 @@ fn validate(d: &Definition) -> Result<(), String> {
             if let Some(x) = numeric {
                 if x.is_nan() || v.min.is_some_and(|m| x < m) || v.max.is_some_and(|m| x > m) {
                     return Err(format!(
-                        "{at}: start value {x} outside [{:?}, {:?}]",
-                        v.min, v.max
+                        "{at}: start value {x} outside [{}, {}]",
+                        v.min.map_or("-inf".into(), |m| m.to_string()),
+                        v.max.map_or("inf".into(), |m| m.to_string())
                     ));
                 }
             }
@@ -435,10 +439,7 @@ fn validate(d: &Definition) -> Result<(), String> {
         if (v.min.is_some() || v.max.is_some())
             && matches!(v.base_type, BaseType::Boolean | BaseType::String)
         {
-            return Err(format!(
-                "{at}: min/max are not allowed for {:?}",
-                v.base_type
-            ));
+            return Err(format!("{at}: min/max are not allowed for {}", v.base_type));
         }
         if let (Some(lo), Some(hi)) = (v.min, v.max) {
             if lo > hi {
@@ -455,13 +456,13 @@ fn validate(d: &Definition) -> Result<(), String> {
                 Some(input) if input.causality == Causality::Input => {}
                 Some(other) => {
                     return Err(format!(
-                        "output {:?} depends on {:?}, which is not an input",
+                        "output '{}' depends on '{}', which is not an input",
                         v.name, other.name
                     ))
                 }
                 None => {
                     return Err(format!(
-                        "output {:?} depends on unknown value reference {dep}",
+                        "output '{}' depends on unknown value reference {dep}",
                         v.name
                     ))
                 }

@@ -13,6 +13,7 @@ use crate::types::*;
 pub struct Api {
     pub instantiate: fmi2InstantiateTYPE,
     pub free_instance: fmi2FreeInstanceTYPE,
+    pub set_debug_logging: fmi2SetDebugLoggingTYPE,
     pub setup_experiment: fmi2SetupExperimentTYPE,
     pub enter_initialization_mode: fmi2EnterInitializationModeTYPE,
     pub exit_initialization_mode: fmi2ExitInitializationModeTYPE,
@@ -34,6 +35,7 @@ macro_rules! api {
         $crate::testing::Api {
             instantiate: $fmu::fmi2Instantiate,
             free_instance: $fmu::fmi2FreeInstance,
+            set_debug_logging: $fmu::fmi2SetDebugLogging,
             setup_experiment: $fmu::fmi2SetupExperiment,
             enter_initialization_mode: $fmu::fmi2EnterInitializationMode,
             exit_initialization_mode: $fmu::fmi2ExitInitializationMode,
@@ -50,9 +52,13 @@ macro_rules! api {
     };
 }
 
-/// The messages an instance logged, in order.
+/// The messages an instance logged, in order (none kept when `discard`: a master that formats and drops
+/// them, as OMSimulator does, for benchmarks).
 #[derive(Default)]
-struct Log(Mutex<Vec<String>>);
+struct Log {
+    messages: Mutex<Vec<String>>,
+    discard: bool,
+}
 
 /// The layer calls the logger as `(env, name, status, category, "%s", message)`; on x86-64 / AArch64 Linux a
 /// non-variadic function with six pointer/integer arguments receives that call unchanged.
@@ -67,10 +73,10 @@ unsafe extern "C" fn logger(
     // SAFETY: env is the &Log registered by `Instance::new`; message is NUL-terminated for this call.
     unsafe {
         let log = &*(env as *const Log);
-        log.0
-            .lock()
-            .unwrap()
-            .push(CStr::from_ptr(message).to_string_lossy().into_owned());
+        let text = CStr::from_ptr(message).to_string_lossy();
+        if !log.discard {
+            log.messages.lock().unwrap().push(text.into_owned());
+        }
     }
 }
 
@@ -89,7 +95,7 @@ type Logger6 = unsafe extern "C" fn(
     *const c_char,
 );
 
-/// One co-simulation instance, with call logging on, freed on drop.
+/// One co-simulation instance, with `loggingOn = fmi2True` (and no fmi2SetDebugLogging), freed on drop.
 pub struct Instance {
     pub api: Api,
     /// The component, for calls the harness does not wrap.
@@ -101,7 +107,22 @@ pub struct Instance {
 impl Instance {
     /// `fmi2Instantiate(name, fmi2CoSimulation, guid, "file:///tmp/resources", …)`; panics if it fails.
     pub fn new(api: Api, name: &str, guid: &str) -> Instance {
-        let log = Box::new(Log::default());
+        Self::with_logging(api, name, guid, true, false)
+    }
+
+    /// An instance instantiated with `logging_on`; with `discard` its logger reads every message and
+    /// keeps none (a master that drops what it is sent, for benchmarks).
+    pub fn with_logging(
+        api: Api,
+        name: &str,
+        guid: &str,
+        logging_on: bool,
+        discard: bool,
+    ) -> Instance {
+        let log = Box::new(Log {
+            messages: Mutex::new(Vec::new()),
+            discard,
+        });
         // SAFETY: same size and, for the calls the layer makes, the same ABI (see `logger`).
         let variadic = unsafe {
             std::mem::transmute::<
@@ -134,7 +155,7 @@ impl Instance {
                 c"file:///tmp/resources".as_ptr(),
                 &*callbacks,
                 fmi2False,
-                fmi2True,
+                if logging_on { fmi2True } else { fmi2False },
             )
         };
         assert!(!c.is_null(), "fmi2Instantiate failed");
@@ -143,6 +164,29 @@ impl Instance {
             c,
             log,
             _callbacks: callbacks,
+        }
+    }
+
+    /// The messages logged so far (none if the logger discards them).
+    pub fn messages(&self) -> Vec<String> {
+        self.log.messages.lock().unwrap().clone()
+    }
+
+    /// fmi2SetDebugLogging(on, categories).
+    pub fn debug_logging(&self, on: bool, categories: &[&str]) -> fmi2Status {
+        let names: Vec<CString> = categories
+            .iter()
+            .map(|c| CString::new(*c).unwrap())
+            .collect();
+        let pointers: Vec<fmi2String> = names.iter().map(|c| c.as_ptr()).collect();
+        // SAFETY: live instance; `pointers` holds valid strings for the call.
+        unsafe {
+            (self.api.set_debug_logging)(
+                self.c,
+                if on { fmi2True } else { fmi2False },
+                pointers.len(),
+                pointers.as_ptr(),
+            )
         }
     }
 
@@ -225,6 +269,38 @@ impl Instance {
         unsafe { (self.api.do_step)(self.c, t, h, fmi2True) }
     }
 
+    /// `steps` communication steps of `h` from `t0`, each as a master makes it: fmi2SetReal of `inputs` to
+    /// `input_first`…, fmi2DoStep, fmi2GetReal of `n_outputs` values from `output_first`. Every call must
+    /// succeed; returns the last outputs (for benchmarks and long-run tests).
+    pub fn run_steps(
+        &self,
+        (input_first, inputs): (u32, &[f64]),
+        (output_first, n_outputs): (u32, usize),
+        t0: f64,
+        h: f64,
+        steps: usize,
+    ) -> Vec<f64> {
+        let in_vrs: Vec<u32> = (input_first..input_first + inputs.len() as u32).collect();
+        let out_vrs: Vec<u32> = (output_first..output_first + n_outputs as u32).collect();
+        let mut out = vec![f64::NAN; n_outputs];
+        for k in 0..steps {
+            // SAFETY: live instance, arrays of equal length.
+            unsafe {
+                let set =
+                    (self.api.set_real)(self.c, in_vrs.as_ptr(), inputs.len(), inputs.as_ptr());
+                let step = (self.api.do_step)(self.c, t0 + k as f64 * h, h, fmi2True);
+                let get =
+                    (self.api.get_real)(self.c, out_vrs.as_ptr(), n_outputs, out.as_mut_ptr());
+                assert!(
+                    set == fmi2OK && step == fmi2OK && get == fmi2OK,
+                    "step {k}: {}",
+                    self.last_message()
+                );
+            }
+        }
+        out
+    }
+
     /// fmi2GetFMUstate into a new state (owned by the instance), which must succeed.
     pub fn get_state(&self) -> fmi2FMUstate {
         let mut state: fmi2FMUstate = std::ptr::null_mut();
@@ -281,7 +357,7 @@ impl Instance {
     /// The last message logged (empty if none).
     pub fn last_message(&self) -> String {
         self.log
-            .0
+            .messages
             .lock()
             .unwrap()
             .last()

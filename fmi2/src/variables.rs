@@ -27,6 +27,17 @@ impl BaseType {
         }
     }
 
+    /// The standard's name of the type (`Real`, …, `Enumeration`).
+    pub fn name(self) -> &'static str {
+        match self {
+            BaseType::Real => "Real",
+            BaseType::Integer => "Integer",
+            BaseType::Boolean => "Boolean",
+            BaseType::String => "String",
+            BaseType::Enumeration => "Enumeration",
+        }
+    }
+
     /// Name of the C function family that accesses this type (`Real` for `fmi2GetReal`, …).
     pub fn access_name(self) -> &'static str {
         match self {
@@ -38,6 +49,12 @@ impl BaseType {
     }
 }
 
+impl std::fmt::Display for BaseType {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
 /// A start value, typed like the variable.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Start {
@@ -45,6 +62,18 @@ pub enum Start {
     Integer(i32),
     Boolean(bool),
     String(String),
+}
+
+/// As in modelDescription.xml: the number, `true`/`false`, or the quoted text.
+impl std::fmt::Display for Start {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Start::Real(x) => write!(f, "{x}"),
+            Start::Integer(i) => write!(f, "{i}"),
+            Start::Boolean(b) => write!(f, "{b}"),
+            Start::String(s) => write!(f, "'{s}'"),
+        }
+    }
 }
 
 impl From<f64> for Start {

@@ -178,7 +178,7 @@ fn unknown_value_references_and_wrong_types() {
         .errors()
         .last()
         .unwrap()
-        .contains("\"fault\" (vr 5) is a Integer variable, not Real"));
+        .contains("'fault' (valueReference 5) is of type Integer, not Real"));
     assert_eq!(f.get_integer(RATE), Err(fmi2Error));
     assert_eq!(f.get_boolean(LABEL), Err(fmi2Error));
     assert_eq!(f.get_string(FROZEN), Err(fmi2Error));
@@ -206,7 +206,7 @@ fn sets_forbidden_by_causality_and_variability() {
     assert_eq!(f.set_real(GAIN, 5.0), fmi2Error);
     let m = f.errors().last().unwrap().clone();
     assert!(
-        m.starts_with("fmi2SetReal: cannot set \"gain\" (vr 2) in state stepComplete")
+        m.starts_with("fmi2SetReal: cannot set 'gain' (valueReference 2) in state stepComplete")
             && m.contains("fixed"),
         "{m}"
     );
@@ -316,7 +316,7 @@ fn unknown_log_category_is_rejected() {
         .errors()
         .last()
         .unwrap()
-        .contains("unknown log category \"logNonsense\""));
+        .contains("unknown log category 'logNonsense'"));
     assert_eq!(
         f.debug_logging(true, &["logStatusWarning", "logCalls"]),
         fmi2OK
@@ -485,7 +485,7 @@ fn remembered_reference_lists_are_checked_again_where_it_matters() {
     assert_eq!(set(&free, &[3.0, 0.75]), fmi2Error);
     let m = f.errors().last().unwrap().clone();
     assert!(
-        m.contains("cannot set \"angle0\"") && m.contains("fixed"),
+        m.contains("cannot set 'angle0'") && m.contains("fixed"),
         "{m}"
     );
     assert_eq!((f.real(RATE), f.real(ANGLE0)), (2.0, 0.25));

@@ -71,21 +71,21 @@ fn invalid_definitions_are_rejected_with_the_variable_named() {
     let e = err(base()
         .variable(real("a", 1, Input, Continuous).start(0.0))
         .variable(real("b", 1, Input, Continuous).start(0.0)));
-    assert!(e.contains("\"b\"") && e.contains("already used"), "{e}");
+    assert!(e.contains("'b'") && e.contains("already used"), "{e}");
     let e = err(base().variable(real("a", 1, Input, Continuous)));
     assert!(
-        e.contains("\"a\"") && e.contains("start value is required"),
+        e.contains("'a'") && e.contains("start value is required"),
         "{e}"
     );
     let e = err(base().variable(real("y", 1, Output, Continuous).start(1.0)));
-    assert!(e.contains("\"y\"") && e.contains("not allowed"), "{e}");
+    assert!(e.contains("'y'") && e.contains("not allowed"), "{e}");
     let e = err(base().variable(real("p", 1, Parameter, Continuous).start(1.0)));
     assert!(
-        e.contains("\"p\"") && e.contains("not allowed by FMI 2.0"),
+        e.contains("'p'") && e.contains("not allowed by FMI 2.0"),
         "{e}"
     );
     let e = err(base().variable(real("a", 1, Input, Continuous).start(0.0).unit("m")));
-    assert!(e.contains("unit \"m\""), "{e}");
+    assert!(e.contains("unit 'm'"), "{e}");
     let e = err(base().variable(real("a", 1, Input, Continuous).start(5.0).max(1.0)));
     assert!(e.contains("outside"), "{e}");
     let e = err(base().variable(real("y", 1, Output, Continuous).depends_on(&[7])));
