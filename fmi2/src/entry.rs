@@ -23,7 +23,7 @@ use crate::logging::{Category, Logger};
 use crate::model::{Environment, Model};
 use crate::resource::resource_dir_from_uri;
 use crate::state_machine::{Function, Phase};
-use crate::table::{set_forbidden, Slot, Table};
+use crate::table::{set_forbidden, SharedTable, Slot, Table};
 use crate::types::*;
 use crate::variables::BaseType;
 
@@ -194,11 +194,11 @@ fn explain_set(
     family: BaseType,
     number: Option<f64>,
 ) -> Result<(), Failure> {
-    let slot = lookup(inst.table, vr, family)?;
+    let slot = lookup(&inst.table, vr, family)?;
     if let Some(reason) = set_forbidden(slot, inst.phase) {
         return Err(Failure::rejected(format!(
             "cannot set {} in state {}: {reason}",
-            name_of(inst.table, slot),
+            name_of(&inst.table, slot),
             inst.phase
         )));
     }
@@ -208,7 +208,7 @@ fn explain_set(
         if x.is_nan() || below || above {
             return Err(Failure::rejected(format!(
                 "value {x} for {} is outside its range [{}, {}]",
-                name_of(inst.table, slot),
+                name_of(&inst.table, slot),
                 slot.min.map_or("-inf".into(), |m| m.to_string()),
                 slot.max.map_or("inf".into(), |m| m.to_string())
             )));
@@ -217,7 +217,7 @@ fn explain_set(
             if !items.contains(&(x as i32)) {
                 return Err(Failure::rejected(format!(
                     "value {x} for {} is not an item of its enumeration ({})",
-                    name_of(inst.table, slot),
+                    name_of(&inst.table, slot),
                     items
                         .iter()
                         .map(i32::to_string)
@@ -291,7 +291,7 @@ pub unsafe fn set_debug_logging<M: Model>(
 
 #[allow(clippy::too_many_arguments)]
 pub unsafe fn instantiate<M: Model>(
-    table: &'static Result<Table, String>,
+    shared: &SharedTable,
     instance_name: fmi2String,
     fmu_type: fmi2Type,
     guid: fmi2String,
@@ -304,7 +304,7 @@ pub unsafe fn instantiate<M: Model>(
         // SAFETY: module contract (strings NUL-terminated or NULL, functions NULL or valid).
         unsafe {
             instantiate_checked::<M>(
-                table,
+                shared,
                 instance_name,
                 fmu_type,
                 guid,
@@ -315,12 +315,16 @@ pub unsafe fn instantiate<M: Model>(
             )
         }
     }));
-    result.unwrap_or(ptr::null_mut())
+    let component = result.unwrap_or(ptr::null_mut());
+    if component.is_null() {
+        shared.release(); // a table built for this call and not kept by an instance
+    }
+    component
 }
 
 #[allow(clippy::too_many_arguments)]
 unsafe fn instantiate_checked<M: Model>(
-    table: &'static Result<Table, String>,
+    shared: &SharedTable,
     instance_name: fmi2String,
     fmu_type: fmi2Type,
     guid: fmi2String,
@@ -350,7 +354,7 @@ unsafe fn instantiate_checked<M: Model>(
         log.error(&format!("fmi2Instantiate: {message}"));
         ptr::null_mut()
     };
-    let table = match table {
+    let table = match shared.acquire(M::definition) {
         Ok(t) => t,
         Err(e) => return fail(format!("the model definition is invalid: {e}")),
     };
@@ -394,7 +398,7 @@ unsafe fn instantiate_checked<M: Model>(
     Box::into_raw(inst).cast()
 }
 
-pub unsafe fn free_instance<M: Model>(c: fmi2Component) {
+pub unsafe fn free_instance<M: Model>(shared: &SharedTable, c: fmi2Component) {
     // SAFETY: module contract.
     let Some(inst) = (unsafe { instance::<M>(c) }) else {
         return;
@@ -417,6 +421,7 @@ pub unsafe fn free_instance<M: Model>(c: fmi2Component) {
         // SAFETY: `c` is the Box<Instance<M>> fmi2Instantiate leaked; not used after this.
         drop(unsafe { Box::from_raw(c.cast::<Instance<M>>()) });
     }));
+    shared.release(); // the last instance frees the table
 }
 
 pub unsafe fn setup_experiment<M: Model>(
@@ -503,7 +508,7 @@ unsafe fn get_values<M: Model, T>(
                     .checked_list(function)
                     .is_some_and(|list| list.matches(vrs, phase));
                 if !remembered {
-                    check_family(inst.table, vrs, family)?;
+                    check_family(&inst.table, vrs, family)?;
                     if let Some(list) = inst.checked_list(function) {
                         list.remember(vrs, phase);
                     }
@@ -567,10 +572,11 @@ unsafe fn set_values<M: Model, T: Copy>(
                     for (r, v) in vrs.iter().zip(vals) {
                         check_set(inst, *r, family, number(*v))?;
                     }
-                    let table = inst.table;
-                    let free =
-                        |r: &fmi2ValueReference| table.access(*r).freely_settable(family, phase);
-                    if vrs.iter().all(free) {
+                    let table = &inst.table;
+                    let all_free = vrs
+                        .iter()
+                        .all(|r| table.access(*r).freely_settable(family, phase));
+                    if all_free {
                         if let Some(list) = inst.checked_list(function) {
                             list.remember(vrs, phase);
                         }
@@ -683,7 +689,7 @@ pub unsafe fn get_string<M: Model>(
             |inst| {
                 let vrs = slice(vr, nvr, "vr[]")?;
                 let out = slice_mut(value, nvr, "value[]")?;
-                check_family(inst.table, vrs, BaseType::String)?;
+                check_family(&inst.table, vrs, BaseType::String)?;
                 let mut strings = Vec::with_capacity(vrs.len());
                 for r in vrs {
                     let s = inst

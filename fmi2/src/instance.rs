@@ -3,6 +3,7 @@
 
 use std::collections::HashSet;
 use std::ffi::CString;
+use std::sync::Arc;
 
 use crate::logging::{Category, Logger};
 use crate::model::{Environment, Model, StepError};
@@ -107,7 +108,8 @@ impl CheckedList {
 
 pub(crate) struct Instance<M: Model> {
     pub magic: u64,
-    pub table: &'static Table,
+    /// Shared with the binary's other live instances; freed with the last one.
+    pub table: Arc<Table>,
     pub env: Environment,
     pub log: Logger,
     pub phase: Phase,
@@ -127,7 +129,7 @@ pub(crate) struct Instance<M: Model> {
 }
 
 impl<M: Model> Instance<M> {
-    pub fn new(table: &'static Table, env: Environment, log: Logger, model: M) -> Self {
+    pub fn new(table: Arc<Table>, env: Environment, log: Logger, model: M) -> Self {
         Instance {
             magic: INSTANCE_MAGIC,
             table,
