@@ -499,6 +499,11 @@ fn validate(d: &Definition) -> Result<(), String> {
         if v.depends_on.is_some() && v.causality != Causality::Output {
             return Err(format!("{at}: depends_on is only meaningful for outputs"));
         }
+        if v.initial_depends_on.is_some() && !is_initial_unknown(v) {
+            return Err(format!(
+                "{at}: initial_depends_on is only meaningful for initial unknowns (outputs with initial approx or calculated, calculated parameters)"
+            ));
+        }
     }
     for v in &d.variables {
         for dep in v.depends_on.iter().flatten() {
@@ -518,8 +523,39 @@ fn validate(d: &Definition) -> Result<(), String> {
                 }
             }
         }
+        // §2.2.8: the knowns of initialization are inputs and variables with initial exact.
+        for dep in v.initial_depends_on.iter().flatten() {
+            match vrs.get(dep) {
+                Some(known)
+                    if known.causality == Causality::Input
+                        || effective_initial(known) == Some(Initial::Exact) => {}
+                Some(other) => {
+                    return Err(format!(
+                        "initial unknown '{}' depends on '{}', which is neither an input nor initial exact",
+                        v.name, other.name
+                    ))
+                }
+                None => {
+                    return Err(format!(
+                        "initial unknown '{}' depends on unknown value reference {dep}",
+                        v.name
+                    ))
+                }
+            }
+        }
     }
     Ok(())
+}
+
+/// Listed in `ModelStructure/InitialUnknowns` (co-simulation): outputs with initial approx or calculated,
+/// and calculated parameters.
+fn is_initial_unknown(v: &Variable) -> bool {
+    (v.causality == Causality::Output
+        && matches!(
+            effective_initial(v),
+            Some(Initial::Approx) | Some(Initial::Calculated)
+        ))
+        || v.causality == Causality::CalculatedParameter
 }
 
 /// The modelDescription of a validated definition (GUID still empty).
@@ -535,30 +571,26 @@ fn describe(d: &Definition) -> ModelDescription {
     let mut initial_unknowns = Vec::new();
     for (i, v) in d.variables.iter().enumerate() {
         let index = i as u32 + 1;
-        if v.causality == Causality::Output {
-            let mut deps: Option<Vec<u32>> = v
-                .depends_on
-                .as_ref()
-                .map(|vs| vs.iter().map(|vr| vr_index[vr]).collect());
-            if let Some(deps) = deps.as_mut() {
+        // ScalarVariable indexes of value references, ascending without duplicates (as §2.2.8 asks).
+        let indexes = |vrs: &Option<Vec<ValueReference>>| {
+            vrs.as_ref().map(|vs| {
+                let mut deps: Vec<u32> = vs.iter().map(|vr| vr_index[vr]).collect();
                 deps.sort_unstable();
                 deps.dedup();
-            }
+                deps
+            })
+        };
+        if v.causality == Causality::Output {
             outputs.push(Unknown {
                 index,
-                dependencies: deps,
+                dependencies: indexes(&v.depends_on),
                 dependencies_kind: None,
             });
         }
-        // InitialUnknowns (CS): outputs with initial approx/calculated and calculated parameters.
-        let initial = effective_initial(v);
-        let is_initial_unknown = (v.causality == Causality::Output
-            && matches!(initial, Some(Initial::Approx) | Some(Initial::Calculated)))
-            || v.causality == Causality::CalculatedParameter;
-        if is_initial_unknown {
+        if is_initial_unknown(v) {
             initial_unknowns.push(Unknown {
                 index,
-                dependencies: None,
+                dependencies: indexes(&v.initial_depends_on),
                 dependencies_kind: None,
             });
         }

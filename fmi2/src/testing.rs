@@ -372,3 +372,183 @@ impl Drop for Instance {
         unsafe { (self.api.free_instance)(self.c) }
     }
 }
+
+/// What an FMU's initial unknowns really depend on, measured through its C ABI (to check the
+/// `ModelStructure/InitialUnknowns` an importer reads against the model, not against a copy of the declared
+/// lists). For every known of initialization — every input and every parameter with initial exact, Real,
+/// Integer or Enumeration — a fresh instance in which only that known is changed (a Real by 1e-6 relative,
+/// within min/max; an Integer by one; an Enumeration to another item) after fmi2EnterInitializationMode,
+/// at `operating_point` (Real values set first in every instance, by value reference; a generic point, so
+/// that dependencies that vanish at zero — a rotation times a zero velocity — show).
+/// An initial unknown depends on the known if its value in Initialization Mode or right after
+/// fmi2ExitInitializationMode differs in any bit from an unchanged instance's.
+///
+/// Returns, per initial unknown's ScalarVariable index, the indexes of the knowns that changed it. A zero
+/// effect at this one operating point (a saturated output, say) is not seen: the measurement shows
+/// dependencies that must be declared, not that a declared one is needed.
+///
+/// # Panics
+/// If an initial unknown is not a Real, or any call fails (a perturbation the FMU refuses is a harness bug).
+pub fn measured_initial_dependencies(
+    api: Api,
+    md: &model_description::ModelDescription,
+    operating_point: &[(u32, f64)],
+) -> std::collections::BTreeMap<u32, std::collections::BTreeSet<u32>> {
+    use model_description::{Causality, Initial, VariableKind};
+    let index_vr = |index: u32| md.model_variables[index as usize - 1].value_reference;
+    let unknown_vrs: Vec<u32> = md
+        .model_structure
+        .initial_unknowns
+        .iter()
+        .map(|u| {
+            let v = &md.model_variables[u.index as usize - 1];
+            assert!(
+                matches!(v.kind, VariableKind::Real(_)),
+                "{}: only Real initial unknowns are measured",
+                v.name
+            );
+            index_vr(u.index)
+        })
+        .collect();
+    // In Initialization Mode and after fmi2ExitInitializationMode, with `change` applied before.
+    let read = |change: &dyn Fn(&Instance)| {
+        let f = Instance::new(api, "measured", &md.guid);
+        f.enter_initialization();
+        for &(vr, value) in operating_point {
+            assert_eq!(f.set(vr, value), fmi2OK, "{}", f.last_message());
+        }
+        change(&f);
+        let during = f.get_list(&unknown_vrs);
+        assert_eq!(f.exit_initialization(), fmi2OK, "{}", f.last_message());
+        let after = f.get_list(&unknown_vrs);
+        (during, after)
+    };
+    let (base_during, base_after) = read(&|_| {});
+    let mut measured: std::collections::BTreeMap<u32, std::collections::BTreeSet<u32>> = md
+        .model_structure
+        .initial_unknowns
+        .iter()
+        .map(|u| (u.index, Default::default()))
+        .collect();
+    for (i, v) in md.model_variables.iter().enumerate() {
+        let known = v.causality == Causality::Input
+            || (v.causality == Causality::Parameter
+                && v.effective_initial() == Some(Initial::Exact));
+        if !known {
+            continue;
+        }
+        let vr = v.value_reference;
+        let (during, after) = match &v.kind {
+            VariableKind::Real(r) => {
+                let x = operating_point
+                    .iter()
+                    .find(|(p, _)| *p == vr)
+                    .map(|(_, x)| *x)
+                    .or(r.start)
+                    .expect("inputs and exact parameters have a start value");
+                let delta = 1e-6 * x.abs().max(1.0);
+                let up = x + delta;
+                let value = if r.max.is_some_and(|m| up > m) {
+                    x - delta
+                } else {
+                    up
+                };
+                read(&|f| assert_eq!(f.set(vr, value), fmi2OK, "{}: {}", v.name, f.last_message()))
+            }
+            VariableKind::Integer(n) => {
+                let x = n
+                    .start
+                    .expect("inputs and exact parameters have a start value");
+                let value = if n.max.is_some_and(|m| x + 1 > m) {
+                    x - 1
+                } else {
+                    x + 1
+                };
+                read(&|f| {
+                    assert_eq!(
+                        f.set_int(vr, value),
+                        fmi2OK,
+                        "{}: {}",
+                        v.name,
+                        f.last_message()
+                    )
+                })
+            }
+            VariableKind::Enumeration(e) => {
+                let x = e
+                    .start
+                    .expect("inputs and exact parameters have a start value");
+                let items = md
+                    .type_definitions
+                    .iter()
+                    .find(|t| t.name == e.declared_type)
+                    .and_then(|t| match &t.kind {
+                        model_description::SimpleTypeKind::Enumeration { items, .. } => Some(items),
+                        _ => None,
+                    })
+                    .expect("an enumeration's declared type");
+                let Some(other) = items.iter().find(|item| item.value != x) else {
+                    continue;
+                };
+                read(&|f| {
+                    assert_eq!(
+                        f.set_int(vr, other.value),
+                        fmi2OK,
+                        "{}: {}",
+                        v.name,
+                        f.last_message()
+                    )
+                })
+            }
+            _ => continue,
+        };
+        for (k, u) in md.model_structure.initial_unknowns.iter().enumerate() {
+            let differs = |a: f64, b: f64| a.to_bits() != b.to_bits();
+            if differs(during[k], base_during[k]) || differs(after[k], base_after[k]) {
+                measured.get_mut(&u.index).unwrap().insert(i as u32 + 1);
+            }
+        }
+    }
+    measured
+}
+
+/// Checks an FMU's `ModelStructure/InitialUnknowns` against [`measured_initial_dependencies`]: every
+/// initial unknown declares its dependencies (an omitted list means "all knowns", and masters then see
+/// algebraic loops at initialization that are not there); every measured dependency is declared; and every
+/// declared input is measured (a false input dependency is a false loop). Declared parameters need not show
+/// an effect at this operating point. Returns the measured dependencies (ScalarVariable indexes).
+pub fn check_initial_unknowns(
+    api: Api,
+    md: &model_description::ModelDescription,
+    operating_point: &[(u32, f64)],
+) -> std::collections::BTreeMap<u32, std::collections::BTreeSet<u32>> {
+    let measured = measured_initial_dependencies(api, md, operating_point);
+    let name = |index: u32| md.model_variables[index as usize - 1].name.clone();
+    let mut problems = Vec::new();
+    for u in &md.model_structure.initial_unknowns {
+        let Some(declared) = &u.dependencies else {
+            problems.push(format!("{}: no dependencies declared", name(u.index)));
+            continue;
+        };
+        let real = &measured[&u.index];
+        for k in real.iter().filter(|k| !declared.contains(k)) {
+            problems.push(format!(
+                "{} changes with {} but does not declare it",
+                name(u.index),
+                name(*k)
+            ));
+        }
+        for k in declared.iter().filter(|k| {
+            md.model_variables[**k as usize - 1].causality == model_description::Causality::Input
+                && !real.contains(k)
+        }) {
+            problems.push(format!(
+                "{} declares the input {} but does not change with it",
+                name(u.index),
+                name(*k)
+            ));
+        }
+    }
+    assert!(problems.is_empty(), "{}", problems.join("\n"));
+    measured
+}

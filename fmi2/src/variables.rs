@@ -129,6 +129,12 @@ pub struct Variable {
     /// communication step (`ModelStructure/Outputs`). `None` = "depends on all inputs" (attribute
     /// omitted); `Some(vec![])` = no direct feedthrough.
     pub depends_on: Option<Vec<ValueReference>>,
+    /// For initial unknowns (outputs with initial approx/calculated, calculated parameters): the knowns of
+    /// initialization (inputs, parameters with initial exact) their value in Initialization Mode and
+    /// after fmi2ExitInitializationMode is computed from (`ModelStructure/InitialUnknowns`). `None` =
+    /// "depends on all knowns" (attribute omitted; masters then assume every input feeds every output at
+    /// initialization and report algebraic loops that are not there); `Some(vec![])` = on none.
+    pub initial_depends_on: Option<Vec<ValueReference>>,
 }
 
 fn variable(
@@ -155,6 +161,7 @@ fn variable(
         nominal: None,
         start: None,
         depends_on: None,
+        initial_depends_on: None,
     }
 }
 
@@ -251,6 +258,11 @@ impl Variable {
     /// Direct-feedthrough inputs of an output (see [`Variable::depends_on`]).
     pub fn depends_on(mut self, inputs: &[ValueReference]) -> Self {
         self.depends_on = Some(inputs.to_vec());
+        self
+    }
+    /// The knowns an initial unknown is computed from (see [`Variable::initial_depends_on`]).
+    pub fn initial_depends_on(mut self, knowns: &[ValueReference]) -> Self {
+        self.initial_depends_on = Some(knowns.to_vec());
         self
     }
 }
@@ -357,6 +369,17 @@ impl VariableArray {
     }
     pub fn depends_on(self, inputs: &[ValueReference]) -> Self {
         self.each(|v| v.depends_on(inputs))
+    }
+    /// The same initialization dependencies for every element (see [`Variable::initial_depends_on`]).
+    pub fn initial_depends_on(self, knowns: &[ValueReference]) -> Self {
+        self.each(|v| v.initial_depends_on(knowns))
+    }
+    /// One list of initialization dependencies per element (1-based index), e.g. `eta[i]` on `eta0[i]`.
+    pub fn initial_depends_on_each(mut self, f: impl Fn(usize) -> Vec<ValueReference>) -> Self {
+        for (i, v) in self.variables.iter_mut().enumerate() {
+            v.initial_depends_on = Some(f(i + 1));
+        }
+        self
     }
     /// The same start value for every element.
     pub fn start_all(self, start: f64) -> Self {

@@ -139,6 +139,37 @@ fn gains(name: &str, vr: u32, starts: &[f64], what: &str) -> VariableArray {
         .describe_each(dof_names(what))
 }
 
+/// What the reference eta_d(t) is computed from: the trajectory and its parameters.
+fn reference_knowns() -> Vec<u32> {
+    [TRAJECTORY, U_D, W_D, R_D]
+        .into_iter()
+        .chain(ETA_D0..ETA_D0 + 6)
+        .collect()
+}
+
+/// What sigma[i] = K2 z1 + eta_dot − alpha_virtual (eqs. 6–10) is computed from at initialization: eta[i]
+/// (z1), the inputs of eta_dot[i] = (J(eta) nu)[i], K1[i], K2[i] and the reference. J's rows (Fossen):
+/// x, y use the whole rotation R(phi, theta, psi) and u, v, w; z's row of R has no psi; phi_dot =
+/// p + sin(phi) tan(theta) q + cos(phi) tan(theta) r; theta_dot = cos(phi) q − sin(phi) r; psi_dot =
+/// (sin(phi) q + cos(phi) r) / cos(theta). `i` is 1-based.
+fn sigma_knowns(i: usize) -> Vec<u32> {
+    let (phi, theta, psi) = (ETA + 3, ETA + 4, ETA + 5);
+    let (p, q, r) = (NU + 3, NU + 4, NU + 5);
+    let eta_dot: Vec<u32> = match i {
+        1 | 2 => vec![phi, theta, psi, NU, NU + 1, NU + 2],
+        3 => vec![phi, theta, NU, NU + 1, NU + 2],
+        4 => vec![phi, theta, p, q, r],
+        5 => vec![phi, q, r],
+        _ => vec![phi, theta, q, r],
+    };
+    let k = i as u32 - 1;
+    [ETA + k, K1 + k, K2 + k]
+        .into_iter()
+        .chain(eta_dot)
+        .chain(reference_knowns())
+        .collect()
+}
+
 /// The interface (design.md §4).
 pub fn definition() -> Definition {
     let c = ControllerConfig::default();
@@ -156,6 +187,14 @@ pub fn definition() -> Definition {
         .flat_map(|t| t.direction.iter().copied())
         .collect();
     let inputs: Vec<u32> = (ETA..NU + 6).collect();
+    // At initialization (ModelStructure/InitialUnknowns): the command (thruster_cmd, tau_cmd) uses both
+    // inputs and every parameter of the law, the reference, the nominal model and the allocation.
+    let command_knowns: Vec<u32> = inputs
+        .iter()
+        .copied()
+        .chain([CONTROLLER, TRAJECTORY])
+        .chain(real_parameters())
+        .collect();
     let a = &c.adaptation;
     Definition::new("AuvController")
         .model_name("AuvController")
@@ -218,11 +257,13 @@ pub fn definition() -> Definition {
             real_array("thruster_cmd", THRUSTER_CMD, 8, Output, Continuous)
                 .unit("N")
                 .depends_on(&inputs)
+                .initial_depends_on(&command_knowns)
                 .describe_each(|i| format!("thrust command of thruster {i}: B+ tau_cmd limited to [thrust_min, thrust_max]")),
         )
         .variable(per_dof(
             real_array("eta_d", ETA_D, 6, Output, Continuous)
                 .depends_on(&[])
+                .initial_depends_on(&reference_knowns())
                 .describe_each(dof_names("desired pose eta_d(t) (psi continuous, not wrapped)")),
             "m",
             "rad",
@@ -230,6 +271,7 @@ pub fn definition() -> Definition {
         .variable(per_dof(
             real_array("tau_cmd", TAU_CMD, 6, Output, Continuous)
                 .depends_on(&inputs)
+                .initial_depends_on(&command_knowns)
                 .describe_each(dof_names("requested generalised force u = u_nc + u_sc (eq. 4), before allocation")),
             "N",
             "N.m",
@@ -237,6 +279,7 @@ pub fn definition() -> Definition {
         .variable(per_dof(
             real_array("sigma", SIGMA, 6, Output, Continuous)
                 .depends_on(&inputs)
+                .initial_depends_on_each(sigma_knowns)
                 .describe_each(dof_names("sliding variable sigma = K2 z1 + z2 (eq. 10)")),
             "m/s",
             "rad/s",
@@ -244,11 +287,13 @@ pub fn definition() -> Definition {
         .variable(
             real_array("alpha", ALPHA, 6, Output, Continuous)
                 .depends_on(&[])
+                .initial_depends_on_each(|i| vec![ALPHA0 + i as u32 - 1])
                 .describe_each(dof_names("super-twisting gain alpha in force (alpha0, or adapted), units sigma^(1/2)/s")),
         )
         .variable(per_dof(
             real_array("beta", BETA, 6, Output, Continuous)
                 .depends_on(&[])
+                .initial_depends_on_each(|i| vec![BETA0 + i as u32 - 1])
                 .describe_each(dof_names("super-twisting integrator gain beta in force")),
             "m/s3",
             "rad/s3",

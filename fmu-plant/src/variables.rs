@@ -141,22 +141,28 @@ pub fn definition() -> Definition {
                 .describe_each(|i| format!("commanded force of thruster {i} (held over a step; saturated and faulted by the plant)")),
         )
         .variable(outputs_no_feedthrough(per_dof(
-            real_array("eta", ETA, 6, Output, Continuous).describe_each(dof_names("position/attitude in NED")),
+            real_array("eta", ETA, 6, Output, Continuous)
+                .initial_depends_on_each(|i| vec![ETA0 + i as u32 - 1])
+                .describe_each(dof_names("position/attitude in NED")),
             "m",
             "rad",
         )))
         .variable(outputs_no_feedthrough(per_dof(
-            real_array("nu", NU, 6, Output, Continuous).describe_each(dof_names("body-frame velocity")),
+            real_array("nu", NU, 6, Output, Continuous)
+                .initial_depends_on_each(|i| vec![NU0 + i as u32 - 1])
+                .describe_each(dof_names("body-frame velocity")),
             "m/s",
             "rad/s",
         )))
         .variable(outputs_no_feedthrough(
             real_array("thrust", THRUST, 8, Output, Continuous)
                 .unit("N")
+                .initial_depends_on(&[])
                 .describe_each(|i| format!("force thruster {i} actually produced over the last substep (saturated, faulted)")),
         ))
         .variable(outputs_no_feedthrough(per_dof(
             real_array("tau", TAU, 6, Output, Continuous)
+                .initial_depends_on(&[])
                 .describe_each(dof_names("generalised thruster force B f applied over the last substep (without tau_dist)")),
             "N",
             "N.m",

@@ -299,12 +299,22 @@ pub fn index_html(md: &ModelDescription) -> String {
     if !md.log_categories.is_empty() {
         let _ = writeln!(
             h,
-            "<h2>Log categories</h2>\n<table>\n<tr><th>category</th><th>description</th></tr>"
+            "<h2>Log categories</h2>\n<p>Messages of fmi2Error and fmi2Fatal are always delivered. \
+             <code>loggingOn = fmi2True</code> at fmi2Instantiate alone enables the default categories; the \
+             verbose ones (one message per call) only when a master names them, or <code>logAll</code>, in \
+             fmi2SetDebugLogging (or calls it with nCategories = 0, which the standard defines as all \
+             categories).</p>\n<table>\n<tr><th>category</th><th>description</th><th>with loggingOn alone</th></tr>"
         );
         for c in &md.log_categories {
+            let default = match fmi2::Category::parse(&c.name).as_deref() {
+                Some([fmi2::Category::StatusError | fmi2::Category::StatusFatal]) => "always",
+                Some([one]) if one.is_verbose() => "no (fmi2SetDebugLogging)",
+                Some([_]) => "yes",
+                _ => "selects every category",
+            };
             let _ = writeln!(
                 h,
-                "<tr><td>{}</td><td>{}</td></tr>",
+                "<tr><td><code>{}</code></td><td>{}</td><td>{default}</td></tr>",
                 e(&c.name),
                 e(c.description.as_deref().unwrap_or(""))
             );

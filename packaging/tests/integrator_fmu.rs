@@ -76,6 +76,11 @@ fn archive_has_the_standard_layout() {
     assert!(html.contains("failure injection: 0 none"));
     assert!(html.contains("<h3>Direction</h3>"));
     assert!(html.contains("1 (forward)"));
+    // The log categories say which ones loggingOn alone enables (not the per-call trace).
+    assert!(html.contains("<tr><td><code>logCalls</code></td>"));
+    assert!(html.contains("<td>no (fmi2SetDebugLogging)</td>"));
+    assert!(html.contains("<tr><td><code>logStatusWarning</code></td><td>calls that return fmi2Warning</td><td>yes</td></tr>"));
+    assert!(html.contains("<td>always</td>"));
 }
 
 #[test]
