@@ -23,7 +23,7 @@ use crate::logging::{Category, Logger};
 use crate::model::{Environment, Model};
 use crate::resource::resource_dir_from_uri;
 use crate::state_machine::{Function, Phase};
-use crate::table::{set_forbidden, Slot, Table};
+use crate::table::{set_forbidden, SharedTable, Slot, Table};
 use crate::types::*;
 use crate::variables::BaseType;
 
@@ -34,6 +34,15 @@ fn panic_message(payload: &(dyn Any + Send)) -> String {
         s.clone()
     } else {
         "panic with a non-string payload".to_owned()
+    }
+}
+
+/// An `fmi2Type` by its C name.
+fn fmu_type_name(t: fmi2Type) -> String {
+    match t {
+        fmi2ModelExchange => "fmi2ModelExchange".to_owned(),
+        fmi2CoSimulation => "fmi2CoSimulation".to_owned(),
+        other => other.0.to_string(),
     }
 }
 
@@ -129,7 +138,7 @@ fn lookup(table: &Table, vr: fmi2ValueReference, access: BaseType) -> Result<&Sl
     } else {
         let v = &table.definition().variables[slot.index];
         Err(Failure::rejected(format!(
-            "{:?} (vr {vr}) is a {:?} variable, not {}",
+            "'{}' (valueReference {vr}) is of type {}, not {}",
             v.name,
             slot.base_type,
             access.access_name()
@@ -139,7 +148,7 @@ fn lookup(table: &Table, vr: fmi2ValueReference, access: BaseType) -> Result<&Sl
 
 fn name_of(table: &Table, slot: &Slot) -> String {
     let v = &table.definition().variables[slot.index];
-    format!("{:?} (vr {})", v.name, v.value_reference)
+    format!("'{}' (valueReference {})", v.name, v.value_reference)
 }
 
 /// Checks that every element of an fmi2Get*/fmi2Set* call is declared and of the function's family,
@@ -185,11 +194,11 @@ fn explain_set(
     family: BaseType,
     number: Option<f64>,
 ) -> Result<(), Failure> {
-    let slot = lookup(inst.table, vr, family)?;
+    let slot = lookup(&inst.table, vr, family)?;
     if let Some(reason) = set_forbidden(slot, inst.phase) {
         return Err(Failure::rejected(format!(
             "cannot set {} in state {}: {reason}",
-            name_of(inst.table, slot),
+            name_of(&inst.table, slot),
             inst.phase
         )));
     }
@@ -199,7 +208,7 @@ fn explain_set(
         if x.is_nan() || below || above {
             return Err(Failure::rejected(format!(
                 "value {x} for {} is outside its range [{}, {}]",
-                name_of(inst.table, slot),
+                name_of(&inst.table, slot),
                 slot.min.map_or("-inf".into(), |m| m.to_string()),
                 slot.max.map_or("inf".into(), |m| m.to_string())
             )));
@@ -207,8 +216,13 @@ fn explain_set(
         if let Some(items) = &slot.items {
             if !items.contains(&(x as i32)) {
                 return Err(Failure::rejected(format!(
-                    "value {x} for {} is not an item of its enumeration {items:?}",
-                    name_of(inst.table, slot)
+                    "value {x} for {} is not an item of its enumeration ({})",
+                    name_of(&inst.table, slot),
+                    items
+                        .iter()
+                        .map(i32::to_string)
+                        .collect::<Vec<_>>()
+                        .join(", ")
                 )));
             }
         }
@@ -220,8 +234,8 @@ fn model_rejected(inst: &Instance<impl Model>, vr: fmi2ValueReference, e: String
     let name = inst
         .table
         .variable(vr)
-        .map_or_else(|| vr.to_string(), |v| format!("{:?}", v.name));
-    Failure::rejected(format!("{name} (vr {vr}): {e}"))
+        .map_or_else(|| "a variable".to_owned(), |v| format!("'{}'", v.name));
+    Failure::rejected(format!("{name} (valueReference {vr}): {e}"))
 }
 
 // ---- Common functions -------------------------------------------------------------------------
@@ -260,7 +274,9 @@ pub unsafe fn set_debug_logging<M: Model>(
                         None => {
                             let known: Vec<&str> = Category::ALL.iter().map(|c| c.name()).collect();
                             return Err(Failure::rejected(format!(
-                                "unknown log category {name:?} (this FMU has {known:?} and logAll)"
+                                "unknown log category '{name}' (this FMU has {} and {})",
+                                known.join(", "),
+                                crate::logging::LOG_ALL
                             )));
                         }
                     }
@@ -275,7 +291,7 @@ pub unsafe fn set_debug_logging<M: Model>(
 
 #[allow(clippy::too_many_arguments)]
 pub unsafe fn instantiate<M: Model>(
-    table: &'static Result<Table, String>,
+    shared: &SharedTable,
     instance_name: fmi2String,
     fmu_type: fmi2Type,
     guid: fmi2String,
@@ -288,7 +304,7 @@ pub unsafe fn instantiate<M: Model>(
         // SAFETY: module contract (strings NUL-terminated or NULL, functions NULL or valid).
         unsafe {
             instantiate_checked::<M>(
-                table,
+                shared,
                 instance_name,
                 fmu_type,
                 guid,
@@ -299,18 +315,22 @@ pub unsafe fn instantiate<M: Model>(
             )
         }
     }));
-    result.unwrap_or(ptr::null_mut())
+    let component = result.unwrap_or(ptr::null_mut());
+    if component.is_null() {
+        shared.release(); // a table built for this call and not kept by an instance
+    }
+    component
 }
 
 #[allow(clippy::too_many_arguments)]
 unsafe fn instantiate_checked<M: Model>(
-    table: &'static Result<Table, String>,
+    shared: &SharedTable,
     instance_name: fmi2String,
     fmu_type: fmi2Type,
     guid: fmi2String,
     resource_location: fmi2String,
     functions: *const fmi2CallbackFunctions,
-    visible: fmi2Boolean,
+    _visible: fmi2Boolean,
     logging_on: fmi2Boolean,
 ) -> fmi2Component {
     if functions.is_null() {
@@ -334,30 +354,19 @@ unsafe fn instantiate_checked<M: Model>(
         log.error(&format!("fmi2Instantiate: {message}"));
         ptr::null_mut()
     };
-    let table = match table {
+    let table = match shared.acquire(M::definition) {
         Ok(t) => t,
         Err(e) => return fail(format!("the model definition is invalid: {e}")),
     };
     let resource = text(resource_location);
-    if log.enabled(Category::Calls) {
-        log.log(
-            fmi2OK,
-            Category::Calls,
-            &format!(
-                "fmi2Instantiate(instanceName={name:?}, fmuType={}, fmuGUID={:?}, fmuResourceLocation={resource:?}, visible={visible}, loggingOn={logging_on})",
-                fmu_type.0,
-                text(guid)
-            ),
-        );
-    }
+    // No call trace here: logCalls is enabled only by fmi2SetDebugLogging, after this call.
     let Some(name) = name.filter(|n| !n.is_empty()) else {
         return fail("instanceName is NULL or empty".into());
     };
     if fmu_type != fmi2CoSimulation {
         return fail(format!(
-            "fmuType {} is not fmi2CoSimulation ({}): {} implements co-simulation only",
-            fmu_type.0,
-            fmi2CoSimulation.0,
+            "fmuType {} is not fmi2CoSimulation: {} implements co-simulation only",
+            fmu_type_name(fmu_type),
             table.definition().model_identifier
         ));
     }
@@ -373,7 +382,7 @@ unsafe fn instantiate_checked<M: Model>(
     let resource_dir = resource.as_deref().and_then(resource_dir_from_uri);
     if let (Some(uri), None) = (&resource, &resource_dir) {
         log.info(&format!(
-            "fmuResourceLocation {uri:?} is not a local file URI; no resource directory"
+            "fmuResourceLocation '{uri}' is not a local file URI; no resource directory"
         ));
     }
     let env = Environment {
@@ -389,7 +398,7 @@ unsafe fn instantiate_checked<M: Model>(
     Box::into_raw(inst).cast()
 }
 
-pub unsafe fn free_instance<M: Model>(c: fmi2Component) {
+pub unsafe fn free_instance<M: Model>(shared: &SharedTable, c: fmi2Component) {
     // SAFETY: module contract.
     let Some(inst) = (unsafe { instance::<M>(c) }) else {
         return;
@@ -412,6 +421,7 @@ pub unsafe fn free_instance<M: Model>(c: fmi2Component) {
         // SAFETY: `c` is the Box<Instance<M>> fmi2Instantiate leaked; not used after this.
         drop(unsafe { Box::from_raw(c.cast::<Instance<M>>()) });
     }));
+    shared.release(); // the last instance frees the table
 }
 
 pub unsafe fn setup_experiment<M: Model>(
@@ -498,7 +508,7 @@ unsafe fn get_values<M: Model, T>(
                     .checked_list(function)
                     .is_some_and(|list| list.matches(vrs, phase));
                 if !remembered {
-                    check_family(inst.table, vrs, family)?;
+                    check_family(&inst.table, vrs, family)?;
                     if let Some(list) = inst.checked_list(function) {
                         list.remember(vrs, phase);
                     }
@@ -562,10 +572,11 @@ unsafe fn set_values<M: Model, T: Copy>(
                     for (r, v) in vrs.iter().zip(vals) {
                         check_set(inst, *r, family, number(*v))?;
                     }
-                    let table = inst.table;
-                    let free =
-                        |r: &fmi2ValueReference| table.access(*r).freely_settable(family, phase);
-                    if vrs.iter().all(free) {
+                    let table = &inst.table;
+                    let all_free = vrs
+                        .iter()
+                        .all(|r| table.access(*r).freely_settable(family, phase));
+                    if all_free {
                         if let Some(list) = inst.checked_list(function) {
                             list.remember(vrs, phase);
                         }
@@ -678,7 +689,7 @@ pub unsafe fn get_string<M: Model>(
             |inst| {
                 let vrs = slice(vr, nvr, "vr[]")?;
                 let out = slice_mut(value, nvr, "value[]")?;
-                check_family(inst.table, vrs, BaseType::String)?;
+                check_family(&inst.table, vrs, BaseType::String)?;
                 let mut strings = Vec::with_capacity(vrs.len());
                 for r in vrs {
                     let s = inst

@@ -4,6 +4,7 @@
 
 use std::collections::{HashMap, HashSet};
 use std::ffi::CString;
+use std::sync::{Arc, Mutex};
 
 use model_description::{
     Causality, CoSimulation, EnumerationAttributes, Initial, IntegerAttributes, LogCategory,
@@ -85,6 +86,55 @@ impl Access {
     #[inline]
     pub fn freely_settable(self, family: BaseType, phase: Phase) -> bool {
         self.0 & (FAMILY | BOUNDED | phase.bit()) == family_bits(family) | phase.bit()
+    }
+}
+
+/// The [`Table`] of one FMU binary, shared by its live instances: built by the first `fmi2Instantiate`,
+/// freed by the `fmi2FreeInstance` of the last instance. A table kept for the whole process (it was a
+/// `OnceLock`) is lost when the importer unloads the binary (`dlclose`): valgrind showed 219 kB definitely
+/// lost per load of the two FMUs under fmu-master, and a master that loads an FMU again and again (a
+/// campaign) would lose it every time. Building it costs little next to an instantiation.
+#[derive(Debug, Default)]
+pub struct SharedTable {
+    slot: Mutex<Option<Arc<Table>>>,
+}
+
+impl SharedTable {
+    pub const fn new() -> Self {
+        SharedTable {
+            slot: Mutex::new(None),
+        }
+    }
+
+    fn lock(&self) -> std::sync::MutexGuard<'_, Option<Arc<Table>>> {
+        // A panic while holding the lock cannot leave the Option half-written.
+        self.slot.lock().unwrap_or_else(|e| e.into_inner())
+    }
+
+    /// The live instances' table, or one built now from `definition` (kept until [`SharedTable::release`]
+    /// finds it unused).
+    pub fn acquire(&self, definition: impl FnOnce() -> Definition) -> Result<Arc<Table>, String> {
+        let mut slot = self.lock();
+        if let Some(table) = slot.as_ref() {
+            return Ok(Arc::clone(table));
+        }
+        let table = Arc::new(Table::build(definition())?);
+        *slot = Some(Arc::clone(&table));
+        Ok(table)
+    }
+
+    /// Frees the table if no instance holds it any more (call after dropping an acquired one). Every
+    /// clone is made under the lock, so a count of one here means no instance exists.
+    pub fn release(&self) {
+        let mut slot = self.lock();
+        if slot.as_ref().is_some_and(|t| Arc::strong_count(t) == 1) {
+            *slot = None;
+        }
+    }
+
+    /// Whether a table is built (held by live instances, or acquired and not yet released).
+    pub fn is_built(&self) -> bool {
+        self.lock().is_some()
     }
 }
 
@@ -279,7 +329,7 @@ fn is_c_identifier(s: &str) -> bool {
 fn validate(d: &Definition) -> Result<(), String> {
     if !is_c_identifier(&d.model_identifier) {
         return Err(format!(
-            "modelIdentifier {:?} is not a C identifier",
+            "modelIdentifier '{}' is not a C identifier",
             d.model_identifier
         ));
     }
@@ -296,7 +346,10 @@ fn validate(d: &Definition) -> Result<(), String> {
     let mut names = HashSet::new();
     let mut vrs = HashMap::new();
     for v in &d.variables {
-        let at = format!("variable {:?} (vr {})", v.name, v.value_reference);
+        let at = format!(
+            "variable '{}' (valueReference {})",
+            v.name, v.value_reference
+        );
         if v.name.is_empty() {
             return Err(format!("{at}: empty name"));
         }
@@ -308,7 +361,7 @@ fn validate(d: &Definition) -> Result<(), String> {
         }
         if let Some(other) = vrs.insert(v.value_reference, v) {
             return Err(format!(
-                "{at}: value reference already used by {:?}",
+                "{at}: value reference already used by '{}'",
                 other.name
             ));
         }
@@ -325,13 +378,13 @@ fn validate(d: &Definition) -> Result<(), String> {
         if let Some(unit) = &v.unit {
             let Some(u) = units.get(unit.as_str()) else {
                 return Err(format!(
-                    "{at}: unit {unit:?} is not in the unit definitions"
+                    "{at}: unit '{unit}' is not in the unit definitions"
                 ));
             };
             if let Some(du) = &v.display_unit {
                 if !u.display_units.iter().any(|x| &x.name == du) {
                     return Err(format!(
-                        "{at}: displayUnit {du:?} is not defined for unit {unit:?}"
+                        "{at}: displayUnit '{du}' is not defined for unit '{unit}'"
                     ));
                 }
             }
@@ -349,7 +402,7 @@ fn validate(d: &Definition) -> Result<(), String> {
             (Some(t), base) => {
                 let Some(kind) = types.get(t.as_str()) else {
                     return Err(format!(
-                        "{at}: declared type {t:?} is not in the type definitions"
+                        "{at}: declared type '{t}' is not in the type definitions"
                     ));
                 };
                 let matches = matches!(
@@ -362,7 +415,7 @@ fn validate(d: &Definition) -> Result<(), String> {
                 );
                 if !matches {
                     return Err(format!(
-                        "{at}: declared type {t:?} is not of base type {:?}",
+                        "{at}: declared type '{t}' is not of base type {}",
                         base
                     ));
                 }
@@ -400,7 +453,7 @@ fn validate(d: &Definition) -> Result<(), String> {
             );
             if !ok {
                 return Err(format!(
-                    "{at}: start value {start:?} does not match base type {:?}",
+                    "{at}: start value {start} does not match base type {}",
                     v.base_type
                 ));
             }
@@ -412,8 +465,9 @@ fn validate(d: &Definition) -> Result<(), String> {
             if let Some(x) = numeric {
                 if x.is_nan() || v.min.is_some_and(|m| x < m) || v.max.is_some_and(|m| x > m) {
                     return Err(format!(
-                        "{at}: start value {x} outside [{:?}, {:?}]",
-                        v.min, v.max
+                        "{at}: start value {x} outside [{}, {}]",
+                        v.min.map_or("-inf".into(), |m| m.to_string()),
+                        v.max.map_or("inf".into(), |m| m.to_string())
                     ));
                 }
             }
@@ -435,10 +489,7 @@ fn validate(d: &Definition) -> Result<(), String> {
         if (v.min.is_some() || v.max.is_some())
             && matches!(v.base_type, BaseType::Boolean | BaseType::String)
         {
-            return Err(format!(
-                "{at}: min/max are not allowed for {:?}",
-                v.base_type
-            ));
+            return Err(format!("{at}: min/max are not allowed for {}", v.base_type));
         }
         if let (Some(lo), Some(hi)) = (v.min, v.max) {
             if lo > hi {
@@ -448,6 +499,11 @@ fn validate(d: &Definition) -> Result<(), String> {
         if v.depends_on.is_some() && v.causality != Causality::Output {
             return Err(format!("{at}: depends_on is only meaningful for outputs"));
         }
+        if v.initial_depends_on.is_some() && !is_initial_unknown(v) {
+            return Err(format!(
+                "{at}: initial_depends_on is only meaningful for initial unknowns (outputs with initial approx or calculated, calculated parameters)"
+            ));
+        }
     }
     for v in &d.variables {
         for dep in v.depends_on.iter().flatten() {
@@ -455,13 +511,33 @@ fn validate(d: &Definition) -> Result<(), String> {
                 Some(input) if input.causality == Causality::Input => {}
                 Some(other) => {
                     return Err(format!(
-                        "output {:?} depends on {:?}, which is not an input",
+                        "output '{}' depends on '{}', which is not an input",
                         v.name, other.name
                     ))
                 }
                 None => {
                     return Err(format!(
-                        "output {:?} depends on unknown value reference {dep}",
+                        "output '{}' depends on unknown value reference {dep}",
+                        v.name
+                    ))
+                }
+            }
+        }
+        // §2.2.8: the knowns of initialization are inputs and variables with initial exact.
+        for dep in v.initial_depends_on.iter().flatten() {
+            match vrs.get(dep) {
+                Some(known)
+                    if known.causality == Causality::Input
+                        || effective_initial(known) == Some(Initial::Exact) => {}
+                Some(other) => {
+                    return Err(format!(
+                        "initial unknown '{}' depends on '{}', which is neither an input nor initial exact",
+                        v.name, other.name
+                    ))
+                }
+                None => {
+                    return Err(format!(
+                        "initial unknown '{}' depends on unknown value reference {dep}",
                         v.name
                     ))
                 }
@@ -469,6 +545,17 @@ fn validate(d: &Definition) -> Result<(), String> {
         }
     }
     Ok(())
+}
+
+/// Listed in `ModelStructure/InitialUnknowns` (co-simulation): outputs with initial approx or calculated,
+/// and calculated parameters.
+fn is_initial_unknown(v: &Variable) -> bool {
+    (v.causality == Causality::Output
+        && matches!(
+            effective_initial(v),
+            Some(Initial::Approx) | Some(Initial::Calculated)
+        ))
+        || v.causality == Causality::CalculatedParameter
 }
 
 /// The modelDescription of a validated definition (GUID still empty).
@@ -484,30 +571,26 @@ fn describe(d: &Definition) -> ModelDescription {
     let mut initial_unknowns = Vec::new();
     for (i, v) in d.variables.iter().enumerate() {
         let index = i as u32 + 1;
-        if v.causality == Causality::Output {
-            let mut deps: Option<Vec<u32>> = v
-                .depends_on
-                .as_ref()
-                .map(|vs| vs.iter().map(|vr| vr_index[vr]).collect());
-            if let Some(deps) = deps.as_mut() {
+        // ScalarVariable indexes of value references, ascending without duplicates (as §2.2.8 asks).
+        let indexes = |vrs: &Option<Vec<ValueReference>>| {
+            vrs.as_ref().map(|vs| {
+                let mut deps: Vec<u32> = vs.iter().map(|vr| vr_index[vr]).collect();
                 deps.sort_unstable();
                 deps.dedup();
-            }
+                deps
+            })
+        };
+        if v.causality == Causality::Output {
             outputs.push(Unknown {
                 index,
-                dependencies: deps,
+                dependencies: indexes(&v.depends_on),
                 dependencies_kind: None,
             });
         }
-        // InitialUnknowns (CS): outputs with initial approx/calculated and calculated parameters.
-        let initial = effective_initial(v);
-        let is_initial_unknown = (v.causality == Causality::Output
-            && matches!(initial, Some(Initial::Approx) | Some(Initial::Calculated)))
-            || v.causality == Causality::CalculatedParameter;
-        if is_initial_unknown {
+        if is_initial_unknown(v) {
             initial_unknowns.push(Unknown {
                 index,
-                dependencies: None,
+                dependencies: indexes(&v.initial_depends_on),
                 dependencies_kind: None,
             });
         }

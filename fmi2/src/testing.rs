@@ -13,6 +13,7 @@ use crate::types::*;
 pub struct Api {
     pub instantiate: fmi2InstantiateTYPE,
     pub free_instance: fmi2FreeInstanceTYPE,
+    pub set_debug_logging: fmi2SetDebugLoggingTYPE,
     pub setup_experiment: fmi2SetupExperimentTYPE,
     pub enter_initialization_mode: fmi2EnterInitializationModeTYPE,
     pub exit_initialization_mode: fmi2ExitInitializationModeTYPE,
@@ -34,6 +35,7 @@ macro_rules! api {
         $crate::testing::Api {
             instantiate: $fmu::fmi2Instantiate,
             free_instance: $fmu::fmi2FreeInstance,
+            set_debug_logging: $fmu::fmi2SetDebugLogging,
             setup_experiment: $fmu::fmi2SetupExperiment,
             enter_initialization_mode: $fmu::fmi2EnterInitializationMode,
             exit_initialization_mode: $fmu::fmi2ExitInitializationMode,
@@ -50,9 +52,13 @@ macro_rules! api {
     };
 }
 
-/// The messages an instance logged, in order.
+/// The messages an instance logged, in order (none kept when `discard`: a master that formats and drops
+/// them, as OMSimulator does, for benchmarks).
 #[derive(Default)]
-struct Log(Mutex<Vec<String>>);
+struct Log {
+    messages: Mutex<Vec<String>>,
+    discard: bool,
+}
 
 /// The layer calls the logger as `(env, name, status, category, "%s", message)`; on x86-64 / AArch64 Linux a
 /// non-variadic function with six pointer/integer arguments receives that call unchanged.
@@ -67,10 +73,10 @@ unsafe extern "C" fn logger(
     // SAFETY: env is the &Log registered by `Instance::new`; message is NUL-terminated for this call.
     unsafe {
         let log = &*(env as *const Log);
-        log.0
-            .lock()
-            .unwrap()
-            .push(CStr::from_ptr(message).to_string_lossy().into_owned());
+        let text = CStr::from_ptr(message).to_string_lossy();
+        if !log.discard {
+            log.messages.lock().unwrap().push(text.into_owned());
+        }
     }
 }
 
@@ -89,7 +95,7 @@ type Logger6 = unsafe extern "C" fn(
     *const c_char,
 );
 
-/// One co-simulation instance, with call logging on, freed on drop.
+/// One co-simulation instance, with `loggingOn = fmi2True` (and no fmi2SetDebugLogging), freed on drop.
 pub struct Instance {
     pub api: Api,
     /// The component, for calls the harness does not wrap.
@@ -101,7 +107,22 @@ pub struct Instance {
 impl Instance {
     /// `fmi2Instantiate(name, fmi2CoSimulation, guid, "file:///tmp/resources", …)`; panics if it fails.
     pub fn new(api: Api, name: &str, guid: &str) -> Instance {
-        let log = Box::new(Log::default());
+        Self::with_logging(api, name, guid, true, false)
+    }
+
+    /// An instance instantiated with `logging_on`; with `discard` its logger reads every message and
+    /// keeps none (a master that drops what it is sent, for benchmarks).
+    pub fn with_logging(
+        api: Api,
+        name: &str,
+        guid: &str,
+        logging_on: bool,
+        discard: bool,
+    ) -> Instance {
+        let log = Box::new(Log {
+            messages: Mutex::new(Vec::new()),
+            discard,
+        });
         // SAFETY: same size and, for the calls the layer makes, the same ABI (see `logger`).
         let variadic = unsafe {
             std::mem::transmute::<
@@ -134,7 +155,7 @@ impl Instance {
                 c"file:///tmp/resources".as_ptr(),
                 &*callbacks,
                 fmi2False,
-                fmi2True,
+                if logging_on { fmi2True } else { fmi2False },
             )
         };
         assert!(!c.is_null(), "fmi2Instantiate failed");
@@ -143,6 +164,29 @@ impl Instance {
             c,
             log,
             _callbacks: callbacks,
+        }
+    }
+
+    /// The messages logged so far (none if the logger discards them).
+    pub fn messages(&self) -> Vec<String> {
+        self.log.messages.lock().unwrap().clone()
+    }
+
+    /// fmi2SetDebugLogging(on, categories).
+    pub fn debug_logging(&self, on: bool, categories: &[&str]) -> fmi2Status {
+        let names: Vec<CString> = categories
+            .iter()
+            .map(|c| CString::new(*c).unwrap())
+            .collect();
+        let pointers: Vec<fmi2String> = names.iter().map(|c| c.as_ptr()).collect();
+        // SAFETY: live instance; `pointers` holds valid strings for the call.
+        unsafe {
+            (self.api.set_debug_logging)(
+                self.c,
+                if on { fmi2True } else { fmi2False },
+                pointers.len(),
+                pointers.as_ptr(),
+            )
         }
     }
 
@@ -225,6 +269,38 @@ impl Instance {
         unsafe { (self.api.do_step)(self.c, t, h, fmi2True) }
     }
 
+    /// `steps` communication steps of `h` from `t0`, each as a master makes it: fmi2SetReal of `inputs` to
+    /// `input_first`…, fmi2DoStep, fmi2GetReal of `n_outputs` values from `output_first`. Every call must
+    /// succeed; returns the last outputs (for benchmarks and long-run tests).
+    pub fn run_steps(
+        &self,
+        (input_first, inputs): (u32, &[f64]),
+        (output_first, n_outputs): (u32, usize),
+        t0: f64,
+        h: f64,
+        steps: usize,
+    ) -> Vec<f64> {
+        let in_vrs: Vec<u32> = (input_first..input_first + inputs.len() as u32).collect();
+        let out_vrs: Vec<u32> = (output_first..output_first + n_outputs as u32).collect();
+        let mut out = vec![f64::NAN; n_outputs];
+        for k in 0..steps {
+            // SAFETY: live instance, arrays of equal length.
+            unsafe {
+                let set =
+                    (self.api.set_real)(self.c, in_vrs.as_ptr(), inputs.len(), inputs.as_ptr());
+                let step = (self.api.do_step)(self.c, t0 + k as f64 * h, h, fmi2True);
+                let get =
+                    (self.api.get_real)(self.c, out_vrs.as_ptr(), n_outputs, out.as_mut_ptr());
+                assert!(
+                    set == fmi2OK && step == fmi2OK && get == fmi2OK,
+                    "step {k}: {}",
+                    self.last_message()
+                );
+            }
+        }
+        out
+    }
+
     /// fmi2GetFMUstate into a new state (owned by the instance), which must succeed.
     pub fn get_state(&self) -> fmi2FMUstate {
         let mut state: fmi2FMUstate = std::ptr::null_mut();
@@ -281,7 +357,7 @@ impl Instance {
     /// The last message logged (empty if none).
     pub fn last_message(&self) -> String {
         self.log
-            .0
+            .messages
             .lock()
             .unwrap()
             .last()
@@ -295,4 +371,184 @@ impl Drop for Instance {
         // SAFETY: the instance is live and freed once.
         unsafe { (self.api.free_instance)(self.c) }
     }
+}
+
+/// What an FMU's initial unknowns really depend on, measured through its C ABI (to check the
+/// `ModelStructure/InitialUnknowns` an importer reads against the model, not against a copy of the declared
+/// lists). For every known of initialization — every input and every parameter with initial exact, Real,
+/// Integer or Enumeration — a fresh instance in which only that known is changed (a Real by 1e-6 relative,
+/// within min/max; an Integer by one; an Enumeration to another item) after fmi2EnterInitializationMode,
+/// at `operating_point` (Real values set first in every instance, by value reference; a generic point, so
+/// that dependencies that vanish at zero — a rotation times a zero velocity — show).
+/// An initial unknown depends on the known if its value in Initialization Mode or right after
+/// fmi2ExitInitializationMode differs in any bit from an unchanged instance's.
+///
+/// Returns, per initial unknown's ScalarVariable index, the indexes of the knowns that changed it. A zero
+/// effect at this one operating point (a saturated output, say) is not seen: the measurement shows
+/// dependencies that must be declared, not that a declared one is needed.
+///
+/// # Panics
+/// If an initial unknown is not a Real, or any call fails (a perturbation the FMU refuses is a harness bug).
+pub fn measured_initial_dependencies(
+    api: Api,
+    md: &model_description::ModelDescription,
+    operating_point: &[(u32, f64)],
+) -> std::collections::BTreeMap<u32, std::collections::BTreeSet<u32>> {
+    use model_description::{Causality, Initial, VariableKind};
+    let index_vr = |index: u32| md.model_variables[index as usize - 1].value_reference;
+    let unknown_vrs: Vec<u32> = md
+        .model_structure
+        .initial_unknowns
+        .iter()
+        .map(|u| {
+            let v = &md.model_variables[u.index as usize - 1];
+            assert!(
+                matches!(v.kind, VariableKind::Real(_)),
+                "{}: only Real initial unknowns are measured",
+                v.name
+            );
+            index_vr(u.index)
+        })
+        .collect();
+    // In Initialization Mode and after fmi2ExitInitializationMode, with `change` applied before.
+    let read = |change: &dyn Fn(&Instance)| {
+        let f = Instance::new(api, "measured", &md.guid);
+        f.enter_initialization();
+        for &(vr, value) in operating_point {
+            assert_eq!(f.set(vr, value), fmi2OK, "{}", f.last_message());
+        }
+        change(&f);
+        let during = f.get_list(&unknown_vrs);
+        assert_eq!(f.exit_initialization(), fmi2OK, "{}", f.last_message());
+        let after = f.get_list(&unknown_vrs);
+        (during, after)
+    };
+    let (base_during, base_after) = read(&|_| {});
+    let mut measured: std::collections::BTreeMap<u32, std::collections::BTreeSet<u32>> = md
+        .model_structure
+        .initial_unknowns
+        .iter()
+        .map(|u| (u.index, Default::default()))
+        .collect();
+    for (i, v) in md.model_variables.iter().enumerate() {
+        let known = v.causality == Causality::Input
+            || (v.causality == Causality::Parameter
+                && v.effective_initial() == Some(Initial::Exact));
+        if !known {
+            continue;
+        }
+        let vr = v.value_reference;
+        let (during, after) = match &v.kind {
+            VariableKind::Real(r) => {
+                let x = operating_point
+                    .iter()
+                    .find(|(p, _)| *p == vr)
+                    .map(|(_, x)| *x)
+                    .or(r.start)
+                    .expect("inputs and exact parameters have a start value");
+                let delta = 1e-6 * x.abs().max(1.0);
+                let up = x + delta;
+                let value = if r.max.is_some_and(|m| up > m) {
+                    x - delta
+                } else {
+                    up
+                };
+                read(&|f| assert_eq!(f.set(vr, value), fmi2OK, "{}: {}", v.name, f.last_message()))
+            }
+            VariableKind::Integer(n) => {
+                let x = n
+                    .start
+                    .expect("inputs and exact parameters have a start value");
+                let value = if n.max.is_some_and(|m| x + 1 > m) {
+                    x - 1
+                } else {
+                    x + 1
+                };
+                read(&|f| {
+                    assert_eq!(
+                        f.set_int(vr, value),
+                        fmi2OK,
+                        "{}: {}",
+                        v.name,
+                        f.last_message()
+                    )
+                })
+            }
+            VariableKind::Enumeration(e) => {
+                let x = e
+                    .start
+                    .expect("inputs and exact parameters have a start value");
+                let items = md
+                    .type_definitions
+                    .iter()
+                    .find(|t| t.name == e.declared_type)
+                    .and_then(|t| match &t.kind {
+                        model_description::SimpleTypeKind::Enumeration { items, .. } => Some(items),
+                        _ => None,
+                    })
+                    .expect("an enumeration's declared type");
+                let Some(other) = items.iter().find(|item| item.value != x) else {
+                    continue;
+                };
+                read(&|f| {
+                    assert_eq!(
+                        f.set_int(vr, other.value),
+                        fmi2OK,
+                        "{}: {}",
+                        v.name,
+                        f.last_message()
+                    )
+                })
+            }
+            _ => continue,
+        };
+        for (k, u) in md.model_structure.initial_unknowns.iter().enumerate() {
+            let differs = |a: f64, b: f64| a.to_bits() != b.to_bits();
+            if differs(during[k], base_during[k]) || differs(after[k], base_after[k]) {
+                measured.get_mut(&u.index).unwrap().insert(i as u32 + 1);
+            }
+        }
+    }
+    measured
+}
+
+/// Checks an FMU's `ModelStructure/InitialUnknowns` against [`measured_initial_dependencies`]: every
+/// initial unknown declares its dependencies (an omitted list means "all knowns", and masters then see
+/// algebraic loops at initialization that are not there); every measured dependency is declared; and every
+/// declared input is measured (a false input dependency is a false loop). Declared parameters need not show
+/// an effect at this operating point. Returns the measured dependencies (ScalarVariable indexes).
+pub fn check_initial_unknowns(
+    api: Api,
+    md: &model_description::ModelDescription,
+    operating_point: &[(u32, f64)],
+) -> std::collections::BTreeMap<u32, std::collections::BTreeSet<u32>> {
+    let measured = measured_initial_dependencies(api, md, operating_point);
+    let name = |index: u32| md.model_variables[index as usize - 1].name.clone();
+    let mut problems = Vec::new();
+    for u in &md.model_structure.initial_unknowns {
+        let Some(declared) = &u.dependencies else {
+            problems.push(format!("{}: no dependencies declared", name(u.index)));
+            continue;
+        };
+        let real = &measured[&u.index];
+        for k in real.iter().filter(|k| !declared.contains(k)) {
+            problems.push(format!(
+                "{} changes with {} but does not declare it",
+                name(u.index),
+                name(*k)
+            ));
+        }
+        for k in declared.iter().filter(|k| {
+            md.model_variables[**k as usize - 1].causality == model_description::Causality::Input
+                && !real.contains(k)
+        }) {
+            problems.push(format!(
+                "{} declares the input {} but does not change with it",
+                name(u.index),
+                name(*k)
+            ));
+        }
+    }
+    assert!(problems.is_empty(), "{}", problems.join("\n"));
+    measured
 }
