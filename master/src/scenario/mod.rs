@@ -23,7 +23,7 @@
 //! [units.plant]                           # the unit name is the table key
 //! fmu = "../target/fmu/AuvPlant.fmu"      # relative to this file
 //! # instance = "plant"                    # fmi2Instantiate instanceName, default the unit name
-//! # logging = true                        # loggingOn: the FMU's debug messages (all categories)
+//! # logging = true                        # loggingOn: the FMU's default categories (not logCalls)
 //! # log_categories = ["logStatusWarning"] # or loggingOn with these <LogCategories> only
 //!
 //! [units.plant.parameters]                # causality="parameter", set before initialisation
