@@ -23,7 +23,7 @@ use crate::logging::{Category, Logger};
 use crate::model::{Environment, Model};
 use crate::resource::resource_dir_from_uri;
 use crate::state_machine::{Function, Phase};
-use crate::table::{set_forbidden, SharedTable, Slot, Table};
+use crate::table::{set_forbidden, Slot, Table};
 use crate::types::*;
 use crate::variables::BaseType;
 
@@ -291,7 +291,6 @@ pub unsafe fn set_debug_logging<M: Model>(
 
 #[allow(clippy::too_many_arguments)]
 pub unsafe fn instantiate<M: Model>(
-    shared: &SharedTable,
     instance_name: fmi2String,
     fmu_type: fmi2Type,
     guid: fmi2String,
@@ -304,7 +303,6 @@ pub unsafe fn instantiate<M: Model>(
         // SAFETY: module contract (strings NUL-terminated or NULL, functions NULL or valid).
         unsafe {
             instantiate_checked::<M>(
-                shared,
                 instance_name,
                 fmu_type,
                 guid,
@@ -315,16 +313,11 @@ pub unsafe fn instantiate<M: Model>(
             )
         }
     }));
-    let component = result.unwrap_or(ptr::null_mut());
-    if component.is_null() {
-        shared.release(); // a table built for this call and not kept by an instance
-    }
-    component
+    result.unwrap_or(ptr::null_mut())
 }
 
 #[allow(clippy::too_many_arguments)]
 unsafe fn instantiate_checked<M: Model>(
-    shared: &SharedTable,
     instance_name: fmi2String,
     fmu_type: fmi2Type,
     guid: fmi2String,
@@ -354,7 +347,10 @@ unsafe fn instantiate_checked<M: Model>(
         log.error(&format!("fmi2Instantiate: {message}"));
         ptr::null_mut()
     };
-    let table = match shared.acquire(M::definition) {
+    // Each instance builds and owns its table: nothing process-wide to share, lock or leave behind when
+    // the importer unloads the binary (a process-wide table was lost at dlclose: valgrind's 219 kB
+    // "definitely lost", issue 15). Building it costs little next to an instantiation.
+    let table = match Table::build(M::definition()) {
         Ok(t) => t,
         Err(e) => return fail(format!("the model definition is invalid: {e}")),
     };
@@ -398,7 +394,7 @@ unsafe fn instantiate_checked<M: Model>(
     Box::into_raw(inst).cast()
 }
 
-pub unsafe fn free_instance<M: Model>(shared: &SharedTable, c: fmi2Component) {
+pub unsafe fn free_instance<M: Model>(c: fmi2Component) {
     // SAFETY: module contract.
     let Some(inst) = (unsafe { instance::<M>(c) }) else {
         return;
@@ -421,7 +417,6 @@ pub unsafe fn free_instance<M: Model>(shared: &SharedTable, c: fmi2Component) {
         // SAFETY: `c` is the Box<Instance<M>> fmi2Instantiate leaked; not used after this.
         drop(unsafe { Box::from_raw(c.cast::<Instance<M>>()) });
     }));
-    shared.release(); // the last instance frees the table
 }
 
 pub unsafe fn setup_experiment<M: Model>(

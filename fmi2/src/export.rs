@@ -12,23 +12,15 @@
 #[macro_export]
 macro_rules! export_fmu {
     ($model:ty) => {
-        /// The variable table, shared by this binary's live instances (see [`fmi2::SharedTable`]).
-        #[doc(hidden)]
-        static __FMI2_TABLE: $crate::SharedTable = $crate::SharedTable::new();
-
         /// The modelDescription of this FMU, from the variable table its binary uses.
         ///
         /// # Panics
         /// If the model's definition is invalid (the message names the variable).
         pub fn model_description() -> $crate::model_description::ModelDescription {
-            let table = __FMI2_TABLE.acquire(<$model as $crate::Model>::definition);
-            let description = match &table {
+            match $crate::Table::build(<$model as $crate::Model>::definition()) {
                 ::core::result::Result::Ok(t) => t.model_description().clone(),
                 ::core::result::Result::Err(e) => panic!("invalid FMU definition: {e}"),
-            };
-            ::core::mem::drop(table);
-            __FMI2_TABLE.release();
-            description
+            }
         }
 
         $crate::__export_fmi2_functions!($model);
@@ -77,7 +69,6 @@ macro_rules! __export_fmi2_functions {
                 // SAFETY: forwarded under the FMI calling contract (see fmi2::entry).
                 unsafe {
                     entry::instantiate::<M>(
-                        &super::__FMI2_TABLE,
                         instanceName,
                         fmuType,
                         fmuGUID,
@@ -91,7 +82,7 @@ macro_rules! __export_fmi2_functions {
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
                 // SAFETY: forwarded under the FMI calling contract (see fmi2::entry).
-                unsafe { entry::free_instance::<M>(&super::__FMI2_TABLE, c) }
+                unsafe { entry::free_instance::<M>(c) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2SetupExperiment(

@@ -3,7 +3,6 @@
 
 use std::collections::HashSet;
 use std::ffi::CString;
-use std::sync::Arc;
 
 use crate::logging::{Category, Logger};
 use crate::model::{Environment, Model, StepError};
@@ -109,7 +108,7 @@ impl CheckedList {
 pub(crate) struct Instance<M: Model> {
     pub magic: u64,
     /// Shared with the binary's other live instances; freed with the last one.
-    pub table: Arc<Table>,
+    pub table: Table,
     pub env: Environment,
     pub log: Logger,
     pub phase: Phase,
@@ -129,7 +128,7 @@ pub(crate) struct Instance<M: Model> {
 }
 
 impl<M: Model> Instance<M> {
-    pub fn new(table: Arc<Table>, env: Environment, log: Logger, model: M) -> Self {
+    pub fn new(table: Table, env: Environment, log: Logger, model: M) -> Self {
         Instance {
             magic: INSTANCE_MAGIC,
             table,

@@ -122,7 +122,7 @@ pub use model::{
     enumeration_type, unit, unit_with_display, Definition, Environment, Model, StepError,
 };
 pub use state_machine::{Function, Phase};
-pub use table::{default_initial, set_forbidden, SharedTable, Slot, Table, MAX_VALUE_REFERENCE};
+pub use table::{default_initial, set_forbidden, Slot, Table, MAX_VALUE_REFERENCE};
 pub use variables::{
     boolean, enumeration, integer, real, real_array, real_matrix, string, BaseType, IntoVariables,
     Start, ValueReference, Variable, VariableArray,

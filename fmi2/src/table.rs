@@ -4,7 +4,6 @@
 
 use std::collections::{HashMap, HashSet};
 use std::ffi::CString;
-use std::sync::{Arc, Mutex};
 
 use model_description::{
     Causality, CoSimulation, EnumerationAttributes, Initial, IntegerAttributes, LogCategory,
@@ -86,55 +85,6 @@ impl Access {
     #[inline]
     pub fn freely_settable(self, family: BaseType, phase: Phase) -> bool {
         self.0 & (FAMILY | BOUNDED | phase.bit()) == family_bits(family) | phase.bit()
-    }
-}
-
-/// The [`Table`] of one FMU binary, shared by its live instances: built by the first `fmi2Instantiate`,
-/// freed by the `fmi2FreeInstance` of the last instance. A table kept for the whole process (it was a
-/// `OnceLock`) is lost when the importer unloads the binary (`dlclose`): valgrind showed 219 kB definitely
-/// lost per load of the two FMUs under fmu-master, and a master that loads an FMU again and again (a
-/// campaign) would lose it every time. Building it costs little next to an instantiation.
-#[derive(Debug, Default)]
-pub struct SharedTable {
-    slot: Mutex<Option<Arc<Table>>>,
-}
-
-impl SharedTable {
-    pub const fn new() -> Self {
-        SharedTable {
-            slot: Mutex::new(None),
-        }
-    }
-
-    fn lock(&self) -> std::sync::MutexGuard<'_, Option<Arc<Table>>> {
-        // A panic while holding the lock cannot leave the Option half-written.
-        self.slot.lock().unwrap_or_else(|e| e.into_inner())
-    }
-
-    /// The live instances' table, or one built now from `definition` (kept until [`SharedTable::release`]
-    /// finds it unused).
-    pub fn acquire(&self, definition: impl FnOnce() -> Definition) -> Result<Arc<Table>, String> {
-        let mut slot = self.lock();
-        if let Some(table) = slot.as_ref() {
-            return Ok(Arc::clone(table));
-        }
-        let table = Arc::new(Table::build(definition())?);
-        *slot = Some(Arc::clone(&table));
-        Ok(table)
-    }
-
-    /// Frees the table if no instance holds it any more (call after dropping an acquired one). Every
-    /// clone is made under the lock, so a count of one here means no instance exists.
-    pub fn release(&self) {
-        let mut slot = self.lock();
-        if slot.as_ref().is_some_and(|t| Arc::strong_count(t) == 1) {
-            *slot = None;
-        }
-    }
-
-    /// Whether a table is built (held by live instances, or acquired and not yet released).
-    pub fn is_built(&self) -> bool {
-        self.lock().is_some()
     }
 }
 
