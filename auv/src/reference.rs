@@ -23,9 +23,25 @@ pub trait Reference {
     fn at(&self, t: f64) -> ReferencePoint;
 }
 
+/// How the paper's spiral, written in a z-up frame (z_d0 = −0.2 m, w_d = −0.06 m/s: a descent), is
+/// placed in our NED frame. The two differ by the sense of the turn: the same motion or its mirror image.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum SpiralMapping {
+    /// z only is flipped; x_d, y_d, psi_d keep the paper's printed formulas (the default): the paper's
+    /// Figs. 4–5 curves of x, y, psi are ours one to one. A reflection: the vehicle flies the mirror image
+    /// of the paper's (z-up, right-handed) motion.
+    #[default]
+    ReflectZ,
+    /// A rotation by 180° about the x axis (x, y, z, psi) → (x, −y, −z, −psi), the proper change from a
+    /// right-handed z-up frame to NED: the same physical motion as the paper's, with y_d and psi_d negated
+    /// against its formulas. Equal to `ReflectZ` with r_d → −r_d.
+    RotateX,
+}
+
 /// The 3D spiral of Section IV, in NED (design.md §1: a descent, so z_d0 = +0.2 m and w_d = +0.06 m/s):
 /// x_d = x_d0 + U_d (1 − cos psi_d), y_d = y_d0 + U_d sin psi_d, z_d = z_d0 + w_d t,
-/// phi_d = phi_d0, theta_d = theta_d0, psi_d = psi_d0 + r_d t.
+/// phi_d = phi_d0, theta_d = theta_d0, psi_d = psi_d0 + s r_d t, with s = +1 for
+/// [`SpiralMapping::ReflectZ`] and −1 for [`SpiralMapping::RotateX`]. U_d, w_d, r_d and eta_d0 are NED values.
 ///
 /// The paper writes phi_d = theta_d = 0; the constants `eta0[3]`, `eta0[4]` (zero by default) generalise it.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -38,6 +54,8 @@ pub struct Spiral {
     pub r_d: f64,
     /// `eta_d0`: the spiral's value at t = 0.
     pub eta0: Vector6,
+    /// How the paper's z-up curve is mapped to NED.
+    pub mapping: SpiralMapping,
 }
 
 impl Default for Spiral {
@@ -49,6 +67,7 @@ impl Default for Spiral {
             w_d: 0.06,
             r_d: 0.2,
             eta0: Vector6::new(0.0, 0.0, 0.2, 0.0, 0.0, 0.0),
+            mapping: SpiralMapping::ReflectZ,
         }
     }
 }
@@ -56,9 +75,13 @@ impl Default for Spiral {
 impl Reference for Spiral {
     fn at(&self, t: f64) -> ReferencePoint {
         let e0 = &self.eta0;
-        let psi = e0[5] + self.r_d * t;
+        let r = match self.mapping {
+            SpiralMapping::ReflectZ => self.r_d,
+            SpiralMapping::RotateX => -self.r_d,
+        };
+        let psi = e0[5] + r * t;
         let (s, c) = psi.sin_cos();
-        let (u, r) = (self.u_d, self.r_d);
+        let u = self.u_d;
         ReferencePoint {
             eta: Vector6::new(
                 e0[0] + u * (1.0 - c),
@@ -158,9 +181,17 @@ mod tests {
             w_d: 0.06,
             r_d: 0.2,
             eta0: Vector6::new(1.0, -2.0, 0.2, 0.1, -0.05, 0.3),
+            mapping: SpiralMapping::ReflectZ,
+        };
+        let rotated = Spiral {
+            mapping: SpiralMapping::RotateX,
+            ..spiral
         };
         let dt = 1e-4;
-        for &t in &[0.0, 0.7, 13.0, 91.3, 179.9] {
+        for (spiral, &t) in [spiral, rotated]
+            .iter()
+            .flat_map(|s| [0.0, 0.7, 13.0, 91.3, 179.9].iter().map(move |t| (s, t)))
+        {
             let p = spiral.at(t);
             let d1 = central_difference(|s| spiral.at(s).eta, t, dt);
             let d2 = central_difference(|s| spiral.at(s).eta_dot, t, dt);
@@ -191,6 +222,41 @@ mod tests {
         // Centripetal acceleration of the circle, magnitude U_d r_d² = 0.16 m/s², pointing to (U_d, 0).
         assert!((pq.eta_ddot.fixed_rows::<2>(0).norm() - 0.16).abs() < 1e-12);
         assert!((pq.eta_ddot[1] + 0.16).abs() < 1e-12);
+    }
+
+    /// The rotation mapping against the paper's z-up formulas rotated by hand: the paper's curve (U_d = 4,
+    /// w_d = −0.06, r_d = 0.2, z_d0 = −0.2, up) is p(t) = (4 (1 − cos 0.2t), 4 sin 0.2t, −0.2 − 0.06t) with
+    /// psi = 0.2t; a 180° rotation about x maps (x, y, z, psi) to (x, −y, −z, −psi). The default mapping
+    /// only flips z.
+    #[test]
+    fn mappings_against_the_papers_z_up_spiral() {
+        let rotated = Spiral {
+            mapping: SpiralMapping::RotateX,
+            ..Spiral::default()
+        };
+        let reflected = Spiral::default();
+        for t in [0.0f64, 3.3, 7.853981633974483, 61.0, 180.0] {
+            let (x, y, z, psi) = (
+                4.0 * (1.0 - (0.2 * t).cos()),
+                4.0 * (0.2 * t).sin(),
+                -0.2 - 0.06 * t,
+                0.2 * t,
+            );
+            let want_rot = Vector6::new(x, -y, -z, 0.0, 0.0, -psi);
+            let want_ref = Vector6::new(x, y, -z, 0.0, 0.0, psi);
+            assert!((rotated.at(t).eta - want_rot).amax() < 1e-12, "t = {t}");
+            assert!((reflected.at(t).eta - want_ref).amax() < 1e-12, "t = {t}");
+            // Velocities rotate the same way: (ẋ, −ẏ, −ż, −psi_dot).
+            let v = Vector6::new(
+                0.8 * (0.2 * t).sin(),
+                -0.8 * (0.2 * t).cos(),
+                0.06,
+                0.0,
+                0.0,
+                -0.2,
+            );
+            assert!((rotated.at(t).eta_dot - v).amax() < 1e-12, "t = {t}");
+        }
     }
 
     #[test]

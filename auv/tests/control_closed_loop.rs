@@ -235,3 +235,31 @@ fn rejects_bad_configuration() {
         Err(ControlError::Vehicle(_))
     ));
 }
+
+/// The BSTSMC's beta0 follows eq. (17) from its own alpha0, epsilon, lambda unless set: by hand,
+/// alpha0 = 3, epsilon = 0.02, lambda = 0.2 give 2·0.02·3 + 0.2 + 4·0.0004 = 0.3216 (the default 1, 0.01, 0.1
+/// give 0.1204), so the BSTSMC equals the ABSTSMC at t = 0; an explicit beta0 is kept.
+#[test]
+fn bstsmc_beta0_follows_eq_17_from_its_own_constants() {
+    assert!((ControllerConfig::default().beta0() - Vector6::from_element(0.1204)).amax() < 1e-15);
+    let mut cfg = ControllerConfig {
+        alpha0: Vector6::from_element(3.0),
+        ..Default::default()
+    };
+    cfg.adaptation.epsilon = Vector6::from_element(0.02);
+    cfg.adaptation.lambda = Vector6::from_element(0.2);
+    let c = Controller::new(cfg.clone()).unwrap();
+    assert!((c.gains().1 - Vector6::from_element(0.3216)).amax() < 1e-15);
+    let adaptive = Controller::new(ControllerConfig {
+        kind: ControllerKind::Abstsmc,
+        ..cfg.clone()
+    })
+    .unwrap();
+    assert_eq!(c.gains(), adaptive.gains());
+    let explicit = Controller::new(ControllerConfig {
+        beta0: Some(Vector6::from_element(0.5)),
+        ..cfg
+    })
+    .unwrap();
+    assert_eq!(explicit.gains().1, Vector6::from_element(0.5));
+}

@@ -15,7 +15,7 @@ use std::cell::OnceCell;
 use auv::control::{
     Command, ControlError, Controller, ControllerConfig, ControllerKind, ControllerState,
 };
-use auv::reference::{Hold, Spiral, Trajectory};
+use auv::reference::{Hold, Spiral, SpiralMapping, Trajectory};
 use auv::Vector6;
 use fmi2::serialize::{StateReader, StateWriter};
 use fmi2::{Definition, Environment, Logger, Model, StepError};
@@ -40,6 +40,9 @@ pub struct AuvController {
     /// The `trajectory` enumeration and the spiral's parameters (eta_d0 is shared with "hold").
     trajectory: i32,
     spiral: Spiral,
+    /// The `beta0` parameter as set: an element 0 (the start value) means eq. (17) from alpha0, epsilon,
+    /// lambda, resolved when the controller is built.
+    beta0: Vector6,
     eta: Vector6,
     nu: Vector6,
     time: f64,
@@ -56,6 +59,7 @@ impl Default for AuvController {
             config: ControllerConfig::default(),
             trajectory: SPIRAL,
             spiral: Spiral::default(),
+            beta0: Vector6::zeros(),
             eta: Vector6::zeros(),
             nu: Vector6::zeros(),
             time: 0.0,
@@ -77,7 +81,7 @@ macro_rules! parameter_slot {
             K2..=213 => Some(& $($mut)? m.config.gains.k2[i(K2)]),
             K3..=219 => Some(& $($mut)? m.config.gains.k3[i(K3)]),
             ALPHA0..=225 => Some(& $($mut)? m.config.alpha0[i(ALPHA0)]),
-            BETA0..=231 => Some(& $($mut)? m.config.beta0[i(BETA0)]),
+            BETA0..=231 => Some(& $($mut)? m.beta0[i(BETA0)]),
             EPSILON..=237 => Some(& $($mut)? m.config.adaptation.epsilon[i(EPSILON)]),
             LAMBDA..=243 => Some(& $($mut)? m.config.adaptation.lambda[i(LAMBDA)]),
             GAMMA1..=249 => Some(& $($mut)? m.config.adaptation.gamma1[i(GAMMA1)]),
@@ -126,8 +130,20 @@ impl AuvController {
         } else {
             Trajectory::Spiral(self.spiral)
         };
+        // beta0: all 0 = eq. (17) (`None`); otherwise the elements set, eq. (17) for those left at 0.
+        let beta0 = (self.beta0 != Vector6::zeros()).then(|| {
+            let derived = self.config.adaptation.beta(&self.config.alpha0);
+            Vector6::from_fn(|i, _| {
+                if self.beta0[i] == 0.0 {
+                    derived[i]
+                } else {
+                    self.beta0[i]
+                }
+            })
+        });
         ControllerConfig {
             trajectory,
+            beta0,
             ..self.config.clone()
         }
     }
@@ -257,6 +273,10 @@ impl Model for AuvController {
                 ControllerKind::Abstsmc => ABSTSMC,
             }),
             TRAJECTORY => Ok(self.trajectory),
+            SPIRAL_MAPPING => Ok(match self.spiral.mapping {
+                SpiralMapping::ReflectZ => REFLECT_Z,
+                SpiralMapping::RotateX => ROTATE_X,
+            }),
             _ => Err(format!("value reference {vr} is not an Integer")),
         }
     }
@@ -276,6 +296,13 @@ impl Model for AuvController {
                     "trajectory must be 1 (spiral) or 2 (hold), got {v}"
                 ))
             }
+            (SPIRAL_MAPPING, REFLECT_Z) => self.spiral.mapping = SpiralMapping::ReflectZ,
+            (SPIRAL_MAPPING, ROTATE_X) => self.spiral.mapping = SpiralMapping::RotateX,
+            (SPIRAL_MAPPING, v) => {
+                return Err(format!(
+                    "spiral_mapping must be 1 (reflect_z) or 2 (rotate_x), got {v}"
+                ))
+            }
             _ => return Err(format!("value reference {vr} is not a settable Integer")),
         }
         self.invalidate();
@@ -288,8 +315,14 @@ impl Model for AuvController {
         Ok(())
     }
 
-    fn exit_initialization(&mut self, _log: &Logger) -> Result<(), String> {
+    /// Builds the controller; logs which law runs (logInfo) and, as warnings, every gain below eq. (24)'s
+    /// finite-time bound (the call then returns fmi2Warning).
+    fn exit_initialization(&mut self, log: &Logger) -> Result<(), String> {
         let controller = Controller::new(self.config()).map_err(|e| e.to_string())?;
+        log.info(&controller.config().law_description());
+        for below in controller.config().below_finite_time_bound() {
+            log.warning(&below.to_string());
+        }
         self.controller = Some(controller);
         self.invalidate();
         Ok(())
@@ -331,6 +364,7 @@ impl Model for AuvController {
         }
         w.i32(state.get_integer(CONTROLLER).unwrap_or(BSTSMC));
         w.i32(state.trajectory);
+        w.i32(state.get_integer(SPIRAL_MAPPING).unwrap_or(REFLECT_Z));
         w.f64s(state.eta.as_slice());
         w.f64s(state.nu.as_slice());
         w.f64(state.time);
@@ -352,6 +386,7 @@ impl Model for AuvController {
         }
         m.set_integer(CONTROLLER, r.i32()?)?;
         m.set_integer(TRAJECTORY, r.i32()?)?;
+        m.set_integer(SPIRAL_MAPPING, r.i32()?)?;
         r.f64s(m.eta.as_mut_slice())?;
         r.f64s(m.nu.as_mut_slice())?;
         m.time = r.f64()?;

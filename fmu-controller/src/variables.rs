@@ -50,6 +50,8 @@ pub const U_D: u32 = 268;
 pub const W_D: u32 = 269;
 pub const R_D: u32 = 270;
 pub const ETA_D0: u32 = 271;
+/// `spiral_mapping` (enumeration): how the paper's z-up spiral is placed in NED.
+pub const SPIRAL_MAPPING: u32 = 277;
 /// The nominal vehicle model, under the plant's parameter names.
 pub const MASS: u32 = 300;
 pub const WEIGHT: u32 = 301;
@@ -81,6 +83,9 @@ pub const ABSTSMC: i32 = 2;
 /// `trajectory` enumeration items.
 pub const SPIRAL: i32 = 1;
 pub const HOLD: i32 = 2;
+/// `spiral_mapping` enumeration items.
+pub const REFLECT_Z: i32 = 1;
+pub const ROTATE_X: i32 = 2;
 
 const DOF: [&str; 6] = [
     "surge x / u",
@@ -184,6 +189,14 @@ pub fn definition() -> Definition {
                 ("hold", HOLD, "hold the pose eta_d0"),
             ],
         ))
+        .simple_type(enumeration_type(
+            "SpiralMappingType",
+            "how the paper's z-up spiral (z_d0 = -0.2 m, w_d = -0.06 m/s) is placed in NED",
+            &[
+                ("reflect_z", REFLECT_Z, "flip z only: x_d, y_d, psi_d as the paper prints them (a mirror image of its motion)"),
+                ("rotate_x", ROTATE_X, "rotate 180 deg about x: y_d, z_d, psi_d negated (the paper's motion itself; r_d -> -r_d)"),
+            ],
+        ))
         .unit(unit("m", base(0, 1, 0, 0)))
         .unit(unit("m/s", base(0, 1, -1, 0)))
         .unit(unit("m/s3", base(0, 1, -3, 0)))
@@ -273,7 +286,13 @@ pub fn definition() -> Definition {
             "alpha of the BSTSMC and initial alpha of the ABSTSMC (eq. 16), > 0, units sigma^(1/2)/s",
         ))
         .variable(per_dof(
-            gains("beta0", BETA0, c.beta0.as_slice(), "beta of the BSTSMC (eq. 16), > 0; the ABSTSMC computes beta from alpha"),
+            gains(
+                "beta0",
+                BETA0,
+                &[0.0; 6],
+                "beta of the BSTSMC (eq. 16); 0 (default) = 2 epsilon alpha0 + lambda + 4 epsilon^2 of eq. (17) from this controller's alpha0, epsilon, lambda; > 0 = set explicitly; the ABSTSMC computes beta from alpha",
+            )
+            .min(0.0),
             "m/s3",
             "rad/s3",
         ))
@@ -286,12 +305,12 @@ pub fn definition() -> Definition {
                 "mu",
                 MU,
                 a.mu.as_slice(),
-                "ABSTSMC boundary layer: alpha grows while |sigma| > mu, shrinks inside (Shtessel et al. 2012; the paper's sigma != 0 is mu -> 0), >= 0",
+                "ABSTSMC boundary layer: alpha grows while |sigma| > mu, shrinks inside; 0 (default) = the paper's eq. (17): alpha grows while sigma != 0; > 0 = the Shtessel et al. 2012 form (option), >= 0",
             ),
             "m/s",
             "rad/s",
         ))
-        .variable(gains("alpha_min", ALPHA_MIN, a.alpha_min.as_slice(), "ABSTSMC: alpha never goes below alpha_min (> 0)"))
+        .variable(gains("alpha_min", ALPHA_MIN, a.alpha_min.as_slice(), "ABSTSMC with mu > 0: alpha never goes below alpha_min (> 0); unused with mu = 0"))
         .variable(param("U_d", U_D, spiral.u_d, "m", "spiral radius U_d (Section IV)"))
         .variable(param("w_d", W_D, spiral.w_d, "m/s", "spiral vertical speed w_d, positive = descending (NED)"))
         .variable(param("r_d", R_D, spiral.r_d, "rad/s", "spiral yaw rate r_d").display_unit("deg/s"))
@@ -302,6 +321,11 @@ pub fn definition() -> Definition {
             "m",
             "rad",
         ))
+        .variable(
+            enumeration("spiral_mapping", SPIRAL_MAPPING, "SpiralMappingType", Parameter, Fixed)
+                .start(REFLECT_Z)
+                .description("1 = reflect_z (default: the paper's x_d, y_d, psi_d as printed), 2 = rotate_x (a proper rotation z-up -> NED)"),
+        )
         .variable(param("mass", MASS, p.mass, "kg", "nominal model: dry mass m").min(0.0))
         .variable(param("weight", WEIGHT, p.weight, "N", "nominal model: weight W = m g").min(0.0))
         .variable(param("buoyancy", BUOYANCY, p.buoyancy, "N", "nominal model: buoyancy B").min(0.0))

@@ -33,7 +33,9 @@ fn controller_config() -> ControllerConfig {
     };
     c.gains.k3[0] = 5.0;
     c.gains.k1[5] = 4.0;
+    // The boundary-layer option, with alpha_min above eq. (24)'s bound 0.12008 (no warning).
     c.adaptation.mu = Vector6::from_element(0.02);
+    c.adaptation.alpha_min = Vector6::from_element(0.2);
     c.adaptation.omega1[2] = 0.05;
     c.nominal.mass *= 1.1;
     c.trajectory = Trajectory::Spiral(Spiral {
@@ -50,6 +52,7 @@ fn configure(f: &Fmu, c: &ControllerConfig) {
     f.set_all(K1, c.gains.k1.as_slice());
     f.set_all(K3, c.gains.k3.as_slice());
     f.set_all(MU, c.adaptation.mu.as_slice());
+    f.set_all(ALPHA_MIN, c.adaptation.alpha_min.as_slice());
     f.set_all(OMEGA1, c.adaptation.omega1.as_slice());
     assert_eq!(f.set(MASS, c.nominal.mass), fmi2OK);
     let Trajectory::Spiral(s) = c.trajectory else {
@@ -332,4 +335,52 @@ fn fmu_state_round_trips_bit_for_bit() {
         "parameters travel with the state"
     );
     assert_eq!(continue_run(&g, t), first);
+}
+
+/// Eq. (24) at initialisation: with the paper's epsilon = 0.01, lambda = 0.1 the bound is 0.12008 (by hand in
+/// `auv::control::adaptation`). The defaults (mu = 0, alpha0 = 1) pass silently; the boundary-layer option with
+/// the default alpha_min = 0.1 returns fmi2Warning from fmi2ExitInitializationMode and names the gain; an alpha0
+/// below the bound does so for the BSTSMC too. The controller is built either way (the bound is sufficient,
+/// not necessary) and steps.
+#[test]
+fn gains_below_the_finite_time_bound_of_eq_24_are_warned_at_initialisation() {
+    let f = new_fmu();
+    f.initialize();
+
+    let f = new_fmu();
+    assert_eq!(f.set_int(CONTROLLER, ABSTSMC), fmi2OK);
+    f.set_all(MU, &[0.01; 6]);
+    f.enter_initialization();
+    assert_eq!(f.exit_initialization(), fmi2Warning);
+    let message = f.last_message();
+    assert!(message.contains("alpha_min[6] = 0.1"), "{message}");
+    assert!(message.contains("0.120080"), "{message}");
+    assert_eq!(f.step(0.0, 0.01), fmi2OK, "{}", f.last_message());
+
+    let f = new_fmu();
+    assert_eq!(f.set(ALPHA0 + 2, 0.12), fmi2OK);
+    f.enter_initialization();
+    assert_eq!(f.exit_initialization(), fmi2Warning);
+    assert!(
+        f.last_message().contains("alpha0[3] = 0.12"),
+        "{}",
+        f.last_message()
+    );
+}
+
+/// beta0 left at 0 follows eq. (17) from the controller's own alpha0, epsilon, lambda; set explicitly it is
+/// kept. By hand: alpha0 = 2, epsilon = 0.05, lambda = 0.3 give 2·0.05·2 + 0.3 + 4·0.0025 = 0.51.
+#[test]
+fn bstsmc_beta0_follows_eq_17_unless_set() {
+    let f = new_fmu();
+    f.set_all(ALPHA0, &[2.0; 6]);
+    f.set_all(EPSILON, &[0.05; 6]);
+    f.set_all(LAMBDA, &[0.3; 6]);
+    assert_eq!(f.set(BETA0 + 4, 0.7), fmi2OK);
+    f.initialize();
+    let beta = f.get(BETA, 6);
+    for (i, b) in beta.iter().enumerate() {
+        let want = if i == 4 { 0.7 } else { 0.51 };
+        assert!((b - want).abs() < 1e-15, "beta[{}] = {b}", i + 1);
+    }
 }

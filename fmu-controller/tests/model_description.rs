@@ -60,6 +60,7 @@ fn interface_is_design_section_4() {
     ]));
     expected.extend(["U_d", "w_d", "r_d"].map(String::from));
     expected.extend(indexed(&[("eta_d0", 6)]));
+    expected.push("spiral_mapping".to_string());
     expected.extend(["mass", "weight", "buoyancy"].map(String::from));
     expected.extend(indexed(&[("r_g", 3), ("r_b", 3), ("inertia", 3)]));
     expected.extend(indexed(&[
@@ -82,7 +83,7 @@ fn interface_is_design_section_4() {
     assert_eq!(params, expected);
     // The nominal model's names are exactly the plant's (so a scenario can copy them).
     let plant = fmu_plant_parameter_names();
-    for name in params.iter().skip(2 + 66 + 3 + 6) {
+    for name in params.iter().skip(2 + 66 + 3 + 6 + 1) {
         assert!(plant.contains(name), "{name} is not a plant parameter name");
     }
     for v in &md.model_variables {
@@ -180,9 +181,14 @@ fn model_structure_and_enumerations() {
         items("TrajectoryType"),
         vec![("spiral".into(), 1), ("hold".into(), 2)]
     );
+    assert_eq!(
+        items("SpiralMappingType"),
+        vec![("reflect_z".into(), 1), ("rotate_x".into(), 2)]
+    );
     for (name, ty) in [
         ("controller", "ControllerType"),
         ("trajectory", "TrajectoryType"),
+        ("spiral_mapping", "SpiralMappingType"),
     ] {
         let v = md.model_variables.iter().find(|v| v.name == name).unwrap();
         match &v.kind {
@@ -271,7 +277,8 @@ fn field(c: &ControllerConfig, name: &str) -> f64 {
         "K2" => c.gains.k2[i],
         "K3" => c.gains.k3[i],
         "alpha0" => c.alpha0[i],
-        "beta0" => c.beta0[i],
+        // 0 = eq. (17) from alpha0, epsilon, lambda: the library's `None`.
+        "beta0" => c.beta0.map_or(0.0, |b| b[i]),
         "epsilon" => a.epsilon[i],
         "lambda" => a.lambda[i],
         "gamma1" => a.gamma1[i],

@@ -14,7 +14,7 @@ use auv::control::closed_loop::{self, Sample};
 use auv::control::{Controller, ControllerConfig, ControllerKind};
 use auv::params::VehicleParams;
 use auv::plant::{Plant, PlantConfig};
-use auv::reference::{Hold, Spiral, Trajectory};
+use auv::reference::{Hold, Spiral, SpiralMapping, Trajectory};
 use auv::{Vector6, THRUSTERS};
 
 use cosim::scenario::Scenario;
@@ -164,6 +164,7 @@ pub fn controller_config(scenario: &Scenario) -> anyhow::Result<ControllerConfig
     let mut spiral = Spiral::default();
     let mut hold_pose = None;
     let mut trajectory = 1;
+    let mut beta0 = None;
     for (name, value) in &unit.parameters {
         let key = || {
             format!(
@@ -186,7 +187,7 @@ pub fn controller_config(scenario: &Scenario) -> anyhow::Result<ControllerConfig
             "K2" => config.gains.k2 = vector6(name, value).with_context(key)?,
             "K3" => config.gains.k3 = vector6(name, value).with_context(key)?,
             "alpha0" => config.alpha0 = vector6(name, value).with_context(key)?,
-            "beta0" => config.beta0 = vector6(name, value).with_context(key)?,
+            "beta0" => beta0 = Some(vector6(name, value).with_context(key)?),
             "epsilon" => config.adaptation.epsilon = vector6(name, value).with_context(key)?,
             "lambda" => config.adaptation.lambda = vector6(name, value).with_context(key)?,
             "gamma1" => config.adaptation.gamma1 = vector6(name, value).with_context(key)?,
@@ -201,6 +202,18 @@ pub fn controller_config(scenario: &Scenario) -> anyhow::Result<ControllerConfig
             "U_d" => spiral.u_d = number(name, value).with_context(key)?,
             "w_d" => spiral.w_d = number(name, value).with_context(key)?,
             "r_d" => spiral.r_d = number(name, value).with_context(key)?,
+            "spiral_mapping" => {
+                spiral.mapping = match value {
+                    toml::Value::String(s) if s == "reflect_z" => SpiralMapping::ReflectZ,
+                    toml::Value::String(s) if s == "rotate_x" => SpiralMapping::RotateX,
+                    toml::Value::Integer(1) => SpiralMapping::ReflectZ,
+                    toml::Value::Integer(2) => SpiralMapping::RotateX,
+                    other => bail!(
+                        "{}: {other} is neither 1 (reflect_z) nor 2 (rotate_x)",
+                        key()
+                    ),
+                }
+            }
             "eta_d0" => {
                 let pose = vector6(name, value).with_context(key)?;
                 spiral.eta0 = pose;
@@ -212,6 +225,19 @@ pub fn controller_config(scenario: &Scenario) -> anyhow::Result<ControllerConfig
             ),
         }
     }
+    // beta0: an element 0 (the FMU's start value) is eq. (17) from this scenario's alpha0, epsilon,
+    // lambda; all six 0 or absent is the default.
+    config.beta0 = beta0.filter(|b| *b != Vector6::zeros()).map(|b| {
+        let (a, alpha0) = (&config.adaptation, &config.alpha0);
+        Vector6::from_fn(|i, _| {
+            if b[i] == 0.0 {
+                let e = a.epsilon[i];
+                2.0 * e * alpha0[i] + a.lambda[i] + 4.0 * e * e
+            } else {
+                b[i]
+            }
+        })
+    });
     config.trajectory = match trajectory {
         1 => Trajectory::Spiral(spiral),
         2 => Trajectory::Hold(Hold {

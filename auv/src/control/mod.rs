@@ -3,10 +3,12 @@
 //! **BSTSMC** (eqs. 4–16): u = u_nc + u_sc with the backstepping errors of [`bstsmc`], the nominal model
 //! of [`nominal`] and the super-twisting term of [`super_twisting`]:
 //! u = b⁻¹ [−K3 sigma − K2⁻¹ z2 − K2 z1 − a(x) + alpha_virtual_dot − alpha |sigma|^½ sign(sigma) + v],
-//! v_dot = −beta sign(sigma), with constant alpha = `alpha0`, beta = `beta0`.
+//! v_dot = −beta sign(sigma), with constant alpha = `alpha0`, beta = `beta0` (by default
+//! beta0 = 2 epsilon alpha0 + lambda + 4 epsilon², eq. 17 from its own alpha0, epsilon, lambda).
 //!
 //! **ABSTSMC** (eqs. 17, 27, 28): the same law with alpha adapted per DOF and
-//! beta = 2 epsilon alpha + lambda + 4 epsilon² ([`adaptation`]).
+//! beta = 2 epsilon alpha + lambda + 4 epsilon² ([`adaptation`]; by default the paper's law, alpha grows
+//! while sigma ≠ 0).
 //!
 //! The generalised force u (`tau_cmd`) is turned into thruster commands by [`crate::allocation`].
 //!
@@ -45,9 +47,9 @@ pub const DEFAULT_K2: Vector6 = Vector6::new(2.0, 2.0, 2.0, 5.0, 5.0, 5.0);
 pub const DEFAULT_K3: Vector6 = Vector6::new(4.0, 4.0, 4.0, 30.0, 30.0, 30.0);
 /// Default alpha0 (units of sigma^½ / s: m^½ s^-3/2, rad^½ s^-3/2).
 pub const DEFAULT_ALPHA0: Vector6 = Vector6::new(1.0, 1.0, 1.0, 1.0, 1.0, 1.0);
-/// Default boundary layer mu of the adaptation (m/s, rad/s).
-pub const DEFAULT_MU: Vector6 = Vector6::new(0.01, 0.01, 0.01, 0.01, 0.01, 0.01);
-/// Default floor alpha_min of the adaptation (a tenth of alpha0).
+/// Default boundary layer mu of the adaptation (m/s, rad/s): 0, the paper's law (eq. 17 as printed).
+pub const DEFAULT_MU: Vector6 = Vector6::new(0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+/// Default floor alpha_min of the adaptation (a tenth of alpha0; only reached with mu > 0).
 pub const DEFAULT_ALPHA_MIN: Vector6 = Vector6::new(0.1, 0.1, 0.1, 0.1, 0.1, 0.1);
 
 /// Why a controller could not be built or could not compute a command.
@@ -116,8 +118,10 @@ pub struct ControllerConfig {
     pub gains: BacksteppingGains,
     /// alpha of the BSTSMC, and the initial alpha of the ABSTSMC.
     pub alpha0: Vector6,
-    /// beta of the BSTSMC (the ABSTSMC computes its beta from alpha).
-    pub beta0: Vector6,
+    /// beta of the BSTSMC (the ABSTSMC computes its beta from alpha). `None` (the default): eq. (17)'s
+    /// 2 epsilon alpha0 + lambda + 4 epsilon² from this configuration's alpha0, epsilon, lambda, so the
+    /// BSTSMC stays the ABSTSMC at t = 0 whatever a scenario changes.
+    pub beta0: Option<Vector6>,
     /// The ABSTSMC's adaptive law.
     pub adaptation: Adaptation,
     /// The controller's nominal vehicle model (defaults to the plant's default vehicle).
@@ -149,9 +153,11 @@ impl Default for ControllerConfig {
     ///   alpha² h. alpha0 = 3 more than halved the position error but multiplied the step-to-step thrust
     ///   change of the vertical thrusters by ~14 (0.03 → 0.4 N per 0.01 s step, i.e. chattering); alpha0 = 0.3
     ///   gave ~40 % more position error (vertical thrust change 0.03 → 0.012 N per step, horizontal unchanged).
-    /// - beta0 = 2 epsilon alpha0 + lambda + 4 epsilon² (the ABSTSMC's initial beta), so the two controllers
-    ///   start identical and differ by the adaptation only; mu = 0.01 (m/s, rad/s), the accuracy asked of
-    ///   sigma (well above the O(h²) the sampled algorithm can reach, so alpha can settle); alpha_min = 0.1.
+    /// - beta0 = 2 epsilon alpha0 + lambda + 4 epsilon² (the ABSTSMC's initial beta, eq. 17), so the two
+    ///   controllers start identical and differ by the adaptation only.
+    /// - mu = 0: the paper's adaptive law as printed (alpha grows while sigma ≠ 0). The option mu > 0 (the
+    ///   Shtessel et al. boundary layer; 0.01 m/s, rad/s was our earlier default) lets alpha fall to
+    ///   alpha_min = 0.1, which is below eq. (24)'s bound 0.12008 (delta = 0) with the paper's epsilon, lambda.
     fn default() -> Self {
         let adaptation = Adaptation::default();
         Self {
@@ -162,14 +168,80 @@ impl Default for ControllerConfig {
                 k3: DEFAULT_K3,
             },
             alpha0: DEFAULT_ALPHA0,
-            // The ABSTSMC's initial beta, so that both controllers start identical and differ only by the
-            // adaptation.
-            beta0: adaptation.beta(&DEFAULT_ALPHA0),
+            // The ABSTSMC's initial beta (eq. 17), so that both controllers start identical and differ only
+            // by the adaptation.
+            beta0: None,
             adaptation,
             nominal: VehicleParams::default(),
             current: Current::default(),
             trajectory: Trajectory::default(),
         }
+    }
+}
+
+impl ControllerConfig {
+    /// The BSTSMC's beta: `beta0` if set, else eq. (17)'s 2 epsilon alpha0 + lambda + 4 epsilon².
+    pub fn beta0(&self) -> Vector6 {
+        self.beta0
+            .unwrap_or_else(|| self.adaptation.beta(&self.alpha0))
+    }
+
+    /// The gains this controller can run with that are below eq. (24)'s finite-time bound (delta = 0):
+    /// alpha0, and for the ABSTSMC with mu > 0 alpha_min (alpha can fall to it). Not an error: eq. (24)
+    /// is sufficient, not necessary, and delta is unknown; the FMU logs them as warnings.
+    pub fn below_finite_time_bound(&self) -> Vec<adaptation::BelowBound> {
+        let mut below = self.adaptation.below_finite_time_bound(&self.alpha0);
+        if self.kind == ControllerKind::Bstsmc {
+            below.retain(|b| b.name == "alpha0");
+        }
+        below
+    }
+
+    /// One line naming the law that runs, e.g. for a report: which controller, and for the ABSTSMC
+    /// whether eq. (17) as printed (mu = 0) or the boundary-layer option.
+    pub fn law_description(&self) -> String {
+        let a = &self.adaptation;
+        match self.kind {
+            ControllerKind::Bstsmc => {
+                let source = if self.beta0.is_some() {
+                    "set explicitly"
+                } else {
+                    "eq. (17) from alpha0, epsilon, lambda"
+                };
+                let beta0 = self.beta0().map(|b| (b * 1e6).round() / 1e6);
+                format!(
+                    "BSTSMC: constant alpha = alpha0 = {}, beta = beta0 = {} ({source})",
+                    fmt_vector(&self.alpha0),
+                    fmt_vector(&beta0)
+                )
+            }
+            ControllerKind::Abstsmc => match a.law() {
+                adaptation::AdaptiveLaw::Paper => format!(
+                    "ABSTSMC: the paper's adaptive law, eq. (17) as printed (mu = 0): alpha_dot = omega1 \
+                     sqrt(gamma1/2) = {:.6} /s while sigma != 0, from alpha0 = {}; beta = 2 epsilon alpha + \
+                     lambda + 4 epsilon^2",
+                    a.omega1[0] * (0.5 * a.gamma1[0]).sqrt(),
+                    fmt_vector(&self.alpha0)
+                ),
+                adaptation::AdaptiveLaw::BoundaryLayer => format!(
+                    "ABSTSMC: boundary-layer adaptive law (Shtessel, Taleb & Plestan 2012; option, not the \
+                     paper's): alpha_dot = omega1 sqrt(gamma1/2) sign(|sigma| - mu), mu = {}, alpha >= \
+                     alpha_min = {}",
+                    fmt_vector(&a.mu),
+                    fmt_vector(&a.alpha_min)
+                ),
+            },
+        }
+    }
+}
+
+/// A vector as one number when all six elements are equal, else as a list.
+fn fmt_vector(v: &Vector6) -> String {
+    if v.iter().all(|x| *x == v[0]) {
+        format!("{}", v[0])
+    } else {
+        let items: Vec<String> = v.iter().map(|x| x.to_string()).collect();
+        format!("[{}]", items.join(", "))
     }
 }
 
@@ -243,7 +315,9 @@ impl Controller {
     pub fn new(config: ControllerConfig) -> Result<Self, ControlError> {
         config.gains.validate()?;
         check_vector("alpha0", &config.alpha0, true)?;
-        check_vector("beta0", &config.beta0, true)?;
+        if let Some(beta0) = &config.beta0 {
+            check_vector("beta0", beta0, true)?;
+        }
         config.adaptation.validate()?;
         if config.kind == ControllerKind::Abstsmc {
             if let Some(index) = (0..6).find(|&i| config.alpha0[i] < config.adaptation.alpha_min[i])
@@ -320,7 +394,7 @@ impl Controller {
     /// alpha and beta in force now.
     pub fn gains(&self) -> (Vector6, Vector6) {
         match self.config.kind {
-            ControllerKind::Bstsmc => (self.config.alpha0, self.config.beta0),
+            ControllerKind::Bstsmc => (self.config.alpha0, self.config.beta0()),
             ControllerKind::Abstsmc => (
                 self.state.alpha,
                 self.config.adaptation.beta(&self.state.alpha),
