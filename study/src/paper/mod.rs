@@ -102,6 +102,39 @@ fn check_same_plant(bstsmc: &Scenario, abstsmc: &Scenario) -> anyhow::Result<u32
     Ok(fault)
 }
 
+/// What ran, one line each: the law of both controllers (the paper's eq. 17 or the boundary-layer option),
+/// the spiral's mapping to NED, and every gain below eq. (24)'s finite-time bound. Read from the scenarios
+/// with the direct loop's parameter mapping (the FMUs' defaults are `auv`'s, checked by their tests).
+fn describe_controllers(scenarios: &[Scenario; 2]) -> anyhow::Result<Vec<String>> {
+    let mut lines = Vec::new();
+    let mut mappings = Vec::new();
+    for scenario in scenarios {
+        let config = crate::direct::controller_config(scenario)?;
+        lines.push(format!("law: {}", config.law_description()));
+        for below in config.below_finite_time_bound() {
+            lines.push(format!("warning: {}: {below}", scenario.path.display()));
+        }
+        if let auv::reference::Trajectory::Spiral(spiral) = config.trajectory {
+            mappings.push(spiral.mapping);
+        }
+    }
+    mappings.dedup();
+    for mapping in mappings {
+        lines.push(format!(
+            "spiral: {}",
+            match mapping {
+                auv::reference::SpiralMapping::ReflectZ =>
+                    "spiral_mapping = reflect_z (default): the paper's z-up spiral with z flipped only \
+                     (x_d, y_d, psi_d as printed; a mirror image of its motion)",
+                auv::reference::SpiralMapping::RotateX =>
+                    "spiral_mapping = rotate_x: the paper's z-up spiral rotated 180° about x into NED \
+                     (y_d, z_d, psi_d negated; its motion itself)",
+            }
+        ));
+    }
+    Ok(lines)
+}
+
 /// `fmu-master paper`.
 pub fn run(scenarios: &Path, out: &Path) -> anyhow::Result<()> {
     let paths: [PathBuf; 2] = [
@@ -110,6 +143,11 @@ pub fn run(scenarios: &Path, out: &Path) -> anyhow::Result<()> {
     ];
     let parsed = [Scenario::load(&paths[0])?, Scenario::load(&paths[1])?];
     let fault = check_same_plant(&parsed[0], &parsed[1])?;
+    let laws = describe_controllers(&parsed)?;
+    for line in &laws {
+        println!("{line}");
+    }
+    println!();
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
 
     let mut runs = Vec::new();
@@ -144,9 +182,13 @@ pub fn run(scenarios: &Path, out: &Path) -> anyhow::Result<()> {
          (ABSTSMC − BSTSMC) / BSTSMC × 100. Columns \"paper …\" are the numbers the paper prints (Tables II, \
          III, V); our copy of the paper has no numbers for Tables I, IV and VI. The vehicle is a \
          BlueROV2 Heavy stand-in for the Xplorer-mini (design.md §7), so the values are compared in \
-         trend and magnitude, not digit by digit.\n",
+         trend and magnitude, not digit by digit.\n\n{}\n",
         paths[0].display(),
-        paths[1].display()
+        paths[1].display(),
+        laws.iter()
+            .map(|l| format!("- {l}"))
+            .collect::<Vec<_>>()
+            .join("\n")
     );
     print!("{}", tables::to_text(&tables));
     let markdown = out.join("tables.md");

@@ -1,7 +1,10 @@
 //! Tables I–VI of the paper from two runs (design.md §8): tracking MaxAE and MIAE per DOF over
 //! [0, 165] s (I, II) and [165, 180] s (III, IV), thrust max |f| and mean integral |f| per thruster over
 //! [0, 180] s (V, VI); each as BSTSMC, ABSTSMC and % relative to BSTSMC, with the paper's numbers
-//! beside ours where it gives them.
+//! beside ours where it gives them. Tables whose window starts before [`TRANSIENT_END`] also show the same
+//! metric with the first 5 s excluded: the vehicle starts at rest at the origin, 0.2 m from a reference
+//! already moving at 0.8 m/s, so Table I's z maximum is the initial offset and Table V's maxima are the
+//! thrust limits of the first 0.2 s — the same for both controllers; the late columns show the tracking.
 
 use std::fmt::Write;
 
@@ -14,18 +17,34 @@ use super::Trajectories;
 /// A metric of a sampled signal over a window (`metrics::max_abs` or `metrics::mean_integral_abs`).
 type Statistic = fn(&[f64], &[f64], Window) -> Result<f64, MetricsError>;
 
-/// One row: our BSTSMC and ABSTSMC values.
+/// The start transient excluded from the late columns (s).
+pub const TRANSIENT_END: f64 = 5.0;
+
+/// One row: our BSTSMC and ABSTSMC values, and the same with the start transient excluded.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Row {
     pub label: String,
     pub bstsmc: f64,
     pub abstsmc: f64,
+    /// (BSTSMC, ABSTSMC) over the table's window with t < [`TRANSIENT_END`] left out; None when the window
+    /// starts after it.
+    pub late: Option<(f64, f64)>,
+}
+
+/// (a − b) / b in %; None when b is 0.
+fn relative(b: f64, a: f64) -> Option<f64> {
+    (b != 0.0).then(|| (a - b) / b * 100.0)
 }
 
 impl Row {
     /// (ABSTSMC − BSTSMC) / BSTSMC in %, as the paper's last column; None when BSTSMC is 0.
     pub fn relative_percent(&self) -> Option<f64> {
-        (self.bstsmc != 0.0).then(|| (self.abstsmc - self.bstsmc) / self.bstsmc * 100.0)
+        relative(self.bstsmc, self.abstsmc)
+    }
+
+    /// The same for the late columns.
+    pub fn late_relative_percent(&self) -> Option<f64> {
+        self.late.and_then(|(b, a)| relative(b, a))
     }
 }
 
@@ -36,6 +55,25 @@ pub struct Table {
     pub row_header: &'static str,
     pub rows: Vec<Row>,
     pub published: Option<&'static [PublishedRow]>,
+    /// The window of the late columns, when the table has them.
+    pub late: Option<Window>,
+}
+
+/// The table's window without the start transient, if it starts before [`TRANSIENT_END`].
+fn late_window(window: Window) -> Option<Window> {
+    (window.start < TRANSIENT_END).then(|| Window::new(TRANSIENT_END, window.end))
+}
+
+/// A statistic of both runs over `window` and over its late part.
+fn both(
+    window: Window,
+    mut of: impl FnMut(usize, Window) -> Result<f64, MetricsError>,
+) -> Result<(f64, f64, Option<(f64, f64)>), MetricsError> {
+    let late = match late_window(window) {
+        Some(w) => Some((of(0, w)?, of(1, w)?)),
+        None => None,
+    };
+    Ok((of(0, window)?, of(1, window)?, late))
 }
 
 const DOF_LABELS: [&str; 6] = [
@@ -55,16 +93,16 @@ fn tracking_rows(
 ) -> Result<Vec<Row>, MetricsError> {
     (0..6)
         .map(|dof| {
-            let mut values = [0.0; 2];
-            for (value, run) in values.iter_mut().zip(runs) {
-                let error = metrics::tracking_error(dof, &run.eta[dof], &run.eta_d[dof]);
-                let raw = statistic(&run.time, &error, window)?;
-                *value = if dof >= 3 { raw.to_degrees() } else { raw };
-            }
+            let errors = runs.map(|run| metrics::tracking_error(dof, &run.eta[dof], &run.eta_d[dof]));
+            let (bstsmc, abstsmc, late) = both(window, |k, w| {
+                let raw = statistic(&runs[k].time, &errors[k], w)?;
+                Ok(if dof >= 3 { raw.to_degrees() } else { raw })
+            })?;
             Ok(Row {
                 label: DOF_LABELS[dof].to_owned(),
-                bstsmc: values[0],
-                abstsmc: values[1],
+                bstsmc,
+                abstsmc,
+                late,
             })
         })
         .collect()
@@ -83,10 +121,13 @@ fn thrust_rows(
             } else {
                 (i + 1).to_string()
             };
+            let (bstsmc, abstsmc, late) =
+                both(window, |k, w| statistic(&runs[k].time, &runs[k].thrust[i], w))?;
             Ok(Row {
                 label,
-                bstsmc: statistic(&runs[0].time, &runs[0].thrust[i], window)?,
-                abstsmc: statistic(&runs[1].time, &runs[1].thrust[i], window)?,
+                bstsmc,
+                abstsmc,
+                late,
             })
         })
         .collect()
@@ -104,13 +145,14 @@ pub fn compute(
         Window::new(165.0, 180.0),
         Window::new(0.0, 180.0),
     );
-    Ok(vec![
+    let mut tables = vec![
         Table {
             number: "I",
             title: "Tracking errors (MaxAE), 0–165 s",
             row_header: "position and orientation",
             rows: tracking_rows(runs, transient, metrics::max_abs)?,
             published: None,
+            late: None,
         },
         Table {
             number: "II",
@@ -118,6 +160,7 @@ pub fn compute(
             row_header: "position and orientation",
             rows: tracking_rows(runs, transient, metrics::mean_integral_abs)?,
             published: Some(&TABLE_II),
+            late: None,
         },
         Table {
             number: "III",
@@ -125,6 +168,7 @@ pub fn compute(
             row_header: "position and orientation",
             rows: tracking_rows(runs, steady, metrics::max_abs)?,
             published: Some(&TABLE_III),
+            late: None,
         },
         Table {
             number: "IV",
@@ -132,6 +176,7 @@ pub fn compute(
             row_header: "position and orientation",
             rows: tracking_rows(runs, steady, metrics::mean_integral_abs)?,
             published: None,
+            late: None,
         },
         Table {
             number: "V",
@@ -139,6 +184,7 @@ pub fn compute(
             row_header: "Thruster No.",
             rows: thrust_rows(runs, whole, fault, metrics::max_abs)?,
             published: Some(&TABLE_V),
+            late: None,
         },
         Table {
             number: "VI",
@@ -146,8 +192,26 @@ pub fn compute(
             row_header: "Thruster No.",
             rows: thrust_rows(runs, whole, fault, metrics::mean_integral_abs)?,
             published: None,
+            late: None,
         },
-    ])
+    ];
+    for (table, window) in tables
+        .iter_mut()
+        .zip([transient, transient, steady, steady, whole, whole])
+    {
+        table.late = late_window(window);
+    }
+    Ok(tables)
+}
+
+/// 4 decimals as the paper prints; values below 0.01 with 3 significant digits, so that a sub-millimetre
+/// error does not read as 0.0000.
+fn value(v: f64) -> String {
+    if v != 0.0 && v.abs() < 0.01 {
+        format!("{v:.2e}")
+    } else {
+        format!("{v:.4}")
+    }
 }
 
 fn percent(value: Option<f64>) -> String {
@@ -164,6 +228,14 @@ fn cells(table: &Table) -> Vec<Vec<String>> {
         "ABSTSMC".into(),
         "% rel. BSTSMC".into(),
     ];
+    if let Some(w) = table.late {
+        let span = format!("{:.0}–{:.0} s", w.start, w.end);
+        header.extend([
+            format!("BSTSMC {span}"),
+            format!("ABSTSMC {span}"),
+            format!("% {span}"),
+        ]);
+    }
     if table.published.is_some() {
         header.extend([
             "paper BSTSMC".into(),
@@ -175,10 +247,20 @@ fn cells(table: &Table) -> Vec<Vec<String>> {
     for (i, row) in table.rows.iter().enumerate() {
         let mut cells = vec![
             row.label.clone(),
-            format!("{:.4}", row.bstsmc),
-            format!("{:.4}", row.abstsmc),
+            value(row.bstsmc),
+            value(row.abstsmc),
             percent(row.relative_percent()),
         ];
+        if table.late.is_some() {
+            match row.late {
+                Some((b, a)) => cells.extend([
+                    value(b),
+                    value(a),
+                    percent(row.late_relative_percent()),
+                ]),
+                None => cells.extend(["—".to_owned(), "—".to_owned(), "—".to_owned()]),
+            }
+        }
         if let Some(published) = table.published {
             match published.get(i).and_then(|p| p.values) {
                 Some((b, a, p)) => cells.extend([b.to_owned(), a.to_owned(), p.to_owned()]),
@@ -190,12 +272,18 @@ fn cells(table: &Table) -> Vec<Vec<String>> {
     rows
 }
 
-fn note(table: &Table) -> &'static str {
-    if table.published.is_some() {
-        ""
-    } else {
-        "The paper's text (our copy) has no numbers for this table; only ours are shown."
+fn note(table: &Table) -> String {
+    let mut notes = Vec::new();
+    if let Some(w) = table.late {
+        notes.push(format!(
+            "Columns \"{:.0}–{:.0} s\": the same metric with the start transient (t < {:.0} s) excluded.",
+            w.start, w.end, w.start
+        ));
     }
+    if table.published.is_none() {
+        notes.push("The paper's text (our copy) has no numbers for this table; only ours are shown.".into());
+    }
+    notes.join(" ")
 }
 
 /// Plain-text layout for the terminal.
@@ -269,17 +357,58 @@ mod tests {
             label: "x".into(),
             bstsmc: 0.0299,
             abstsmc: 0.0119,
+            late: Some((2.0, 1.5)),
         };
+        assert_eq!(percent(row.late_relative_percent()), "-25.00");
         assert_eq!(percent(row.relative_percent()), "-60.20");
         assert_eq!(
             Row {
                 label: "3".into(),
                 bstsmc: 0.0,
-                abstsmc: 0.0
+                abstsmc: 0.0,
+                late: None,
             }
             .relative_percent(),
             None
         );
+    }
+
+    /// The late columns leave out exactly t < 5 s: a tracking error of 0.01 m with a 0.2 m spike at t = 1 s
+    /// (BSTSMC) / 0.3 m (ABSTSMC) has MaxAE 0.2 / 0.3 over [0, 165] s but 0.01 over [5, 165] s; MIAE over
+    /// [5, 165] s is 0.01 exactly (a constant), over [0, 165] s the spike's trapezoid adds
+    /// (0.19 or 0.29 m × 1 s sample spacing) / 165 s. Table III/IV windows start at 165 s: no late columns.
+    #[test]
+    fn late_columns_exclude_the_first_five_seconds() {
+        let run = |spike: f64| {
+            let time: Vec<f64> = (0..=180).map(f64::from).collect();
+            let eta_d: [Vec<f64>; 6] = std::array::from_fn(|_| vec![0.0; time.len()]);
+            let mut eta = eta_d.clone();
+            for e in eta.iter_mut().take(3) {
+                e.iter_mut().for_each(|v| *v = 0.01);
+                e[1] = spike;
+            }
+            let thrust = std::array::from_fn(|_| vec![1.0; time.len()]);
+            Trajectories {
+                time,
+                eta,
+                eta_d,
+                thrust,
+            }
+        };
+        let tables = compute(&run(0.2), &run(0.3), 3).unwrap();
+        let x = &tables[0].rows[0];
+        assert_eq!((x.bstsmc, x.abstsmc), (0.2, 0.3));
+        assert_eq!(x.late, Some((0.01, 0.01)));
+        let miae = &tables[1].rows[0];
+        assert!((miae.bstsmc - (0.01 + 0.19 / 165.0)).abs() < 1e-15);
+        assert!((miae.abstsmc - (0.01 + 0.29 / 165.0)).abs() < 1e-15);
+        let (b, a) = miae.late.unwrap();
+        assert!((b - 0.01).abs() < 1e-15 && (a - 0.01).abs() < 1e-15);
+        assert_eq!(tables[0].late, Some(Window::new(5.0, 165.0)));
+        assert!(tables[2].late.is_none() && tables[2].rows[0].late.is_none());
+        assert_eq!(tables[4].late, Some(Window::new(5.0, 180.0)));
+        let text = to_text(&tables);
+        assert!(text.contains("BSTSMC 5–165 s"), "{text}");
     }
 
     #[test]
