@@ -35,7 +35,7 @@ PLANT_PARAMETERS = (
 )
 CONTROLLER_GAINS = ["K1", "K2", "K3", "alpha0", "beta0", "epsilon", "lambda", "gamma1", "omega1", "mu", "alpha_min"]
 CONTROLLER_PARAMETERS = (
-    ["controller", "trajectory", "U_d", "w_d", "r_d"] + indexed("eta_d0", 6)
+    ["controller", "trajectory", "spiral_mapping", "U_d", "w_d", "r_d"] + indexed("eta_d0", 6)
     + [n for g in CONTROLLER_GAINS for n in indexed(g, 6)]
     # the nominal vehicle model, under the plant's names
     + ["mass", "weight", "buoyancy"] + indexed("r_g", 3) + indexed("r_b", 3) + indexed("inertia", 3)
@@ -175,7 +175,8 @@ def test_controller_interface(controller):
 
 
 @pytest.mark.parametrize("var,items", [("controller", {1: "BSTSMC", 2: "ABSTSMC"}),
-                                       ("trajectory", {1: "spiral", 2: "hold"})])
+                                       ("trajectory", {1: "spiral", 2: "hold"}),
+                                       ("spiral_mapping", {1: "reflect_z", 2: "rotate_x"})])
 def test_controller_enumerations(controller, var, items):
     v = controller.variable(var)
     assert v.type == "Enumeration", f"{var} is {v.type}, expected an enumeration"

@@ -124,6 +124,23 @@ def test_controller_eta_d_is_the_papers_spiral_in_ned(controller):
     assert len(r) == round(40.0 / step) + 1
 
 
+def test_controller_spiral_mapping_rotate_x_is_the_papers_z_up_spiral_rotated(controller):
+    """spiral_mapping = rotate_x: the paper's z-up spiral as printed (U_d = 4, w_d = -0.06, r_d = 0.2,
+    z_d0 = -0.2), written out here, then rotated 180 deg about x into NED: (x, y, z, psi) -> (x, -y, -z, -psi)."""
+    step = 0.01
+    r = fmpy.simulate_fmu(str(controller.path), stop_time=40.0, step_size=step, output_interval=step,
+                          start_values={"spiral_mapping": 2}, output=indexed("eta_d", 6))
+    worst = 0.0
+    for k in range(0, len(r), 97):
+        t = r["time"][k]
+        psi_up = 0.2 * t
+        up = np.array([4 * (1 - np.cos(psi_up)), 4 * np.sin(psi_up), -0.2 - 0.06 * t, 0.0, 0.0, psi_up])
+        expected = up * np.array([1, -1, -1, 1, -1, -1])
+        got = np.array([r[n][k] for n in indexed("eta_d", 6)])
+        worst = max(worst, float(np.max(np.abs(got - expected))))
+    assert worst < 1e-12, f"eta_d differs from the rotated spiral by {worst}"
+
+
 # a generic operating point: every DOF off the reference and moving, nothing saturated
 ETA = np.array([0.3, -0.2, 0.5, 0.05, -0.04, 0.3])
 NU = np.array([0.2, 0.05, -0.03, 0.01, -0.02, 0.1])
@@ -182,7 +199,7 @@ def test_controller_command_matches_python_bstsmc(controller, law):
         unit.slave.doStep(currentCommunicationPoint=0.0, communicationStepSize=h)
         unit.set(inputs)  # as a master does at t=h (same values: the inputs are held)
         if law == 1:
-            alpha1, beta = alpha0, _vector(controller, "beta0")
+            alpha1, beta = alpha0, _bstsmc_beta(controller, {})
         else:
             eps, lam = _vector(controller, "epsilon"), _vector(controller, "lambda")
             g1, w1 = _vector(controller, "gamma1"), _vector(controller, "omega1")
@@ -198,6 +215,19 @@ def test_controller_command_matches_python_bstsmc(controller, law):
         unit.free()
 
 
+def _bstsmc_beta(controller, overrides: dict) -> np.ndarray:
+    """The BSTSMC's beta: beta0 where set (> 0), and where beta0 is 0 (its start value) eq. (17)'s
+    2 eps alpha0 + lambda + 4 eps^2 from the controller's own alpha0, epsilon, lambda."""
+    p = {}
+    for name in ("alpha0", "beta0", "epsilon", "lambda"):
+        vec = _vector(controller, name)
+        for i in range(6):
+            vec[i] = overrides.get(f"{name}[{i + 1}]", vec[i])
+        p[name] = vec
+    derived = 2 * p["epsilon"] * p["alpha0"] + p["lambda"] + 4 * p["epsilon"] ** 2
+    return np.where(p["beta0"] == 0.0, derived, p["beta0"])
+
+
 def _adaptation_reference(controller, overrides: dict) -> dict:
     """The ABSTSMC adaptation parameters (design.md §6) with the scenario's overrides applied."""
     out = {}
@@ -211,8 +241,8 @@ def _adaptation_reference(controller, overrides: dict) -> dict:
     return out
 
 
-# ABSTSMC with a fast adaptation rate (omega1 = 1: 0.2236 /s) and two boundary layers: DOFs 1, 3, 5 with the
-# default small mu (alpha follows sign(|sigma| - mu)), DOFs 2, 4, 6 with mu = 100 (|sigma| is always inside, so
+# ABSTSMC with a fast adaptation rate (omega1 = 1: 0.2236 /s) and two laws: DOFs 1, 3, 5 with the default
+# mu = 0, the paper's eq. (17) (alpha grows while sigma != 0), DOFs 2, 4, 6 with the boundary layer mu = 100 (|sigma| is always inside, so
 # alpha falls from alpha0 = 1 and must stop on alpha_min = 0.1 after (1 - 0.1) / 0.2236 = 4.02 s).
 MANY_STEPS_STOP = 5.0
 MANY_STEPS_H = 0.01
@@ -244,7 +274,8 @@ def test_controller_held_inputs_over_many_steps_in_simulate_fmu(controller, law)
     for k in range(len(r)):
         t = float(r["time"][k])
         expected = _reference_command(controller, t, alpha, v)
-        beta = p["beta0"] if law == 1 else 2 * p["epsilon"] * alpha + p["lambda"] + 4 * p["epsilon"] ** 2
+        beta = _bstsmc_beta(controller, start) if law == 1 else (2 * p["epsilon"] * alpha + p["lambda"]
+                                                                  + 4 * p["epsilon"] ** 2)
         got = {name: np.array([r[n][k] for n in indexed(name, n_)]) for name, n_ in
                (("tau_cmd", 6), ("thruster_cmd", 8), ("sigma", 6), ("alpha", 6), ("beta", 6))}
         scale = max(1.0, float(np.max(np.abs(expected["tau"]))))
