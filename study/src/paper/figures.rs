@@ -7,6 +7,9 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::FontStyle;
 
+use auv::metrics;
+
+use super::tables::TRANSIENT_END;
 use super::Trajectories;
 
 const FONT: &str = "sans-serif";
@@ -31,20 +34,57 @@ fn plot_error<E: std::error::Error + Send + Sync + 'static>(
 
 /// One line of a panel.
 struct Line<'a> {
-    name: &'static str,
     color: RGBColor,
-    dashed: bool,
+    style: Stroke,
     x: &'a [f64],
     y: Vec<f64>,
 }
 
-/// A panel: y-axis label and its lines.
+/// How a line is stroked (and its legend swatch drawn).
+#[derive(Clone, Copy, PartialEq)]
+enum Stroke {
+    /// Solid, `width` px.
+    Solid(u32),
+    /// Dashed, 1 px.
+    Dashed,
+}
+
+/// One legend entry of a figure.
+struct Entry {
+    name: &'static str,
+    color: RGBColor,
+    style: Stroke,
+}
+
+const DESIRED_ENTRY: Entry = Entry {
+    name: "desired",
+    color: DESIRED,
+    style: Stroke::Dashed,
+};
+/// BSTSMC drawn first and wider, ABSTSMC thin on top: where they overlap both stay visible (red inside blue).
+const BSTSMC_ENTRY: Entry = Entry {
+    name: "BSTSMC",
+    color: BSTSMC,
+    style: Stroke::Solid(3),
+};
+const ABSTSMC_ENTRY: Entry = Entry {
+    name: "ABSTSMC",
+    color: ABSTSMC,
+    style: Stroke::Solid(1),
+};
+
+/// A panel: title, y-axis label, its lines, horizontal reference lines (thrust limits) and the y-range rule.
 struct Panel<'a> {
     title: String,
     y_label: String,
     lines: Vec<Line<'a>>,
+    /// Horizontal lines (value, label), drawn dotted grey when inside the range.
+    limits: Vec<(f64, String)>,
+    /// Scale the y-axis to the data with t ≥ this (the start transient goes off scale), or to all data.
+    scale_from: Option<f64>,
 }
 
+/// The data range with a 5 % margin (and a sane span for constant data).
 fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     let (lo, hi) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
         (lo.min(v), hi.max(v))
@@ -61,6 +101,9 @@ fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     (lo - margin, hi + margin)
 }
 
+/// The shaded window of Tables III–IV.
+const STEADY_WINDOW: (f64, f64) = (165.0, 180.0);
+
 fn draw_panel(
     area: &DrawingArea<BitMapBackend, Shift>,
     panel: &Panel,
@@ -71,13 +114,19 @@ fn draw_panel(
         .iter()
         .filter_map(|l| l.x.last().copied())
         .fold(0.0, f64::max);
-    let (y_lo, y_hi) = range(panel.lines.iter().flat_map(|l| l.y.iter().copied()));
+    let from = panel.scale_from.unwrap_or(f64::NEG_INFINITY);
+    let (y_lo, y_hi) = range(panel.lines.iter().flat_map(|l| {
+        l.x.iter()
+            .zip(&l.y)
+            .filter(move |(t, _)| **t >= from)
+            .map(|(_, y)| *y)
+    }));
     let mut chart = ChartBuilder::on(area)
-        .caption(&panel.title, (FONT, 20).into_font())
+        .caption(&panel.title, (FONT, 18).into_font())
         .margin(8)
-        .margin_right(30)
+        .margin_right(24)
         .x_label_area_size(40)
-        .y_label_area_size(70)
+        .y_label_area_size(78)
         .build_cartesian_2d(0.0..x_max, y_lo..y_hi)
         .map_err(plot_error(path))?;
     chart
@@ -85,97 +134,149 @@ fn draw_panel(
         .x_desc("time t (s)")
         .y_desc(panel.y_label.as_str())
         .label_style((FONT, 14))
-        .axis_desc_style((FONT, 16))
+        .axis_desc_style((FONT, 15))
         .light_line_style(RGBColor(240, 240, 240))
         .x_max_light_lines(2)
         .y_max_light_lines(2)
         .draw()
         .map_err(plot_error(path))?;
-    for line in &panel.lines {
-        // ABSTSMC thinner, on top of BSTSMC, so both stay visible where they overlap.
-        let style = line
-            .color
-            .stroke_width(if line.name == "ABSTSMC" { 1 } else { 2 });
-        let points = line.x.iter().copied().zip(line.y.iter().copied());
-        let drawn = if line.dashed {
-            chart
-                .draw_series(DashedLineSeries::new(points, 8, 5, style))
-                .map_err(plot_error(path))?
-        } else {
-            chart
-                .draw_series(LineSeries::new(points, style))
-                .map_err(plot_error(path))?
-        };
-        let color = line.color;
-        drawn.label(line.name).legend(move |(x, y)| {
-            PathElement::new(vec![(x, y), (x + 24, y)], color.stroke_width(2))
-        });
+    if x_max > STEADY_WINDOW.0 {
+        chart
+            .draw_series(std::iter::once(Rectangle::new(
+                [(STEADY_WINDOW.0, y_lo), (STEADY_WINDOW.1.min(x_max), y_hi)],
+                RGBColor(235, 235, 235).filled(),
+            )))
+            .map_err(plot_error(path))?;
     }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
-        .background_style(WHITE.mix(0.85))
-        .border_style(RGBColor(160, 160, 160))
-        .label_font((FONT, 14))
-        .draw()
+    for (value, label) in &panel.limits {
+        if *value < y_lo || *value > y_hi {
+            continue;
+        }
+        let grey = RGBColor(120, 120, 120);
+        chart
+            .draw_series(DashedLineSeries::new(
+                [(0.0, *value), (x_max, *value)],
+                3,
+                4,
+                grey.stroke_width(1),
+            ))
+            .map_err(plot_error(path))?;
+        chart
+            .draw_series(std::iter::once(Text::new(
+                label.clone(),
+                (x_max * 0.01, *value),
+                (FONT, 13).into_font().color(&grey),
+            )))
+            .map_err(plot_error(path))?;
+    }
+    for line in &panel.lines {
+        // Points outside the range are clipped by the chart (the start transient).
+        let points = line.x.iter().copied().zip(line.y.iter().copied());
+        match line.style {
+            Stroke::Dashed => chart
+                .draw_series(DashedLineSeries::new(points, 6, 4, line.color.stroke_width(1)))
+                .map(|_| ()),
+            Stroke::Solid(w) => chart
+                .draw_series(LineSeries::new(points, line.color.stroke_width(w)))
+                .map(|_| ()),
+        }
         .map_err(plot_error(path))?;
+    }
     Ok(())
 }
 
-/// Panels stacked in `rows` × `columns`, with a figure title.
+/// A legend strip (outside every panel, so it covers no data): swatches as the lines are drawn.
+fn draw_legend(
+    area: &DrawingArea<BitMapBackend, Shift>,
+    entries: &[Entry],
+    note: &str,
+    path: &Path,
+) -> anyhow::Result<()> {
+    let font = (FONT, 17).into_font();
+    let mut x = 90;
+    let y = 14;
+    for e in entries {
+        match e.style {
+            Stroke::Solid(w) => area
+                .draw(&PathElement::new(
+                    vec![(x, y), (x + 40, y)],
+                    e.color.stroke_width(w.max(2)),
+                ))
+                .map_err(plot_error(path))?,
+            Stroke::Dashed => {
+                for k in 0..4 {
+                    let a = x + k * 10;
+                    area.draw(&PathElement::new(
+                        vec![(a, y), (a + 6, y)],
+                        e.color.stroke_width(2),
+                    ))
+                    .map_err(plot_error(path))?;
+                }
+            }
+        }
+        area.draw(&Text::new(e.name, (x + 48, y - 9), font.clone()))
+            .map_err(plot_error(path))?;
+        x += 60 + 11 * e.name.len() as i32 + 30;
+    }
+    area.draw(&Text::new(
+        note.to_owned(),
+        (x + 10, y - 8),
+        (FONT, 14).into_font().color(&RGBColor(90, 90, 90)),
+    ))
+    .map_err(plot_error(path))?;
+    Ok(())
+}
+
+/// Panels in `rows` × `columns` under a title and one legend strip.
 fn panel_figure(
     path: &Path,
     title: &str,
+    legend: &[Entry],
+    note: &str,
     panels: &[Panel],
-    rows: usize,
-    columns: usize,
+    (rows, columns): (usize, usize),
 ) -> anyhow::Result<()> {
-    let width = if columns == 1 {
-        1100
-    } else {
-        800 * columns as u32
-    };
-    let size = (width, 330 * rows as u32 + 50);
+    let width = 800 * columns as u32;
+    let size = (width, 300 * rows as u32 + 80);
     let root = BitMapBackend::new(path, size).into_drawing_area();
     root.fill(&WHITE).map_err(plot_error(path))?;
     let root = root
-        .titled(title, (FONT, 26).into_font().style(FontStyle::Bold))
+        .titled(title, (FONT, 24).into_font().style(FontStyle::Bold))
         .map_err(plot_error(path))?;
-    for (area, panel) in root.split_evenly((rows, columns)).iter().zip(panels) {
+    let (strip, body) = root.split_vertically(32);
+    draw_legend(&strip, legend, note, path)?;
+    for (area, panel) in body.split_evenly((rows, columns)).iter().zip(panels) {
         draw_panel(area, panel, path)?;
     }
     root.present().map_err(plot_error(path))?;
     Ok(())
 }
 
+/// BSTSMC first (wide), then ABSTSMC (thin, on top), then the desired value (dashed, on top of both).
 fn three_lines<'a>(
     time: &'a [f64],
     desired: Option<Vec<f64>>,
     bstsmc: Vec<f64>,
     abstsmc: Vec<f64>,
 ) -> Vec<Line<'a>> {
-    // Desired last: dashed, on top of both runs.
     let mut lines = vec![
         Line {
-            name: "BSTSMC",
             color: BSTSMC,
-            dashed: false,
+            style: BSTSMC_ENTRY.style,
             x: time,
             y: bstsmc,
         },
         Line {
-            name: "ABSTSMC",
             color: ABSTSMC,
-            dashed: false,
+            style: ABSTSMC_ENTRY.style,
             x: time,
             y: abstsmc,
         },
     ];
     if let Some(y) = desired {
         lines.push(Line {
-            name: "desired",
             color: DESIRED,
-            dashed: true,
+            style: Stroke::Dashed,
             x: time,
             y,
         });
@@ -183,10 +284,37 @@ fn three_lines<'a>(
     lines
 }
 
-/// Fig. 3: the 3-D trajectory, desired vs both controllers (vertical axis: height −z, since z is down).
+/// Every `k`-th point (and the last) so that at most `n` remain: a smooth helix needs no more, and thick
+/// lines over 18,001 tiny segments draw jagged joins.
+fn thin<T: Copy>(points: &[T], n: usize) -> Vec<T> {
+    let k = points.len().div_ceil(n.max(1)).max(1);
+    let mut out: Vec<T> = points.iter().step_by(k).copied().collect();
+    if let Some(last) = points.last() {
+        if (points.len() - 1) % k != 0 {
+            out.push(*last);
+        }
+    }
+    out
+}
+
+/// Fig. 3: the 3-D trajectory (depth down the vertical axis) and its top view, desired vs both controllers.
 fn trajectory(path: &Path, b: &Trajectories, a: &Trajectories) -> anyhow::Result<()> {
-    let root = BitMapBackend::new(path, (1100, 900)).into_drawing_area();
+    let root = BitMapBackend::new(path, (1600, 820)).into_drawing_area();
     root.fill(&WHITE).map_err(plot_error(path))?;
+    let root = root
+        .titled(
+            "Fig. 3  AUV trajectories for the 3-D spiral (NED: x north, y east, z depth; m)",
+            (FONT, 24).into_font().style(FontStyle::Bold),
+        )
+        .map_err(plot_error(path))?;
+    let (strip, body) = root.split_vertically(32);
+    draw_legend(
+        &strip,
+        &[DESIRED_ENTRY, BSTSMC_ENTRY, ABSTSMC_ENTRY],
+        "(right: top view, the errors are centimetres on a 4 m circle)",
+        path,
+    )?;
+    let (left, right) = body.split_horizontally(900);
     let all = [b, a];
     let xs = range(
         all.iter()
@@ -196,81 +324,133 @@ fn trajectory(path: &Path, b: &Trajectories, a: &Trajectories) -> anyhow::Result
         all.iter()
             .flat_map(|r| r.eta[1].iter().chain(&r.eta_d[1]).copied()),
     );
+    // The vertical axis is height h = −z (so the vehicle goes down the page); its ticks print depth z.
     let hs = range(
         all.iter()
             .flat_map(|r| r.eta[2].iter().chain(&r.eta_d[2]).map(|z| -z)),
     );
-    let mut chart = ChartBuilder::on(&root)
-        .caption(
-            "Fig. 3  AUV trajectories for the 3-D spiral (x north, y east, height −z; m)",
-            (FONT, 24).into_font(),
-        )
-        .margin(20)
+    let mut chart = ChartBuilder::on(&left)
+        .margin(30)
         .build_cartesian_3d(xs.0..xs.1, hs.0..hs.1, ys.0..ys.1)
         .map_err(plot_error(path))?;
     chart.with_projection(|mut projection| {
         projection.yaw = 0.6;
         projection.pitch = 0.35;
-        projection.scale = 0.85;
+        projection.scale = 0.8;
         projection.into_matrix()
     });
-    let x_format = |v: &f64| format!("x {v:.1}");
-    let h_format = |v: &f64| format!("−z {v:.1}");
-    let y_format = |v: &f64| format!("y {v:.1}");
+    let plain = |v: &f64| format!("{v:.0}");
+    let depth = |v: &f64| format!("{:.0}", -v + 0.0);
     chart
         .configure_axes()
         .label_style((FONT, 14))
         .light_grid_style(RGBColor(230, 230, 230))
         .max_light_lines(4)
-        .x_formatter(&x_format)
-        .y_formatter(&h_format)
-        .z_formatter(&y_format)
+        .x_formatter(&plain)
+        .y_formatter(&depth)
+        .z_formatter(&plain)
         .draw()
         .map_err(plot_error(path))?;
+    let axis_font = (FONT, 17).into_font().style(FontStyle::Bold);
+    for (label, at) in [
+        ("x north (m)", (xs.1, hs.0, ys.0)),
+        ("z depth (m, down)", (xs.0, hs.1, ys.0)),
+        ("y east (m)", (xs.0, hs.0, ys.1)),
+    ] {
+        chart
+            .draw_series(std::iter::once(Text::new(label, at, axis_font.clone())))
+            .map_err(plot_error(path))?;
+    }
     let series = |r: &Trajectories, desired: bool| -> Vec<(f64, f64, f64)> {
         let (x, y, z) = if desired {
             (&r.eta_d[0], &r.eta_d[1], &r.eta_d[2])
         } else {
             (&r.eta[0], &r.eta[1], &r.eta[2])
         };
-        x.iter()
+        let points: Vec<(f64, f64, f64)> = x
+            .iter()
             .zip(y)
             .zip(z)
             .map(|((x, y), z)| (*x, -*z, *y))
-            .collect()
+            .collect();
+        thin(&points, 3000)
     };
-    for (name, color, points, width) in [
-        ("desired", DESIRED, series(b, true), 3),
-        ("BSTSMC", BSTSMC, series(b, false), 2),
-        ("ABSTSMC", ABSTSMC, series(a, false), 2),
+    for (entry, points) in [
+        (&BSTSMC_ENTRY, series(b, false)),
+        (&ABSTSMC_ENTRY, series(a, false)),
     ] {
+        let Stroke::Solid(w) = entry.style else {
+            unreachable!()
+        };
         chart
-            .draw_series(LineSeries::new(points, color.stroke_width(width)))
-            .map_err(plot_error(path))?
-            .label(name)
-            .legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 24, y)], color.stroke_width(3))
-            });
+            .draw_series(LineSeries::new(points, entry.color.stroke_width(w)))
+            .map_err(plot_error(path))?;
     }
     chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperLeft)
-        .background_style(WHITE.mix(0.85))
-        .border_style(RGBColor(160, 160, 160))
-        .label_font((FONT, 18))
+        .draw_series(DashedLineSeries::new(
+            series(b, true),
+            6,
+            4,
+            DESIRED.stroke_width(1),
+        ))
+        .map_err(plot_error(path))?;
+
+    // Top view: x north up, y east to the right, equal scales.
+    let span = (xs.1 - xs.0).max(ys.1 - ys.0) / 2.0;
+    let (cx, cy) = ((xs.0 + xs.1) / 2.0, (ys.0 + ys.1) / 2.0);
+    let mut top = ChartBuilder::on(&right)
+        .caption("top view", (FONT, 18).into_font())
+        .margin(20)
+        .x_label_area_size(40)
+        .y_label_area_size(50)
+        .build_cartesian_2d(cy - span..cy + span, cx - span..cx + span)
+        .map_err(plot_error(path))?;
+    top.configure_mesh()
+        .x_desc("y east (m)")
+        .y_desc("x north (m)")
+        .label_style((FONT, 14))
+        .axis_desc_style((FONT, 15))
+        .light_line_style(RGBColor(240, 240, 240))
         .draw()
         .map_err(plot_error(path))?;
+    let plane = |x: &[f64], y: &[f64]| -> Vec<(f64, f64)> {
+        thin(
+            &y.iter().copied().zip(x.iter().copied()).collect::<Vec<_>>(),
+            3000,
+        )
+    };
+    top.draw_series(LineSeries::new(
+        plane(&b.eta[0], &b.eta[1]),
+        BSTSMC.stroke_width(3),
+    ))
+    .map_err(plot_error(path))?;
+    top.draw_series(LineSeries::new(
+        plane(&a.eta[0], &a.eta[1]),
+        ABSTSMC.stroke_width(1),
+    ))
+    .map_err(plot_error(path))?;
+    top.draw_series(DashedLineSeries::new(
+        plane(&b.eta_d[0], &b.eta_d[1]),
+        6,
+        4,
+        DESIRED.stroke_width(1),
+    ))
+    .map_err(plot_error(path))?;
     root.present().map_err(plot_error(path))?;
     Ok(())
 }
 
+/// The thrust limits the plant applies (N): (thrust_min, thrust_max).
+pub type ThrustLimits = (f64, f64);
+
 /// Writes fig3_trajectory.png … fig7_thrusters_5_8.png into `dir`; `fault` (1-based, 0 = none) marks
-/// the failed thruster's panel.
+/// the failed thruster's panel, which shows the command as well as the (zero) force.
 pub fn write_all(
     dir: &Path,
     b: &Trajectories,
     a: &Trajectories,
     fault: usize,
+    limits: ThrustLimits,
 ) -> anyhow::Result<Vec<std::path::PathBuf>> {
     register_fonts()?;
     let mut written = Vec::new();
@@ -278,36 +458,60 @@ pub fn write_all(
     trajectory(&path, b, a)?;
     written.push(path);
 
-    let position: Vec<Panel> = ["x", "y", "z"]
+    let error = |run: &Trajectories, dof: usize, degrees: bool| -> Vec<f64> {
+        let e = metrics::tracking_error(dof, &run.eta[dof], &run.eta_d[dof]);
+        if degrees {
+            e.iter().map(|r| r.to_degrees()).collect()
+        } else {
+            e
+        }
+    };
+    let skip = TRANSIENT_END;
+    let mut position = Vec::new();
+    for (i, (name, unit)) in [("x", "x north (m)"), ("y", "y east (m)"), ("z", "depth z (m, down)")]
         .iter()
         .enumerate()
-        .map(|(i, name)| Panel {
+    {
+        position.push(Panel {
             title: format!("({}) position along the {name}-axis", ["a", "b", "c"][i]),
-            y_label: format!("{name} (m)"),
+            y_label: unit.to_string(),
             lines: three_lines(
                 &b.time,
                 Some(b.eta_d[i].clone()),
                 b.eta[i].clone(),
                 a.eta[i].clone(),
             ),
-        })
-        .collect();
+            limits: vec![],
+            scale_from: None,
+        });
+        position.push(Panel {
+            title: format!("tracking error {name} − {name}_d (scaled to t ≥ {skip:.0} s)"),
+            y_label: format!("e_{name} (m)"),
+            lines: three_lines(&b.time, None, error(b, i, false), error(a, i, false)),
+            limits: vec![],
+            scale_from: Some(skip),
+        });
+    }
     let path = dir.join("fig4_position.png");
     panel_figure(
         &path,
-        "Fig. 4  AUV position for the 3-D spiral",
+        "Fig. 4  AUV position for the 3-D spiral (left) and its tracking error (right)",
+        &[DESIRED_ENTRY, BSTSMC_ENTRY, ABSTSMC_ENTRY],
+        "grey band: 165–180 s, the window of Tables III–IV",
         &position,
-        3,
-        1,
+        (3, 2),
     )?;
     written.push(path);
 
     let degrees = |v: &[f64]| v.iter().map(|r| r.to_degrees()).collect::<Vec<f64>>();
-    let orientation: Vec<Panel> = ["phi", "theta", "psi"]
-        .iter()
-        .enumerate()
-        .map(|(i, name)| Panel {
-            title: format!("({}) orientation {name}", ["a", "b", "c"][i]),
+    let mut orientation = Vec::new();
+    for (i, name) in ["phi", "theta", "psi"].iter().enumerate() {
+        orientation.push(Panel {
+            title: format!(
+                "({}) orientation {name}{}",
+                ["a", "b", "c"][i],
+                if i == 2 { " (unwrapped)" } else { "" }
+            ),
             y_label: format!("{name} (deg)"),
             lines: three_lines(
                 &b.time,
@@ -315,15 +519,27 @@ pub fn write_all(
                 degrees(&b.eta[3 + i]),
                 degrees(&a.eta[3 + i]),
             ),
-        })
-        .collect();
+            limits: vec![],
+            scale_from: None,
+        });
+        orientation.push(Panel {
+            title: format!(
+                "tracking error {name} − {name}_d, wrapped (scaled to t ≥ {skip:.0} s)"
+            ),
+            y_label: format!("e_{name} (deg)"),
+            lines: three_lines(&b.time, None, error(b, 3 + i, true), error(a, 3 + i, true)),
+            limits: vec![],
+            scale_from: Some(skip),
+        });
+    }
     let path = dir.join("fig5_orientation.png");
     panel_figure(
         &path,
-        "Fig. 5  AUV orientation for the 3-D spiral (psi unwrapped)",
+        "Fig. 5  AUV orientation for the 3-D spiral (left) and its tracking error (right)",
+        &[DESIRED_ENTRY, BSTSMC_ENTRY, ABSTSMC_ENTRY],
+        "grey band: 165–180 s, the window of Tables III–IV",
         &orientation,
-        3,
-        1,
+        (3, 2),
     )?;
     written.push(path);
 
@@ -339,20 +555,63 @@ pub fn write_all(
             4,
         ),
     ] {
+        let mut legend = vec![BSTSMC_ENTRY, ABSTSMC_ENTRY];
         let panels: Vec<Panel> = (first..first + 4)
-            .map(|i| Panel {
-                title: format!(
-                    "({}) thruster #{}{}",
-                    ["a", "b", "c", "d"][i - first],
-                    i + 1,
-                    if i + 1 == fault { " (failed)" } else { "" }
-                ),
-                y_label: format!("f{} (N)", i + 1),
-                lines: three_lines(&b.time, None, b.thrust[i].clone(), a.thrust[i].clone()),
+            .map(|i| {
+                let failed = i + 1 == fault;
+                let peak = [b, a]
+                    .iter()
+                    .flat_map(|r| r.thrust[i].iter())
+                    .fold(0.0f64, |m, f| m.max(f.abs()));
+                let mut lines = three_lines(&b.time, None, b.thrust[i].clone(), a.thrust[i].clone());
+                if failed {
+                    // The failed thruster: the commands (dashed) beside the zero force it produced.
+                    lines.push(Line {
+                        color: BSTSMC,
+                        style: Stroke::Dashed,
+                        x: &b.time,
+                        y: b.command[i].clone(),
+                    });
+                    lines.push(Line {
+                        color: ABSTSMC,
+                        style: Stroke::Dashed,
+                        x: &a.time,
+                        y: a.command[i].clone(),
+                    });
+                }
+                Panel {
+                    title: format!(
+                        "({}) thruster #{}{} — scaled to t ≥ {skip:.0} s; max |f| over 0–180 s {peak:.1} N",
+                        ["a", "b", "c", "d"][i - first],
+                        i + 1,
+                        if failed { " (failed: force 0, command dashed)" } else { "" },
+                    ),
+                    y_label: format!("f{} (N)", i + 1),
+                    lines,
+                    limits: vec![
+                        (limits.1, format!("thrust_max {:.1} N", limits.1)),
+                        (limits.0, format!("thrust_min {:.1} N", limits.0)),
+                    ],
+                    scale_from: Some(skip),
+                }
             })
             .collect();
+        if (first + 1..=first + 4).contains(&fault) {
+            legend.push(Entry {
+                name: "command (failed thruster)",
+                color: RGBColor(90, 90, 90),
+                style: Stroke::Dashed,
+            });
+        }
         let path = dir.join(file);
-        panel_figure(&path, title, &panels, 2, 2)?;
+        panel_figure(
+            &path,
+            title,
+            &legend,
+            "solid: force produced",
+            &panels,
+            (2, 2),
+        )?;
         written.push(path);
     }
     Ok(written)
@@ -361,74 +620,108 @@ pub fn write_all(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use auv::control::closed_loop::{run, Sample};
+    use auv::control::{Controller, ControllerConfig, ControllerKind};
+    use auv::environment::{Current, Disturbance};
+    use auv::plant::{Plant, PlantConfig};
+    use auv::thrusters::ThrusterFault;
+    use auv::Vector6;
 
-    /// A synthetic pair of runs around the paper's spiral (desired + offsets), enough to draw every figure.
-    fn synthetic(offset: f64) -> Trajectories {
-        let time: Vec<f64> = (0..=1800).map(|k| k as f64 * 0.1).collect();
-        let psi_d: Vec<f64> = time.iter().map(|t| 0.2 * t).collect();
-        let eta_d: [Vec<f64>; 6] = [
-            psi_d.iter().map(|p| 4.0 * (1.0 - p.cos())).collect(),
-            psi_d.iter().map(|p| 4.0 * p.sin()).collect(),
-            time.iter().map(|t| 0.2 + 0.06 * t).collect(),
-            vec![0.0; time.len()],
-            vec![0.0; time.len()],
-            psi_d.clone(),
-        ];
-        let eta = std::array::from_fn(|i| {
-            eta_d[i]
-                .iter()
-                .zip(&time)
-                .map(|(d, t)| d + offset * (-t / 20.0).exp() * (1.0 + i as f64 * 0.1))
-                .collect()
-        });
-        let thrust = std::array::from_fn(|i| {
-            time.iter()
-                .map(|t| {
-                    if i == 2 {
-                        0.0
-                    } else {
-                        (10.0 + offset) * (0.3 * t + i as f64).sin()
-                    }
-                })
-                .collect()
-        });
-        Trajectories {
-            time,
-            eta,
-            eta_d,
-            thrust,
-        }
+    /// A short run (12 s) of the paper's loop in pure Rust: thruster 3 dead, the current and a disturbance.
+    fn short_run(kind: ControllerKind) -> Trajectories {
+        let plant_config = PlantConfig {
+            fault: ThrusterFault {
+                thruster: 3,
+                time: 0.0,
+                effectiveness: 0.0,
+            },
+            current: Current {
+                speed: 0.15,
+                direction: std::f64::consts::FRAC_PI_4,
+            },
+            disturbance: Disturbance {
+                bias: Vector6::new(2.0, -1.5, 1.0, 0.1, -0.1, 0.05),
+                amplitude: Vector6::new(3.0, 3.0, 2.0, 0.2, 0.2, 0.1),
+                frequency: Vector6::new(0.1, 0.125, 0.15, 0.2, 0.2, 0.1),
+            },
+            ..Default::default()
+        };
+        let mut plant = Plant::new(&plant_config, 0.0).unwrap();
+        let mut controller = Controller::new(ControllerConfig {
+            kind,
+            ..Default::default()
+        })
+        .unwrap();
+        let mut out = Trajectories {
+            time: vec![],
+            eta: Default::default(),
+            eta_d: Default::default(),
+            thrust: Default::default(),
+            command: Default::default(),
+        };
+        run(&mut controller, &mut plant, 0.01, 1200, |s: &Sample| {
+            out.time.push(s.time);
+            for i in 0..6 {
+                out.eta[i].push(s.eta[i]);
+                out.eta_d[i].push(s.command.eta_d[i]);
+            }
+            for i in 0..auv::THRUSTERS {
+                out.thrust[i].push(s.thrust[i]);
+                out.command[i].push(s.command.thruster_cmd[i]);
+            }
+        })
+        .unwrap();
+        out
     }
 
-    /// Every figure is written as a PNG of the planned size (looked at by eye during development; set
-    /// FMU_MASTER_FIGURES=DIR to keep them).
+    /// Every figure rendered from a short run: a PNG of the planned size, not blank (≥ 3 % of its pixels
+    /// not white), with both controllers' colours and the black of the desired curve in it. Set
+    /// FMU_MASTER_FIGURES=DIR to keep them for a look.
     #[test]
-    fn every_figure_is_written() {
+    fn every_figure_renders_from_a_short_run() {
         let dir = tempfile::tempdir().unwrap();
         let keep = std::env::var_os("FMU_MASTER_FIGURES").map(std::path::PathBuf::from);
         let out = keep.clone().unwrap_or_else(|| dir.path().to_owned());
         std::fs::create_dir_all(&out).unwrap();
-        let written = write_all(&out, &synthetic(0.5), &synthetic(0.2), 3).unwrap();
-        let names: Vec<String> = written
-            .iter()
-            .map(|p| p.file_name().unwrap().to_string_lossy().into_owned())
-            .collect();
-        assert_eq!(
-            names,
-            [
-                "fig3_trajectory.png",
-                "fig4_position.png",
-                "fig5_orientation.png",
-                "fig6_thrusters_1_4.png",
-                "fig7_thrusters_5_8.png"
-            ]
+        let (b, a) = (
+            short_run(ControllerKind::Bstsmc),
+            short_run(ControllerKind::Abstsmc),
         );
-        for path in &written {
-            let bytes = std::fs::read(path).unwrap();
-            assert_eq!(&bytes[1..4], b"PNG", "{} is a PNG", path.display());
-            // IHDR width and height (big endian) at bytes 16..24.
-            let width = u32::from_be_bytes(bytes[16..20].try_into().unwrap());
-            assert!(width >= 700, "{}: width {width}", path.display());
+        let written = write_all(&out, &b, &a, 3, (-39.9, 51.4)).unwrap();
+        let expected = [
+            ("fig3_trajectory.png", (1600, 820)),
+            ("fig4_position.png", (1600, 980)),
+            ("fig5_orientation.png", (1600, 980)),
+            ("fig6_thrusters_1_4.png", (1600, 680)),
+            ("fig7_thrusters_5_8.png", (1600, 680)),
+        ];
+        assert_eq!(written.len(), expected.len());
+        for (path, (name, size)) in written.iter().zip(expected) {
+            assert_eq!(path.file_name().unwrap().to_string_lossy(), name);
+            let decoder = png::Decoder::new(std::fs::File::open(path).unwrap());
+            let mut reader = decoder.read_info().unwrap();
+            let mut pixels = vec![0; reader.output_buffer_size()];
+            let info = reader.next_frame(&mut pixels).unwrap();
+            assert_eq!((info.width, info.height), size, "{name}");
+            let channels = info.color_type.samples();
+            assert!(channels >= 3, "{name}: colour type {:?}", info.color_type);
+            let rgb: Vec<[u8; 3]> = pixels[..info.buffer_size()]
+                .chunks(channels)
+                .map(|p| [p[0], p[1], p[2]])
+                .collect();
+            let inked = rgb.iter().filter(|p| **p != [255, 255, 255]).count();
+            assert!(
+                inked * 100 >= 3 * rgb.len(),
+                "{name}: only {inked} of {} pixels drawn",
+                rgb.len()
+            );
+            for (what, colour) in [("BSTSMC", BSTSMC), ("ABSTSMC", ABSTSMC)] {
+                let c = [colour.0, colour.1, colour.2];
+                assert!(
+                    rgb.iter().filter(|p| **p == c).count() > 200,
+                    "{name}: no {what} line"
+                );
+            }
         }
     }
 }

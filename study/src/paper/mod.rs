@@ -22,24 +22,29 @@ pub struct Trajectories {
     pub eta: [Vec<f64>; 6],
     pub eta_d: [Vec<f64>; 6],
     pub thrust: [Vec<f64>; auv::THRUSTERS],
+    /// The controller's thruster commands (before the plant's fault).
+    pub command: [Vec<f64>; auv::THRUSTERS],
 }
 
 impl Trajectories {
-    /// Takes `plant.eta[i]`, `controller.eta_d[i]` and `plant.thrust[i]` from a recording.
+    /// Takes `plant.eta[i]`, `controller.eta_d[i]`, `plant.thrust[i]` and `controller.thruster_cmd[i]` from a
+    /// recording.
     pub fn from_recording(recording: &MemoryRecorder, scenario: &Path) -> anyhow::Result<Self> {
         let column = |name: String| {
             recording.column(&name).map(<[f64]>::to_vec).with_context(|| {
-                format!("{}: `{name}` is not recorded (the paper needs plant.eta, controller.eta_d, plant.thrust)", scenario.display())
+                format!("{}: `{name}` is not recorded (the paper needs plant.eta, controller.eta_d, plant.thrust, controller.thruster_cmd)", scenario.display())
             })
         };
         let eta = try_array(|i| column(format!("plant.eta[{}]", i + 1)))?;
         let eta_d = try_array(|i| column(format!("controller.eta_d[{}]", i + 1)))?;
         let thrust = try_array(|i| column(format!("plant.thrust[{}]", i + 1)))?;
+        let command = try_array(|i| column(format!("controller.thruster_cmd[{}]", i + 1)))?;
         Ok(Trajectories {
             time: recording.time.clone(),
             eta,
             eta_d,
             thrust,
+            command,
         })
     }
 }
@@ -194,7 +199,14 @@ pub fn run(scenarios: &Path, out: &Path) -> anyhow::Result<()> {
     let markdown = out.join("tables.md");
     std::fs::write(&markdown, tables::to_markdown(&tables, &preamble))
         .with_context(|| format!("writing {}", markdown.display()))?;
-    let figures = figures::write_all(out, &runs[0], &runs[1], fault as usize)?;
+    let vehicle = crate::direct::plant_config(&parsed[0])?.vehicle;
+    let figures = figures::write_all(
+        out,
+        &runs[0],
+        &runs[1],
+        fault as usize,
+        (vehicle.thrust_min, vehicle.thrust_max),
+    )?;
     eprintln!("wrote {}", markdown.display());
     for figure in figures {
         eprintln!("wrote {}", figure.display());

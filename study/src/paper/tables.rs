@@ -387,11 +387,12 @@ mod tests {
                 e.iter_mut().for_each(|v| *v = 0.01);
                 e[1] = spike;
             }
-            let thrust = std::array::from_fn(|_| vec![1.0; time.len()]);
+            let thrust: [Vec<f64>; THRUSTERS] = std::array::from_fn(|_| vec![1.0; time.len()]);
             Trajectories {
                 time,
                 eta,
                 eta_d,
+                command: thrust.clone(),
                 thrust,
             }
         };
