@@ -65,7 +65,7 @@ const DESIRED_ENTRY: Entry = Entry {
 const BSTSMC_ENTRY: Entry = Entry {
     name: "BSTSMC",
     color: BSTSMC,
-    style: Stroke::Solid(3),
+    style: Stroke::Solid(2),
 };
 const ABSTSMC_ENTRY: Entry = Entry {
     name: "ABSTSMC",
@@ -129,9 +129,20 @@ fn draw_panel(
         .y_label_area_size(78)
         .build_cartesian_2d(0.0..x_max, y_lo..y_hi)
         .map_err(plot_error(path))?;
+    // Enough decimals for the tick spacing (about a tenth of the span), so small errors keep their ticks.
+    let decimals = (-((y_hi - y_lo) / 10.0).log10()).ceil().clamp(0.0, 8.0) as usize;
+    let y_format = move |v: &f64| {
+        if decimals > 4 {
+            format!("{v:.1e}")
+        } else {
+            format!("{v:.decimals$}")
+        }
+    };
     chart
         .configure_mesh()
         .x_desc("time t (s)")
+        .x_label_formatter(&|v| format!("{v:.0}"))
+        .y_label_formatter(&y_format)
         .y_desc(panel.y_label.as_str())
         .label_style((FONT, 14))
         .axis_desc_style((FONT, 15))
@@ -174,7 +185,12 @@ fn draw_panel(
         let points = line.x.iter().copied().zip(line.y.iter().copied());
         match line.style {
             Stroke::Dashed => chart
-                .draw_series(DashedLineSeries::new(points, 6, 4, line.color.stroke_width(1)))
+                .draw_series(DashedLineSeries::new(
+                    points,
+                    6,
+                    4,
+                    line.color.stroke_width(1),
+                ))
                 .map(|_| ()),
             Stroke::Solid(w) => chart
                 .draw_series(LineSeries::new(points, line.color.stroke_width(w)))
@@ -352,10 +368,19 @@ fn trajectory(path: &Path, b: &Trajectories, a: &Trajectories) -> anyhow::Result
         .draw()
         .map_err(plot_error(path))?;
     let axis_font = (FONT, 17).into_font().style(FontStyle::Bold);
+    // Beside the edges plotters puts the ticks on: x along (h_min, y_max), y along (x_max, h_min), depth
+    // up the (x_min, y_max) edge.
+    let (dx, dh, dy) = (xs.1 - xs.0, hs.1 - hs.0, ys.1 - ys.0);
     for (label, at) in [
-        ("x north (m)", (xs.1, hs.0, ys.0)),
-        ("z depth (m, down)", (xs.0, hs.1, ys.0)),
-        ("y east (m)", (xs.0, hs.0, ys.1)),
+        (
+            "x north (m)",
+            (xs.0 + 0.45 * dx, hs.0 - 0.16 * dh, ys.1 + 0.08 * dy),
+        ),
+        ("z depth (m, down)", (xs.0, hs.1 + 0.07 * dh, ys.1)),
+        (
+            "y east (m)",
+            (xs.1 + 0.1 * dx, hs.0 - 0.12 * dh, ys.0 + 0.55 * dy),
+        ),
     ] {
         chart
             .draw_series(std::iter::once(Text::new(label, at, axis_font.clone())))
@@ -373,7 +398,7 @@ fn trajectory(path: &Path, b: &Trajectories, a: &Trajectories) -> anyhow::Result
             .zip(z)
             .map(|((x, y), z)| (*x, -*z, *y))
             .collect();
-        thin(&points, 3000)
+        thin(&points, 1500)
     };
     for (entry, points) in [
         (&BSTSMC_ENTRY, series(b, false)),
@@ -416,12 +441,12 @@ fn trajectory(path: &Path, b: &Trajectories, a: &Trajectories) -> anyhow::Result
     let plane = |x: &[f64], y: &[f64]| -> Vec<(f64, f64)> {
         thin(
             &y.iter().copied().zip(x.iter().copied()).collect::<Vec<_>>(),
-            3000,
+            1500,
         )
     };
     top.draw_series(LineSeries::new(
         plane(&b.eta[0], &b.eta[1]),
-        BSTSMC.stroke_width(3),
+        BSTSMC.stroke_width(2),
     ))
     .map_err(plot_error(path))?;
     top.draw_series(LineSeries::new(
@@ -468,9 +493,13 @@ pub fn write_all(
     };
     let skip = TRANSIENT_END;
     let mut position = Vec::new();
-    for (i, (name, unit)) in [("x", "x north (m)"), ("y", "y east (m)"), ("z", "depth z (m, down)")]
-        .iter()
-        .enumerate()
+    for (i, (name, unit)) in [
+        ("x", "x north (m)"),
+        ("y", "y east (m)"),
+        ("z", "depth z (m, down)"),
+    ]
+    .iter()
+    .enumerate()
     {
         position.push(Panel {
             title: format!("({}) position along the {name}-axis", ["a", "b", "c"][i]),
@@ -523,9 +552,7 @@ pub fn write_all(
             scale_from: None,
         });
         orientation.push(Panel {
-            title: format!(
-                "tracking error {name} − {name}_d, wrapped (scaled to t ≥ {skip:.0} s)"
-            ),
+            title: format!("tracking error {name} − {name}_d, wrapped (scaled to t ≥ {skip:.0} s)"),
             y_label: format!("e_{name} (deg)"),
             lines: three_lines(&b.time, None, error(b, 3 + i, true), error(a, 3 + i, true)),
             limits: vec![],
@@ -608,7 +635,10 @@ pub fn write_all(
             &path,
             title,
             &legend,
-            "solid: force produced",
+            &format!(
+                "solid: force produced; limits {:.1} / {:.1} N dashed grey where in scale",
+                limits.0, limits.1
+            ),
             &panels,
             (2, 2),
         )?;

@@ -93,7 +93,8 @@ fn tracking_rows(
 ) -> Result<Vec<Row>, MetricsError> {
     (0..6)
         .map(|dof| {
-            let errors = runs.map(|run| metrics::tracking_error(dof, &run.eta[dof], &run.eta_d[dof]));
+            let errors =
+                runs.map(|run| metrics::tracking_error(dof, &run.eta[dof], &run.eta_d[dof]));
             let (bstsmc, abstsmc, late) = both(window, |k, w| {
                 let raw = statistic(&runs[k].time, &errors[k], w)?;
                 Ok(if dof >= 3 { raw.to_degrees() } else { raw })
@@ -121,8 +122,9 @@ fn thrust_rows(
             } else {
                 (i + 1).to_string()
             };
-            let (bstsmc, abstsmc, late) =
-                both(window, |k, w| statistic(&runs[k].time, &runs[k].thrust[i], w))?;
+            let (bstsmc, abstsmc, late) = both(window, |k, w| {
+                statistic(&runs[k].time, &runs[k].thrust[i], w)
+            })?;
             Ok(Row {
                 label,
                 bstsmc,
@@ -253,11 +255,9 @@ fn cells(table: &Table) -> Vec<Vec<String>> {
         ];
         if table.late.is_some() {
             match row.late {
-                Some((b, a)) => cells.extend([
-                    value(b),
-                    value(a),
-                    percent(row.late_relative_percent()),
-                ]),
+                Some((b, a)) => {
+                    cells.extend([value(b), value(a), percent(row.late_relative_percent())])
+                }
                 None => cells.extend(["—".to_owned(), "—".to_owned(), "—".to_owned()]),
             }
         }
@@ -281,7 +281,10 @@ fn note(table: &Table) -> String {
         ));
     }
     if table.published.is_none() {
-        notes.push("The paper's text (our copy) has no numbers for this table; only ours are shown.".into());
+        notes.push(
+            "The paper's text (our copy) has no numbers for this table; only ours are shown."
+                .into(),
+        );
     }
     notes.join(" ")
 }
