@@ -64,11 +64,14 @@ fn late_window(window: Window) -> Option<Window> {
     (window.start < TRANSIENT_END).then(|| Window::new(TRANSIENT_END, window.end))
 }
 
+/// BSTSMC, ABSTSMC over the window, and both over its late part.
+type Both = (f64, f64, Option<(f64, f64)>);
+
 /// A statistic of both runs over `window` and over its late part.
 fn both(
     window: Window,
     mut of: impl FnMut(usize, Window) -> Result<f64, MetricsError>,
-) -> Result<(f64, f64, Option<(f64, f64)>), MetricsError> {
+) -> Result<Both, MetricsError> {
     let late = match late_window(window) {
         Some(w) => Some((of(0, w)?, of(1, w)?)),
         None => None,
