@@ -22,24 +22,29 @@ pub struct Trajectories {
     pub eta: [Vec<f64>; 6],
     pub eta_d: [Vec<f64>; 6],
     pub thrust: [Vec<f64>; auv::THRUSTERS],
+    /// The controller's thruster commands (before the plant's fault).
+    pub command: [Vec<f64>; auv::THRUSTERS],
 }
 
 impl Trajectories {
-    /// Takes `plant.eta[i]`, `controller.eta_d[i]` and `plant.thrust[i]` from a recording.
+    /// Takes `plant.eta[i]`, `controller.eta_d[i]`, `plant.thrust[i]` and `controller.thruster_cmd[i]` from a
+    /// recording.
     pub fn from_recording(recording: &MemoryRecorder, scenario: &Path) -> anyhow::Result<Self> {
         let column = |name: String| {
             recording.column(&name).map(<[f64]>::to_vec).with_context(|| {
-                format!("{}: `{name}` is not recorded (the paper needs plant.eta, controller.eta_d, plant.thrust)", scenario.display())
+                format!("{}: `{name}` is not recorded (the paper needs plant.eta, controller.eta_d, plant.thrust, controller.thruster_cmd)", scenario.display())
             })
         };
         let eta = try_array(|i| column(format!("plant.eta[{}]", i + 1)))?;
         let eta_d = try_array(|i| column(format!("controller.eta_d[{}]", i + 1)))?;
         let thrust = try_array(|i| column(format!("plant.thrust[{}]", i + 1)))?;
+        let command = try_array(|i| column(format!("controller.thruster_cmd[{}]", i + 1)))?;
         Ok(Trajectories {
             time: recording.time.clone(),
             eta,
             eta_d,
             thrust,
+            command,
         })
     }
 }
@@ -102,6 +107,39 @@ fn check_same_plant(bstsmc: &Scenario, abstsmc: &Scenario) -> anyhow::Result<u32
     Ok(fault)
 }
 
+/// What ran, one line each: the law of both controllers (the paper's eq. 17 or the boundary-layer option),
+/// the spiral's mapping to NED, and every gain below eq. (24)'s finite-time bound. Read from the scenarios
+/// with the direct loop's parameter mapping (the FMUs' defaults are `auv`'s, checked by their tests).
+fn describe_controllers(scenarios: &[Scenario; 2]) -> anyhow::Result<Vec<String>> {
+    let mut lines = Vec::new();
+    let mut mappings = Vec::new();
+    for scenario in scenarios {
+        let config = crate::direct::controller_config(scenario)?;
+        lines.push(format!("law: {}", config.law_description()));
+        for below in config.below_finite_time_bound() {
+            lines.push(format!("warning: {}: {below}", scenario.path.display()));
+        }
+        if let auv::reference::Trajectory::Spiral(spiral) = config.trajectory {
+            mappings.push(spiral.mapping);
+        }
+    }
+    mappings.dedup();
+    for mapping in mappings {
+        lines.push(format!(
+            "spiral: {}",
+            match mapping {
+                auv::reference::SpiralMapping::ReflectZ =>
+                    "spiral_mapping = reflect_z (default): the paper's z-up spiral with z flipped only \
+                     (x_d, y_d, psi_d as printed; a mirror image of its motion)",
+                auv::reference::SpiralMapping::RotateX =>
+                    "spiral_mapping = rotate_x: the paper's z-up spiral rotated 180° about x into NED \
+                     (y_d, z_d, psi_d negated; its motion itself)",
+            }
+        ));
+    }
+    Ok(lines)
+}
+
 /// `fmu-master paper`.
 pub fn run(scenarios: &Path, out: &Path) -> anyhow::Result<()> {
     let paths: [PathBuf; 2] = [
@@ -110,6 +148,11 @@ pub fn run(scenarios: &Path, out: &Path) -> anyhow::Result<()> {
     ];
     let parsed = [Scenario::load(&paths[0])?, Scenario::load(&paths[1])?];
     let fault = check_same_plant(&parsed[0], &parsed[1])?;
+    let laws = describe_controllers(&parsed)?;
+    for line in &laws {
+        println!("{line}");
+    }
+    println!();
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
 
     let mut runs = Vec::new();
@@ -144,15 +187,26 @@ pub fn run(scenarios: &Path, out: &Path) -> anyhow::Result<()> {
          (ABSTSMC − BSTSMC) / BSTSMC × 100. Columns \"paper …\" are the numbers the paper prints (Tables II, \
          III, V); our copy of the paper has no numbers for Tables I, IV and VI. The vehicle is a \
          BlueROV2 Heavy stand-in for the Xplorer-mini (design.md §7), so the values are compared in \
-         trend and magnitude, not digit by digit.\n",
+         trend and magnitude, not digit by digit.\n\n{}\n",
         paths[0].display(),
-        paths[1].display()
+        paths[1].display(),
+        laws.iter()
+            .map(|l| format!("- {l}"))
+            .collect::<Vec<_>>()
+            .join("\n")
     );
     print!("{}", tables::to_text(&tables));
     let markdown = out.join("tables.md");
     std::fs::write(&markdown, tables::to_markdown(&tables, &preamble))
         .with_context(|| format!("writing {}", markdown.display()))?;
-    let figures = figures::write_all(out, &runs[0], &runs[1], fault as usize)?;
+    let vehicle = crate::direct::plant_config(&parsed[0])?.vehicle;
+    let figures = figures::write_all(
+        out,
+        &runs[0],
+        &runs[1],
+        fault as usize,
+        (vehicle.thrust_min, vehicle.thrust_max),
+    )?;
     eprintln!("wrote {}", markdown.display());
     for figure in figures {
         eprintln!("wrote {}", figure.display());
