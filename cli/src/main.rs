@@ -2,6 +2,8 @@
 //!
 //! ```text
 //! fmu-master run SCENARIO.toml [--out DIR] [--stop-time T] [--step H] [--realtime]   # DIR/results.csv
+//! fmu-master run SYSTEM.ssp|SystemStructure.ssd [--parameter-set resources/X.ssv] [--exchange jacobi]
+//! fmu-master export-ssp SCENARIO.toml OUT.ssp [--also OTHER.toml]      # the scenario as SSP 1.0
 //! fmu-master serve FMU --bind 127.0.0.1:PORT [--once]                  # an FMU as a remote (HIL) unit
 //! fmu-master paper [--out results/paper]                                # Tables I–VI, Figures 3–7
 //! fmu-master info FMU                                                   # variables and capabilities
@@ -34,8 +36,16 @@ struct Cli {
 enum Command {
     /// Run one scenario and write DIR/results.csv (time, then one column per recorded unit.variable).
     Run {
-        /// The scenario file (TOML).
+        /// The scenario file (TOML), an SSP archive (.ssp) or an unpacked SystemStructure.ssd.
         scenario: PathBuf,
+        /// How values cross connections: ordered (dependency order, the default) or jacobi (all
+        /// outputs read before any input is set: a one-step delay, as fmpy.ssp).
+        #[arg(long)]
+        exchange: Option<cosim::scenario::Exchange>,
+        /// With an .ssp/.ssd: bind this parameter set (a path inside the archive, e.g.
+        /// resources/paper-abstsmc.ssv) at the system level instead of the system's own bindings.
+        #[arg(long)]
+        parameter_set: Option<String>,
         /// Output directory [default: results/<scenario file stem>].
         #[arg(long)]
         out: Option<PathBuf>,
@@ -52,6 +62,18 @@ enum Command {
         /// With --realtime: busy-wait this many µs before each communication point instead of sleeping.
         #[arg(long, default_value_t = 100, requires = "realtime")]
         spin_us: u64,
+    },
+    /// Convert a scenario (TOML) into an SSP 1.0 archive: SystemStructure.ssd, the FMUs and the
+    /// scenario's values as resources/<scenario stem>.ssv (bound by default).
+    ExportSsp {
+        /// The scenario file (TOML).
+        scenario: PathBuf,
+        /// The .ssp to write.
+        out: PathBuf,
+        /// Further scenarios of the same system (same units, FMUs, connections), each added as
+        /// another parameter set resources/<stem>.ssv.
+        #[arg(long)]
+        also: Vec<PathBuf>,
     },
     /// Expose an FMU as a remote unit on UDP (the peer side of docs/hil-protocol.md): answers INIT,
     /// STEP_REQUEST and TERMINATE from a master whose scenario declares the unit with [units.NAME.udp].
@@ -94,13 +116,36 @@ enum Command {
     },
 }
 
+/// Whether `path` names an SSP system (.ssp archive or .ssd file) rather than a TOML scenario.
+fn is_ssp(path: &Path) -> bool {
+    path.extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("ssp") || e.eq_ignore_ascii_case("ssd"))
+}
+
 fn run(
     scenario: &Path,
     out: Option<PathBuf>,
     overrides: Overrides,
     realtime: Option<std::time::Duration>,
+    parameter_set: Option<String>,
 ) -> anyhow::Result<()> {
-    let loaded = simulation::load(scenario, overrides)?;
+    // An imported SSP's unpacked archive must outlive the run (the scenario points into it).
+    let mut _imported = None;
+    let loaded = if is_ssp(scenario) {
+        let options = ssp::import::Options { parameter_set };
+        let imported = ssp::import::import(scenario, &options)?;
+        for warning in &imported.warnings {
+            eprintln!("warning: {warning}");
+        }
+        let loaded = simulation::load_scenario(imported.scenario.clone(), overrides)?;
+        _imported = Some(imported);
+        loaded
+    } else {
+        if parameter_set.is_some() {
+            anyhow::bail!("--parameter-set applies to an .ssp or .ssd system only");
+        }
+        simulation::load(scenario, overrides)?
+    };
     for warning in &loaded.resolved.warnings {
         eprintln!("warning: {warning}");
     }
@@ -161,6 +206,17 @@ fn run(
     }
 }
 
+/// `export-ssp`: the scenario (and the `--also` ones) as one .ssp.
+fn export_ssp(scenario: &Path, also: &[PathBuf], out: &Path) -> anyhow::Result<()> {
+    let mut runs = vec![ssp::export::Run::load(scenario)?];
+    for other in also {
+        runs.push(ssp::export::Run::load(other)?);
+    }
+    ssp::export::export(runs, out)?;
+    eprintln!("wrote {}", out.display());
+    Ok(())
+}
+
 /// `serve`: prints `listening on ADDRESS` (stdout, flushed: scripts read the OS-assigned port from it),
 /// then answers until killed (or, with --once, until the first session terminates).
 fn serve(fmu: &Path, bind: std::net::SocketAddr, once: bool, logging: bool) -> anyhow::Result<()> {
@@ -198,6 +254,8 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Run {
             scenario,
+            exchange,
+            parameter_set,
             out,
             stop_time,
             step,
@@ -206,9 +264,19 @@ fn main() -> ExitCode {
         } => run(
             &scenario,
             out,
-            Overrides { stop_time, step },
+            Overrides {
+                stop_time,
+                step,
+                exchange,
+            },
             realtime.then(|| std::time::Duration::from_micros(spin_us)),
+            parameter_set,
         ),
+        Command::ExportSsp {
+            scenario,
+            out,
+            also,
+        } => export_ssp(&scenario, &also, &out),
         Command::Serve {
             fmu,
             bind,

@@ -403,6 +403,7 @@ fn times_and_file_syntax() {
         Overrides {
             stop_time: Some(4.0),
             step: Some(0.5),
+            ..Overrides::default()
         },
     )
     .unwrap();

@@ -5,6 +5,9 @@
 //! (feedthrough first), the row for t_k is recorded, then each unit steps over [t_k, t_k + h) with its
 //! inputs held. The final row is at the stop time (after a last propagation, without a step).
 //!
+//! With [`Exchange::Jacobi`] every output is read before any input is set (a one-step delay on each
+//! connection) and nothing is exchanged before the first step; see [`Exchange`].
+//!
 //! The hot loop works on value references and buffers prepared here: no name lookup and no allocation
 //! per step, one `fmi2Get*`/`fmi2Set*` call per batch of the schedule.
 
@@ -17,7 +20,9 @@ use crate::fmu::{CallError, Fmu, FmuError};
 use crate::recorder::Recorder;
 use crate::remote::pacing::{Pacer, PacingReport};
 use crate::remote::{RemoteError, RemoteSpec, RemoteUnit};
-use crate::scenario::{Overrides, Resolved, Scenario, ScenarioError, SettingValue, ValueKind};
+use crate::scenario::{
+    Exchange, Overrides, Resolved, Scenario, ScenarioError, SettingValue, ValueKind,
+};
 use crate::schedule::{self, AlgebraicLoop, Transfer};
 use crate::unit::{Unit, UnitError};
 
@@ -185,6 +190,9 @@ pub struct Simulation {
     /// Real-time pacing (`run --realtime`); its lateness is the last CSV column.
     pacer: Option<Pacer>,
     steps: Vec<Step>,
+    /// With jacobi exchange the Gets come first: `steps[..gets]` reads every output.
+    gets: usize,
+    exchange: Exchange,
     values: Vec<f64>,
     record_slots: Vec<usize>,
     row: Vec<f64>,
@@ -219,11 +227,16 @@ impl Simulation {
             .iter()
             .map(LoadedUnit::model_description)
             .collect();
+        let exchange = resolved.exchange;
+        // Jacobi: no output waits for an input of this communication point.
         let schedule = schedule::plan(
             resolved.units.len(),
             &resolved.connections,
             &resolved.record,
-            |u, v| schedule::reads(models[u], v),
+            |u, v| match exchange {
+                Exchange::Ordered => schedule::reads(models[u], v),
+                Exchange::Jacobi => schedule::Reads::Nothing,
+            },
         )
         .map_err(|error| SimulationError::Loop {
             scenario: scenario.path.clone(),
@@ -256,7 +269,7 @@ impl Simulation {
             units.push(unit);
         }
 
-        let steps = schedule
+        let mut steps: Vec<Step> = schedule
             .transfers
             .into_iter()
             .map(|transfer| match transfer {
@@ -317,12 +330,28 @@ impl Simulation {
             })
             .collect();
 
+        let is_get = |s: &Step| {
+            matches!(
+                s,
+                Step::GetReal { .. } | Step::GetInteger { .. } | Step::GetBoolean { .. }
+            )
+        };
+        let gets = match exchange {
+            Exchange::Ordered => steps.len(),
+            Exchange::Jacobi => {
+                // Without dependencies every Get can come first (Sets read only what Gets filled).
+                steps.sort_by_key(|s| !is_get(s));
+                steps.iter().filter(|s| is_get(s)).count()
+            }
+        };
         let columns = resolved.record.iter().map(|p| p.label.clone()).collect();
         Ok(Simulation {
             units,
             _fmus: fmus,
             pacer: None,
             steps,
+            gets,
+            exchange,
             values: vec![0.0; schedule.slots],
             row: vec![0.0; schedule.record_slots.len()],
             record_slots: schedule.record_slots,
@@ -388,7 +417,9 @@ impl Simulation {
         for unit in &mut self.units {
             unit.enter_initialization_mode()?;
         }
-        self.propagate()?;
+        if self.exchange == Exchange::Ordered {
+            self.propagate()?;
+        }
         for unit in &mut self.units {
             unit.exit_initialization_mode()?;
         }
@@ -426,7 +457,12 @@ impl Simulation {
             let t = start + k as f64 * h;
             let step = if k + 1 == count { last } else { h };
             self.communication_point(t, step);
-            self.propagate()?;
+            if k == 0 && self.exchange == Exchange::Jacobi {
+                // No exchange before the first step: inputs keep their start values.
+                self.propagate_steps(self.gets)?;
+            } else {
+                self.propagate()?;
+            }
             self.record(t, recorder)?;
             for unit in &mut self.units {
                 unit.do_step(t, step)?;
@@ -443,7 +479,8 @@ impl Simulation {
             self.stop_time
         };
         self.communication_point(end, 0.0);
-        self.propagate()?;
+        // No step follows: read (and with ordered exchange, settle) the final values.
+        self.propagate_steps(self.gets)?;
         self.record(end, recorder)?;
         if let Some(report) = progress.as_mut() {
             report(count, count);
@@ -484,8 +521,14 @@ impl Simulation {
     /// One pass of the schedule.
     #[inline]
     fn propagate(&mut self) -> Result<(), UnitError> {
+        self.propagate_steps(self.steps.len())
+    }
+
+    /// The first `count` transfers of the schedule.
+    #[inline]
+    fn propagate_steps(&mut self, count: usize) -> Result<(), UnitError> {
         let values = &mut self.values;
-        for step in &mut self.steps {
+        for step in &mut self.steps[..count] {
             match step {
                 Step::GetReal { unit, vrs, slots } => {
                     self.units[*unit].get_real(vrs, &mut values[slots.clone()])?;

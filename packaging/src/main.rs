@@ -1,5 +1,6 @@
 //! `cargo run --release -p packaging`: writes `target/fmu/AuvPlant.fmu`, `target/fmu/AuvController.fmu`
-//! and `target/include/auv_fmu_fmi2.h`.
+//! and `target/include/auv_fmu_fmi2.h`, then `target/ssp/AuvClosedLoop.ssp`: the paper's closed loop
+//! (scenarios/paper-bstsmc.toml, with paper-abstsmc.toml as a second parameter set) as SSP 1.0.
 
 use std::process::ExitCode;
 
@@ -40,6 +41,17 @@ fn run() -> Result<()> {
             md.guid
         );
     }
+    let scenarios = ws.root.join("scenarios");
+    let runs = ["paper-bstsmc.toml", "paper-abstsmc.toml"]
+        .iter()
+        .map(|file| ssp::export::Run::load(&scenarios.join(file)))
+        .collect::<Result<Vec<_>, _>>()?;
+    let ssp_path = ws.target_dir.join("ssp").join("AuvClosedLoop.ssp");
+    ssp::export::export(runs, &ssp_path)?;
+    println!(
+        "wrote {} (the paper loop; parameter sets resources/paper-bstsmc.ssv, resources/paper-abstsmc.ssv)",
+        ssp_path.display()
+    );
     Ok(())
 }
 

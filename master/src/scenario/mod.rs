@@ -8,6 +8,7 @@
 //! stop_time = 180.0      # s (or --stop-time)
 //! step = 0.01            # s, communication step (or --step)
 //! # tolerance = 1e-6     # optional, passed to fmi2SetupExperiment
+//! # exchange = "ordered" # or "jacobi" (or --exchange): see [`Exchange`]
 //!
 //! # "unit.variable -> unit.variable". A family base name (`eta` for eta[1]…eta[6]) connects every
 //! # element with the same index; single elements (`plant.eta[3]`) connect one-to-one.
@@ -53,6 +54,7 @@ use std::path::{Path, PathBuf};
 use serde::Deserialize;
 
 pub use resolve::{
+   
     resolve, Connection, Overrides, Port, Resolved, Setting, SettingValue, UnitPlan, ValueKind,
 };
 
@@ -68,11 +70,53 @@ pub struct ScenarioFile {
     pub step: Option<f64>,
     #[serde(default)]
     pub tolerance: Option<f64>,
+    /// How values cross connections at a communication point (or --exchange); default ordered.
+    #[serde(default)]
+    pub exchange: Option<Exchange>,
     #[serde(default)]
     pub connections: Vec<String>,
     #[serde(default)]
     pub record: Vec<String>,
     pub units: BTreeMap<String, UnitFile>,
+}
+
+/// How a master exchanges values between units at a communication point t_k.
+///
+/// - `ordered` (the default, Gauss–Seidel style): outputs are read and inputs set in the order of the
+///   units' ModelStructure dependencies, so an output with direct feedthrough (the controller's
+///   command) already reflects the inputs set at t_k (the plant's state at t_k). Inputs are
+///   consistent from initialisation on.
+/// - `jacobi`: every output is read first (as the last step left it), then every input is set, then
+///   all units step: each connection carries a one-step delay, also through direct feedthrough (the
+///   plant steps over [t_k, t_k+1) on the command computed from its state at t_k−1). There is no
+///   exchange before the first step: inputs keep their start values over [t_0, t_1). This is what
+///   fmpy.ssp's `simulate_ssp` does (with start values of 0).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Exchange {
+    #[default]
+    Ordered,
+    Jacobi,
+}
+
+impl Exchange {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Exchange::Ordered => "ordered",
+            Exchange::Jacobi => "jacobi",
+        }
+    }
+}
+
+impl std::str::FromStr for Exchange {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "ordered" => Ok(Exchange::Ordered),
+            "jacobi" => Ok(Exchange::Jacobi),
+            other => Err(format!("`{other}` is not an exchange order (ordered, jacobi)")),
+        }
+    }
 }
 
 /// One `[units.NAME]` table.

@@ -73,6 +73,7 @@ pub struct Resolved {
     pub stop_time: f64,
     pub step: f64,
     pub tolerance: Option<f64>,
+    pub exchange: super::Exchange,
     pub units: Vec<UnitPlan>,
     pub connections: Vec<Connection>,
     pub record: Vec<Port>,
@@ -85,6 +86,7 @@ pub struct Resolved {
 pub struct Overrides {
     pub stop_time: Option<f64>,
     pub step: Option<f64>,
+    pub exchange: Option<super::Exchange>,
 }
 
 fn kind_of(variable: &VariableKind) -> Option<ValueKind> {
@@ -434,6 +436,7 @@ pub fn resolve(
         stop_time,
         step,
         tolerance: file.tolerance,
+        exchange: overrides.exchange.or(file.exchange).unwrap_or_default(),
         units,
         connections,
         record,
