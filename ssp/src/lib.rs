@@ -31,7 +31,7 @@ pub const NS_SSM: &str = "http://ssp-standard.org/SSP1/SystemStructureParameterM
 /// What is wrong with an SSP file: the file, where (line 0 = not a position in the file), the element
 /// and attribute, and the problem.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("{}{}: {}{}: {message}", file.display(), position(*line, *column), element_label(element), attribute.as_ref().map(|a| format!(" attribute `{a}`")).unwrap_or_default())]
+#[error("{}{}: {}{message}", file.display(), position(*line, *column), location(element, attribute))]
 pub struct SspError {
     pub file: PathBuf,
     pub line: usize,
@@ -43,18 +43,19 @@ pub struct SspError {
 }
 
 fn position(line: usize, column: usize) -> String {
-    if line == 0 {
-        String::new()
-    } else {
-        format!(":{line}:{column}")
+    match (line, column) {
+        (0, _) => String::new(),
+        (line, 0) => format!(":{line}"),
+        (line, column) => format!(":{line}:{column}"),
     }
 }
 
-fn element_label(element: &str) -> String {
-    if element.is_empty() {
-        "(file)".into()
-    } else {
-        element.to_owned()
+/// `<ssd:Connection …> attribute `endConnector`: `, or nothing for the whole file.
+fn location(element: &str, attribute: &Option<String>) -> String {
+    match (element.is_empty(), attribute) {
+        (true, _) => String::new(),
+        (false, None) => format!("{element}: "),
+        (false, Some(a)) => format!("{element} attribute `{a}`: "),
     }
 }
 
