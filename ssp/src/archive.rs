@@ -70,7 +70,10 @@ pub enum Entry {
 pub fn pack(out: &Path, entries: &[Entry]) -> Result<(), SspError> {
     let io = |e: std::io::Error| SspError::file(out, e.to_string());
     let zip_error = |e: zip::result::ZipError| SspError::file(out, e.to_string());
-    let dir = out.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    let dir = out
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
     std::fs::create_dir_all(dir).map_err(io)?;
     let temporary = tempfile::NamedTempFile::new_in(dir).map_err(io)?;
     let mut zip = zip::ZipWriter::new(temporary.as_file());

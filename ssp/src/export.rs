@@ -79,7 +79,10 @@ pub fn export(runs: Vec<Run>, out: &Path) -> Result<(), ExportError> {
         let LoadedUnit::Fmu(_) = unit else {
             return Err(unsupported(
                 first,
-                format!("unit `{}` is a remote (UDP) unit; an SSP component must be an FMU", plan.name),
+                format!(
+                    "unit `{}` is a remote (UDP) unit; an SSP component must be an FMU",
+                    plan.name
+                ),
             ));
         };
         let canonical = plan.fmu.canonicalize().unwrap_or_else(|_| plan.fmu.clone());
@@ -173,7 +176,12 @@ pub fn export(runs: Vec<Run>, out: &Path) -> Result<(), ExportError> {
             l.resolved
                 .units
                 .iter()
-                .map(|u| (u.name.clone(), u.fmu.canonicalize().unwrap_or(u.fmu.clone())))
+                .map(|u| {
+                    (
+                        u.name.clone(),
+                        u.fmu.canonicalize().unwrap_or(u.fmu.clone()),
+                    )
+                })
                 .collect()
         };
         if units_of(other) != units_of(first) || connections_of(other) != connections {
@@ -207,7 +215,13 @@ pub fn export(runs: Vec<Run>, out: &Path) -> Result<(), ExportError> {
             }
         }
         let source = format!("resources/{name}.ssv");
-        sets.push((source, ParameterSet { name: name.clone(), parameters }));
+        sets.push((
+            source,
+            ParameterSet {
+                name: name.clone(),
+                parameters,
+            },
+        ));
     }
 
     // ---- the document ----

@@ -35,7 +35,8 @@ pub const COSIM_ANNOTATION: &str = "org.auv-fmu.cosim";
 pub const NS_COSIM: &str = "urn:auv-fmu:cosim";
 /// OMSimulator's annotation type (its FixedStepMaster carries the step size).
 pub const OMS_ANNOTATION: &str = "org.openmodelica";
-pub const NS_OMS: &str = "https://raw.githubusercontent.com/OpenModelica/OMSimulator/master/schema/oms.xsd";
+pub const NS_OMS: &str =
+    "https://raw.githubusercontent.com/OpenModelica/OMSimulator/master/schema/oms.xsd";
 
 /// Choices made when importing.
 #[derive(Debug, Clone, Default)]
@@ -78,10 +79,7 @@ pub fn import(path: &Path, options: &Options) -> Result<Imported, SspError> {
     let text = std::fs::read_to_string(&ssd_path)
         .map_err(|e| SspError::file(&shown(&ssd_path), format!("cannot read: {e}")))?;
     let ssd = SystemStructureDescription::from_xml(&shown(&ssd_path), &text)?;
-    let base = ssd_path
-        .parent()
-        .unwrap_or(Path::new("."))
-        .to_owned();
+    let base = ssd_path.parent().unwrap_or(Path::new(".")).to_owned();
     let mut importer = Importer {
         ssd_file: shown(&ssd_path),
         base,
@@ -127,7 +125,13 @@ fn type_name(kind: &VariableKind) -> &'static str {
 }
 
 impl Importer<'_> {
-    fn at(&self, line: usize, element: String, attribute: Option<&str>, message: String) -> SspError {
+    fn at(
+        &self,
+        line: usize,
+        element: String,
+        attribute: Option<&str>,
+        message: String,
+    ) -> SspError {
         SspError {
             file: self.ssd_file.clone(),
             line,
@@ -388,14 +392,22 @@ impl Importer<'_> {
             ));
         }
         let model = read_model_description(&fmu).map_err(|message| {
-            self.at(component.line, label.clone(), Some("source"), format!("{}: {message}", component.source))
+            self.at(
+                component.line,
+                label.clone(),
+                Some("source"),
+                format!("{}: {message}", component.source),
+            )
         })?;
         if model.co_simulation.is_none() {
             return Err(self.at(
                 component.line,
                 label.clone(),
                 Some("source"),
-                format!("{}: the FMU does not support co-simulation", component.source),
+                format!(
+                    "{}: the FMU does not support co-simulation",
+                    component.source
+                ),
             ));
         }
         let unit = Unit {
@@ -448,7 +460,10 @@ impl Importer<'_> {
                     (ConnectorType::Real { .. }, VariableKind::Real(_))
                         | (ConnectorType::Integer, VariableKind::Integer(_))
                         | (ConnectorType::Integer, VariableKind::Enumeration(_))
-                        | (ConnectorType::Enumeration { .. }, VariableKind::Enumeration(_))
+                        | (
+                            ConnectorType::Enumeration { .. },
+                            VariableKind::Enumeration(_)
+                        )
                         | (ConnectorType::Boolean, VariableKind::Boolean { .. })
                         | (ConnectorType::String, VariableKind::String { .. })
                 );
@@ -546,8 +561,10 @@ impl Importer<'_> {
                 ))
             }
         }
-        if let (Some(ConnectorType::Real { unit: Some(u1) }), Some(ConnectorType::Real { unit: Some(u2) })) =
-            (&from_type, &to_type)
+        if let (
+            Some(ConnectorType::Real { unit: Some(u1) }),
+            Some(ConnectorType::Real { unit: Some(u2) }),
+        ) = (&from_type, &to_type)
         {
             if u1 != u2 && !connection.suppress_unit_conversion {
                 return Err(error(
@@ -610,16 +627,28 @@ impl Importer<'_> {
                         reference.line,
                         "<ssd:ParameterMapping>".into(),
                         Some("type"),
-                        format!("`{}`: only {PARAMETER_MAPPING_TYPE} (.ssm) is supported", reference.mapping_type),
+                        format!(
+                            "`{}`: only {PARAMETER_MAPPING_TYPE} (.ssm) is supported",
+                            reference.mapping_type
+                        ),
                     ));
                 }
                 match (&reference.source, &reference.inline) {
                     (Some(source), _) => {
-                        let base = if reference.source_base_component { component.map(|(_, p)| p) } else { None };
+                        let base = if reference.source_base_component {
+                            component.map(|(_, p)| p)
+                        } else {
+                            None
+                        };
                         let path = self.resolve_source(source, base);
                         let shown = (self.shown)(&path);
                         let text = std::fs::read_to_string(&path).map_err(|e| {
-                            self.at(reference.line, "<ssd:ParameterMapping>".into(), Some("source"), format!("`{source}`: no such resource ({}: {e})", shown.display()))
+                            self.at(
+                                reference.line,
+                                "<ssd:ParameterMapping>".into(),
+                                Some("source"),
+                                format!("`{source}`: no such resource ({}: {e})", shown.display()),
+                            )
                         })?;
                         Some((ParameterMapping::from_xml(&shown, &text)?, shown))
                     }
@@ -637,7 +666,10 @@ impl Importer<'_> {
                     target = entry.target.clone();
                     match (&entry.transformation, &mut value) {
                         (None, _) => {}
-                        (Some(Transformation::Linear { factor, offset }), ParameterValue::Real { value, .. }) => {
+                        (
+                            Some(Transformation::Linear { factor, offset }),
+                            ParameterValue::Real { value, .. },
+                        ) => {
                             *value = *value * factor + offset;
                         }
                         (Some(t), _) => {
@@ -647,17 +679,22 @@ impl Importer<'_> {
                                 column: 0,
                                 element: format!("<ssm:MappingEntry source=\"{}\">", entry.source),
                                 attribute: None,
-                                message: format!("{t:?} cannot be applied to a {} value", value.type_name()),
+                                message: format!(
+                                    "{t:?} cannot be applied to a {} value",
+                                    value.type_name()
+                                ),
                             })
                         }
                     }
                 }
             }
             let hierarchical = format!("{prefix}{target}");
-            let found = hierarchical.split_once('.').and_then(|(element, variable)| {
-                let u = units.iter().position(|u| u.component.name == element)?;
-                Some((u, units[u].variable(variable)?, variable))
-            });
+            let found = hierarchical
+                .split_once('.')
+                .and_then(|(element, variable)| {
+                    let u = units.iter().position(|u| u.component.name == element)?;
+                    Some((u, units[u].variable(variable)?, variable))
+                });
             let Some((u, variable, variable_name)) = found else {
                 self.warnings.push(format!(
                     "{}:{}: parameter `{}` names no variable of the system (`{hierarchical}`); ignored, as SSP 1.0 says",
@@ -680,16 +717,30 @@ impl Importer<'_> {
                 ),
             };
             let toml_value = match (&variable.kind, &value) {
-                (VariableKind::Real(_), ParameterValue::Real { value, .. }) => toml::Value::Float(*value),
+                (VariableKind::Real(_), ParameterValue::Real { value, .. }) => {
+                    toml::Value::Float(*value)
+                }
                 (VariableKind::Real(_), _) => return Err(wrong("<ssv:Real>")),
-                (VariableKind::Integer(_), ParameterValue::Integer(i)) => toml::Value::Integer((*i).into()),
+                (VariableKind::Integer(_), ParameterValue::Integer(i)) => {
+                    toml::Value::Integer((*i).into())
+                }
                 (VariableKind::Integer(_), _) => return Err(wrong("<ssv:Integer>")),
-                (VariableKind::Enumeration(_), ParameterValue::Integer(i)) => toml::Value::Integer((*i).into()),
-                (VariableKind::Enumeration(_), ParameterValue::Enumeration(item)) => toml::Value::String(item.clone()),
-                (VariableKind::Enumeration(_), _) => return Err(wrong("<ssv:Enumeration> or <ssv:Integer>")),
-                (VariableKind::Boolean { .. }, ParameterValue::Boolean(b)) => toml::Value::Boolean(*b),
+                (VariableKind::Enumeration(_), ParameterValue::Integer(i)) => {
+                    toml::Value::Integer((*i).into())
+                }
+                (VariableKind::Enumeration(_), ParameterValue::Enumeration(item)) => {
+                    toml::Value::String(item.clone())
+                }
+                (VariableKind::Enumeration(_), _) => {
+                    return Err(wrong("<ssv:Enumeration> or <ssv:Integer>"))
+                }
+                (VariableKind::Boolean { .. }, ParameterValue::Boolean(b)) => {
+                    toml::Value::Boolean(*b)
+                }
                 (VariableKind::Boolean { .. }, _) => return Err(wrong("<ssv:Boolean>")),
-                (VariableKind::String { .. }, ParameterValue::String(s)) => toml::Value::String(s.clone()),
+                (VariableKind::String { .. }, ParameterValue::String(s)) => {
+                    toml::Value::String(s.clone())
+                }
                 (VariableKind::String { .. }, _) => return Err(wrong("<ssv:String>")),
             };
             let is_parameter = match variable.causality {

@@ -122,11 +122,7 @@ impl Ctx<'_> {
             .get(name)
             .map(|text| {
                 parse_double(text).ok_or_else(|| {
-                    self.error(
-                        element,
-                        Some(name),
-                        format!("`{text}` is not an xs:double"),
-                    )
+                    self.error(element, Some(name), format!("`{text}` is not an xs:double"))
                 })
             })
             .transpose()
@@ -171,7 +167,12 @@ pub fn parse_double(text: &str) -> Option<f64> {
         "INF" | "+INF" => Some(f64::INFINITY),
         "-INF" => Some(f64::NEG_INFINITY),
         "NaN" => Some(f64::NAN),
-        _ if text.chars().all(|c| c.is_ascii_digit() || "+-.eE".contains(c)) => text.parse().ok(),
+        _ if text
+            .chars()
+            .all(|c| c.is_ascii_digit() || "+-.eE".contains(c)) =>
+        {
+            text.parse().ok()
+        }
         _ => None,
     }
 }
@@ -202,7 +203,14 @@ mod tests {
 
     #[test]
     fn doubles_round_trip_bit_for_bit() {
-        for value in [0.01, 180.0, -1.5e-300, 0.7853981633974483, 1e21, f64::MIN_POSITIVE] {
+        for value in [
+            0.01,
+            180.0,
+            -1.5e-300,
+            std::f64::consts::FRAC_PI_4,
+            1e21,
+            f64::MIN_POSITIVE,
+        ] {
             assert_eq!(
                 parse_double(&format_double(value)).unwrap().to_bits(),
                 value.to_bits()

@@ -232,7 +232,11 @@ impl SystemStructureDescription {
         for annotation in self.all_annotations() {
             for element in &annotation.content {
                 if let Some((prefix, uri)) = namespace_of(element) {
-                    if !root.attrs.iter().any(|(n, _)| n == &format!("xmlns:{prefix}")) {
+                    if !root
+                        .attrs
+                        .iter()
+                        .any(|(n, _)| n == &format!("xmlns:{prefix}"))
+                    {
                         root = root.attr(&format!("xmlns:{prefix}"), uri);
                     }
                 }
@@ -289,8 +293,7 @@ fn read_annotations(ctx: &Ctx, parent: &Element) -> Result<Vec<Annotation>, SspE
 fn write_annotations(annotations: &[Annotation]) -> Element {
     let mut list = Element::new("ssd:Annotations");
     for a in annotations {
-        let mut element =
-            Element::new("ssc:Annotation").attr("type", a.annotation_type.clone());
+        let mut element = Element::new("ssc:Annotation").attr("type", a.annotation_type.clone());
         element.children = a.content.clone();
         list = list.child(element);
     }
@@ -372,10 +375,7 @@ fn read_bindings(ctx: &Ctx, parent: &Element) -> Result<Vec<ParameterBinding>, S
                 Some(m) => Some(MappingReference {
                     source: m.get("source").map(str::to_owned),
                     source_base_component: base(m, "sourceBase")?,
-                    mapping_type: m
-                        .get("type")
-                        .unwrap_or(PARAMETER_MAPPING_TYPE)
-                        .to_owned(),
+                    mapping_type: m.get("type").unwrap_or(PARAMETER_MAPPING_TYPE).to_owned(),
                     inline: m
                         .first(NS_SSM, "ParameterMapping")
                         .map(|inner| ParameterMapping::from_element(ctx, inner))
@@ -511,8 +511,12 @@ fn write_bindings(bindings: &[ParameterBinding]) -> Option<Element> {
 
 fn write_system(system: &System) -> Element {
     let mut element = Element::new("ssd:System").attr("name", system.name.clone());
-    element.children.extend(write_connectors(&system.connectors));
-    element.children.extend(write_bindings(&system.parameter_bindings));
+    element
+        .children
+        .extend(write_connectors(&system.connectors));
+    element
+        .children
+        .extend(write_bindings(&system.parameter_bindings));
     if !system.elements.is_empty() {
         let mut list = Element::new("ssd:Elements");
         for e in &system.elements {

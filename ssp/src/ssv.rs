@@ -23,7 +23,10 @@ pub struct Parameter {
 
 #[derive(Debug, Clone, PartialEq)]
 pub enum ParameterValue {
-    Real { value: f64, unit: Option<String> },
+    Real {
+        value: f64,
+        unit: Option<String>,
+    },
     Integer(i32),
     Boolean(bool),
     String(String),
@@ -73,7 +76,8 @@ impl ParameterSet {
                     ctx.error(p, None, "no value: expected one of <ssv:Real>, <ssv:Integer>, <ssv:Boolean>, <ssv:String>, <ssv:Enumeration>, <ssv:Binary>")
                 })?;
                 let text = ctx.required(typed, "value")?;
-                let bad = |what: &str| ctx.error(typed, Some("value"), format!("`{text}` is not {what}"));
+                let bad =
+                    |what: &str| ctx.error(typed, Some("value"), format!("`{text}` is not {what}"));
                 let value = match typed.name.as_str() {
                     "Real" => ParameterValue::Real {
                         value: parse_double(text).ok_or_else(|| bad("an xs:double"))?,
@@ -82,9 +86,9 @@ impl ParameterSet {
                     "Integer" => ParameterValue::Integer(
                         text.trim().parse().map_err(|_| bad("a 32-bit xs:int"))?,
                     ),
-                    "Boolean" => {
-                        ParameterValue::Boolean(parse_boolean(text).ok_or_else(|| bad("an xs:boolean"))?)
-                    }
+                    "Boolean" => ParameterValue::Boolean(
+                        parse_boolean(text).ok_or_else(|| bad("an xs:boolean"))?,
+                    ),
                     "String" => ParameterValue::String(text.to_owned()),
                     "Enumeration" => ParameterValue::Enumeration(text.to_owned()),
                     "Binary" => ParameterValue::Binary(text.to_owned()),
@@ -115,15 +119,23 @@ impl ParameterSet {
                 ParameterValue::Real { value, unit } => Element::new("ssv:Real")
                     .attr("value", format_double(*value))
                     .opt_attr("unit", unit.clone()),
-                ParameterValue::Integer(v) => Element::new("ssv:Integer").attr("value", v.to_string()),
-                ParameterValue::Boolean(v) => Element::new("ssv:Boolean").attr("value", v.to_string()),
+                ParameterValue::Integer(v) => {
+                    Element::new("ssv:Integer").attr("value", v.to_string())
+                }
+                ParameterValue::Boolean(v) => {
+                    Element::new("ssv:Boolean").attr("value", v.to_string())
+                }
                 ParameterValue::String(v) => Element::new("ssv:String").attr("value", v.clone()),
                 ParameterValue::Enumeration(v) => {
                     Element::new("ssv:Enumeration").attr("value", v.clone())
                 }
                 ParameterValue::Binary(v) => Element::new("ssv:Binary").attr("value", v.clone()),
             };
-            list = list.child(Element::new("ssv:Parameter").attr("name", p.name.clone()).child(value));
+            list = list.child(
+                Element::new("ssv:Parameter")
+                    .attr("name", p.name.clone())
+                    .child(value),
+            );
         }
         Element::new("ssv:ParameterSet")
             .attr("version", "1.0")

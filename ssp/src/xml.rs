@@ -218,7 +218,10 @@ fn finish(
     if let Some(parent) = stack.last_mut() {
         parent.children.push(element);
     } else if root.is_some() {
-        return Err(error(at, format!("second root element <{}>", element.qname)));
+        return Err(error(
+            at,
+            format!("second root element <{}>", element.qname),
+        ));
     } else {
         *root = Some(element);
     }

@@ -54,7 +54,6 @@ use std::path::{Path, PathBuf};
 use serde::Deserialize;
 
 pub use resolve::{
-   
     resolve, Connection, Overrides, Port, Resolved, Setting, SettingValue, UnitPlan, ValueKind,
 };
 
@@ -114,7 +113,9 @@ impl std::str::FromStr for Exchange {
         match s {
             "ordered" => Ok(Exchange::Ordered),
             "jacobi" => Ok(Exchange::Jacobi),
-            other => Err(format!("`{other}` is not an exchange order (ordered, jacobi)")),
+            other => Err(format!(
+                "`{other}` is not an exchange order (ordered, jacobi)"
+            )),
         }
     }
 }
