@@ -190,18 +190,19 @@ def test_toml_to_ssp_round_trip_same_csv_bytes(exchange, scenario_paths, master_
     assert (tmp_path / "toml" / "results.csv").read_bytes() == (tmp_path / "ssd" / "results.csv").read_bytes()
 
 
-def test_exchange_in_the_scenario_equals_the_flag(scenario_paths, master_bin, tmp_path):
+def test_exchange_in_the_scenario_equals_the_flag(scenario_paths, fmu_paths, master_bin, tmp_path):
     text = scenario_paths["bstsmc"].read_text()
-    scenario = scenario_paths["bstsmc"].parent / "_jacobi_test.toml"
+    for name, path in fmu_paths.items():
+        text = text.replace(f"../target/fmu/{name}.fmu", str(path.resolve()))
+    scenario = tmp_path / "jacobi.toml"
     scenario.write_text(text.replace("step = 0.01", 'step = 0.01\nexchange = "jacobi"', 1))
-    try:
-        a = run_master(master_bin, ["run", str(scenario), "--stop-time", "5", "--out", str(tmp_path / "a")])
-        b = run_master(master_bin, ["run", str(scenario_paths["bstsmc"]), "--stop-time", "5", "--exchange", "jacobi",
-                                    "--out", str(tmp_path / "b")])
-    finally:
-        scenario.unlink()
-    assert a.returncode == 0 and b.returncode == 0, a.stderr + b.stderr
+    a = run_master(master_bin, ["run", str(scenario), "--stop-time", "5", "--out", str(tmp_path / "a")])
+    b = run_master(master_bin, ["run", str(scenario_paths["bstsmc"]), "--stop-time", "5", "--exchange", "jacobi",
+                                "--out", str(tmp_path / "b")])
+    c = run_master(master_bin, ["run", str(scenario_paths["bstsmc"]), "--stop-time", "5", "--out", str(tmp_path / "c")])
+    assert a.returncode == 0 and b.returncode == 0 and c.returncode == 0, a.stderr + b.stderr + c.stderr
     assert (tmp_path / "a" / "results.csv").read_bytes() == (tmp_path / "b" / "results.csv").read_bytes()
+    assert (tmp_path / "a" / "results.csv").read_bytes() != (tmp_path / "c" / "results.csv").read_bytes()
 
 
 # ---------------------------------------------------------------------------------------------------------------
