@@ -197,7 +197,7 @@ fn an_srt_run_is_paced_and_exchanges_data_every_step() {
         &path,
         Overrides {
             stop_time: Some(1.0),
-            step: None,
+            ..Default::default()
         },
     )
     .unwrap();
