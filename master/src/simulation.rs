@@ -17,7 +17,9 @@ use crate::fmu::{CallError, Fmu, FmuError};
 use crate::recorder::Recorder;
 use crate::remote::pacing::{Pacer, PacingReport};
 use crate::remote::{RemoteError, RemoteSpec, RemoteUnit};
-use crate::scenario::{Overrides, Resolved, Scenario, ScenarioError, SettingValue, ValueKind};
+use crate::scenario::{
+    Overrides, Resolved, Scenario, ScenarioError, SettingValue, UnitPlan, ValueKind,
+};
 use crate::schedule::{self, AlgebraicLoop, Transfer};
 use crate::unit::{Unit, UnitError};
 
@@ -219,6 +221,75 @@ impl Simulation {
             .iter()
             .map(LoadedUnit::model_description)
             .collect();
+        let mut units = Vec::with_capacity(loaded_units.len());
+        Self::check_schedule(&scenario.path, &models, &resolved)?;
+        for (plan, loaded) in resolved.units.iter().zip(&loaded_units) {
+            units.push(match loaded {
+                LoadedUnit::Fmu(fmu) => instantiate(&scenario.path, fmu, plan)?,
+                LoadedUnit::Remote(spec) => {
+                    Unit::Remote(RemoteUnit::connect(spec.clone(), resolved.step)?)
+                }
+            });
+        }
+        let mut simulation = Self::assemble(&scenario.path, &models, resolved, units)?;
+        simulation._fmus = loaded_units
+            .into_iter()
+            .filter_map(|unit| match unit {
+                LoadedUnit::Fmu(fmu) => Some(fmu),
+                LoadedUnit::Remote(_) => None,
+            })
+            .collect();
+        Ok(simulation)
+    }
+
+    /// Instantiates a simulation from FMUs loaded once and kept by the caller (one per unit, in the
+    /// order of `resolved.units`): a campaign worker runs thousands of simulations from one load, with
+    /// no unzip or dlopen per run. `resolved` comes from [`crate::scenario::resolve`] against these
+    /// FMUs' model descriptions (with the run's parameter values); `scenario` names the file in errors.
+    /// Each call makes fresh instances (fmi2Instantiate), freed when the simulation is dropped.
+    pub fn from_fmus(
+        scenario: &Path,
+        fmus: &[Fmu],
+        resolved: Resolved,
+    ) -> Result<Simulation, SimulationError> {
+        assert_eq!(fmus.len(), resolved.units.len(), "one FMU per unit");
+        let models: Vec<_> = fmus.iter().map(Fmu::model_description).collect();
+        Self::check_schedule(scenario, &models, &resolved)?;
+        let units = resolved
+            .units
+            .iter()
+            .zip(fmus)
+            .map(|(plan, fmu)| instantiate(scenario, fmu, plan))
+            .collect::<Result<Vec<_>, _>>()?;
+        Self::assemble(scenario, &models, resolved, units)
+    }
+
+    /// Refuses an algebraic loop before anything is instantiated.
+    fn check_schedule(
+        scenario: &Path,
+        models: &[&ModelDescription],
+        resolved: &Resolved,
+    ) -> Result<(), SimulationError> {
+        schedule::plan(
+            resolved.units.len(),
+            &resolved.connections,
+            &resolved.record,
+            |u, v| schedule::reads(models[u], v),
+        )
+        .map(|_| ())
+        .map_err(|error| SimulationError::Loop {
+            scenario: scenario.to_owned(),
+            error,
+        })
+    }
+
+    /// Applies the settings to instantiated units and prepares the hot loop.
+    fn assemble(
+        scenario: &Path,
+        models: &[&ModelDescription],
+        resolved: Resolved,
+        mut units: Vec<Unit>,
+    ) -> Result<Simulation, SimulationError> {
         let schedule = schedule::plan(
             resolved.units.len(),
             &resolved.connections,
@@ -226,34 +297,11 @@ impl Simulation {
             |u, v| schedule::reads(models[u], v),
         )
         .map_err(|error| SimulationError::Loop {
-            scenario: scenario.path.clone(),
+            scenario: scenario.to_owned(),
             error,
         })?;
-
-        let mut units = Vec::with_capacity(loaded_units.len());
-        let mut fmus = Vec::new();
-        for (plan, loaded) in resolved.units.iter().zip(loaded_units) {
-            let mut unit = match loaded {
-                LoadedUnit::Fmu(fmu) => {
-                    let mut instance =
-                        fmu.instantiate(&plan.instance, plan.logging)
-                            .map_err(|source| SimulationError::Fmu {
-                                scenario: scenario.path.clone(),
-                                unit: plan.name.clone(),
-                                error: Box::new(source),
-                            })?;
-                    if !plan.log_categories.is_empty() {
-                        let categories: Vec<&str> =
-                            plan.log_categories.iter().map(String::as_str).collect();
-                        instance.set_debug_logging(true, &categories)?;
-                    }
-                    fmus.push(fmu);
-                    Unit::Fmu(instance)
-                }
-                LoadedUnit::Remote(spec) => Unit::Remote(RemoteUnit::connect(spec, resolved.step)?),
-            };
-            apply_settings(&mut unit, &plan.settings)?;
-            units.push(unit);
+        for (unit, plan) in units.iter_mut().zip(&resolved.units) {
+            apply_settings(unit, &plan.settings)?;
         }
 
         let steps = schedule
@@ -320,7 +368,7 @@ impl Simulation {
         let columns = resolved.record.iter().map(|p| p.label.clone()).collect();
         Ok(Simulation {
             units,
-            _fmus: fmus,
+            _fmus: Vec::new(),
             pacer: None,
             steps,
             values: vec![0.0; schedule.slots],
@@ -549,6 +597,22 @@ impl Simulation {
         }
         Ok(())
     }
+}
+
+/// fmi2Instantiate one unit of a scenario, with its debug-logging categories.
+fn instantiate(scenario: &Path, fmu: &Fmu, plan: &UnitPlan) -> Result<Unit, SimulationError> {
+    let mut instance = fmu
+        .instantiate(&plan.instance, plan.logging)
+        .map_err(|source| SimulationError::Fmu {
+            scenario: scenario.to_owned(),
+            unit: plan.name.clone(),
+            error: Box::new(source),
+        })?;
+    if !plan.log_categories.is_empty() {
+        let categories: Vec<&str> = plan.log_categories.iter().map(String::as_str).collect();
+        instance.set_debug_logging(true, &categories)?;
+    }
+    Ok(Unit::Fmu(instance))
 }
 
 /// Sets parameters and start values before initialisation, one call per type.

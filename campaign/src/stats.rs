@@ -1,0 +1,2 @@
+//! Statistics of a campaign's rows.
+pub struct Summary;

@@ -1,0 +1,476 @@
+//! A worker: the base scenario's FMUs loaded once (unpacked and opened), then one run after the other,
+//! each with fresh instances (`fmi2Instantiate` from the loaded library, freed after the run), the
+//! run's factor values written into the scenario's parameter tables and validated by the master's own
+//! scenario resolution (types, min/max), so a bad value is that run's error and not the campaign's.
+//!
+//! A worker is single-threaded (`&mut self`); a sweep runs one per thread. Instances of the same FMU
+//! in several workers are independent (FMI 2.0 allows many instances per process; ours keep no global
+//! state).
+
+use std::collections::BTreeMap;
+use std::panic::AssertUnwindSafe;
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+use cosim::fmu::Fmu;
+use cosim::recorder::MemoryRecorder;
+use cosim::scenario::{self, Overrides, Scenario};
+use cosim::simulation::{Simulation, SimulationError};
+use cosim::variables::{Selection, VariableTable};
+use model_description::{ModelDescription, VariableKind};
+
+use crate::file::{Campaign, CampaignError, Target};
+use crate::metrics::{first_non_finite, MetricError, Metrics};
+use crate::plan::RunSpec;
+use crate::results::{self, RunRow, Status};
+
+/// The type a parameter is set as.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Kind {
+    Real,
+    Integer,
+    Boolean,
+}
+
+/// One scalar parameter a factor sets: the key in `[units.UNIT.parameters]` and its base value.
+#[derive(Debug, Clone)]
+struct Element {
+    unit: String,
+    key: String,
+    kind: Kind,
+    base: Option<f64>,
+}
+
+/// Where the time of one run went (for the benchmark: everything but `stepping` is per-run overhead).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct RunTiming {
+    /// Writing the values, resolving the scenario, fmi2Instantiate, setting parameters.
+    pub setup: Duration,
+    /// Initialisation and stepping to the stop time (recording into memory included).
+    pub stepping: Duration,
+    /// The metric provider.
+    pub metrics: Duration,
+}
+
+/// Loads a campaign's FMUs once and runs its samples.
+pub struct Worker {
+    campaign: Arc<Campaign>,
+    metrics: Arc<dyn Metrics>,
+    names: Vec<String>,
+    labels: Vec<String>,
+    /// The base scenario, recording what the metrics need, with targeted families written element by
+    /// element.
+    scenario: Scenario,
+    fmus: Vec<Fmu>,
+    overrides: Overrides,
+    /// Per factor, the elements it sets.
+    factors: Vec<Vec<Element>>,
+    paired: Vec<Element>,
+    rows_hint: usize,
+    timing: RunTiming,
+}
+
+fn kind_of(kind: &VariableKind) -> Option<(Kind, Option<f64>)> {
+    match kind {
+        VariableKind::Real(r) => Some((Kind::Real, r.start)),
+        VariableKind::Integer(i) => Some((Kind::Integer, i.start.map(f64::from))),
+        VariableKind::Enumeration(e) => Some((Kind::Integer, e.start.map(f64::from))),
+        VariableKind::Boolean { start, .. } => {
+            Some((Kind::Boolean, start.map(|b| f64::from(u8::from(b)))))
+        }
+        VariableKind::String { .. } => None,
+    }
+}
+
+fn toml_number(value: &toml::Value) -> Option<f64> {
+    match value {
+        toml::Value::Integer(i) => Some(*i as f64),
+        toml::Value::Float(f) => Some(*f),
+        toml::Value::Boolean(b) => Some(f64::from(u8::from(*b))),
+        _ => None,
+    }
+}
+
+/// The leaves of a (nested) array, row-major.
+fn flatten(value: &toml::Value, out: &mut Vec<toml::Value>) {
+    match value {
+        toml::Value::Array(items) => items.iter().for_each(|v| flatten(v, out)),
+        other => out.push(other.clone()),
+    }
+}
+
+impl Worker {
+    /// Loads the base scenario and its FMUs and checks every factor's target against them. Errors name
+    /// the campaign file and key (or the base scenario's).
+    pub fn new(
+        campaign: Arc<Campaign>,
+        metrics: Arc<dyn Metrics>,
+    ) -> Result<Worker, CampaignError> {
+        let mut scenario =
+            Scenario::load(&campaign.base).map_err(|e| campaign.error("base", e.to_string()))?;
+        scenario.file.record = metrics.record();
+        let mut fmus = Vec::with_capacity(scenario.file.units.len());
+        for (name, unit) in &scenario.file.units {
+            if unit.udp.is_some() {
+                return Err(campaign.error(
+                    "base",
+                    format!("unit `{name}` is remote (udp): a campaign runs FMUs only"),
+                ));
+            }
+            let fmu = Fmu::load(&scenario.fmu_path(unit))
+                .map_err(|e| campaign.error("base", format!("unit `{name}`: {e}")))?;
+            fmus.push(fmu);
+        }
+        let overrides = Overrides {
+            stop_time: campaign.stop_time,
+            step: campaign.step,
+        };
+        let unit_names: Vec<String> = scenario.file.units.keys().cloned().collect();
+        let mut elements = |targets: &[Target], key: &str| -> Result<Vec<Element>, CampaignError> {
+            let mut out = Vec::new();
+            for (t, target) in targets.iter().enumerate() {
+                let key = if targets.len() == 1 {
+                    key.to_owned()
+                } else {
+                    format!("{key}[{t}]")
+                };
+                let u = unit_names
+                    .iter()
+                    .position(|n| *n == target.unit)
+                    .ok_or_else(|| {
+                        campaign.error(
+                            &key,
+                            format!(
+                                "the base scenario has no unit `{}` (units: {})",
+                                target.unit,
+                                unit_names.join(", ")
+                            ),
+                        )
+                    })?;
+                out.extend(explode(
+                    &campaign,
+                    &mut scenario,
+                    fmus[u].model_description(),
+                    target,
+                    &key,
+                )?);
+            }
+            Ok(out)
+        };
+        let factors = campaign
+            .factors
+            .iter()
+            .enumerate()
+            .map(|(f, factor)| elements(&factor.targets, &format!("factors[{f}].target")))
+            .collect::<Result<Vec<_>, _>>()?;
+        let paired = match &campaign.paired {
+            Some(p) => elements(&p.targets, "paired.target")?,
+            None => Vec::new(),
+        };
+        for (f, factor) in campaign.factors.iter().enumerate() {
+            if factor.scale {
+                if let Some(e) = factors[f].iter().find(|e| e.base.is_none()) {
+                    return Err(campaign.error(
+                        format!("factors[{f}].scale"),
+                        format!("`{}.{}` has no base value to scale (neither in the base scenario nor a start in the FMU)", e.unit, e.key),
+                    ));
+                }
+            }
+        }
+        // The base scenario as it is must be valid: a problem there is the campaign's, not a run's.
+        let models: Vec<&ModelDescription> = fmus.iter().map(Fmu::model_description).collect();
+        let resolved = scenario::resolve(&scenario, &models, overrides)
+            .map_err(|e| campaign.error("base", e.to_string()))?;
+        let steps = ((resolved.stop_time - resolved.start_time) / resolved.step).ceil() as usize;
+        let names = metrics.names();
+        let labels = campaign.arm_labels();
+        Ok(Worker {
+            campaign,
+            metrics,
+            names,
+            labels,
+            scenario,
+            fmus,
+            overrides,
+            factors,
+            paired,
+            rows_hint: steps + 2,
+            timing: RunTiming::default(),
+        })
+    }
+
+    pub fn campaign(&self) -> &Campaign {
+        &self.campaign
+    }
+
+    /// The metric columns of runs.csv.
+    pub fn metric_names(&self) -> &[String] {
+        &self.names
+    }
+
+    /// The header line of runs.csv.
+    pub fn header(&self) -> String {
+        results::header(&self.campaign, &self.names)
+    }
+
+    /// One row of runs.csv.
+    pub fn format_row(&self, row: &RunRow) -> String {
+        results::format_row(row, &self.labels)
+    }
+
+    /// Where the time of the last run went.
+    pub fn last_timing(&self) -> RunTiming {
+        self.timing
+    }
+
+    /// Runs one sample under one arm. Never fails: what went wrong is the row's status.
+    pub fn run(&mut self, spec: &RunSpec) -> RunRow {
+        let started = Instant::now();
+        self.timing = RunTiming::default();
+        let outcome = std::panic::catch_unwind(AssertUnwindSafe(|| self.try_run(spec)))
+            .unwrap_or_else(|panic| {
+                let message = panic
+                    .downcast_ref::<String>()
+                    .cloned()
+                    .or_else(|| panic.downcast_ref::<&str>().map(|s| s.to_string()))
+                    .unwrap_or_default();
+                Err(Status::Error {
+                    unit: None,
+                    time: None,
+                    message: format!("panic: {message}"),
+                })
+            });
+        let (status, metrics) = match outcome {
+            Ok(values) => (Status::Ok, values),
+            Err(status @ Status::Diverged { .. }) => (status, vec![f64::NAN; self.names.len()]),
+            Err(status) => (status, Vec::new()),
+        };
+        RunRow {
+            id: spec.id,
+            sample: spec.sample,
+            arm: spec.arm,
+            values: spec.values.clone(),
+            paired: spec.paired,
+            status,
+            metrics,
+            wall_time: started.elapsed().as_secs_f64(),
+        }
+    }
+
+    fn try_run(&mut self, spec: &RunSpec) -> Result<Vec<f64>, Status> {
+        let started = Instant::now();
+        let mut scenario = self.scenario.clone();
+        for (f, elements) in self.factors.iter().enumerate() {
+            let factor = &self.campaign.factors[f];
+            for element in elements {
+                let value = if factor.scale {
+                    element.base.unwrap_or(f64::NAN) * spec.values[f]
+                } else {
+                    spec.values[f]
+                };
+                set(&mut scenario, element, value, &factor.name)?;
+            }
+        }
+        if let (Some(value), Some(paired)) = (spec.paired, &self.campaign.paired) {
+            for element in &self.paired {
+                set(&mut scenario, element, value, &paired.name)?;
+            }
+        }
+        let models: Vec<&ModelDescription> = self.fmus.iter().map(Fmu::model_description).collect();
+        let resolved = scenario::resolve(&scenario, &models, self.overrides).map_err(|e| {
+            let unit = e
+                .key
+                .strip_prefix("units.")
+                .and_then(|k| k.split('.').next())
+                .map(str::to_owned);
+            Status::Error {
+                unit,
+                time: None,
+                message: format!("{}: {}", e.key, e.message),
+            }
+        })?;
+        let mut simulation =
+            Simulation::from_fmus(&scenario.path, &self.fmus, resolved).map_err(run_error)?;
+        let mut recording = MemoryRecorder::with_capacity(self.rows_hint);
+        self.timing.setup = started.elapsed();
+        let stepping = Instant::now();
+        let outcome = simulation.run(&mut recording, None);
+        drop(simulation);
+        self.timing.stepping = stepping.elapsed();
+        outcome.map_err(run_error)?;
+        let computing = Instant::now();
+        if let Some((time, column)) = first_non_finite(&recording) {
+            return Err(Status::Diverged {
+                time: Some(time),
+                message: format!("{column} is not finite"),
+            });
+        }
+        let values = self.metrics.compute(&recording).map_err(|e| match e {
+            MetricError::Diverged { time, message } => Status::Diverged { time, message },
+            MetricError::Failed(message) => Status::Error {
+                unit: None,
+                time: None,
+                message: format!("metrics: {message}"),
+            },
+        })?;
+        self.timing.metrics = computing.elapsed();
+        if values.len() != self.names.len() {
+            return Err(Status::Error {
+                unit: None,
+                time: None,
+                message: format!(
+                    "metrics: the provider gave {} values for {} names",
+                    values.len(),
+                    self.names.len()
+                ),
+            });
+        }
+        Ok(values)
+    }
+}
+
+/// A failed run's status: the unit and time where the master says it stopped.
+fn run_error(error: SimulationError) -> Status {
+    match error {
+        SimulationError::Call(e) => Status::Error {
+            unit: Some(e.unit.clone()),
+            time: Some(e.time),
+            message: e.to_string(),
+        },
+        SimulationError::Fmu { unit, error, .. } => Status::Error {
+            unit: Some(unit),
+            time: None,
+            message: error.to_string(),
+        },
+        SimulationError::Scenario(e) => Status::Error {
+            unit: None,
+            time: None,
+            message: format!("{}: {}", e.key, e.message),
+        },
+        other => Status::Error {
+            unit: None,
+            time: None,
+            message: other.to_string(),
+        },
+    }
+}
+
+/// Writes one element's value into the scenario (as the parameter's type).
+fn set(scenario: &mut Scenario, element: &Element, value: f64, factor: &str) -> Result<(), Status> {
+    let bad = |message: String| Status::Error {
+        unit: Some(element.unit.clone()),
+        time: None,
+        message: format!("factor `{factor}`: {message}"),
+    };
+    let toml_value = match element.kind {
+        Kind::Real => toml::Value::Float(value),
+        Kind::Integer | Kind::Boolean => {
+            if value.fract() != 0.0 || !value.is_finite() || value.abs() > f64::from(i32::MAX) {
+                return Err(bad(format!(
+                    "{value} for `{}`, which is an integer parameter",
+                    element.key
+                )));
+            }
+            if element.kind == Kind::Boolean {
+                toml::Value::Boolean(value != 0.0)
+            } else {
+                toml::Value::Integer(value as i64)
+            }
+        }
+    };
+    let unit = scenario
+        .file
+        .units
+        .get_mut(&element.unit)
+        .expect("checked when the worker was made");
+    unit.parameters.insert(element.key.clone(), toml_value);
+    Ok(())
+}
+
+/// The scalar elements of a target; a family the base scenario sets as an array is rewritten element
+/// by element (same values), so that a factor can replace single elements.
+fn explode(
+    campaign: &Campaign,
+    scenario: &mut Scenario,
+    model: &ModelDescription,
+    target: &Target,
+    key: &str,
+) -> Result<Vec<Element>, CampaignError> {
+    let table = VariableTable::new(model);
+    let selection = table.select(&target.variable).ok_or_else(|| {
+        let similar = table.similar(&target.variable);
+        campaign.error(
+            key,
+            format!(
+                "unit `{}` has no variable `{}`{}",
+                target.unit,
+                target.variable,
+                if similar.is_empty() {
+                    String::new()
+                } else {
+                    format!(" (did you mean {}?)", similar.join(", "))
+                }
+            ),
+        )
+    })?;
+    let parameters: &mut BTreeMap<String, toml::Value> = &mut scenario
+        .file
+        .units
+        .get_mut(&target.unit)
+        .expect("the unit exists")
+        .parameters;
+    // The family this element belongs to, if the scenario sets it as a whole.
+    let family = match &selection {
+        Selection::Family { base, .. } => Some(base.clone()),
+        Selection::Scalar(_) => {
+            cosim::variables::split_indexed_name(&target.variable).map(|(base, _)| base.to_owned())
+        }
+    };
+    if let Some(base) = family.filter(|b| parameters.get(b).is_some_and(toml::Value::is_array)) {
+        if let Some(Selection::Family { members, .. }) = table.select(&base) {
+            let mut leaves = Vec::new();
+            flatten(&parameters[&base], &mut leaves);
+            if leaves.len() != members.len() {
+                return Err(campaign.error(
+                    key,
+                    format!(
+                        "the base scenario sets `{}.{base}` with {} values for {} elements",
+                        target.unit,
+                        leaves.len(),
+                        members.len()
+                    ),
+                ));
+            }
+            parameters.remove(&base);
+            for ((_, index), leaf) in members.iter().zip(leaves) {
+                parameters.insert(table.variable(*index).name.clone(), leaf);
+            }
+        }
+    }
+    selection
+        .indices()
+        .into_iter()
+        .map(|index| {
+            let variable = table.variable(index);
+            let (kind, start) = kind_of(&variable.kind).ok_or_else(|| {
+                campaign.error(
+                    key,
+                    format!(
+                        "`{}.{}` is a String: a factor sets numbers",
+                        target.unit, variable.name
+                    ),
+                )
+            })?;
+            let base = parameters
+                .get(&variable.name)
+                .and_then(toml_number)
+                .or(start);
+            Ok(Element {
+                unit: target.unit.clone(),
+                key: variable.name.clone(),
+                kind,
+                base,
+            })
+        })
+        .collect()
+}
