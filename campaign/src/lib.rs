@@ -29,5 +29,5 @@ pub use metrics::{MetricError, Metrics, Signals};
 pub use plan::{Distribution, Plan, RunSpec, Sample};
 pub use results::{RunRow, Status};
 pub use runner::{sweep, SweepOptions, SweepReport};
-pub use stats::Summary;
+pub use stats::{summarize, Summary};
 pub use worker::Worker;

@@ -6,6 +6,8 @@
 //! fmu-master paper [--out results/paper]                                # Tables I–VI, Figures 3–7
 //! fmu-master info FMU                                                   # variables and capabilities
 //! fmu-master bench [--runs N]                                           # FMI path vs direct auv calls
+//! fmu-master sweep CAMPAIGN.toml [--out DIR] [--jobs N] [--resume]      # DIR/runs.csv, summary.md, PNGs
+//! fmu-master bench-sweep [--campaign FILE] [--runs N]                   # per-run overhead, 2 vs 1 workers
 //! ```
 
 use std::io::IsTerminal;
@@ -82,6 +84,35 @@ enum Command {
     Info {
         /// The .fmu file.
         fmu: PathBuf,
+    },
+    /// Run a campaign: every sample of its plan under each arm of its paired factor, in parallel, the
+    /// FMUs loaded once per worker; writes DIR/runs.csv (one row per run), timing.csv, summary.md,
+    /// summary.json and PNG figures.
+    Sweep {
+        /// The campaign file (TOML; see scenarios/campaigns/).
+        campaign: PathBuf,
+        /// Output directory [default: results/<campaign file stem>].
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Worker threads [default: all cores].
+        #[arg(long)]
+        jobs: Option<usize>,
+        /// Continue an interrupted campaign from the rows of DIR/runs.csv.
+        #[arg(long)]
+        resume: bool,
+        /// Stop after this many new runs (the rows so far are kept; continue with --resume).
+        #[arg(long)]
+        limit: Option<usize>,
+    },
+    /// Time a campaign's runs: the per-run overhead (everything but stepping) against the stepping
+    /// time, and the throughput of 2 workers against 1 on the same runs.
+    BenchSweep {
+        /// The campaign file.
+        #[arg(long, default_value = "scenarios/campaigns/robustness.toml")]
+        campaign: PathBuf,
+        /// Runs per measurement.
+        #[arg(long, default_value_t = 40)]
+        runs: usize,
     },
     /// Time the paper's closed loop through the FMUs against the same loop calling `auv` directly.
     Bench {
@@ -193,6 +224,76 @@ fn progress_bar(length: u64) -> Option<indicatif::ProgressBar> {
     Some(bar)
 }
 
+/// `sweep`: runs (or resumes) the campaign, then writes the summary and figures.
+fn sweep(
+    file: &Path,
+    out: Option<PathBuf>,
+    jobs: Option<usize>,
+    resume: bool,
+    limit: Option<usize>,
+) -> anyhow::Result<()> {
+    let campaign = std::sync::Arc::new(campaign::Campaign::load(file)?);
+    let metrics = auv_study::campaign::metrics_for(&campaign)?;
+    let out = out.unwrap_or_else(|| {
+        PathBuf::from("results").join(file.file_stem().unwrap_or_else(|| "campaign".as_ref()))
+    });
+    let jobs = jobs.unwrap_or_else(|| {
+        std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get)
+    });
+    let options = campaign::SweepOptions {
+        out: out.clone(),
+        jobs,
+        resume,
+        progress: std::io::stderr().is_terminal(),
+        limit,
+    };
+    let total = campaign.runs().len();
+    let report = campaign::sweep(std::sync::Arc::clone(&campaign), metrics.clone(), &options)?;
+    eprintln!(
+        "{} runs in {:.1} s with {} worker{}: {:.1} runs/s ({:.1} ms per run per worker){}",
+        report.ran,
+        report.wall.as_secs_f64(),
+        report.jobs,
+        if report.jobs == 1 { "" } else { "s" },
+        report.throughput(),
+        if report.ran > 0 {
+            report.run_time.as_secs_f64() * 1e3 / report.ran as f64
+        } else {
+            0.0
+        },
+        if report.resumed > 0 {
+            format!("; {} rows resumed from runs.csv", report.resumed)
+        } else {
+            String::new()
+        }
+    );
+    eprintln!(
+        "{} of {total} runs recorded: {} ok, {} error, {} diverged",
+        report.rows.len(),
+        report.count("ok"),
+        report.count("error"),
+        report.count("diverged")
+    );
+    campaign::report::write(
+        &out,
+        &campaign,
+        &report.metric_names,
+        &report.rows,
+        &metrics.headline(),
+    )?;
+    eprintln!(
+        "wrote {} (runs.csv, timing.csv, summary.md, summary.json, figures)",
+        out.display()
+    );
+    if report.rows.len() < total {
+        eprintln!(
+            "note: {} runs to go: continue with --resume",
+            total - report.rows.len()
+        );
+    }
+    Ok(())
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
@@ -220,6 +321,14 @@ fn main() -> ExitCode {
             .map_err(anyhow::Error::from),
         Command::Paper { out, scenarios } => auv_study::paper::run(&scenarios, &out),
         Command::Bench { runs, scenarios } => auv_study::bench::run(&scenarios, runs),
+        Command::Sweep {
+            campaign,
+            out,
+            jobs,
+            resume,
+            limit,
+        } => sweep(&campaign, out, jobs, resume, limit),
+        Command::BenchSweep { campaign, runs } => auv_study::bench::sweep(&campaign, runs),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -93,3 +93,80 @@ pub fn run(scenarios: &Path, runs: usize) -> anyhow::Result<()> {
     }
     Ok(())
 }
+
+/// `fmu-master bench-sweep`: the cost of a campaign's runs. (1) One worker in this thread runs the
+/// first `runs` runs: the per-run overhead — writing the values, resolving the scenario,
+/// fmi2Instantiate, setting parameters, freeing, the metrics and the row — against the stepping time
+/// (initialisation and doSteps, recording into memory). (2) The same runs as a sweep with 1 and with 2
+/// workers (best of two each, alternated): the throughput ratio.
+pub fn sweep(file: &Path, runs: usize) -> anyhow::Result<()> {
+    use campaign::{Campaign, SweepOptions, Worker};
+    use std::sync::Arc;
+    let campaign = Arc::new(Campaign::load(file)?);
+    let metrics = crate::campaign::metrics_for(&campaign)?;
+    let specs: Vec<_> = campaign.runs().into_iter().take(runs.max(1)).collect();
+    let loading = Instant::now();
+    let mut worker = Worker::new(Arc::clone(&campaign), Arc::clone(&metrics))?;
+    let loading = loading.elapsed();
+    let (mut wall, mut stepping, mut setup, mut computing) =
+        (Duration::ZERO, Duration::ZERO, Duration::ZERO, Duration::ZERO);
+    for spec in &specs {
+        let started = Instant::now();
+        let row = worker.run(spec);
+        std::hint::black_box(worker.format_row(&row));
+        wall += started.elapsed();
+        let timing = worker.last_timing();
+        stepping += timing.stepping;
+        setup += timing.setup;
+        computing += timing.metrics;
+    }
+    drop(worker);
+    let n = specs.len() as f64;
+    let ms = |d: Duration| d.as_secs_f64() * 1e3 / n;
+    let overhead = wall.saturating_sub(stepping);
+    println!(
+        "campaign {}: {} runs of {} s",
+        file.display(),
+        specs.len(),
+        campaign.stop_time.map_or("the base scenario's".to_owned(), |t| t.to_string())
+    );
+    println!("  worker start-up (unzip + dlopen, once per worker): {:.1} ms", loading.as_secs_f64() * 1e3);
+    println!(
+        "  per run: {:.2} ms total = {:.2} ms stepping + {:.3} ms overhead ({:.3} setup, {:.3} metrics, rest freeing and the row)",
+        ms(wall),
+        ms(stepping),
+        ms(overhead),
+        ms(setup),
+        ms(computing)
+    );
+    println!(
+        "  per-run overhead: {:.2} % of the stepping time (target ≤ 5 %)",
+        overhead.as_secs_f64() / stepping.as_secs_f64() * 100.0
+    );
+    let scratch = tempfile::tempdir()?;
+    let mut best = [f64::INFINITY; 2];
+    for round in 0..4 {
+        let jobs = 1 + round % 2;
+        let out = scratch.path().join(format!("r{round}"));
+        let options = SweepOptions {
+            out,
+            jobs,
+            resume: false,
+            progress: false,
+            limit: Some(specs.len()),
+        };
+        let report = campaign::sweep(Arc::clone(&campaign), Arc::clone(&metrics), &options)?;
+        best[jobs - 1] = best[jobs - 1].min(report.wall.as_secs_f64());
+    }
+    println!(
+        "  sweep of {} runs: 1 worker {:.2} s ({:.1} runs/s), 2 workers {:.2} s ({:.1} runs/s): 2 workers = {:.2}× one (target ≥ 1.8×; {} cores here)",
+        specs.len(),
+        best[0],
+        n / best[0],
+        best[1],
+        n / best[1],
+        best[0] / best[1],
+        std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get)
+    );
+    Ok(())
+}

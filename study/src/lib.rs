@@ -5,3 +5,4 @@
 pub mod bench;
 pub mod direct;
 pub mod paper;
+pub mod campaign;
