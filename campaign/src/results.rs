@@ -54,7 +54,7 @@ pub struct RunRow {
     pub values: Vec<f64>,
     pub paired: Option<f64>,
     pub status: Status,
-    /// One per metric name; empty for `error` rows.
+    /// One per metric name (NaN for `error` rows, whose metric fields are written empty).
     pub metrics: Vec<f64>,
     /// Wall time of the run in s (not in runs.csv: see the module doc).
     pub wall_time: f64,
@@ -125,14 +125,12 @@ pub fn format_row(row: &RunRow, labels: &[String]) -> String {
     out.push(',');
     // One line per row: a multi-line message is joined.
     out.push_str(&quote(&message.unwrap_or("").replace(['\r', '\n'], " ")));
-    if matches!(row.status, Status::Error { .. }) {
-        for _ in 0..row.metrics.len() {
-            out.push(',');
-        }
-    }
+    let error = matches!(row.status, Status::Error { .. });
     for &m in &row.metrics {
         out.push(',');
-        number(&mut out, &mut buffer, m);
+        if !error {
+            number(&mut out, &mut buffer, m);
+        }
     }
     out.push('\n');
     out
@@ -259,7 +257,7 @@ pub fn parse_rows(
         };
         at += 4;
         let metrics = if matches!(status, Status::Error { .. }) {
-            Vec::new()
+            vec![f64::NAN; metric_names.len()]
         } else {
             (at..at + metric_names.len())
                 .map(float)
@@ -341,7 +339,7 @@ labels = ["off", "on"]
                     time: Some(0.30000000000000004),
                     message: "doStep returned \"fmi2Error\",\nline two".into(),
                 },
-                metrics: vec![],
+                metrics: vec![f64::NAN; 2],
                 wall_time: 0.5,
             },
             RunRow {
@@ -362,7 +360,7 @@ labels = ["off", "on"]
         assert!(
             text.starts_with("run,sample,a.k,a.m,arm,status,unit,time,message,y:final,\"y,max\"\n")
         );
-        assert!(text.contains("\n1,0,0.1,1,on,error,a,0.30000000000000004,\"doStep returned \"\"fmi2Error\"\", line two\",,\n"));
+        assert!(text.contains("\n1,0,0.1,1.0,on,error,a,0.30000000000000004,\"doStep returned \"\"fmi2Error\"\", line two\",,\n"));
         let back = parse_rows(&c, &names, Path::new("runs.csv"), &text).unwrap();
         assert_eq!(back.len(), 3);
         assert_eq!(back[0].metrics[0].to_bits(), (1.0f64 / 3.0).to_bits());

@@ -242,8 +242,7 @@ impl Worker {
             });
         let (status, metrics) = match outcome {
             Ok(values) => (Status::Ok, values),
-            Err(status @ Status::Diverged { .. }) => (status, vec![f64::NAN; self.names.len()]),
-            Err(status) => (status, Vec::new()),
+            Err(status) => (status, vec![f64::NAN; self.names.len()]),
         };
         RunRow {
             id: spec.id,
