@@ -66,7 +66,8 @@ pub struct Worker {
     /// Per factor, the elements it sets.
     factors: Vec<Vec<Element>>,
     paired: Vec<Element>,
-    rows_hint: usize,
+    /// Reused from run to run (same columns: no allocation, no page faults per run).
+    recording: MemoryRecorder,
     timing: RunTiming,
 }
 
@@ -194,7 +195,7 @@ impl Worker {
             overrides,
             factors,
             paired,
-            rows_hint: steps + 2,
+            recording: MemoryRecorder::with_capacity(steps + 2),
             timing: RunTiming::default(),
         })
     }
@@ -290,21 +291,22 @@ impl Worker {
         })?;
         let mut simulation =
             Simulation::from_fmus(&scenario.path, &self.fmus, resolved).map_err(run_error)?;
-        let mut recording = MemoryRecorder::with_capacity(self.rows_hint);
+        let recording = &mut self.recording;
         self.timing.setup = started.elapsed();
         let stepping = Instant::now();
-        let outcome = simulation.run(&mut recording, None);
+        let outcome = simulation.run(recording, None);
         drop(simulation);
         self.timing.stepping = stepping.elapsed();
         outcome.map_err(run_error)?;
         let computing = Instant::now();
-        if let Some((time, column)) = first_non_finite(&recording) {
+        let recording = &self.recording;
+        if let Some((time, column)) = first_non_finite(recording) {
             return Err(Status::Diverged {
                 time: Some(time),
                 message: format!("{column} is not finite"),
             });
         }
-        let values = self.metrics.compute(&recording).map_err(|e| match e {
+        let values = self.metrics.compute(recording).map_err(|e| match e {
             MetricError::Diverged { time, message } => Status::Diverged { time, message },
             MetricError::Failed(message) => Status::Error {
                 unit: None,

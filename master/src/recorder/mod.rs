@@ -120,7 +120,14 @@ impl MemoryRecorder {
 }
 
 impl Recorder for MemoryRecorder {
+    /// Starts a new recording. The same columns again (a campaign worker's next run) keep the buffers:
+    /// no allocation and no fresh pages per run.
     fn begin(&mut self, columns: &[String]) -> io::Result<()> {
+        self.time.clear();
+        if self.columns == columns {
+            self.values.iter_mut().for_each(Vec::clear);
+            return Ok(());
+        }
         self.columns = columns.to_vec();
         self.values = columns
             .iter()
