@@ -537,3 +537,92 @@ impl Campaign {
             .map_or_else(|| vec!["all".to_owned()], |p| p.labels.clone())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn parse(text: &str) -> Result<Campaign, CampaignError> {
+        Campaign::parse(Path::new("dir/c.toml"), text)
+    }
+
+    const HEAD: &str = "base = \"s.toml\"\nmetrics = \"signals\"\n";
+
+    #[test]
+    fn a_factorial_campaign_runs_every_combination_under_each_arm() {
+        let c = parse(&format!(
+            "{HEAD}plan = \"factorial\"\n[[factors]]\ntarget = \"a.k\"\nvalues = [1, 2, 3]\n\
+             [[factors]]\ntarget = \"a.T\"\nlog_uniform = [0.1, 10]\nlevels = 3\n\
+             [paired]\ntarget = \"a.m\"\nvalues = [0, 1]\n"
+        ))
+        .unwrap();
+        assert_eq!(c.base, Path::new("dir/s.toml"));
+        let samples = c.samples();
+        assert_eq!(samples.len(), 9);
+        // Last factor fastest; the geometric grid 0.1, 1, 10.
+        assert_eq!(samples[4].values[0], 2.0);
+        assert!((samples[4].values[1] - 1.0).abs() < 1e-15);
+        assert_eq!((samples[3].values[1], samples[5].values[1]), (0.1, 10.0));
+        let runs = c.runs();
+        assert_eq!(runs.len(), 18);
+        for (i, r) in runs.iter().enumerate() {
+            assert_eq!(r.id, i);
+            assert_eq!((r.sample, r.arm), (i / 2, i % 2));
+            assert_eq!(r.paired, Some((i % 2) as f64));
+            assert_eq!(r.values, samples[i / 2].values);
+        }
+        assert_eq!(c.arm_labels(), ["0", "1"]);
+    }
+
+    #[test]
+    fn random_plans_are_functions_of_the_seed() {
+        for plan in ["lhs", "sobol"] {
+            let text = |seed: u64| {
+                format!(
+                    "{HEAD}plan = \"{plan}\"\nsamples = 16\nseed = {seed}\n[[factors]]\ntarget = \"a.k\"\n\
+                     normal = {{ mean = 1.0, sd = 0.5, min = 0.5, max = 2.0 }}\n[[factors]]\n\
+                     target = \"a.n\"\nvalues = [3, 4]\n"
+                )
+            };
+            let (a, b, c) = (
+                parse(&text(1)).unwrap(),
+                parse(&text(1)).unwrap(),
+                parse(&text(2)).unwrap(),
+            );
+            assert_eq!(a.samples(), b.samples(), "{plan}");
+            assert_ne!(a.samples(), c.samples(), "{plan}");
+            for s in a.samples() {
+                assert!((0.5..=2.0).contains(&s.values[0]), "{plan}: {s:?}");
+                assert!(s.values[1] == 3.0 || s.values[1] == 4.0, "{plan}: {s:?}");
+            }
+            // Equal weights: in 16 stratified points each of the two values comes 8 times.
+            let threes = a.samples().iter().filter(|s| s.values[1] == 3.0).count();
+            assert_eq!(threes, 8, "{plan}");
+        }
+    }
+
+    #[test]
+    fn errors_name_the_key() {
+        for (body, key) in [
+            ("plan = \"factorial\"\nsamples = 3\n", "samples"),
+            ("plan = \"lhs\"\nsamples = 0\n", "samples"),
+            ("plan = \"lhs\"\nsamples = 2\n[[factors]]\ntarget = \"k\"\nvalues = [1]\n", "factors[0].target"),
+            ("plan = \"lhs\"\nsamples = 2\n[[factors]]\ntarget = \"a.k\"\nvalues = [1]\nuniform = [0, 1]\n", "factors[0]"),
+            ("plan = \"lhs\"\nsamples = 2\n[[factors]]\ntarget = \"a.k\"\nuniform = [1, 0]\n", "factors[0].uniform"),
+            ("plan = \"lhs\"\nsamples = 2\n[[factors]]\ntarget = \"a.k\"\nvalues = [\"x\"]\n", "factors[0].values[0]"),
+            ("plan = \"lhs\"\nsamples = 2\n[[factors]]\ntarget = \"a.k\"\nvalues = [1]\n[[factors]]\ntarget = \"a.k\"\nvalues = [2]\n", "factors[1].name"),
+            ("plan = \"lhs\"\nsamples = 2\n[paired]\ntarget = \"a.k\"\nvalues = [1]\n", "paired.values"),
+            ("plan = \"lhs\"\nsamples = 2\nstop_time = -1\n", "stop_time"),
+        ] {
+            let e = parse(&format!("{HEAD}{body}")).unwrap_err();
+            assert_eq!(e.key, key, "{body}: {e}");
+            assert!(e.to_string().starts_with(&format!("dir/c.toml: {key}: ")), "{e}");
+        }
+        // Unknown keys are TOML-level errors that still name the file.
+        let e = parse(&format!("{HEAD}plan = \"lhs\"\nsamples = 2\nsampels = 3\n")).unwrap_err();
+        assert!(
+            e.to_string().starts_with("dir/c.toml: ") && e.to_string().contains("sampels"),
+            "{e}"
+        );
+    }
+}
