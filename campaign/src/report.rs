@@ -5,7 +5,7 @@
 //! - `paired.png`: per headline metric, the mean paired difference of each arm against the first, in %
 //!   of the first arm's mean, with its 95 % bootstrap interval;
 //! - `sensitivity_<metric>.png`: the metric against each factor, one colour per arm (a log axis for
-//!   factors that span more than two decades).
+//!   log-uniform factors and lists of positive values spanning more than two decades).
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -510,7 +510,15 @@ fn sensitivity_panel(
     let (min, max) = points.iter().fold((f64::INFINITY, 0.0f64), |(a, b), p| {
         (a.min(p.1), b.max(p.1))
     });
-    let log = positive && !points.is_empty() && max / min > 100.0;
+    // A log axis for log-uniform factors and for lists of positive values spanning over two decades
+    // (not for a uniform range that merely starts near 0).
+    let log = positive
+        && !points.is_empty()
+        && match &campaign.factors[f].distribution {
+            crate::plan::Distribution::LogUniform { .. } => true,
+            crate::plan::Distribution::Values(_) => max / min > 100.0,
+            _ => false,
+        };
     let title = campaign.factors[f].name.clone();
     let mut builder = ChartBuilder::on(area);
     builder
