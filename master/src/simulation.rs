@@ -21,7 +21,7 @@ use crate::recorder::Recorder;
 use crate::remote::pacing::{Pacer, PacingReport};
 use crate::remote::{DcpSpec, DcpUnit, RemoteError, RemoteSpec, RemoteUnit};
 use crate::scenario::{
-    Exchange, Overrides, Resolved, Scenario, ScenarioError, SettingValue, ValueKind,
+    Exchange, Overrides, Resolved, Scenario, ScenarioError, SettingValue, UnitPlan, ValueKind,
 };
 use crate::schedule::{self, AlgebraicLoop, Transfer};
 use crate::unit::{Unit, UnitError};
@@ -235,52 +235,64 @@ impl Simulation {
             .iter()
             .map(LoadedUnit::model_description)
             .collect();
-        let exchange = resolved.exchange;
-        // Jacobi: no output waits for an input of this communication point.
-        let schedule = schedule::plan(
-            resolved.units.len(),
-            &resolved.connections,
-            &resolved.record,
-            |u, v| match exchange {
-                Exchange::Ordered => schedule::reads(models[u], v),
-                Exchange::Jacobi => schedule::Reads::Nothing,
-            },
-        )
-        .map_err(|error| SimulationError::Loop {
-            scenario: scenario.path.clone(),
-            error,
-        })?;
-
+        let schedule = plan_schedule(&scenario.path, &models, &resolved)?;
         let mut units = Vec::with_capacity(loaded_units.len());
-        let mut fmus = Vec::new();
-        for (plan, loaded) in resolved.units.iter().zip(loaded_units) {
-            let mut unit = match loaded {
-                LoadedUnit::Fmu(fmu) => {
-                    let mut instance =
-                        fmu.instantiate(&plan.instance, plan.logging)
-                            .map_err(|source| SimulationError::Fmu {
-                                scenario: scenario.path.clone(),
-                                unit: plan.name.clone(),
-                                error: Box::new(source),
-                            })?;
-                    if !plan.log_categories.is_empty() {
-                        let categories: Vec<&str> =
-                            plan.log_categories.iter().map(String::as_str).collect();
-                        instance.set_debug_logging(true, &categories)?;
-                    }
-                    fmus.push(fmu);
-                    Unit::Fmu(instance)
+        for (plan, loaded) in resolved.units.iter().zip(&loaded_units) {
+            units.push(match loaded {
+                LoadedUnit::Fmu(fmu) => instantiate(&scenario.path, fmu, plan)?,
+                LoadedUnit::Remote(spec) => {
+                    Unit::Remote(RemoteUnit::connect(spec.clone(), resolved.step)?)
                 }
-                LoadedUnit::Remote(spec) => Unit::Remote(RemoteUnit::connect(spec, resolved.step)?),
                 LoadedUnit::Dcp(spec) => Unit::Dcp(DcpUnit::connect(
-                    spec,
+                    spec.clone(),
                     resolved.start_time,
                     resolved.stop_time,
                     resolved.step,
                 )?),
-            };
-            apply_settings(&mut unit, &plan.settings)?;
-            units.push(unit);
+            });
+        }
+        let mut simulation = Self::assemble(schedule, resolved, units)?;
+        simulation._fmus = loaded_units
+            .into_iter()
+            .filter_map(|unit| match unit {
+                LoadedUnit::Fmu(fmu) => Some(fmu),
+                LoadedUnit::Remote(_) | LoadedUnit::Dcp(_) => None,
+            })
+            .collect();
+        Ok(simulation)
+    }
+
+    /// Instantiates a simulation from FMUs loaded once and kept by the caller (one per unit, in the
+    /// order of `resolved.units`): a campaign worker runs thousands of simulations from one load, with
+    /// no unzip or dlopen per run. `resolved` comes from [`crate::scenario::resolve`] against these
+    /// FMUs' model descriptions (with the run's parameter values); `scenario` names the file in errors.
+    /// Each call makes fresh instances (fmi2Instantiate), freed when the simulation is dropped.
+    pub fn from_fmus(
+        scenario: &Path,
+        fmus: &[Fmu],
+        resolved: Resolved,
+    ) -> Result<Simulation, SimulationError> {
+        assert_eq!(fmus.len(), resolved.units.len(), "one FMU per unit");
+        let models: Vec<_> = fmus.iter().map(Fmu::model_description).collect();
+        let schedule = plan_schedule(scenario, &models, &resolved)?;
+        let units = resolved
+            .units
+            .iter()
+            .zip(fmus)
+            .map(|(plan, fmu)| instantiate(scenario, fmu, plan))
+            .collect::<Result<Vec<_>, _>>()?;
+        Self::assemble(schedule, resolved, units)
+    }
+
+    /// Applies the settings to instantiated units and prepares the hot loop from the planned schedule.
+    fn assemble(
+        schedule: schedule::Schedule,
+        resolved: Resolved,
+        mut units: Vec<Unit>,
+    ) -> Result<Simulation, SimulationError> {
+        let exchange = resolved.exchange;
+        for (unit, plan) in units.iter_mut().zip(&resolved.units) {
+            apply_settings(unit, &plan.settings)?;
         }
 
         let mut steps: Vec<Step> = schedule
@@ -361,7 +373,7 @@ impl Simulation {
         let columns = resolved.record.iter().map(|p| p.label.clone()).collect();
         Ok(Simulation {
             units,
-            _fmus: fmus,
+            _fmus: Vec::new(),
             pacer: None,
             steps,
             gets,
@@ -606,6 +618,44 @@ impl Simulation {
         }
         Ok(())
     }
+}
+
+/// Plans the propagation; refuses an algebraic loop before anything is instantiated. With jacobi
+/// exchange no output waits for an input of the same communication point.
+fn plan_schedule(
+    scenario: &Path,
+    models: &[&ModelDescription],
+    resolved: &Resolved,
+) -> Result<schedule::Schedule, SimulationError> {
+    schedule::plan(
+        resolved.units.len(),
+        &resolved.connections,
+        &resolved.record,
+        |u, v| match resolved.exchange {
+            Exchange::Ordered => schedule::reads(models[u], v),
+            Exchange::Jacobi => schedule::Reads::Nothing,
+        },
+    )
+    .map_err(|error| SimulationError::Loop {
+        scenario: scenario.to_owned(),
+        error,
+    })
+}
+
+/// fmi2Instantiate one unit of a scenario, with its debug-logging categories.
+fn instantiate(scenario: &Path, fmu: &Fmu, plan: &UnitPlan) -> Result<Unit, SimulationError> {
+    let mut instance = fmu
+        .instantiate(&plan.instance, plan.logging)
+        .map_err(|source| SimulationError::Fmu {
+            scenario: scenario.to_owned(),
+            unit: plan.name.clone(),
+            error: Box::new(source),
+        })?;
+    if !plan.log_categories.is_empty() {
+        let categories: Vec<&str> = plan.log_categories.iter().map(String::as_str).collect();
+        instance.set_debug_logging(true, &categories)?;
+    }
+    Ok(Unit::Fmu(instance))
 }
 
 /// Sets parameters and start values before initialisation, one call per type.
