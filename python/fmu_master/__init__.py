@@ -6,8 +6,15 @@
 
 The master is the Rust crate `cosim` (the same code as the `fmu-master` command), called through PyO3: no
 subprocess, no CSV in between, the GIL released while a run steps.
+
+    report = fmu_master.run_campaign("scenarios/campaigns/robustness.toml", "results/robustness")   # all cores
+    report = fmu_master.run_campaign(..., client=distributed.Client(...))                           # on Dask
+
+writes the same runs.csv as `fmu-master sweep` (see fmu_master.campaign).
 """
 
-from fmu_master._native import ScenarioError, SimulationError, __version__, simulate
+from fmu_master._native import Campaign, CampaignError, ScenarioError, SimulationError, __version__, simulate
+from fmu_master.campaign import CampaignReport, run_campaign
 
-__all__ = ["ScenarioError", "SimulationError", "__version__", "simulate"]
+__all__ = ["Campaign", "CampaignError", "CampaignReport", "ScenarioError", "SimulationError", "__version__",
+           "run_campaign", "simulate"]

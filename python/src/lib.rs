@@ -8,6 +8,8 @@
 
 use pyo3::prelude::*;
 
+mod campaign;
+mod metrics;
 mod overrides;
 mod simulate;
 
@@ -25,12 +27,22 @@ pyo3::create_exception!(
      `results` holds what was recorded up to the failure (a dict like simulate's), or None."
 );
 
+pyo3::create_exception!(
+    fmu_master,
+    CampaignError,
+    pyo3::exceptions::PyValueError,
+    "A campaign file is invalid, or a campaign could not start or go on (its base scenario or FMUs, its \
+     output files): the message names the file and the key. Failed runs are rows, not this error."
+);
+
 #[pymodule]
 mod _native {
     #[pymodule_export]
     use super::simulate::simulate;
     #[pymodule_export]
-    use super::{ScenarioError, SimulationError};
+    use super::campaign::{sweep, Campaign, Worker};
+    #[pymodule_export]
+    use super::{CampaignError, ScenarioError, SimulationError};
 
     #[pymodule_init]
     fn init(m: &pyo3::Bound<'_, pyo3::types::PyModule>) -> pyo3::PyResult<()> {
