@@ -155,3 +155,49 @@ def short_runs(scenarios) -> dict:
     from scenario_support import SHORT_STOP
 
     return {law: run_scenario(sc, arch, stop_time=SHORT_STOP) for law, (sc, arch) in scenarios.items()}
+
+
+@pytest.fixture(scope="session")
+def first_order_fmu(work_dir) -> Path:
+    """The FirstOrder C test FMU of cli/tests/fixtures (T dy/dt = k u - y, y(0) = y0; doStep fails from
+    t = fail_at on), compiled against the official headers of the fmpy in use and zipped: a generic FMU, no AUV."""
+    import zipfile
+
+    import fmpy
+
+    build = work_dir / "first_order"
+    build.mkdir(parents=True, exist_ok=True)
+    library = build / "first_order.so"
+    fixtures = REPO / "cli" / "tests" / "fixtures"
+    headers = os.environ.get("FMI2_HEADERS") or str(Path(fmpy.__file__).parent / "c-code")
+    proc = subprocess.run(["cc", "-shared", "-fPIC", "-O2", "-I", headers, "-o", str(library),
+                           str(fixtures / "first_order.c"), "-lm"], capture_output=True, text=True)
+    assert proc.returncode == 0, f"compiling first_order.c failed:\n{proc.stderr}"
+    fmu = build / "first_order.fmu"
+    with zipfile.ZipFile(fmu, "w", zipfile.ZIP_DEFLATED) as z:
+        z.write(fixtures / "first_order.xml", "modelDescription.xml")
+        z.write(library, "binaries/linux64/first_order.so")
+    return fmu
+
+
+def _install_package() -> None:
+    """maturin build + pip install, as ./run-tests does."""
+    wheels = REPO / "target" / "wheels"
+    _run([sys.executable, "-m", "maturin", "build", "--release", "--quiet", "-m", "python/Cargo.toml",
+          "--interpreter", sys.executable, "--out", str(wheels)], "building the fmu_master package")
+    wheel = max(wheels.glob("fmu_master-*.whl"), key=lambda p: p.stat().st_mtime)
+    proc = subprocess.run([sys.executable, "-m", "pip", "install", "--quiet", "--force-reinstall", "--no-deps",
+                           str(wheel)], capture_output=True, text=True)
+    if proc.returncode != 0:
+        pytest.fail(f"installing {wheel.name} failed:\n{proc.stderr[-4000:]}", pytrace=False)
+
+
+@pytest.fixture(scope="session")
+def fm():
+    """The fmu_master Python package (python/), built and installed when missing."""
+    try:
+        import fmu_master
+    except ImportError:
+        _install_package()
+        import fmu_master
+    return fmu_master

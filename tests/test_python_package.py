@@ -2,17 +2,14 @@
 `fmu-master run` CSV of the same scenario, bit for bit; overrides against a scenario file edited by hand;
 bad inputs raise the package's exceptions with messages that name the file and key.
 
-The package is installed into .venv by ./run-tests (maturin build + pip install); the session fixture below
-builds and installs it itself when it is missing.
+The package is installed into .venv by ./run-tests (maturin build + pip install); the session fixture `fm`
+(conftest.py) builds and installs it itself when it is missing.
 """
 
 from __future__ import annotations
 
-import os
 import re
 import subprocess
-import sys
-import zipfile
 from pathlib import Path
 
 import numpy as np
@@ -20,33 +17,6 @@ import pytest
 
 REPO = Path(__file__).resolve().parent.parent
 STOP = 20.0  # s: long enough for the spiral, the fault and the adaptation to act; short for the suite
-
-
-def _install_package() -> None:
-    """maturin build + pip install, as ./run-tests does."""
-    wheels = REPO / "target" / "wheels"
-    for step in (
-        [sys.executable, "-m", "maturin", "build", "--release", "--quiet", "-m", "python/Cargo.toml",
-         "--interpreter", sys.executable, "--out", str(wheels)],
-    ):
-        proc = subprocess.run(step, cwd=REPO, capture_output=True, text=True)
-        if proc.returncode != 0:
-            pytest.fail(f"building the fmu_master package failed:\n{proc.stderr[-4000:]}", pytrace=False)
-    wheel = max(wheels.glob("fmu_master-*.whl"), key=lambda p: p.stat().st_mtime)
-    proc = subprocess.run([sys.executable, "-m", "pip", "install", "--quiet", "--force-reinstall", "--no-deps",
-                           str(wheel)], capture_output=True, text=True)
-    if proc.returncode != 0:
-        pytest.fail(f"installing {wheel.name} failed:\n{proc.stderr[-4000:]}", pytrace=False)
-
-
-@pytest.fixture(scope="session")
-def fm():
-    try:
-        import fmu_master
-    except ImportError:
-        _install_package()
-        import fmu_master
-    return fmu_master
 
 
 def read_csv(path: Path) -> tuple[list[str], np.ndarray]:
@@ -130,27 +100,6 @@ def test_overrides_equal_the_edited_scenario_file(fm, master_bin, fmu_paths, sce
 def test_stop_time_and_step(fm, fmu_paths, scenario_paths):
     result = fm.simulate(str(scenario_paths["bstsmc"]), stop_time=1.0, step=0.05)
     assert np.array_equal(result["time"], np.arange(21) * 0.05)
-
-
-@pytest.fixture(scope="module")
-def first_order_fmu(out_dir) -> Path:
-    """The FirstOrder C test FMU of cli/tests/fixtures (T dy/dt = k u - y; doStep fails from t = fail_at on),
-    compiled against the official headers of the fmpy in use and zipped."""
-    import fmpy
-
-    build = out_dir / "first_order"
-    build.mkdir(exist_ok=True)
-    library = build / "first_order.so"
-    fixtures = REPO / "cli" / "tests" / "fixtures"
-    headers = os.environ.get("FMI2_HEADERS") or str(Path(fmpy.__file__).parent / "c-code")
-    proc = subprocess.run(["cc", "-shared", "-fPIC", "-O2", "-I", headers, "-o", str(library),
-                           str(fixtures / "first_order.c"), "-lm"], capture_output=True, text=True)
-    assert proc.returncode == 0, proc.stderr
-    fmu = build / "first_order.fmu"
-    with zipfile.ZipFile(fmu, "w", zipfile.ZIP_DEFLATED) as z:
-        z.write(fixtures / "first_order.xml", "modelDescription.xml")
-        z.write(library, "binaries/linux64/first_order.so")
-    return fmu
 
 
 def first_order_scenario(directory: Path, fmu: Path, parameters: str = "") -> Path:

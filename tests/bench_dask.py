@@ -1,0 +1,87 @@
+"""Benchmark: the same campaign through the local sweep (threads, `fmu-master sweep`'s runner) and through Dask
+(a LocalCluster of 2 worker processes, 1 thread each, on loopback), side by side in one run. Prints both
+throughputs and their ratio, and whether the two runs.csv are the same bytes. Never asserts a timing.
+
+    python tests/bench_dask.py [--samples 100] [--stop-time 180] [--jobs 2]
+
+The campaign: the paper's ABSTSMC scenario (scenarios/paper-abstsmc.toml), a Latin hypercube over the current
+speed and direction, paired over the two controllers (2 × samples runs of stop-time s each). The Dask time is that
+of run_campaign alone (the cluster is up before; each worker's first chunk loads the FMUs, as each local thread's
+first run does).
+"""
+
+from __future__ import annotations
+
+import argparse
+import shutil
+import tempfile
+import time
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parent.parent
+
+
+def campaign_text(samples: int, stop_time: float) -> str:
+    base = (REPO / "scenarios" / "paper-abstsmc.toml").as_posix()
+    return f"""# the Dask benchmark's campaign (tests/bench_dask.py)
+base = "{base}"
+stop_time = {stop_time!r}
+plan = "lhs"
+samples = {samples}
+seed = 12
+metrics = "signals"
+signals = ["plant.eta[1]", "plant.eta[2]", "plant.eta[3]", "plant.eta[6]"]
+
+[[factors]]
+target = "plant.current_speed"
+uniform = [0.0, 0.3]
+
+[[factors]]
+target = "plant.current_direction"
+uniform = [0.0, 6.283185307179586]
+
+[paired]
+target = "controller.controller"
+values = [1, 2]
+labels = ["BSTSMC", "ABSTSMC"]
+"""
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--samples", type=int, default=100)
+    parser.add_argument("--stop-time", type=float, default=180.0)
+    parser.add_argument("--jobs", type=int, default=2, help="local threads = Dask workers (1 thread each)")
+    args = parser.parse_args()
+
+    import fmu_master
+    from distributed import Client, LocalCluster
+
+    work = Path(tempfile.mkdtemp(prefix="bench-dask-"))
+    try:
+        campaign = work / "campaign.toml"
+        campaign.write_text(campaign_text(args.samples, args.stop_time))
+        local = fmu_master.run_campaign(campaign, work / "local", jobs=args.jobs)
+        with LocalCluster(n_workers=args.jobs, threads_per_worker=1, processes=True, host="127.0.0.1",
+                          dashboard_address=None) as cluster, Client(cluster) as client:
+            client.wait_for_workers(args.jobs, timeout=120)
+            started = time.perf_counter()
+            dask = fmu_master.run_campaign(campaign, work / "dask", client, timeout=3600)
+            dask_wall = time.perf_counter() - started
+        same = (work / "local" / "runs.csv").read_bytes() == (work / "dask" / "runs.csv").read_bytes()
+        runs = local.ran
+        print(f"campaign: {args.samples} samples x 2 controllers = {runs} runs of {args.stop_time:g} s "
+              f"(paper-abstsmc.toml, LHS over the current)")
+        print(f"  local sweep, {args.jobs} threads:             {local.wall_s:7.2f} s  {runs / local.wall_s:7.1f} runs/s"
+              f"  ({local.run_time_s / local.wall_s:.2f} runs in flight on average)")
+        print(f"  Dask LocalCluster, {args.jobs} workers x 1 thread: {dask_wall:7.2f} s  {runs / dask_wall:7.1f} runs/s"
+              f"  ({dask.run_time_s / dask_wall:.2f} runs in flight on average)")
+        print(f"  Dask / local throughput: {local.wall_s / dask_wall:.3f}  (issue 12 target: >= 0.8)")
+        print(f"  runs.csv identical: {'yes' if same else 'NO'}  ({local.ok} ok, {local.error} error, "
+              f"{local.diverged} diverged)")
+    finally:
+        shutil.rmtree(work, ignore_errors=True)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,157 @@
+"""Campaigns on Dask (fmu_master.run_campaign with a dask.distributed client) against the local sweep: a LocalCluster
+of 2 worker processes (1 thread each), on loopback, every wait bounded. The runs.csv of the Dask path must be the
+local sweep's, byte for byte, whatever the chunking; each worker process loads the FMUs once, however many chunks it
+runs; an interrupted campaign resumes to the same file; bad campaigns raise CampaignError naming file and key.
+
+The campaign runs the FirstOrder C test FMU (T dy/dt = k u - y): generic (no AUV), fast, and with a `fail_at`
+factor so that some runs fail and must come out as error rows, not exceptions.
+"""
+
+from __future__ import annotations
+
+import shutil
+from pathlib import Path
+
+import pytest
+
+TIMEOUT = 120  # s: bound on every cluster wait (the whole campaign takes well under a second of work)
+
+
+@pytest.fixture(scope="module")
+def client():
+    from distributed import Client, LocalCluster
+
+    cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
+                           scheduler_port=0, dashboard_address=None, worker_dashboard_address=None)
+    client = Client(cluster, timeout=TIMEOUT)
+    try:
+        client.wait_for_workers(2, timeout=TIMEOUT)
+        yield client
+    finally:
+        client.close(timeout=TIMEOUT)
+        cluster.close(timeout=TIMEOUT)
+
+
+@pytest.fixture(scope="module")
+def campaign_dir(tmp_path_factory, first_order_fmu) -> Path:
+    d = tmp_path_factory.mktemp("campaign")
+    shutil.copy(first_order_fmu, d / "first_order.fmu")
+    (d / "base.toml").write_text(
+        'stop_time = 2.0\nstep = 0.01\nrecord = ["p.y"]\n'
+        '[units.p]\nfmu = "first_order.fmu"\n'
+        "[units.p.parameters]\ny0 = 1.0\n"
+        "[units.p.start]\nu = 1.0\n")
+    (d / "campaign.toml").write_text(
+        'base = "base.toml"\nplan = "lhs"\nsamples = 30\nseed = 7\nmetrics = "signals"\nsignals = ["p.y", "p.ku"]\n'
+        '[[factors]]\ntarget = "p.k"\nuniform = [0.5, 2.0]\n'
+        '[[factors]]\ntarget = "p.fail_at"\nvalues = [0.5, 1e300, 1e300]\n'     # a third of the runs fail
+        '[paired]\ntarget = "p.T"\nvalues = [0.5, 1.0]\nlabels = ["fast", "slow"]\n')
+    return d
+
+
+@pytest.fixture(scope="module")
+def local_runs(fm, campaign_dir) -> bytes:
+    """The local sweep's runs.csv (the threaded runner behind `fmu-master sweep`), on 2 threads."""
+    report = fm.run_campaign(campaign_dir / "campaign.toml", campaign_dir / "local", jobs=2)
+    assert (report.runs, report.ran, report.resumed) == (60, 60, 0)
+    # a Latin hypercube puts exactly a third of the 30 samples in fail_at's stratum of 0.5 s: 10 samples fail,
+    # under both arms
+    assert (report.error, report.ok, report.diverged) == (20, 40, 0)
+    return (campaign_dir / "local" / "runs.csv").read_bytes()
+
+
+def error_rows(runs: bytes) -> list[list[str]]:
+    import csv
+    import io
+
+    return [row for row in csv.reader(io.StringIO(runs.decode())) if row[6] == "error"]
+
+
+def test_local_sweep_rows_are_the_same_for_one_and_two_threads(fm, campaign_dir, local_runs):
+    fm.run_campaign(campaign_dir / "campaign.toml", campaign_dir / "local-1", jobs=1)
+    assert (campaign_dir / "local-1" / "runs.csv").read_bytes() == local_runs
+    # the runs whose fail_at (factor 2) is 0.5 s, and only those, are errors: stopped by unit p at t = 0.5 s
+    import csv
+    import io
+
+    rows = list(csv.reader(io.StringIO(local_runs.decode())))
+    header, rows = rows[0], rows[1:]
+    assert header[:10] == ["run", "sample", "p.k", "p.fail_at", "p.T", "arm", "status", "unit", "time", "message"]
+    assert len(rows) == 60
+    for row in rows:
+        fails = float(row[3]) == 0.5
+        assert row[6] == ("error" if fails else "ok"), row
+        if fails:
+            assert row[7:9] == ["p", "0.5"] and "fail_at reached" in row[9]
+            assert row[10:] == [""] * (len(header) - 10)
+
+
+@pytest.mark.parametrize("chunk_size", [None, 1, 7])
+def test_dask_runs_csv_is_the_local_sweeps(fm, client, campaign_dir, local_runs, chunk_size):
+    out = campaign_dir / f"dask-{chunk_size}"
+    report = fm.run_campaign(campaign_dir / "campaign.toml", out, client, chunk_size=chunk_size, timeout=TIMEOUT)
+    assert (out / "runs.csv").read_bytes() == local_runs
+    assert (report.runs, report.ran, report.resumed, report.workers) == (60, 60, 0, 2)
+    assert report.error == len(error_rows(local_runs)) and report.ok == 60 - report.error
+    timing = (out / "timing.csv").read_text().splitlines()
+    assert timing[0] == "run,worker,wall_s"
+    assert [int(line.split(",")[0]) for line in timing[1:]] == list(range(60))
+
+
+def test_each_worker_process_loads_the_fmus_once(fm, client, campaign_dir, local_runs):
+    """20 chunks of 3 runs on 2 single-threaded workers: each process makes one native worker (one unzip and
+    dlopen of the FMU) for the campaign, and reuses it for every later chunk."""
+    from fmu_master.campaign import workers_made
+
+    out = campaign_dir / "dask-reuse"
+    fm.run_campaign(campaign_dir / "campaign.toml", out, client, chunk_size=3, timeout=TIMEOUT)
+    assert (out / "runs.csv").read_bytes() == local_runs
+    made = client.run(workers_made)
+    key = str((campaign_dir / "campaign.toml").resolve())
+    assert len(made) == 2
+    assert all(counts.get(key) == 1 for counts in made.values()), made
+    # and both took part
+    workers = {line.split(",")[1] for line in (out / "timing.csv").read_text().splitlines()[1:]}
+    assert workers == {"0", "1"}
+
+
+def test_dask_resumes_an_interrupted_campaign(fm, client, campaign_dir, local_runs):
+    out = campaign_dir / "dask-resumed"
+    out.mkdir()
+    lines = local_runs.decode().splitlines(keepends=True)
+    # the header, 25 complete rows in scrambled order, and a row cut off by a kill mid-write
+    kept = lines[1:26]
+    (out / "runs.csv").write_text(lines[0] + "".join(kept[::-1]) + lines[26][:17])
+    with pytest.raises(fm.CampaignError, match="exists: pass resume=True"):
+        fm.run_campaign(campaign_dir / "campaign.toml", out, client, timeout=TIMEOUT)
+    report = fm.run_campaign(campaign_dir / "campaign.toml", out, client, resume=True, timeout=TIMEOUT)
+    assert (report.resumed, report.ran, report.runs) == (25, 35, 60)
+    assert (out / "runs.csv").read_bytes() == local_runs
+
+
+def test_resume_refuses_another_campaigns_rows(fm, client, campaign_dir, local_runs):
+    out = campaign_dir / "dask-other"
+    out.mkdir()
+    lines = local_runs.decode().splitlines(keepends=True)
+    other = lines[1].replace(lines[1].split(",")[2], "1.25", 1)  # sample 0 with another k
+    (out / "runs.csv").write_text(lines[0] + other)
+    with pytest.raises(fm.CampaignError, match="run 0: its factor values are not this campaign's"):
+        fm.run_campaign(campaign_dir / "campaign.toml", out, client, resume=True, timeout=TIMEOUT)
+
+
+def test_bad_campaigns_raise_campaign_errors(fm, client, campaign_dir, tmp_path):
+    bad = tmp_path / "bad.toml"
+    bad.write_text((campaign_dir / "campaign.toml").read_text().replace("uniform = [0.5, 2.0]", "uniform = [2.0]"))
+    with pytest.raises(fm.CampaignError, match=r"bad\.toml") as caught:
+        fm.run_campaign(bad, tmp_path / "out", client, timeout=TIMEOUT)
+    assert isinstance(caught.value, ValueError)
+    with pytest.raises(fm.CampaignError, match=r"missing\.toml: cannot read"):
+        fm.run_campaign(tmp_path / "missing.toml", tmp_path / "out", client, timeout=TIMEOUT)
+    # a campaign whose FMU is missing fails on the workers; the error comes back as the same exception
+    (tmp_path / "base.toml").write_text((campaign_dir / "base.toml").read_text().replace("first_order.fmu",
+                                                                                        "absent.fmu"))
+    shutil.copy(campaign_dir / "campaign.toml", tmp_path / "campaign.toml")
+    with pytest.raises(fm.CampaignError, match=r"campaign\.toml: base: .*absent\.fmu"):
+        fm.run_campaign(tmp_path / "campaign.toml", tmp_path / "out-absent", client, timeout=TIMEOUT)
+    # nothing ran, and the (empty) runs.csv has the header: resume=True continues from it
+    assert (tmp_path / "out-absent" / "runs.csv").read_text().count("\n") == 1
