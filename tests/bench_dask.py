@@ -63,7 +63,7 @@ def main() -> None:
         campaign.write_text(campaign_text(args.samples, args.stop_time))
         local = fmu_master.run_campaign(campaign, work / "local", jobs=args.jobs)
         with LocalCluster(n_workers=args.jobs, threads_per_worker=1, processes=True, host="127.0.0.1",
-                          dashboard_address=None) as cluster, Client(cluster) as client:
+                          dashboard_address="127.0.0.1:0") as cluster, Client(cluster) as client:
             client.wait_for_workers(args.jobs, timeout=120)
             started = time.perf_counter()
             dask = fmu_master.run_campaign(campaign, work / "dask", client, timeout=3600)

@@ -22,7 +22,7 @@ def client():
     from distributed import Client, LocalCluster
 
     cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
-                           scheduler_port=0, dashboard_address=None, worker_dashboard_address=None)
+                           scheduler_port=0, dashboard_address="127.0.0.1:0", worker_dashboard_address="127.0.0.1:0")
     client = Client(cluster, timeout=TIMEOUT)
     try:
         client.wait_for_workers(2, timeout=TIMEOUT)
@@ -113,6 +113,23 @@ def test_each_worker_process_loads_the_fmus_once(fm, client, campaign_dir, local
     # and both took part
     workers = {line.split(",")[1] for line in (out / "timing.csv").read_text().splitlines()[1:]}
     assert workers == {"0", "1"}
+
+
+def test_several_threads_per_worker_process(fm, campaign_dir, local_runs):
+    """One worker process with 2 threads: the runs release the GIL and each thread gets its own native worker
+    (never one shared by two threads at once); same rows."""
+    from distributed import Client, LocalCluster
+    from fmu_master.campaign import workers_made
+
+    with LocalCluster(n_workers=1, threads_per_worker=2, processes=True, host="127.0.0.1", scheduler_port=0,
+                      dashboard_address="127.0.0.1:0") as cluster, Client(cluster, timeout=TIMEOUT) as client:
+        client.wait_for_workers(1, timeout=TIMEOUT)
+        out = campaign_dir / "dask-threads"
+        report = fm.run_campaign(campaign_dir / "campaign.toml", out, client, chunk_size=2, timeout=TIMEOUT)
+        assert report.workers == 2
+        assert (out / "runs.csv").read_bytes() == local_runs
+        (made,) = client.run(workers_made).values()
+        assert made[str((campaign_dir / "campaign.toml").resolve())] in (1, 2)
 
 
 def test_dask_resumes_an_interrupted_campaign(fm, client, campaign_dir, local_runs):

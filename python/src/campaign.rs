@@ -96,7 +96,8 @@ impl Campaign {
                     text.push('\n');
                 }
             }
-            let mut rows = results::parse_rows(&campaign, names, &campaign.path, &text)?;
+            let from = std::path::Path::new("<runs.csv lines from the workers>");
+            let mut rows = results::parse_rows(&campaign, names, from, &text)?;
             rows.sort_by_key(|r| r.id);
             rows.dedup_by_key(|r| r.id);
             Ok(results::format_file(&campaign, names, &rows))
@@ -160,7 +161,10 @@ impl Worker {
     /// factor's target. Raises CampaignError.
     #[new]
     fn new(py: Python<'_>, campaign: &Campaign) -> PyResult<Self> {
-        let (spec, metrics) = (Arc::clone(&campaign.campaign), Arc::clone(&campaign.metrics));
+        let (spec, metrics) = (
+            Arc::clone(&campaign.campaign),
+            Arc::clone(&campaign.metrics),
+        );
         let worker = py
             .detach(|| campaign::Worker::new(spec, metrics))
             .map_err(to_python)?;
@@ -221,7 +225,10 @@ pub fn sweep<'py>(
         progress,
         limit: None,
     };
-    let (spec, metrics) = (Arc::clone(&campaign.campaign), Arc::clone(&campaign.metrics));
+    let (spec, metrics) = (
+        Arc::clone(&campaign.campaign),
+        Arc::clone(&campaign.metrics),
+    );
     let report = py
         .detach(|| campaign::sweep(spec, metrics, &options))
         .map_err(to_python)?;

@@ -38,9 +38,9 @@ pyo3::create_exception!(
 #[pymodule]
 mod _native {
     #[pymodule_export]
-    use super::simulate::simulate;
-    #[pymodule_export]
     use super::campaign::{sweep, Campaign, Worker};
+    #[pymodule_export]
+    use super::simulate::simulate;
     #[pymodule_export]
     use super::{CampaignError, ScenarioError, SimulationError};
 
