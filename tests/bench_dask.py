@@ -4,8 +4,8 @@ throughputs and their ratio, and whether the two runs.csv are the same bytes. Ne
 
     python tests/bench_dask.py [--samples 100] [--stop-time 180] [--jobs 2]
 
-The campaign: the paper's ABSTSMC scenario (scenarios/paper-abstsmc.toml), a Latin hypercube over the current
-speed and direction, paired over the two controllers (2 × samples runs of stop-time s each). The Dask time is that
+The campaign: scenarios/campaigns/robustness.toml (the paper's closed loop over currents, disturbances and thruster
+faults, paired over the two controllers, AUV metrics) with fewer samples: 2 × samples runs of stop-time s each. The Dask time is that
 of run_campaign alone (the cluster is up before; each worker's first chunk loads the FMUs, as each local thread's
 first run does).
 """
@@ -22,29 +22,15 @@ REPO = Path(__file__).resolve().parent.parent
 
 
 def campaign_text(samples: int, stop_time: float) -> str:
-    base = (REPO / "scenarios" / "paper-abstsmc.toml").as_posix()
-    return f"""# the Dask benchmark's campaign (tests/bench_dask.py)
-base = "{base}"
-stop_time = {stop_time!r}
-plan = "lhs"
-samples = {samples}
-seed = 12
-metrics = "signals"
-signals = ["plant.eta[1]", "plant.eta[2]", "plant.eta[3]", "plant.eta[6]"]
-
-[[factors]]
-target = "plant.current_speed"
-uniform = [0.0, 0.3]
-
-[[factors]]
-target = "plant.current_direction"
-uniform = [0.0, 6.283185307179586]
-
-[paired]
-target = "controller.controller"
-values = [1, 2]
-labels = ["BSTSMC", "ABSTSMC"]
-"""
+    """scenarios/campaigns/robustness.toml with `samples` samples (and the stop time), base path made absolute."""
+    source = REPO / "scenarios" / "campaigns" / "robustness.toml"
+    text = source.read_text()
+    base = (source.parent / "../paper-abstsmc.toml").resolve().as_posix()
+    for old, new in (('base = "../paper-abstsmc.toml"', f'base = "{base}"\nstop_time = {stop_time!r}'),
+                     ("samples = 1000", f"samples = {samples}")):
+        assert text.count(old) == 1, f"{source} has no single `{old}`"
+        text = text.replace(old, new)
+    return text
 
 
 def main() -> None:
@@ -61,17 +47,17 @@ def main() -> None:
     try:
         campaign = work / "campaign.toml"
         campaign.write_text(campaign_text(args.samples, args.stop_time))
-        local = fmu_master.run_campaign(campaign, work / "local", jobs=args.jobs)
+        local = fmu_master.run_campaign(campaign, work / "local", jobs=args.jobs, summary=False)
         with LocalCluster(n_workers=args.jobs, threads_per_worker=1, processes=True, host="127.0.0.1",
                           dashboard_address="127.0.0.1:0") as cluster, Client(cluster) as client:
             client.wait_for_workers(args.jobs, timeout=120)
             started = time.perf_counter()
-            dask = fmu_master.run_campaign(campaign, work / "dask", client, timeout=3600)
+            dask = fmu_master.run_campaign(campaign, work / "dask", client, timeout=3600, summary=False)
             dask_wall = time.perf_counter() - started
         same = (work / "local" / "runs.csv").read_bytes() == (work / "dask" / "runs.csv").read_bytes()
         runs = local.ran
         print(f"campaign: {args.samples} samples x 2 controllers = {runs} runs of {args.stop_time:g} s "
-              f"(paper-abstsmc.toml, LHS over the current)")
+              f"(robustness.toml)")
         print(f"  local sweep, {args.jobs} threads:             {local.wall_s:7.2f} s  {runs / local.wall_s:7.1f} runs/s"
               f"  ({local.run_time_s / local.wall_s:.2f} runs in flight on average)")
         print(f"  Dask LocalCluster, {args.jobs} workers x 1 thread: {dask_wall:7.2f} s  {runs / dask_wall:7.1f} runs/s"

@@ -172,3 +172,24 @@ def test_bad_campaigns_raise_campaign_errors(fm, client, campaign_dir, tmp_path)
         fm.run_campaign(tmp_path / "campaign.toml", tmp_path / "out-absent", client, timeout=TIMEOUT)
     # nothing ran, and the (empty) runs.csv has the header: resume=True continues from it
     assert (tmp_path / "out-absent" / "runs.csv").read_text().count("\n") == 1
+
+
+def test_dask_equals_fmu_master_sweep_on_the_robustness_campaign(fm, client, master_bin, fmu_paths, tmp_path):
+    """scenarios/campaigns/robustness.toml (AUV metrics, paired controllers), 6 samples of 30 s (the AUV metrics need more than 25 s): the Dask path's
+    runs.csv, summary.md and summary.json are the bytes `fmu-master sweep --jobs 2` writes."""
+    import subprocess
+
+    from bench_dask import REPO, campaign_text
+
+    campaign = tmp_path / "robustness-small.toml"
+    campaign.write_text(campaign_text(6, 30.0))
+    proc = subprocess.run([str(master_bin), "sweep", str(campaign), "--out", str(tmp_path / "cli"), "--jobs", "2"],
+                          cwd=REPO, capture_output=True, text=True, timeout=TIMEOUT)
+    assert proc.returncode == 0, proc.stderr
+    report = fm.run_campaign(campaign, tmp_path / "dask", client, timeout=TIMEOUT)
+    assert (report.runs, report.ok) == (12, 12)
+    for name in ("runs.csv", "summary.md", "summary.json"):
+        assert (tmp_path / "dask" / name).read_bytes() == (tmp_path / "cli" / name).read_bytes(), name
+    header = (tmp_path / "dask" / "runs.csv").read_text().splitlines()[0].split(",")
+    assert header[:9] == ["run", "sample", "current_speed", "current_direction", "disturbance_scale",
+                          "fault_thruster", "fault_time", "fault_effectiveness", "controller"]

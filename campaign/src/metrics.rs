@@ -51,9 +51,9 @@ pub fn first_non_finite(recording: &MemoryRecorder) -> Option<(f64, &str)> {
         // Non-finite = all exponent bits set: a branch-free integer OR the compiler vectorises, so
         // the common (all finite) case costs one quick pass; the position is searched only when needed.
         const EXPONENT: u64 = 0x7ff0_0000_0000_0000;
-        let any = column
-            .iter()
-            .fold(0u64, |acc, v| acc | u64::from(v.to_bits() & EXPONENT == EXPONENT));
+        let any = column.iter().fold(0u64, |acc, v| {
+            acc | u64::from(v.to_bits() & EXPONENT == EXPONENT)
+        });
         if any == 0 {
             continue;
         }

@@ -58,7 +58,13 @@ fn percent(v: f64) -> String {
 }
 
 /// summary.md.
-pub fn markdown(campaign: &Campaign, summary: &Summary, rows: &[RunRow], headline: &[String], figures: &[PathBuf]) -> String {
+pub fn markdown(
+    campaign: &Campaign,
+    summary: &Summary,
+    rows: &[RunRow],
+    headline: &[String],
+    figures: &[PathBuf],
+) -> String {
     let mut md = String::new();
     let _ = writeln!(md, "# Campaign summary: {}\n", campaign.path.display());
     let _ = writeln!(
@@ -76,7 +82,11 @@ pub fn markdown(campaign: &Campaign, summary: &Summary, rows: &[RunRow], headlin
     );
     md.push_str("| arm | runs | ok | error | diverged |\n|---|---:|---:|---:|---:|\n");
     for c in &summary.counts {
-        let _ = writeln!(md, "| {} | {} | {} | {} | {} |", c.arm, c.runs, c.ok, c.error, c.diverged);
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | {} | {} |",
+            c.arm, c.runs, c.ok, c.error, c.diverged
+        );
     }
     let table = |md: &mut String, names: &[&crate::stats::MetricStats]| {
         md.push_str("\n| metric |");
@@ -85,7 +95,11 @@ pub fn markdown(campaign: &Campaign, summary: &Summary, rows: &[RunRow], headlin
             let _ = write!(md, " {} median [IQR] worst |", a.arm);
         }
         for p in &names[0].paired {
-            let _ = write!(md, " {} mean [95 % CI] | median rel. | wins |", p.comparison);
+            let _ = write!(
+                md,
+                " {} mean [95 % CI] | median rel. | wins |",
+                p.comparison
+            );
         }
         md.push_str("\n|---|");
         for _ in arms {
@@ -98,7 +112,14 @@ pub fn markdown(campaign: &Campaign, summary: &Summary, rows: &[RunRow], headlin
         for m in names {
             let _ = write!(md, "| {} |", m.metric);
             for a in &m.arms {
-                let _ = write!(md, " {} [{}, {}] {} |", num(a.median), num(a.q25), num(a.q75), num(a.worst));
+                let _ = write!(
+                    md,
+                    " {} [{}, {}] {} |",
+                    num(a.median),
+                    num(a.q25),
+                    num(a.q75),
+                    num(a.worst)
+                );
             }
             for p in &m.paired {
                 let rel = if p.median_relative_percent.is_finite() {
@@ -120,8 +141,11 @@ pub fn markdown(campaign: &Campaign, summary: &Summary, rows: &[RunRow], headlin
         }
     };
     if !summary.metrics.is_empty() {
-        let head: Vec<&crate::stats::MetricStats> =
-            summary.metrics.iter().filter(|m| headline.contains(&m.metric)).collect();
+        let head: Vec<&crate::stats::MetricStats> = summary
+            .metrics
+            .iter()
+            .filter(|m| headline.contains(&m.metric))
+            .collect();
         if !head.is_empty() {
             md.push_str("\n## Headline metrics\n");
             table(&mut md, &head);
@@ -132,11 +156,19 @@ pub fn markdown(campaign: &Campaign, summary: &Summary, rows: &[RunRow], headlin
     }
     let failures: Vec<&RunRow> = rows.iter().filter(|r| r.status != Status::Ok).collect();
     if !failures.is_empty() {
-        let _ = writeln!(md, "\n## Runs that are not ok ({}; first 20)\n", failures.len());
+        let _ = writeln!(
+            md,
+            "\n## Runs that are not ok ({}; first 20)\n",
+            failures.len()
+        );
         md.push_str("| run | status | unit | time | message |\n|---:|---|---|---:|---|\n");
         for r in failures.iter().take(20) {
             let (unit, time, message) = match &r.status {
-                Status::Error { unit, time, message } => (unit.clone().unwrap_or_default(), *time, message.as_str()),
+                Status::Error {
+                    unit,
+                    time,
+                    message,
+                } => (unit.clone().unwrap_or_default(), *time, message.as_str()),
                 Status::Diverged { time, message } => (String::new(), *time, message.as_str()),
                 Status::Ok => unreachable!(),
             };
@@ -154,7 +186,10 @@ pub fn markdown(campaign: &Campaign, summary: &Summary, rows: &[RunRow], headlin
     if !figures.is_empty() {
         md.push_str("\n## Figures\n\n");
         for f in figures {
-            let name = f.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+            let name = f
+                .file_name()
+                .map(|n| n.to_string_lossy().into_owned())
+                .unwrap_or_default();
             let _ = writeln!(md, "![{name}]({name})");
         }
     }
@@ -174,11 +209,19 @@ pub fn write(
     let json = serde_json::to_string_pretty(&summary).map_err(|e| io(out, e.to_string()))?;
     let json_path = out.join("summary.json");
     std::fs::write(&json_path, json + "\n").map_err(|e| io(&json_path, e.to_string()))?;
-    let headline: Vec<String> = headline.iter().filter(|h| names.contains(h)).cloned().collect();
-    let figures = figures(out, campaign, names, rows, &summary, &headline).map_err(|e| io(out, e))?;
+    let headline: Vec<String> = headline
+        .iter()
+        .filter(|h| names.contains(h))
+        .cloned()
+        .collect();
+    let figures =
+        figures(out, campaign, names, rows, &summary, &headline).map_err(|e| io(out, e))?;
     let md_path = out.join("summary.md");
-    std::fs::write(&md_path, markdown(campaign, &summary, rows, &headline, &figures))
-        .map_err(|e| io(&md_path, e.to_string()))?;
+    std::fs::write(
+        &md_path,
+        markdown(campaign, &summary, rows, &headline, &figures),
+    )
+    .map_err(|e| io(&md_path, e.to_string()))?;
     Ok(summary)
 }
 
@@ -189,11 +232,17 @@ fn err<E: std::fmt::Display>(path: &Path) -> impl Fn(E) -> String + '_ {
 fn span(values: impl Iterator<Item = f64>) -> (f64, f64) {
     let (lo, hi) = values
         .filter(|v| v.is_finite())
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| (lo.min(v), hi.max(v)));
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+            (lo.min(v), hi.max(v))
+        });
     if !lo.is_finite() {
         return (0.0, 1.0);
     }
-    let margin = if hi > lo { 0.05 * (hi - lo) } else { 0.5 * lo.abs().max(1e-9) };
+    let margin = if hi > lo {
+        0.05 * (hi - lo)
+    } else {
+        0.5 * lo.abs().max(1e-9)
+    };
     (lo - margin, hi + margin)
 }
 
@@ -216,8 +265,10 @@ fn figures(
     fonts()?;
     let mut written = Vec::new();
     let labels = campaign.arm_labels();
-    let stats: Vec<&crate::stats::MetricStats> =
-        headline.iter().filter_map(|h| summary.metrics.iter().find(|m| &m.metric == h)).collect();
+    let stats: Vec<&crate::stats::MetricStats> = headline
+        .iter()
+        .filter_map(|h| summary.metrics.iter().find(|m| &m.metric == h))
+        .collect();
 
     // Distributions: box per arm.
     let path = out.join("distributions.png");
@@ -244,11 +295,20 @@ fn figures(
     if !campaign.factors.is_empty() {
         for name in headline {
             let m = names.iter().position(|n| n == name).expect("filtered");
-            let path = out.join(format!("sensitivity_{}.png", name.replace(|c: char| !c.is_ascii_alphanumeric() && c != '_', "_")));
+            let path = out.join(format!(
+                "sensitivity_{}.png",
+                name.replace(|c: char| !c.is_ascii_alphanumeric() && c != '_', "_")
+            ));
             let (r, c) = grid(campaign.factors.len());
-            let root = BitMapBackend::new(&path, (400 * c as u32, 320 * r as u32)).into_drawing_area();
+            let root =
+                BitMapBackend::new(&path, (400 * c as u32, 320 * r as u32)).into_drawing_area();
             root.fill(&WHITE).map_err(err(&path))?;
-            for (f, area) in root.split_evenly((r, c)).iter().enumerate().take(campaign.factors.len()) {
+            for (f, area) in root
+                .split_evenly((r, c))
+                .iter()
+                .enumerate()
+                .take(campaign.factors.len())
+            {
                 sensitivity_panel(area, campaign, rows, f, m, name, &labels, &path)?;
             }
             root.present().map_err(err(&path))?;
@@ -265,7 +325,12 @@ fn box_panel(
     labels: &[String],
     path: &Path,
 ) -> Result<(), String> {
-    let (lo, hi) = span(m.arms.iter().flat_map(|a| [a.worst, a.q25, a.median, a.q75]).chain(std::iter::once(0.0)));
+    let (lo, hi) = span(
+        m.arms
+            .iter()
+            .flat_map(|a| [a.worst, a.q25, a.median, a.q75])
+            .chain(std::iter::once(0.0)),
+    );
     let n = labels.len();
     let mut chart = ChartBuilder::on(area)
         .caption(&m.metric, (FONT, 18).into_font())
@@ -298,38 +363,76 @@ fn box_panel(
         let color = COLORS[i % COLORS.len()];
         chart
             .draw_series([
-                Rectangle::new([(x - 0.25, a.q25), (x + 0.25, a.q75)], color.mix(0.3).filled()),
-                Rectangle::new([(x - 0.25, a.q25), (x + 0.25, a.q75)], color.stroke_width(2)),
+                Rectangle::new(
+                    [(x - 0.25, a.q25), (x + 0.25, a.q75)],
+                    color.mix(0.3).filled(),
+                ),
+                Rectangle::new(
+                    [(x - 0.25, a.q25), (x + 0.25, a.q75)],
+                    color.stroke_width(2),
+                ),
             ])
             .map_err(err(path))?;
         chart
             .draw_series([
-                PathElement::new(vec![(x - 0.25, a.median), (x + 0.25, a.median)], BLACK.stroke_width(2)),
+                PathElement::new(
+                    vec![(x - 0.25, a.median), (x + 0.25, a.median)],
+                    BLACK.stroke_width(2),
+                ),
                 PathElement::new(vec![(x, a.q75), (x, a.worst)], color.stroke_width(1)),
-                PathElement::new(vec![(x - 0.1, a.worst), (x + 0.1, a.worst)], color.stroke_width(1)),
+                PathElement::new(
+                    vec![(x - 0.1, a.worst), (x + 0.1, a.worst)],
+                    color.stroke_width(1),
+                ),
             ])
             .map_err(err(path))?;
     }
     Ok(())
 }
 
-fn paired_figure(path: &Path, stats: &[&crate::stats::MetricStats], labels: &[String]) -> Result<(), String> {
+fn paired_figure(
+    path: &Path,
+    stats: &[&crate::stats::MetricStats],
+    labels: &[String],
+) -> Result<(), String> {
     let rows = stats.len();
-    let root = BitMapBackend::new(path, (900, 120 + 60 * rows as u32 * (labels.len() as u32 - 1))).into_drawing_area();
+    let root = BitMapBackend::new(
+        path,
+        (900, 120 + 60 * rows as u32 * (labels.len() as u32 - 1)),
+    )
+    .into_drawing_area();
     root.fill(&WHITE).map_err(err(path))?;
     // Each (metric, comparison) a row; values in % of the first arm's mean.
     let mut items = Vec::new();
     for m in stats {
         let base = m.arms[0].mean;
         for (k, p) in m.paired.iter().enumerate() {
-            let scale = if base != 0.0 && base.is_finite() { 100.0 / base } else { f64::NAN };
-            items.push((format!("{} ({})", m.metric, p.comparison), k + 1, p.mean * scale, p.ci_low * scale, p.ci_high * scale));
+            let scale = if base != 0.0 && base.is_finite() {
+                100.0 / base
+            } else {
+                f64::NAN
+            };
+            items.push((
+                format!("{} ({})", m.metric, p.comparison),
+                k + 1,
+                p.mean * scale,
+                p.ci_low * scale,
+                p.ci_high * scale,
+            ));
         }
     }
-    let (lo, hi) = span(items.iter().flat_map(|i| [i.2, i.3, i.4]).chain(std::iter::once(0.0)));
+    let (lo, hi) = span(
+        items
+            .iter()
+            .flat_map(|i| [i.2, i.3, i.4])
+            .chain(std::iter::once(0.0)),
+    );
     let count = items.len();
     let mut chart = ChartBuilder::on(&root)
-        .caption("paired difference, % of the first arm's mean (95 % bootstrap CI)", (FONT, 18).into_font())
+        .caption(
+            "paired difference, % of the first arm's mean (95 % bootstrap CI)",
+            (FONT, 18).into_font(),
+        )
         .margin(12)
         .x_label_area_size(40)
         .y_label_area_size(300)
@@ -353,7 +456,10 @@ fn paired_figure(path: &Path, stats: &[&crate::stats::MetricStats], labels: &[St
         .draw()
         .map_err(err(path))?;
     chart
-        .draw_series([PathElement::new(vec![(0.0, -0.5), (0.0, count as f64 - 0.5)], BLACK.stroke_width(1))])
+        .draw_series([PathElement::new(
+            vec![(0.0, -0.5), (0.0, count as f64 - 0.5)],
+            BLACK.stroke_width(1),
+        )])
         .map_err(err(path))?;
     for (i, (_, arm, mean, low, high)) in items.iter().enumerate() {
         let y = (count - 1 - i) as f64;
@@ -364,11 +470,19 @@ fn paired_figure(path: &Path, stats: &[&crate::stats::MetricStats], labels: &[St
         chart
             .draw_series([
                 PathElement::new(vec![(*low, y), (*high, y)], color.stroke_width(3)),
-                PathElement::new(vec![(*low, y - 0.15), (*low, y + 0.15)], color.stroke_width(2)),
-                PathElement::new(vec![(*high, y - 0.15), (*high, y + 0.15)], color.stroke_width(2)),
+                PathElement::new(
+                    vec![(*low, y - 0.15), (*low, y + 0.15)],
+                    color.stroke_width(2),
+                ),
+                PathElement::new(
+                    vec![(*high, y - 0.15), (*high, y + 0.15)],
+                    color.stroke_width(2),
+                ),
             ])
             .map_err(err(path))?;
-        chart.draw_series([Circle::new((*mean, y), 5, color.filled())]).map_err(err(path))?;
+        chart
+            .draw_series([Circle::new((*mean, y), 5, color.filled())])
+            .map_err(err(path))?;
     }
     root.present().map_err(err(path))?;
     Ok(())
@@ -393,11 +507,17 @@ fn sensitivity_panel(
     let (xlo, xhi) = span(points.iter().map(|p| p.1));
     let (ylo, yhi) = span(points.iter().map(|p| p.2));
     let positive = points.iter().all(|p| p.1 > 0.0);
-    let (min, max) = points.iter().fold((f64::INFINITY, 0.0f64), |(a, b), p| (a.min(p.1), b.max(p.1)));
+    let (min, max) = points.iter().fold((f64::INFINITY, 0.0f64), |(a, b), p| {
+        (a.min(p.1), b.max(p.1))
+    });
     let log = positive && !points.is_empty() && max / min > 100.0;
     let title = campaign.factors[f].name.clone();
     let mut builder = ChartBuilder::on(area);
-    builder.caption(&title, (FONT, 16).into_font()).margin(8).x_label_area_size(30).y_label_area_size(60);
+    builder
+        .caption(&title, (FONT, 16).into_font())
+        .margin(8)
+        .x_label_area_size(30)
+        .y_label_area_size(60);
     macro_rules! scatter {
         ($chart:expr) => {{
             let chart = &mut $chart;
@@ -448,4 +568,3 @@ fn sensitivity_panel(
     }
     Ok(())
 }
-

@@ -59,7 +59,10 @@ pub fn bootstrap_mean_ci(values: &[f64], resamples: usize, seed: u64) -> (f64, f
         })
         .collect();
     means.sort_by(f64::total_cmp);
-    (quantile_sorted(&means, 0.025), quantile_sorted(&means, 0.975))
+    (
+        quantile_sorted(&means, 0.025),
+        quantile_sorted(&means, 0.975),
+    )
 }
 
 /// One arm's distribution of one metric over its ok runs.
@@ -197,7 +200,9 @@ pub fn summarize(campaign: &Campaign, names: &[String], rows: &[RunRow]) -> Summ
                             diffs.iter().filter(|d| f(**d)).count() as f64 / n as f64
                         }
                     };
-                    let seed = campaign.seed ^ ((m as u64) << 32) ^ (a as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+                    let seed = campaign.seed
+                        ^ ((m as u64) << 32)
+                        ^ (a as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15);
                     let (ci_low, ci_high) = bootstrap_mean_ci(&diffs, BOOTSTRAP_RESAMPLES, seed);
                     PairedStats {
                         comparison: format!("{} − {}", labels[a], labels[0]),
@@ -253,7 +258,9 @@ mod tests {
     /// For n normal-ish values the bootstrap interval of the mean is close to mean ± 1.96 s/√n.
     #[test]
     fn bootstrap_interval_matches_the_normal_theory_width() {
-        let values: Vec<f64> = (0..400).map(|i| ((i * 7919) % 400) as f64 / 400.0).collect();
+        let values: Vec<f64> = (0..400)
+            .map(|i| ((i * 7919) % 400) as f64 / 400.0)
+            .collect();
         let m = mean(&values);
         let sd = (values.iter().map(|v| (v - m).powi(2)).sum::<f64>() / 399.0).sqrt();
         let half = 1.96 * sd / 20.0;

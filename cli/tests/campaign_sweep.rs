@@ -91,7 +91,17 @@ labels = ["healthy", "broken"]
     let header = &table[0];
     assert_eq!(
         header[..9],
-        ["run", "sample", "fo.fail_at", "T", "arm", "status", "unit", "time", "message"]
+        [
+            "run",
+            "sample",
+            "fo.fail_at",
+            "T",
+            "arm",
+            "status",
+            "unit",
+            "time",
+            "message"
+        ]
     );
     assert_eq!(table.len(), 1 + 8);
     let column = |name: &str| header.iter().position(|h| h == name).unwrap();
@@ -104,14 +114,23 @@ labels = ["healthy", "broken"]
             // T = 0: the FMU refuses to initialise.
             assert_eq!(status, "error", "run {id}: {row:?}");
             assert_eq!(row[column("unit")], "fo");
-            assert!(row[column("message")].contains("must be positive"), "{row:?}");
+            assert!(
+                row[column("message")].contains("must be positive"),
+                "{row:?}"
+            );
         } else if fail_at < 2.0 {
             // doStep fails at the first communication point at or after fail_at.
             assert_eq!(status, "error", "run {id}: {row:?}");
             assert_eq!(row[column("unit")], "fo");
             let time: f64 = row[column("time")].parse().unwrap();
-            assert!(time >= fail_at - 1e-9 && time < fail_at + 0.1, "{time} vs {fail_at}");
-            assert!(row[column("message")].contains("fail_at reached"), "{row:?}");
+            assert!(
+                time >= fail_at - 1e-9 && time < fail_at + 0.1,
+                "{time} vs {fail_at}"
+            );
+            assert!(
+                row[column("message")].contains("fail_at reached"),
+                "{row:?}"
+            );
             assert!(row[column("fo.y:final")].is_empty());
         } else {
             assert_eq!(status, "ok", "run {id}: {row:?}");
@@ -233,9 +252,15 @@ fn jobs_and_resume_give_the_same_rows_bit_for_bit() {
     let campaign = auv_campaign(dir.path(), 60);
     let c = campaign.to_str().unwrap();
     let one = dir.path().join("one");
-    ok(&sweep(&[c, "--out", one.to_str().unwrap(), "--jobs", "1"], dir.path()));
+    ok(&sweep(
+        &[c, "--out", one.to_str().unwrap(), "--jobs", "1"],
+        dir.path(),
+    ));
     let two = dir.path().join("two");
-    ok(&sweep(&[c, "--out", two.to_str().unwrap(), "--jobs", "2"], dir.path()));
+    ok(&sweep(
+        &[c, "--out", two.to_str().unwrap(), "--jobs", "2"],
+        dir.path(),
+    ));
     let reference = std::fs::read(one.join("runs.csv")).unwrap();
     assert_eq!(reference, std::fs::read(two.join("runs.csv")).unwrap());
     let text = String::from_utf8(reference.clone()).unwrap();
@@ -256,21 +281,34 @@ fn jobs_and_resume_give_the_same_rows_bit_for_bit() {
         if lines >= 6 {
             break;
         }
-        assert!(started.elapsed() < Duration::from_secs(60), "no rows appeared");
+        assert!(
+            started.elapsed() < Duration::from_secs(60),
+            "no rows appeared"
+        );
         std::thread::sleep(Duration::from_millis(2));
     }
     child.kill().unwrap();
     child.wait().unwrap();
     let partial = std::fs::read_to_string(&runs).unwrap();
     let done = partial.lines().count() - 1;
-    assert!(done < 120, "the campaign finished before the kill ({done} rows): nothing tested");
+    assert!(
+        done < 120,
+        "the campaign finished before the kill ({done} rows): nothing tested"
+    );
     // Without --resume an existing campaign is not overwritten.
     let refused = sweep(&[c, "--out", killed.to_str().unwrap()], dir.path());
     assert!(!refused.status.success());
     assert!(String::from_utf8_lossy(&refused.stderr).contains("--resume"));
     assert_eq!(std::fs::read_to_string(&runs).unwrap(), partial);
     let resumed = sweep(
-        &[c, "--out", killed.to_str().unwrap(), "--jobs", "1", "--resume"],
+        &[
+            c,
+            "--out",
+            killed.to_str().unwrap(),
+            "--jobs",
+            "1",
+            "--resume",
+        ],
         dir.path(),
     );
     ok(&resumed);
@@ -286,9 +324,17 @@ fn jobs_and_resume_give_the_same_rows_bit_for_bit() {
     let l = limited.to_str().unwrap();
     ok(&sweep(&[c, "--out", l, "--limit", "7"], dir.path()));
     assert_eq!(rows(&limited.join("runs.csv")).len(), 1 + 7);
-    ok(&sweep(&[c, "--out", l, "--resume", "--jobs", "2"], dir.path()));
+    ok(&sweep(
+        &[c, "--out", l, "--resume", "--jobs", "2"],
+        dir.path(),
+    ));
     assert_eq!(std::fs::read(limited.join("runs.csv")).unwrap(), reference);
-    for name in ["summary.md", "summary.json", "distributions.png", "paired.png"] {
+    for name in [
+        "summary.md",
+        "summary.json",
+        "distributions.png",
+        "paired.png",
+    ] {
         assert!(limited.join(name).is_file(), "{name}");
     }
 }

@@ -54,8 +54,10 @@ class CampaignReport:
 
 def run_campaign(campaign: str | os.PathLike, out_dir: str | os.PathLike, client=None, *, jobs: int | None = None,
                  resume: bool = False, chunk_size: int | None = None, progress: bool = False,
-                 timeout: float | None = None) -> CampaignReport:
+                 timeout: float | None = None, summary: bool = True) -> CampaignReport:
     """Runs every run of the campaign file `campaign` and writes out_dir/runs.csv (and timing.csv).
+
+    Then, with `summary`, writes summary.md, summary.json and the figures as `fmu-master sweep` does.
 
     Without `client`: the local sweep on `jobs` threads (default: all cores). With a `dask.distributed.Client`:
     chunks of `chunk_size` runs (default: about four chunks per worker thread, for load balance) on its workers.
@@ -69,11 +71,16 @@ def run_campaign(campaign: str | os.PathLike, out_dir: str | os.PathLike, client
     spec = Campaign(path)
     if client is None:
         report = _native.sweep(spec, out, jobs=jobs, resume=resume, progress=progress)
+        if summary:
+            spec.write_summary(out)
         return CampaignReport(runs_csv=out / "runs.csv", runs=report["runs"], ran=report["ran"],
                               resumed=report["resumed"], wall_s=report["wall_s"], run_time_s=report["run_time_s"],
                               workers=report["jobs"], ok=report["ok"], error=report["error"],
                               diverged=report["diverged"])
-    return _run_on_dask(path, spec, out, client, resume=resume, chunk_size=chunk_size, timeout=timeout)
+    report = _run_on_dask(path, spec, out, client, resume=resume, chunk_size=chunk_size, timeout=timeout)
+    if summary:
+        spec.write_summary(out)
+    return report
 
 
 # ---- worker side: one pool of native workers per campaign and process ----

@@ -42,7 +42,7 @@ impl Campaign {
             None => campaign::Campaign::load(&path),
         }
         .map_err(to_python)?;
-        let metrics = crate::metrics::provider(&campaign).map_err(to_python)?;
+        let metrics = auv_study::campaign::metrics_for(&campaign).map_err(to_python)?;
         let names = metrics.names();
         let runs = Arc::new(campaign.runs());
         Ok(Campaign {
@@ -101,6 +101,22 @@ impl Campaign {
             rows.sort_by_key(|r| r.id);
             rows.dedup_by_key(|r| r.id);
             Ok(results::format_file(&campaign, names, &rows))
+        })
+        .map_err(to_python)
+    }
+
+    /// Writes summary.md, summary.json and the figures (PNG) of out/runs.csv into `out`, as
+    /// `fmu-master sweep` does after its runs.
+    fn write_summary(&self, py: Python<'_>, out: PathBuf) -> PyResult<()> {
+        let (campaign, names) = (&self.campaign, &self.names);
+        let headline = self.metrics.headline();
+        py.detach(|| {
+            let path = out.join("runs.csv");
+            let text = std::fs::read_to_string(&path).map_err(|e| {
+                campaign::CampaignError::new(&path, "", format!("cannot read: {e}"))
+            })?;
+            let rows = results::parse_rows(campaign, names, &path, &text)?;
+            campaign::report::write(&out, campaign, names, &rows, &headline).map(|_| ())
         })
         .map_err(to_python)
     }

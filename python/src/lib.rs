@@ -9,7 +9,6 @@
 use pyo3::prelude::*;
 
 mod campaign;
-mod metrics;
 mod overrides;
 mod simulate;
 

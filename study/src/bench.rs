@@ -108,8 +108,12 @@ pub fn sweep(file: &Path, runs: usize) -> anyhow::Result<()> {
     let loading = Instant::now();
     let mut worker = Worker::new(Arc::clone(&campaign), Arc::clone(&metrics))?;
     let loading = loading.elapsed();
-    let (mut wall, mut stepping, mut setup, mut computing) =
-        (Duration::ZERO, Duration::ZERO, Duration::ZERO, Duration::ZERO);
+    let (mut wall, mut stepping, mut setup, mut computing) = (
+        Duration::ZERO,
+        Duration::ZERO,
+        Duration::ZERO,
+        Duration::ZERO,
+    );
     for spec in &specs {
         let started = Instant::now();
         let row = worker.run(spec);
@@ -128,9 +132,14 @@ pub fn sweep(file: &Path, runs: usize) -> anyhow::Result<()> {
         "campaign {}: {} runs of {} s",
         file.display(),
         specs.len(),
-        campaign.stop_time.map_or("the base scenario's".to_owned(), |t| t.to_string())
+        campaign
+            .stop_time
+            .map_or("the base scenario's".to_owned(), |t| t.to_string())
     );
-    println!("  worker start-up (unzip + dlopen, once per worker): {:.1} ms", loading.as_secs_f64() * 1e3);
+    println!(
+        "  worker start-up (unzip + dlopen, once per worker): {:.1} ms",
+        loading.as_secs_f64() * 1e3
+    );
     println!(
         "  per run: {:.2} ms total = {:.2} ms stepping + {:.3} ms overhead ({:.3} setup, {:.3} metrics, rest freeing and the row)",
         ms(wall),

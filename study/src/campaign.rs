@@ -118,9 +118,16 @@ impl Metrics for AuvMetrics {
     }
 
     fn headline(&self) -> Vec<String> {
-        ["miae_x", "miae_y", "miae_z", "miae5_x", "miae_psi", "chattering"]
-            .map(String::from)
-            .to_vec()
+        [
+            "miae_x",
+            "miae_y",
+            "miae_z",
+            "miae5_x",
+            "miae_psi",
+            "chattering",
+        ]
+        .map(String::from)
+        .to_vec()
     }
 
     fn compute(&self, recording: &MemoryRecorder) -> Result<Vec<f64>, MetricError> {

@@ -3,6 +3,6 @@
 //! benchmark of the FMI path against it ([`bench`]). The master knows nothing of AUVs; this crate does.
 
 pub mod bench;
+pub mod campaign;
 pub mod direct;
 pub mod paper;
-pub mod campaign;
