@@ -38,6 +38,7 @@ def main() -> None:
     parser.add_argument("--samples", type=int, default=100)
     parser.add_argument("--stop-time", type=float, default=180.0)
     parser.add_argument("--jobs", type=int, default=2, help="local threads = Dask workers (1 thread each)")
+    parser.add_argument("--repeat", type=int, default=1, help="interleaved rounds; the fastest of each is reported")
     args = parser.parse_args()
 
     import fmu_master
@@ -47,23 +48,25 @@ def main() -> None:
     try:
         campaign = work / "campaign.toml"
         campaign.write_text(campaign_text(args.samples, args.stop_time))
-        local = fmu_master.run_campaign(campaign, work / "local", jobs=args.jobs, summary=False)
+        local_walls, dask_walls, same = [], [], True
         with LocalCluster(n_workers=args.jobs, threads_per_worker=1, processes=True, host="127.0.0.1",
                           dashboard_address="127.0.0.1:0") as cluster, Client(cluster) as client:
             client.wait_for_workers(args.jobs, timeout=120)
-            started = time.perf_counter()
-            dask = fmu_master.run_campaign(campaign, work / "dask", client, timeout=3600, summary=False)
-            dask_wall = time.perf_counter() - started
-        same = (work / "local" / "runs.csv").read_bytes() == (work / "dask" / "runs.csv").read_bytes()
-        runs = local.ran
+            for round_ in range(args.repeat):
+                local = fmu_master.run_campaign(campaign, work / f"local-{round_}", jobs=args.jobs, summary=False)
+                local_walls.append(local.wall_s)
+                started = time.perf_counter()
+                fmu_master.run_campaign(campaign, work / f"dask-{round_}", client, timeout=3600, summary=False)
+                dask_walls.append(time.perf_counter() - started)
+                same &= (work / f"local-{round_}" / "runs.csv").read_bytes() == \
+                    (work / f"dask-{round_}" / "runs.csv").read_bytes()
+        runs, local_wall, dask_wall = local.ran, min(local_walls), min(dask_walls)
         print(f"campaign: {args.samples} samples x 2 controllers = {runs} runs of {args.stop_time:g} s "
-              f"(robustness.toml)")
-        print(f"  local sweep, {args.jobs} threads:             {local.wall_s:7.2f} s  {runs / local.wall_s:7.1f} runs/s"
-              f"  ({local.run_time_s / local.wall_s:.2f} runs in flight on average)")
-        print(f"  Dask LocalCluster, {args.jobs} workers x 1 thread: {dask_wall:7.2f} s  {runs / dask_wall:7.1f} runs/s"
-              f"  ({dask.run_time_s / dask_wall:.2f} runs in flight on average)")
-        print(f"  Dask / local throughput: {local.wall_s / dask_wall:.3f}  (issue 12 target: >= 0.8)")
-        print(f"  runs.csv identical: {'yes' if same else 'NO'}  ({local.ok} ok, {local.error} error, "
+              f"(robustness.toml), fastest of {args.repeat} interleaved round(s)")
+        print(f"  local sweep, {args.jobs} threads:                {local_wall:7.2f} s  {runs / local_wall:7.1f} runs/s")
+        print(f"  Dask LocalCluster, {args.jobs} workers x 1 thread: {dask_wall:7.2f} s  {runs / dask_wall:7.1f} runs/s")
+        print(f"  Dask / local throughput: {local_wall / dask_wall:.3f}  (issue 12 target: >= 0.8)")
+        print(f"  runs.csv identical in every round: {'yes' if same else 'NO'}  ({local.ok} ok, {local.error} error, "
               f"{local.diverged} diverged)")
     finally:
         shutil.rmtree(work, ignore_errors=True)
