@@ -193,3 +193,24 @@ def test_dask_equals_fmu_master_sweep_on_the_robustness_campaign(fm, client, mas
     header = (tmp_path / "dask" / "runs.csv").read_text().splitlines()[0].split(",")
     assert header[:9] == ["run", "sample", "current_speed", "current_direction", "disturbance_scale",
                           "fault_thruster", "fault_time", "fault_effectiveness", "controller"]
+
+
+def test_the_native_pieces_reject_bad_input(fm, campaign_dir, tmp_path):
+    from fmu_master import _native
+
+    campaign = fm.Campaign(campaign_dir / "campaign.toml")
+    assert (campaign.run_count, campaign.arm_labels) == (60, ["fast", "slow"])
+    worker = _native.Worker(campaign)
+    with pytest.raises(IndexError, match="run 60 is not a run of this campaign"):
+        worker.run([0, 60])
+    (run, line, wall), = worker.run([5])
+    assert run == 5 and line.startswith("5,2,") and line.endswith("\n") and wall > 0
+    with pytest.raises(fm.CampaignError, match="is not a run of this campaign|header"):
+        campaign.assemble(["not,a,row\n"])
+    unknown = tmp_path / "unknown.toml"
+    unknown.write_text((campaign_dir / "campaign.toml").read_text().replace('metrics = "signals"',
+                                                                             'metrics = "vibes"'))
+    with pytest.raises(fm.CampaignError, match=r"unknown\.toml: metrics: `vibes` is not a metric provider"):
+        fm.Campaign(unknown)
+    with pytest.raises(TypeError):
+        worker.run(["zero"])
