@@ -243,10 +243,10 @@ mod tests {
     fn quantiles_are_numpys_linear_ones() {
         // numpy.quantile([1, 2, 4, 8, 16], [0, .25, .5, .6, 1]) = [1, 2, 4, 5.6, 16]
         let s = [1.0, 2.0, 4.0, 8.0, 16.0];
-        assert_eq!(
-            [0.0, 0.25, 0.5, 0.6, 1.0].map(|p| quantile_sorted(&s, p)),
-            [1.0, 2.0, 4.0, 5.6000000000000005, 16.0]
-        );
+        let expected = [1.0, 2.0, 4.0, 5.6, 16.0];
+        for (p, e) in [0.0, 0.25, 0.5, 0.6, 1.0].into_iter().zip(expected) {
+            assert!((quantile_sorted(&s, p) - e).abs() < 1e-12, "p = {p}");
+        }
         assert_eq!(quantile_sorted(&[3.0, 5.0], 0.5), 4.0);
     }
 

@@ -51,11 +51,31 @@ fn ok(output: &std::process::Output) {
     );
 }
 
+/// The fields of a runs.csv, RFC 4180 quoting undone (a second reader: the crate's own is not used).
 fn rows(path: &Path) -> Vec<Vec<String>> {
     std::fs::read_to_string(path)
         .unwrap()
         .lines()
-        .map(|l| l.split(',').map(str::to_owned).collect())
+        .map(|line| {
+            let (mut fields, mut field, mut quoted, mut last) =
+                (Vec::new(), String::new(), false, ' ');
+            for c in line.chars() {
+                match c {
+                    '"' if quoted => quoted = false,
+                    '"' => {
+                        if last == '"' {
+                            field.push('"');
+                        }
+                        quoted = true;
+                    }
+                    ',' if !quoted => fields.push(std::mem::take(&mut field)),
+                    c => field.push(c),
+                }
+                last = c;
+            }
+            fields.push(field);
+            fields
+        })
         .collect()
 }
 
