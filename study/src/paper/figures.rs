@@ -131,7 +131,10 @@ fn draw_panel(
         .map_err(plot_error(path))?;
     // Enough decimals for the tick spacing (about a tenth of the span), so small errors keep their ticks.
     let decimals = (-((y_hi - y_lo) / 10.0).log10()).ceil().clamp(0.0, 8.0) as usize;
+    let tick_zero = (y_hi - y_lo) * 1e-9;
     let y_format = move |v: &f64| {
+        // A tick at zero computed as lo + k·step carries round-off (−3.4e-21): print it as 0.
+        let v = &if v.abs() < tick_zero { 0.0 } else { *v };
         if decimals > 4 {
             format!("{v:.1e}")
         } else {
