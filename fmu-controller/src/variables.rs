@@ -144,9 +144,10 @@ fn gains(name: &str, vr: u32, starts: &[f64], what: &str) -> VariableArray {
         .describe_each(dof_names(what))
 }
 
-/// What the reference eta_d(t) is computed from: the trajectory and its parameters.
+/// What the reference eta_d(t) is computed from: the trajectory, its parameters and how the spiral is
+/// placed in NED.
 fn reference_knowns() -> Vec<u32> {
-    [TRAJECTORY, U_D, W_D, R_D]
+    [TRAJECTORY, SPIRAL_MAPPING, U_D, W_D, R_D]
         .into_iter()
         .chain(ETA_D0..ETA_D0 + 6)
         .collect()
@@ -197,7 +198,7 @@ pub fn definition() -> Definition {
     let command_knowns: Vec<u32> = inputs
         .iter()
         .copied()
-        .chain([CONTROLLER, TRAJECTORY])
+        .chain([CONTROLLER, TRAJECTORY, SPIRAL_MAPPING])
         .chain(real_parameters())
         .collect();
     let a = &c.adaptation;
@@ -306,7 +307,11 @@ pub fn definition() -> Definition {
         .variable(per_dof(
             real_array("beta", BETA, 6, Output, Continuous)
                 .depends_on(&[])
-                .initial_depends_on_each(|i| vec![BETA0 + i as u32 - 1])
+                // beta0, or eq. (17)'s 2 eps alpha0 + lambda + 4 eps^2 where beta0 is 0.
+                .initial_depends_on_each(|i| {
+                    let k = i as u32 - 1;
+                    vec![BETA0 + k, ALPHA0 + k, EPSILON + k, LAMBDA + k]
+                })
                 .describe_each(dof_names("super-twisting integrator gain beta in force")),
             "m/s3",
             "rad/s3",
