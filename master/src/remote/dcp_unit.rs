@@ -50,8 +50,8 @@ use dcp::pdu::{NetworkInformation, Pdu, PduType};
 use dcp::time::Resolution;
 use dcp::{DataType, ErrorCode, OpMode, State};
 use model_description::{
-    Causality, CoSimulation, IntegerAttributes, ModelDescription, ModelStructure, RealAttributes,
-    ScalarVariable, Unknown, Variability, VariableKind, VariableNamingConvention,
+    Causality, IntegerAttributes, ModelDescription, RealAttributes, ScalarVariable, Unknown,
+    Variability, VariableKind,
 };
 use serde::Deserialize;
 
@@ -333,36 +333,14 @@ fn interface_model(
             dependencies_kind: None,
         });
     }
-    ModelDescription {
-        fmi_version: "2.0".into(),
-        model_name: format!("DCP slave {}", description.name),
-        guid: dcp::description::uuid_text(&description.uuid),
-        description: Some(format!("the DCP slave of unit {unit}")),
-        author: None,
-        version: None,
-        copyright: None,
-        license: None,
-        generation_tool: None,
-        generation_date_and_time: None,
-        variable_naming_convention: VariableNamingConvention::Structured,
-        number_of_event_indicators: None,
-        model_exchange: None,
-        co_simulation: Some(CoSimulation {
-            model_identifier: unit.to_owned(),
-            can_handle_variable_communication_step_size: true,
-            ..CoSimulation::default()
-        }),
-        unit_definitions: Vec::new(),
-        type_definitions: Vec::new(),
-        log_categories: Vec::new(),
-        default_experiment: None,
+    super::unit_model_description(
+        unit,
+        format!("DCP slave {}", description.name),
+        dcp::description::uuid_text(&description.uuid),
+        format!("the DCP slave of unit {unit}"),
         model_variables,
-        model_structure: ModelStructure {
-            initial_unknowns: structure.clone(),
-            outputs: structure,
-            derivatives: Vec::new(),
-        },
-    }
+        structure,
+    )
 }
 
 fn scalar(

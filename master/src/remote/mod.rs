@@ -399,11 +399,31 @@ fn interface_model(
             dependencies_kind: None,
         })
         .collect();
+    unit_model_description(
+        unit,
+        format!("remote unit {unit}"),
+        String::new(),
+        "declared interface of a remote (UDP) unit".into(),
+        model_variables,
+        outputs_structure,
+    )
+}
+
+/// The model description the master schedules a remote (UDP or DCP) unit by: co-simulation, its
+/// variables, and its outputs (as outputs and initial unknowns) with their dependencies on inputs.
+pub(crate) fn unit_model_description(
+    unit: &str,
+    model_name: String,
+    guid: String,
+    description: String,
+    model_variables: Vec<ScalarVariable>,
+    outputs: Vec<Unknown>,
+) -> ModelDescription {
     ModelDescription {
         fmi_version: "2.0".into(),
-        model_name: format!("remote unit {unit}"),
-        guid: String::new(),
-        description: Some("declared interface of a remote (UDP) unit".into()),
+        model_name,
+        guid,
+        description: Some(description),
         author: None,
         version: None,
         copyright: None,
@@ -424,8 +444,8 @@ fn interface_model(
         default_experiment: None,
         model_variables,
         model_structure: ModelStructure {
-            initial_unknowns: outputs_structure.clone(),
-            outputs: outputs_structure,
+            initial_unknowns: outputs.clone(),
+            outputs,
             derivatives: Vec::new(),
         },
     }
