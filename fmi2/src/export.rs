@@ -17,8 +17,10 @@ macro_rules! export_fmu {
         /// # Panics
         /// If the model's definition is invalid (the message names the variable).
         pub fn model_description() -> $crate::model_description::ModelDescription {
-            match $crate::Table::build(<$model as $crate::Model>::definition()) {
-                ::core::result::Result::Ok(t) => t.model_description().clone(),
+            match $crate::Table::build(<$model as $crate::Model>::definition())
+                .and_then(|t| t.model_description())
+            {
+                ::core::result::Result::Ok(md) => md,
                 ::core::result::Result::Err(e) => panic!("invalid FMU definition: {e}"),
             }
         }

@@ -131,5 +131,5 @@ pub use variables::{
 /// The modelDescription a model's definition yields (what `model_description()` of an exported
 /// FMU returns), without exporting it; for tools and tests.
 pub fn describe<M: Model>() -> Result<model_description::ModelDescription, String> {
-    Table::build(M::definition()).map(|t| t.model_description().clone())
+    Table::build(M::definition())?.model_description()
 }

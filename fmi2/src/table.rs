@@ -92,7 +92,7 @@ impl Access {
 #[derive(Debug)]
 pub struct Table {
     definition: Definition,
-    model_description: ModelDescription,
+    guid: String,
     guid_c: CString,
     slots: Vec<Option<Slot>>,
     /// `access[vr]`, dense like `slots`.
@@ -135,25 +135,18 @@ impl Table {
                 }),
             });
         }
-        let mut model_description = describe(&definition);
-        let guid = model_description::interface_guid(&model_description);
-        model_description.guid = guid.clone();
-        // The standard's rules beyond what this builder checks itself (naming grammar, ModelStructure, …).
-        model_description.validate().map_err(|violations| {
-            let all: Vec<String> = violations.iter().map(|v| v.message.clone()).collect();
-            format!(
-                "the modelDescription breaks FMI 2.0 rules: {}",
-                all.join("; ")
-            )
-        })?;
-        let guid_c = CString::new(guid).map_err(|e| e.to_string())?;
+        // The GUID straight from the definition (the same fields `interface_guid` hashes from the
+        // modelDescription; a test holds the two equal): every fmi2Instantiate builds a table, and
+        // building and validating a whole modelDescription there cost 0.4 ms of the controller's 0.5.
+        let guid = interface_guid(&definition);
+        let guid_c = CString::new(guid.as_str()).map_err(|e| e.to_string())?;
         let access = slots
             .iter()
             .map(|s| s.as_ref().map_or(Access::UNDECLARED, Access::of))
             .collect();
         Ok(Table {
             definition,
-            model_description,
+            guid,
             guid_c,
             slots,
             access,
@@ -163,11 +156,22 @@ impl Table {
     pub fn definition(&self) -> &Definition {
         &self.definition
     }
-    pub fn model_description(&self) -> &ModelDescription {
-        &self.model_description
+    /// The modelDescription of this table, with its GUID, checked against the standard's rules beyond
+    /// what [`Table::build`] checks itself (naming grammar, ModelStructure, …).
+    pub fn model_description(&self) -> Result<ModelDescription, String> {
+        let mut model_description = describe(&self.definition);
+        model_description.guid = self.guid.clone();
+        model_description.validate().map_err(|violations| {
+            let all: Vec<String> = violations.iter().map(|v| v.message.clone()).collect();
+            format!(
+                "the modelDescription breaks FMI 2.0 rules: {}",
+                all.join("; ")
+            )
+        })?;
+        Ok(model_description)
     }
     pub fn guid(&self) -> &str {
-        &self.model_description.guid
+        &self.guid
     }
     pub(crate) fn guid_c(&self) -> &std::ffi::CStr {
         &self.guid_c
@@ -506,6 +510,49 @@ fn is_initial_unknown(v: &Variable) -> bool {
             Some(Initial::Approx) | Some(Initial::Calculated)
         ))
         || v.causality == Causality::CalculatedParameter
+}
+
+/// [`model_description::interface_guid`] of `describe(d)`, from the definition itself: the same fields
+/// in the same order (unit only for Real, the declared type's when the variable has none).
+fn interface_guid(d: &Definition) -> String {
+    let simple_type = |name: Option<&str>| d.types.iter().find(|t| Some(t.name.as_str()) == name);
+    model_description::guid_of(
+        "2.0",
+        &d.model_name,
+        d.variables.iter().map(|v| {
+            let declared_type = match v.base_type {
+                BaseType::Enumeration => Some(v.declared_type.as_deref().unwrap_or("")),
+                _ => v.declared_type.as_deref(),
+            };
+            let unit = match v.base_type {
+                BaseType::Real => {
+                    v.unit
+                        .as_deref()
+                        .or_else(|| match &simple_type(declared_type)?.kind {
+                            SimpleTypeKind::Real { unit, .. } => unit.as_deref(),
+                            _ => None,
+                        })
+                }
+                _ => None,
+            };
+            let items = (v.base_type == BaseType::Enumeration).then(|| {
+                match simple_type(declared_type).map(|t| &t.kind) {
+                    Some(SimpleTypeKind::Enumeration { items, .. }) => items.as_slice(),
+                    _ => &[],
+                }
+            });
+            model_description::InterfaceVariable {
+                name: &v.name,
+                value_reference: v.value_reference,
+                base_type: v.base_type.name(),
+                causality: v.causality.as_str(),
+                variability: v.variability.as_str(),
+                declared_type,
+                unit,
+                items,
+            }
+        }),
+    )
 }
 
 /// The modelDescription of a validated definition (GUID still empty).

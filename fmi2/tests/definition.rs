@@ -95,3 +95,99 @@ fn invalid_definitions_are_rejected_with_the_variable_named() {
     let e = err(Definition::new("not an identifier"));
     assert!(e.contains("C identifier"), "{e}");
 }
+
+/// The GUID a table hashes from its definition (what fmi2Instantiate checks) equals
+/// `interface_guid` of the modelDescription made from it (what the packager writes), for every kind
+/// of variable the hash treats differently: own and declared-type units (Real only), enumerations
+/// with their items, declared types on Integer, Boolean and String.
+#[test]
+fn table_guid_equals_the_model_description_guid() {
+    use fmi2::{boolean, enumeration, integer, string, BaseUnit};
+    use model_description::{SimpleType, SimpleTypeKind};
+    let length = SimpleType {
+        name: "Length".into(),
+        description: None,
+        kind: SimpleTypeKind::Real {
+            quantity: Some("Length".into()),
+            unit: Some("m".into()),
+            display_unit: None,
+            relative_quantity: None,
+            min: None,
+            max: None,
+            nominal: None,
+            unbounded: None,
+        },
+    };
+    let count = SimpleType {
+        name: "Count".into(),
+        description: None,
+        kind: SimpleTypeKind::Integer {
+            quantity: None,
+            min: None,
+            max: None,
+        },
+    };
+    let d = Definition::new("M")
+        .unit(fmi2::unit(
+            "m",
+            BaseUnit {
+                m: 1,
+                ..Default::default()
+            },
+        ))
+        .unit(fmi2::unit(
+            "s",
+            BaseUnit {
+                s: 1,
+                ..Default::default()
+            },
+        ))
+        .simple_type(length)
+        .simple_type(count)
+        .simple_type(fmi2::enumeration_type(
+            "Mode",
+            "a mode",
+            &[("off", 0, ""), ("on", 1, "running")],
+        ))
+        .variable(real("x", 1, Input, Continuous).start(0.0).unit("s"))
+        .variable(
+            real("y", 2, Input, Continuous)
+                .start(0.0)
+                .declared_type("Length"),
+        )
+        .variable(real("z", 3, Output, Continuous))
+        .variable(
+            integer("n", 4, Parameter, Fixed)
+                .start(3)
+                .declared_type("Count"),
+        )
+        .variable(enumeration("mode", 5, "Mode", Parameter, Fixed).start(1))
+        .variable(boolean("b", 6, Parameter, Fixed).start(true))
+        .variable(string("s", 7, Parameter, Fixed).start("text"));
+    let table = Table::build(d).unwrap();
+    let md = table.model_description().unwrap();
+    assert_eq!(table.guid(), model_description::interface_guid(&md));
+    assert_eq!(md.guid, table.guid());
+    // And the hash sees the declared type's unit and the items: change either, the GUID changes.
+    let mut other = table.definition().clone();
+    other.types[0] = SimpleType {
+        name: "Length".into(),
+        description: None,
+        kind: SimpleTypeKind::Real {
+            quantity: None,
+            unit: Some("s".into()),
+            display_unit: None,
+            relative_quantity: None,
+            min: None,
+            max: None,
+            nominal: None,
+            unbounded: None,
+        },
+    };
+    assert_ne!(Table::build(other).unwrap().guid(), table.guid());
+    let mut other = table.definition().clone();
+    if let SimpleTypeKind::Enumeration { items, .. } = &mut other.types[2].kind {
+        items[0].value = 2; // "off" 0 → 2 (the start, 1, stays an item)
+    }
+    assert_ne!(Table::build(other).unwrap().guid(), table.guid());
+}

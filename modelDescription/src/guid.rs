@@ -2,7 +2,7 @@
 //! every build and platform, and any change an importer could trip over gives a new one.
 use sha2::{Digest, Sha256};
 
-use crate::{ModelDescription, SimpleTypeKind};
+use crate::{EnumerationItem, ModelDescription, SimpleTypeKind};
 
 /// The interface GUID of `md`: SHA-256 of a canonical encoding of the interface, its first 16 bytes
 /// formatted as an RFC 9562 version-8 (custom) UUID in braces, lower-case:
@@ -23,24 +23,69 @@ use crate::{ModelDescription, SimpleTypeKind};
 /// declaredType (empty if none), unit (empty if none), and for an enumeration the number of items
 /// followed by each item's name and value. Numbers are decimal.
 pub fn interface_guid(md: &ModelDescription) -> String {
+    guid_of(
+        &md.fmi_version,
+        &md.model_name,
+        md.model_variables.iter().map(|v| InterfaceVariable {
+            name: &v.name,
+            value_reference: v.value_reference,
+            base_type: v.base_type().as_str(),
+            causality: v.causality.as_str(),
+            variability: v.variability.as_str(),
+            declared_type: v.declared_type(),
+            unit: md.unit_of(v),
+            items: match &v.kind {
+                crate::VariableKind::Enumeration(e) => {
+                    Some(match md.simple_type(&e.declared_type).map(|t| &t.kind) {
+                        Some(SimpleTypeKind::Enumeration { items, .. }) => items.as_slice(),
+                        _ => &[],
+                    })
+                }
+                _ => None,
+            },
+        }),
+    )
+}
+
+/// What of one ScalarVariable the interface GUID covers (see [`interface_guid`]): an exporter that
+/// holds its interface in another form (the `fmi2` crate's variable table) hashes the same fields
+/// without building a whole [`ModelDescription`] first.
+#[derive(Debug, Clone, Copy)]
+pub struct InterfaceVariable<'a> {
+    pub name: &'a str,
+    pub value_reference: u32,
+    /// `Real`, `Integer`, `Boolean`, `String` or `Enumeration`.
+    pub base_type: &'a str,
+    pub causality: &'a str,
+    pub variability: &'a str,
+    pub declared_type: Option<&'a str>,
+    /// The unit, the variable's own or its declared type's.
+    pub unit: Option<&'a str>,
+    /// For an enumeration, its declared type's items (empty when the type is missing).
+    pub items: Option<&'a [EnumerationItem]>,
+}
+
+/// The interface GUID of a model of this name and these variables, in order: the function behind
+/// [`interface_guid`].
+pub fn guid_of<'a>(
+    fmi_version: &str,
+    model_name: &str,
+    variables: impl ExactSizeIterator<Item = InterfaceVariable<'a>>,
+) -> String {
     let mut enc = Canonical::default();
     enc.field("auv-fmu interface v1");
-    enc.field(&md.fmi_version);
-    enc.field(&md.model_name);
-    enc.field(&md.model_variables.len().to_string());
-    for v in &md.model_variables {
-        enc.field(&v.name);
+    enc.field(fmi_version);
+    enc.field(model_name);
+    enc.field(&variables.len().to_string());
+    for v in variables {
+        enc.field(v.name);
         enc.field(&v.value_reference.to_string());
-        enc.field(v.base_type().as_str());
-        enc.field(v.causality.as_str());
-        enc.field(v.variability.as_str());
-        enc.field(v.declared_type().unwrap_or(""));
-        enc.field(md.unit_of(v).unwrap_or(""));
-        if let crate::VariableKind::Enumeration(e) = &v.kind {
-            let items = match md.simple_type(&e.declared_type).map(|t| &t.kind) {
-                Some(SimpleTypeKind::Enumeration { items, .. }) => items.as_slice(),
-                _ => &[],
-            };
+        enc.field(v.base_type);
+        enc.field(v.causality);
+        enc.field(v.variability);
+        enc.field(v.declared_type.unwrap_or(""));
+        enc.field(v.unit.unwrap_or(""));
+        if let Some(items) = v.items {
             enc.field(&items.len().to_string());
             for item in items {
                 enc.field(&item.name);

@@ -52,7 +52,7 @@ mod rules;
 mod validate;
 mod writer;
 
-pub use guid::interface_guid;
+pub use guid::{guid_of, interface_guid, InterfaceVariable};
 pub use lookup::BaseType;
 pub use naming::is_structured_name;
 pub use reader::ParseError;
