@@ -3,7 +3,14 @@
 use std::f64::consts::PI;
 
 /// Wraps an angle to the half-open interval (-pi, pi]: the smallest signed angle equivalent to `angle`.
+///
+/// An angle already in the interval comes back unchanged: exact (shifting by pi and back would round
+/// a small error to a multiple of pi's ulp, 4.4e-16 rad, and 1e-20 to 0) and without the `fmod` of
+/// `rem_euclid`, which the campaign metrics and the controller call three times a step.
 pub fn wrap_to_pi(angle: f64) -> f64 {
+    if angle > -PI && angle <= PI {
+        return angle;
+    }
     let wrapped = (angle + PI).rem_euclid(2.0 * PI) - PI;
     // rem_euclid maps onto [-pi, pi); move the lower end to +pi so the interval is (-pi, pi].
     if wrapped <= -PI {
@@ -38,5 +45,14 @@ mod tests {
             );
             assert!(got > -PI && got <= PI);
         }
+    }
+
+    /// Angles within (-pi, pi] are returned bit for bit, however small.
+    #[test]
+    fn small_angles_are_exact() {
+        for angle in [1e-20, -1e-20, 3.3e-9, -2.5, PI, f64::MIN_POSITIVE] {
+            assert_eq!(wrap_to_pi(angle).to_bits(), angle.to_bits(), "{angle}");
+        }
+        assert!(wrap_to_pi(f64::NAN).is_nan());
     }
 }

@@ -3,7 +3,9 @@
 //! # Format (TOML)
 //!
 //! ```toml
-//! base = "../paper-abstsmc.toml"   # the base scenario, relative to this file (TOML; SSP to come)
+//! base = "../paper-abstsmc.toml"   # the base scenario, relative to this file: a TOML scenario,
+//!                                  # an SSP archive (.ssp) or an unpacked SystemStructure.ssd
+//! # parameter_set = "resources/paper-abstsmc.ssv"  # SSP base only: the parameter set to bind
 //! stop_time = 180.0                # optional: overrides the base scenario's (s)
 //! # step = 0.01                    # optional: overrides the base scenario's communication step (s)
 //! plan = "lhs"                     # "factorial", "lhs" (Latin hypercube) or "sobol"
@@ -11,6 +13,9 @@
 //! seed = 1                         # lhs / sobol and the bootstrap: the same seed gives the same rows
 //! metrics = "auv"                  # the metric provider (the program running the campaign knows them)
 //! # signals = ["unit.y"]           # the `signals` provider's variables
+//! # instances = "reset"            # per run: "reset" the worker's FMU instances (fmi2Reset, the
+//!                                  # default) or "instantiate" fresh ones (for FMUs whose reset is
+//!                                  # not to be trusted); both give the same rows for a correct FMU
 //!
 //! [[factors]]
 //! target = "plant.current_speed"   # unit.parameter; a family element `unit.name[3]`; or a list of them
@@ -116,9 +121,27 @@ struct CampaignFile {
     metrics: String,
     #[serde(default)]
     signals: Vec<String>,
+    parameter_set: Option<String>,
+    instances: Option<String>,
     #[serde(default)]
     factors: Vec<FactorFile>,
     paired: Option<PairedFile>,
+}
+
+/// How a worker gets the FMU instances of its next run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Instances {
+    /// `fmi2Reset` the last run's instances (no instantiation per run: the default).
+    #[default]
+    Reset,
+    /// Free them and `fmi2Instantiate` new ones.
+    Instantiate,
+}
+
+/// Whether `path` names an SSP system (an .ssp archive or an unpacked .ssd) rather than a TOML scenario.
+pub fn is_ssp(path: &Path) -> bool {
+    path.extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("ssp") || e.eq_ignore_ascii_case("ssd"))
 }
 
 /// A parameter a factor sets: `unit` and `variable` (a scalar, a family base name, or one element
@@ -172,6 +195,9 @@ pub struct Campaign {
     pub metrics: String,
     /// The `signals` provider's variables.
     pub signals: Vec<String>,
+    /// With an SSP base: the parameter set (a path inside the archive) to bind.
+    pub parameter_set: Option<String>,
+    pub instances: Instances,
     pub factors: Vec<Factor>,
     pub paired: Option<Paired>,
 }
@@ -506,6 +532,25 @@ impl Campaign {
         if file.metrics.is_empty() {
             return Err(err("metrics", "names no metric provider".into()));
         }
+        let instances = match file.instances.as_deref() {
+            None | Some("reset") => Instances::Reset,
+            Some("instantiate") => Instances::Instantiate,
+            Some(other) => {
+                return Err(err(
+                    "instances",
+                    format!("`{other}` is neither \"reset\" nor \"instantiate\""),
+                ))
+            }
+        };
+        if file.parameter_set.is_some() && !is_ssp(&base) {
+            return Err(err(
+                "parameter_set",
+                format!(
+                    "applies to an SSP base (.ssp or .ssd) only; `{}` is not one",
+                    base.display()
+                ),
+            ));
+        }
         Ok(Campaign {
             path: path.to_owned(),
             base,
@@ -515,6 +560,8 @@ impl Campaign {
             seed: file.seed,
             metrics: file.metrics,
             signals: file.signals,
+            parameter_set: file.parameter_set,
+            instances,
             factors,
             paired,
         })
@@ -613,6 +660,8 @@ mod tests {
             ("plan = \"lhs\"\nsamples = 2\n[[factors]]\ntarget = \"a.k\"\nvalues = [1]\n[[factors]]\ntarget = \"a.k\"\nvalues = [2]\n", "factors[1].name"),
             ("plan = \"lhs\"\nsamples = 2\n[paired]\ntarget = \"a.k\"\nvalues = [1]\n", "paired.values"),
             ("plan = \"lhs\"\nsamples = 2\nstop_time = -1\n", "stop_time"),
+            ("plan = \"lhs\"\nsamples = 2\ninstances = \"recycle\"\n", "instances"),
+            ("plan = \"lhs\"\nsamples = 2\nparameter_set = \"resources/a.ssv\"\n", "parameter_set"),
         ] {
             let e = parse(&format!("{HEAD}{body}")).unwrap_err();
             assert_eq!(e.key, key, "{body}: {e}");

@@ -9,7 +9,8 @@
 //! - [`plan`]: the sampling plans (full factorial, Latin hypercube, Sobol) and the factors'
 //!   distributions; [`Campaign::samples`] and [`Campaign::runs`] are pure functions of the file.
 //! - [`Worker`] ([`worker`]): loads the base scenario's FMUs once and runs one [`RunSpec`] after the
-//!   other (fresh `fmi2Instantiate` per run from the loaded library), giving a [`RunRow`].
+//!   other (the same instances, `fmi2Reset` between runs), giving a [`RunRow`]; a [`Metrics`]
+//!   provider's [`Accumulator`] sees each run's signals as they are computed (nothing is recorded).
 //! - [`results`]: the `runs.csv` format (header, one row per run, parsing back for `--resume`).
 //! - [`sweep()`] ([`runner`]): the parallel runner (threads, a progress bar, resume, nothing lost).
 //! - [`stats`] and [`report`]: distributions, paired differences with bootstrap confidence intervals,
@@ -24,8 +25,8 @@ pub mod runner;
 pub mod stats;
 pub mod worker;
 
-pub use file::{Campaign, CampaignError, Factor, Paired, Target};
-pub use metrics::{MetricError, Metrics, Signals};
+pub use file::{is_ssp, Campaign, CampaignError, Factor, Instances, Paired, Target};
+pub use metrics::{Accumulator, MetricError, Metrics, SegmentedStatistics, Signals};
 pub use plan::{Distribution, Plan, RunSpec, Sample};
 pub use results::{RunRow, Status};
 pub use runner::{sweep, SweepOptions, SweepReport};

@@ -1,17 +1,22 @@
-//! What is measured on each run: a [`Metrics`] provider turns one run's recording into one number per
-//! metric column of `runs.csv`. The campaign file names the provider (`metrics = "…"`); the program that
-//! runs the campaign maps names to providers (the `fmu-master` CLI knows `signals`, below, and the AUV
-//! study's `auv`).
-
-use cosim::recorder::MemoryRecorder;
+//! What is measured on each run: a [`Metrics`] provider names the metric columns of `runs.csv` and,
+//! per run, gives an [`Accumulator`] that sees every communication point as the master records it and
+//! yields one number per column at the end. Nothing is recorded in between: a 180 s run at 0.01 s
+//! would otherwise write and re-read 18,001 rows of every observed column, which cost more than the
+//! 5 % of a run's stepping time a campaign may spend outside stepping (issue 12). The campaign file
+//! names the provider (`metrics = "…"`); the program that runs the campaign maps names to providers
+//! (the `fmu-master` CLI knows `signals`, below, and the AUV study's `auv`).
+//!
+//! [`SegmentedStatistics`] is the streaming form of the usual windowed max |x| and mean ∫|x| dt that
+//! providers build on.
 
 /// Why a run's metrics could not be computed.
 #[derive(Debug, Clone, PartialEq)]
 pub enum MetricError {
-    /// The run finished but its signals left any sensible range (non-finite values, a tracking error
-    /// beyond the provider's bound): the row's status is `diverged`.
+    /// The run's signals left any sensible range (non-finite values, a tracking error beyond the
+    /// provider's bound): the row's status is `diverged`. Returned from [`Accumulator::sample`], it
+    /// stops the run there.
     Diverged { time: Option<f64>, message: String },
-    /// The recording lacks what the provider needs: the row's status is `error`.
+    /// The run lacks what the provider needs: the row's status is `error`.
     Failed(String),
 }
 
@@ -20,19 +25,252 @@ pub enum MetricError {
 pub trait Metrics: Send + Sync {
     /// The metric column names, in row order.
     fn names(&self) -> Vec<String>;
-    /// The variables each run must record (`unit.variable`, families allowed), replacing the base
-    /// scenario's `record` list (so a run records only what its metrics read).
+    /// The variables each run must observe (`unit.variable`, families allowed), replacing the base
+    /// scenario's `record` list (so a run reads only what its metrics need).
     fn record(&self) -> Vec<String>;
-    /// One value per name, from a finished run.
-    fn compute(&self, recording: &MemoryRecorder) -> Result<Vec<f64>, MetricError>;
+    /// The accumulator of one run whose observed columns are `columns` (labels `unit.variable[i]`, in
+    /// the order of [`Accumulator::sample`]'s values) and whose communication points run from `start`
+    /// to `end` (the time of the last sample). `Failed` when a column it needs is missing or the run
+    /// is too short.
+    fn accumulator(
+        &self,
+        columns: &[String],
+        start: f64,
+        end: f64,
+    ) -> Result<Box<dyn Accumulator>, MetricError>;
     /// The few metrics the summary's figures show (all metrics are in its tables).
     fn headline(&self) -> Vec<String> {
         self.names().into_iter().take(4).collect()
     }
 }
 
+/// One run's metrics, built up sample by sample.
+pub trait Accumulator {
+    /// One communication point, in time order, every value finite (the worker stops a run at the
+    /// first non-finite value itself). `Err(Diverged)` stops the run.
+    fn sample(&mut self, time: f64, values: &[f64]) -> Result<(), MetricError>;
+    /// One value per metric name, after the last sample.
+    fn finish(&mut self) -> Result<Vec<f64>, MetricError>;
+}
+
+/// The index of each of `wanted` in `columns`, or `Failed` naming the first one missing.
+pub fn column_indices(columns: &[String], wanted: &[String]) -> Result<Vec<usize>, MetricError> {
+    wanted
+        .iter()
+        .map(|name| {
+            columns
+                .iter()
+                .position(|c| c == name)
+                .ok_or_else(|| MetricError::Failed(format!("`{name}` is not recorded")))
+        })
+        .collect()
+}
+
+/// max |x| and ∫|x| dt of sampled signals x (several at once, sharing the sample times) over the
+/// segments between consecutive breakpoints `p0 < p1 < … < pm`, one sample at a time; a window
+/// `[pi, pj]` is then the union of its segments ([`SegmentedStatistics::window`]).
+///
+/// This is the paper's MaxAE and MIAE (eqs. 29, 30) as `auv::metrics::{max_abs, mean_integral_abs}`
+/// define them on a whole recording: x at a breakpoint linearly interpolated between the neighbouring
+/// samples, the samples strictly inside taken as they are, the integral of |x| by trapezoids through
+/// the interpolated ends, the mean divided by the window's length. Where every breakpoint inside a
+/// window lies on a sample (the AUV windows at 5 s and T − 15 s on any grid that divides 5 s), the
+/// maxima are the same bits and the integrals differ only by the order of the additions (a window's
+/// integral is its segments' sums added at the end, each a sum of positive terms: no cancellation), a
+/// few ulp (tested in the AUV study). A breakpoint between two samples is a node of the
+/// piecewise-linear signal, which changes a window that spans it only where x changes sign between
+/// those two samples (by at most the step times max |x| there). Each sample costs one pass over the signals, whatever the number of windows: a campaign
+/// feeds it 18,001 samples a run, and per-window passes cost more than the 5 % of a run's stepping
+/// time a campaign may spend outside stepping (issue 12).
+#[derive(Debug, Clone)]
+pub struct SegmentedStatistics {
+    breakpoints: Vec<f64>,
+    signals: usize,
+    phase: Phase,
+    /// The previous sample's time and values.
+    previous_time: f64,
+    previous: Vec<f64>,
+    /// The time the current segment's integral reached, and |x| there.
+    last_time: f64,
+    last: Vec<f64>,
+    /// Per segment (row-major, `signals` each): max |x| and ∫|x| dt.
+    max: Vec<f64>,
+    integral: Vec<f64>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Phase {
+    /// No sample yet.
+    Empty,
+    /// Samples at or before the first breakpoint only.
+    Before,
+    /// Inside segment `k` (between breakpoints k and k + 1).
+    Inside(usize),
+    /// A sample at or after the last breakpoint closed the last segment.
+    Done,
+}
+
+impl SegmentedStatistics {
+    /// Segments between `breakpoints` (strictly increasing, at least two), over `signals` signals.
+    pub fn new(breakpoints: Vec<f64>, signals: usize) -> Self {
+        assert!(
+            breakpoints.len() >= 2 && breakpoints.windows(2).all(|w| w[0] < w[1]),
+            "breakpoints must increase strictly: {breakpoints:?}"
+        );
+        let segments = breakpoints.len() - 1;
+        SegmentedStatistics {
+            breakpoints,
+            signals,
+            phase: Phase::Empty,
+            previous_time: f64::NAN,
+            previous: vec![0.0; signals],
+            last_time: f64::NAN,
+            last: vec![0.0; signals],
+            max: vec![0.0; segments * signals],
+            integral: vec![0.0; segments * signals],
+        }
+    }
+
+    /// The next sample (times strictly increasing; one finite value per signal).
+    #[inline]
+    pub fn sample(&mut self, t: f64, x: &[f64]) {
+        debug_assert_eq!(x.len(), self.signals);
+        let mut segment = match self.phase {
+            Phase::Done => return,
+            _ if t <= self.breakpoints[0] => {
+                self.phase = Phase::Before;
+                self.remember(t, x);
+                return;
+            }
+            Phase::Empty => {
+                // The first sample already lies past the first breakpoint: the segment starts at
+                // this sample (the caller puts breakpoints within the run).
+                self.open(0, t, x.iter().copied());
+                self.phase = Phase::Inside(0);
+                self.remember(t, x);
+                return;
+            }
+            Phase::Before => {
+                let p = self.breakpoints[0];
+                let (tp, previous) = (self.previous_time, std::mem::take(&mut self.previous));
+                self.open(
+                    0,
+                    p,
+                    previous
+                        .iter()
+                        .zip(x)
+                        .map(|(&a, &b)| interpolate(tp, a, t, b, p)),
+                );
+                self.previous = previous;
+                0
+            }
+            Phase::Inside(k) => k,
+        };
+        // Close every segment whose end this sample reaches, opening the next at the breakpoint.
+        while t >= self.breakpoints[segment + 1] {
+            let p = self.breakpoints[segment + 1];
+            let tp = self.previous_time;
+            let dt = p - self.last_time;
+            let row = segment * self.signals..(segment + 1) * self.signals;
+            for ((((last, max), integral), &a), &b) in self
+                .last
+                .iter_mut()
+                .zip(&mut self.max[row.clone()])
+                .zip(&mut self.integral[row])
+                .zip(&self.previous)
+                .zip(x)
+            {
+                let end = interpolate(tp, a, t, b, p).abs();
+                *max = if end > *max { end } else { *max };
+                *integral += 0.5 * (end + *last) * dt;
+                *last = end;
+            }
+            segment += 1;
+            if segment + 1 == self.breakpoints.len() {
+                self.phase = Phase::Done;
+                return;
+            }
+            let next = segment * self.signals..(segment + 1) * self.signals;
+            self.max[next].copy_from_slice(&self.last);
+            self.last_time = p;
+        }
+        self.phase = Phase::Inside(segment);
+        if t > self.last_time {
+            let dt = t - self.last_time;
+            let row = segment * self.signals..(segment + 1) * self.signals;
+            for (((last, max), integral), &v) in self
+                .last
+                .iter_mut()
+                .zip(&mut self.max[row.clone()])
+                .zip(&mut self.integral[row])
+                .zip(x)
+            {
+                let here = v.abs();
+                *max = if here > *max { here } else { *max };
+                *integral += 0.5 * (here + *last) * dt;
+                *last = here;
+            }
+            self.last_time = t;
+        }
+        self.remember(t, x);
+    }
+
+    #[inline]
+    fn remember(&mut self, t: f64, x: &[f64]) {
+        self.previous_time = t;
+        self.previous.copy_from_slice(x);
+    }
+
+    /// Starts segment `k` at time `t` with values `x`.
+    fn open(&mut self, k: usize, t: f64, x: impl Iterator<Item = f64>) {
+        let row = k * self.signals..(k + 1) * self.signals;
+        for ((last, max), v) in self.last.iter_mut().zip(&mut self.max[row]).zip(x) {
+            *last = v.abs();
+            *max = v.abs();
+        }
+        self.last_time = t;
+    }
+
+    /// Per signal `[max |x|, mean |x|]` over the window from breakpoint `from` to breakpoint `to`
+    /// (indices, `from < to`); `None` until a sample at or after the last breakpoint closed the last
+    /// segment.
+    pub fn window(&self, from: usize, to: usize) -> Option<Vec<[f64; 2]>> {
+        assert!(
+            from < to && to < self.breakpoints.len(),
+            "window {from}..{to}"
+        );
+        if self.phase != Phase::Done {
+            return None;
+        }
+        let span = self.breakpoints[to] - self.breakpoints[from];
+        Some(
+            (0..self.signals)
+                .map(|i| {
+                    let (mut max, mut integral) = (0.0f64, 0.0);
+                    for k in from..to {
+                        max = max.max(self.max[k * self.signals + i]);
+                        integral += self.integral[k * self.signals + i];
+                    }
+                    [max, integral / span]
+                })
+                .collect(),
+        )
+    }
+}
+
+/// x at `t` on the line through (ta, xa) and (tb, xb); exactly xb at t = tb.
+#[inline]
+fn interpolate(ta: f64, xa: f64, tb: f64, xb: f64, t: f64) -> f64 {
+    if t == tb {
+        xb
+    } else {
+        xa + (xb - xa) * (t - ta) / (tb - ta)
+    }
+}
+
 /// A generic provider: for each listed scalar variable, its final value, max |x| and time-mean |x|
-/// (trapezoidal). Any run that records a non-finite value is `diverged`.
+/// (trapezoidal) over the whole run. A run that observes a non-finite value is `diverged` (the
+/// worker's own check).
 #[derive(Debug, Clone)]
 pub struct Signals {
     variables: Vec<String>,
@@ -44,26 +282,11 @@ impl Signals {
     }
 }
 
-/// The first non-finite sample of any column: its time and column.
-pub fn first_non_finite(recording: &MemoryRecorder) -> Option<(f64, &str)> {
-    let mut first: Option<(usize, &str)> = None;
-    for (name, column) in recording.columns.iter().zip(&recording.values) {
-        // Non-finite = all exponent bits set: a branch-free integer OR the compiler vectorises, so
-        // the common (all finite) case costs one quick pass; the position is searched only when needed.
-        const EXPONENT: u64 = 0x7ff0_0000_0000_0000;
-        let any = column.iter().fold(0u64, |acc, v| {
-            acc | u64::from(v.to_bits() & EXPONENT == EXPONENT)
-        });
-        if any == 0 {
-            continue;
-        }
-        if let Some(k) = column.iter().position(|v| !v.is_finite()) {
-            if first.is_none_or(|(f, _)| k < f) {
-                first = Some((k, name));
-            }
-        }
-    }
-    first.map(|(k, name)| (recording.time[k], name))
+struct SignalsAccumulator {
+    columns: Vec<usize>,
+    window: SegmentedStatistics,
+    /// The current sample's values of the signals (the last one's at the end).
+    row: Vec<f64>,
 }
 
 impl Metrics for Signals {
@@ -82,32 +305,130 @@ impl Metrics for Signals {
         self.variables.clone()
     }
 
-    fn compute(&self, recording: &MemoryRecorder) -> Result<Vec<f64>, MetricError> {
-        if let Some((time, name)) = first_non_finite(recording) {
-            return Err(MetricError::Diverged {
-                time: Some(time),
-                message: format!("{name} is not finite"),
-            });
+    fn accumulator(
+        &self,
+        columns: &[String],
+        start: f64,
+        end: f64,
+    ) -> Result<Box<dyn Accumulator>, MetricError> {
+        let indices = column_indices(columns, &self.variables).map_err(|e| match e {
+            MetricError::Failed(m) => {
+                MetricError::Failed(format!("{m} (the signals provider needs scalar variables)"))
+            }
+            other => other,
+        })?;
+        if end <= start {
+            return Err(MetricError::Failed(format!(
+                "the run covers {start}–{end} s: no time to average over"
+            )));
         }
-        let t = &recording.time;
-        let mut out = Vec::with_capacity(self.variables.len() * 3);
-        for variable in &self.variables {
-            let x = recording.column(variable).ok_or_else(|| {
-                MetricError::Failed(format!(
-                    "`{variable}` is not recorded (the signals provider needs scalar variables)"
-                ))
-            })?;
-            let (Some(&last), true) = (x.last(), t.len() >= 2) else {
-                return Err(MetricError::Failed(format!(
-                    "`{variable}`: fewer than two samples"
-                )));
-            };
-            let max_abs = x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-            let integral: f64 = (1..t.len())
-                .map(|k| 0.5 * (x[k].abs() + x[k - 1].abs()) * (t[k] - t[k - 1]))
-                .sum();
-            out.extend([last, max_abs, integral / (t[t.len() - 1] - t[0])]);
+        Ok(Box::new(SignalsAccumulator {
+            window: SegmentedStatistics::new(vec![start, end], indices.len()),
+            row: vec![f64::NAN; indices.len()],
+            columns: indices,
+        }))
+    }
+}
+
+impl Accumulator for SignalsAccumulator {
+    fn sample(&mut self, time: f64, values: &[f64]) -> Result<(), MetricError> {
+        for (x, &c) in self.row.iter_mut().zip(&self.columns) {
+            *x = values[c];
         }
-        Ok(out)
+        self.window.sample(time, &self.row);
+        Ok(())
+    }
+
+    fn finish(&mut self) -> Result<Vec<f64>, MetricError> {
+        let stats = self
+            .window
+            .window(0, 1)
+            .ok_or_else(|| MetricError::Failed("the run ended before its stop time".to_owned()))?;
+        Ok(self
+            .row
+            .iter()
+            .zip(stats)
+            .flat_map(|(&last, [max, mean])| [last, max, mean])
+            .collect())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn stream(time: &[f64], x: &[f64], a: f64, b: f64) -> Option<[f64; 2]> {
+        let mut w = SegmentedStatistics::new(vec![a, b], 2);
+        for (t, v) in time.iter().zip(x) {
+            // A second signal, −2x, alongside: its statistics are twice the first's, exactly.
+            w.sample(*t, &[*v, -2.0 * v]);
+        }
+        w.window(0, 1).map(|s| {
+            assert_eq!(s[1], [2.0 * s[0][0], 2.0 * s[0][1]]);
+            s[0]
+        })
+    }
+
+    /// Windows of several segments, by hand: e = 0, 2, −2, 1 at t = 0, 1, 2, 3 s, breakpoints
+    /// 0.5, 1, 2.2, 2.5, 3. [0.5, 2.5] (three segments) is 1.6875 as computed whole above: the
+    /// breakpoint 1 lies on a sample, and between 2 and 2.5 |e| is linear, so the node at 2.2 changes
+    /// nothing. [2.2, 3] (two segments): e(2.2) = −1.4, e(2.5) = −0.5, e(3) = 1; the breakpoint 2.5 is
+    /// a node: (1.4+0.5)/2·0.3 + (0.5+1)/2·0.5 = 0.285 + 0.375 = 0.66 over 0.8 s = 0.825 (taken whole,
+    /// with the zero crossing between nodes, 1.2: the documented difference).
+    #[test]
+    fn windows_of_several_segments() {
+        let t = [0.0, 1.0, 2.0, 3.0];
+        let e = [0.0, 2.0, -2.0, 1.0];
+        let mut w = SegmentedStatistics::new(vec![0.5, 1.0, 2.2, 2.5, 3.0], 1);
+        for (t, e) in t.iter().zip(e) {
+            w.sample(*t, &[e]);
+        }
+        let [max, mean] = w.window(0, 3).unwrap()[0];
+        assert_eq!(max, 2.0);
+        assert!((mean - 1.6875).abs() < 1e-15, "{mean}");
+        let [max, mean] = w.window(2, 4).unwrap()[0];
+        assert!((max - 1.4).abs() < 1e-15, "{max}");
+        assert!((mean - 0.825).abs() < 1e-15, "{mean}");
+        assert!((stream(&t, &e, 2.2, 3.0).unwrap()[1] - 1.2).abs() < 1e-15);
+    }
+
+    /// Hand calculation: e = 0, 2, −2, 1 at t = 0, 1, 2, 3 s. Whole signal: |e| trapezoids
+    /// (0+2)/2 + (2+2)/2 + (2+1)/2 = 4.5 over 3 s = 1.5, max 2. Window [0.5, 2.5]: e(0.5) = 1,
+    /// e(2.5) = −0.5; trapezoids (1+2)/2·0.5 + (2+2)/2·1 + (2+0.5)/2·0.5 = 0.75 + 2 + 0.625 = 3.375
+    /// over 2 s = 1.6875, max 2. Window [2.2, 2.8]: e = −1.4 and 0.4, the zero crossing is not a
+    /// sample, so the trapezoid through the ends gives (1.4+0.4)/2·0.6 = 0.54 over 0.6 s = 0.9.
+    #[test]
+    fn windows_against_hand_calculations() {
+        let t = [0.0, 1.0, 2.0, 3.0];
+        let e = [0.0, 2.0, -2.0, 1.0];
+        assert_eq!(stream(&t, &e, 0.0, 3.0), Some([2.0, 1.5]));
+        let [max, mean] = stream(&t, &e, 0.5, 2.5).unwrap();
+        assert_eq!(max, 2.0);
+        assert!((mean - 1.6875).abs() < 1e-15, "{mean}");
+        let [max, mean] = stream(&t, &e, 2.2, 2.8).unwrap();
+        assert!((max - 1.4).abs() < 1e-15, "{max}");
+        assert!((mean - 0.9).abs() < 1e-15, "{mean}");
+    }
+
+    #[test]
+    fn a_window_not_reached_has_no_value() {
+        assert_eq!(stream(&[0.0, 1.0], &[1.0, 1.0], 0.0, 2.0), None);
+    }
+
+    #[test]
+    fn signals_provider_final_max_mean() {
+        let provider = Signals::new(vec!["u.y".into()]);
+        let columns = vec!["u.other".to_string(), "u.y".to_string()];
+        let mut acc = provider.accumulator(&columns, 0.0, 2.0).unwrap();
+        // y = 1, −3, 1 at t = 0, 1, 2: |y| trapezoids 2 + 2 = 4 over 2 s.
+        for (t, y) in [(0.0, 1.0), (1.0, -3.0), (2.0, 1.0)] {
+            acc.sample(t, &[99.0, y]).unwrap();
+        }
+        assert_eq!(acc.finish().unwrap(), vec![1.0, 3.0, 2.0]);
+        let missing = provider.accumulator(&columns[..1], 0.0, 2.0).err().unwrap();
+        assert!(
+            matches!(&missing, MetricError::Failed(m) if m.contains("`u.y` is not recorded")),
+            "{missing:?}"
+        );
     }
 }

@@ -1,26 +1,30 @@
-//! A worker: the base scenario's FMUs loaded once (unpacked and opened), then one run after the other,
-//! each with fresh instances (`fmi2Instantiate` from the loaded library, freed after the run), the
-//! run's factor values written into the scenario's parameter tables and validated by the master's own
-//! scenario resolution (types, min/max), so a bad value is that run's error and not the campaign's.
+//! A worker: the base scenario's FMUs loaded once (unpacked and opened), then one run after the other.
+//! The first run instantiates the units (`fmi2Instantiate` from the loaded library); each later run
+//! resets the same instances (`fmi2Reset`; `instances = "instantiate"` in the campaign file makes
+//! fresh ones instead). The run's factor values are written into the scenario's parameter tables and
+//! validated by the master's own scenario resolution (types, min/max), so a bad value is that run's
+//! error and not the campaign's. The metric provider's accumulator sees each communication point as
+//! the master reaches it: nothing is recorded.
 //!
 //! A worker is single-threaded (`&mut self`); a sweep runs one per thread. Instances of the same FMU
 //! in several workers are independent (FMI 2.0 allows many instances per process; ours keep no global
 //! state).
 
 use std::collections::BTreeMap;
+use std::io;
 use std::panic::AssertUnwindSafe;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use cosim::fmu::Fmu;
-use cosim::recorder::MemoryRecorder;
-use cosim::scenario::{self, Overrides, Scenario};
+use cosim::recorder::{NoRecorder, Recorder};
+use cosim::scenario::{self, Overrides, Resolved, Scenario};
 use cosim::simulation::{Simulation, SimulationError};
 use cosim::variables::{Selection, VariableTable};
 use model_description::{ModelDescription, VariableKind};
 
-use crate::file::{Campaign, CampaignError, Target};
-use crate::metrics::{first_non_finite, MetricError, Metrics};
+use crate::file::{is_ssp, Campaign, CampaignError, Instances, Target};
+use crate::metrics::{Accumulator, MetricError, Metrics};
 use crate::plan::RunSpec;
 use crate::results::{self, RunRow, Status};
 
@@ -41,14 +45,15 @@ struct Element {
     base: Option<f64>,
 }
 
-/// Where the time of one run went (for the benchmark: everything but `stepping` is per-run overhead).
+/// Where the time of one run went (for the benchmark, which measures the stepping alone side by side
+/// with [`Worker::step_only`]).
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct RunTiming {
-    /// Writing the values, resolving the scenario, fmi2Instantiate, setting parameters.
+    /// Writing the values, resolving the scenario, fmi2Reset (or fmi2Instantiate), setting parameters.
     pub setup: Duration,
-    /// Initialisation and stepping to the stop time (recording into memory included).
+    /// Initialisation and stepping to the stop time, the accumulator seeing every communication point.
     pub stepping: Duration,
-    /// The metric provider.
+    /// The accumulator's final values.
     pub metrics: Duration,
 }
 
@@ -66,9 +71,66 @@ pub struct Worker {
     /// Per factor, the elements it sets.
     factors: Vec<Vec<Element>>,
     paired: Vec<Element>,
-    /// Reused from run to run (same columns: no allocation, no page faults per run).
-    recording: MemoryRecorder,
+    /// The last run's simulation, whose instances the next run resets (when it ended without a
+    /// failed call and the campaign asks for reset).
+    previous: Option<Simulation>,
+    /// An FMU refused fmi2Reset once: every run instantiates.
+    reset_refused: bool,
     timing: RunTiming,
+    /// An SSP base's unpacked archive (the scenario's paths point into it).
+    _imported: Option<ssp::import::Imported>,
+}
+
+/// The simulation's recorder in a campaign run: every sample goes to the metric provider's
+/// accumulator; a non-finite value or the accumulator's verdict stops the run there.
+struct Observer<'a> {
+    accumulator: &'a mut dyn Accumulator,
+    columns: &'a [String],
+    stopped: Option<MetricError>,
+}
+
+impl Recorder for Observer<'_> {
+    fn begin(&mut self, _columns: &[String]) -> io::Result<()> {
+        Ok(())
+    }
+
+    #[inline]
+    fn sample(&mut self, time: f64, values: &[f64]) -> io::Result<()> {
+        // Non-finite = all exponent bits set: a branch-free OR over the row, searched only if needed.
+        const EXPONENT: u64 = 0x7ff0_0000_0000_0000;
+        let any = values.iter().fold(0u64, |acc, v| {
+            acc | u64::from(v.to_bits() & EXPONENT == EXPONENT)
+        });
+        let verdict = if any != 0 {
+            let c = values.iter().position(|v| !v.is_finite()).unwrap_or(0);
+            Err(MetricError::Diverged {
+                time: Some(time),
+                message: format!("{} is not finite", self.columns[c]),
+            })
+        } else {
+            self.accumulator.sample(time, values)
+        };
+        verdict.map_err(|e| {
+            self.stopped = Some(e);
+            io::Error::other("the metrics stopped the run")
+        })
+    }
+
+    fn finish(&mut self) -> io::Result<()> {
+        Ok(())
+    }
+}
+
+/// A metric provider's error as the row's status.
+fn metric_status(error: MetricError) -> Status {
+    match error {
+        MetricError::Diverged { time, message } => Status::Diverged { time, message },
+        MetricError::Failed(message) => Status::Error {
+            unit: None,
+            time: None,
+            message: format!("metrics: {message}"),
+        },
+    }
 }
 
 fn kind_of(kind: &VariableKind) -> Option<(Kind, Option<f64>)> {
@@ -107,8 +169,18 @@ impl Worker {
         campaign: Arc<Campaign>,
         metrics: Arc<dyn Metrics>,
     ) -> Result<Worker, CampaignError> {
-        let mut scenario =
-            Scenario::load(&campaign.base).map_err(|e| campaign.error("base", e.to_string()))?;
+        let (mut scenario, imported) = if is_ssp(&campaign.base) {
+            let options = ssp::import::Options {
+                parameter_set: campaign.parameter_set.clone(),
+            };
+            let imported = ssp::import::import(&campaign.base, &options)
+                .map_err(|e| campaign.error("base", e.to_string()))?;
+            (imported.scenario.clone(), Some(imported))
+        } else {
+            let scenario = Scenario::load(&campaign.base)
+                .map_err(|e| campaign.error("base", e.to_string()))?;
+            (scenario, None)
+        };
         scenario.file.record = metrics.record();
         let mut fmus = Vec::with_capacity(scenario.file.units.len());
         for (name, unit) in &scenario.file.units {
@@ -181,9 +253,8 @@ impl Worker {
         }
         // The base scenario as it is must be valid: a problem there is the campaign's, not a run's.
         let models: Vec<&ModelDescription> = fmus.iter().map(Fmu::model_description).collect();
-        let resolved = scenario::resolve(&scenario, &models, overrides)
+        scenario::resolve(&scenario, &models, overrides)
             .map_err(|e| campaign.error("base", e.to_string()))?;
-        let steps = ((resolved.stop_time - resolved.start_time) / resolved.step).ceil() as usize;
         let names = metrics.names();
         let labels = campaign.arm_labels();
         Ok(Worker {
@@ -196,8 +267,10 @@ impl Worker {
             overrides,
             factors,
             paired,
-            recording: MemoryRecorder::with_capacity(steps + 2),
+            previous: None,
+            reset_refused: false,
             timing: RunTiming::default(),
+            _imported: imported,
         })
     }
 
@@ -260,6 +333,76 @@ impl Worker {
 
     fn try_run(&mut self, spec: &RunSpec) -> Result<Vec<f64>, Status> {
         let started = Instant::now();
+        let mut simulation = self.prepare(spec)?;
+        self.timing.setup = started.elapsed();
+        let stepping = Instant::now();
+        let mut accumulator = self
+            .metrics
+            .accumulator(
+                simulation.columns(),
+                simulation.start_time(),
+                simulation.end_time(),
+            )
+            .map_err(metric_status)?;
+        let columns = simulation.columns().to_vec();
+        let mut observer = Observer {
+            accumulator: accumulator.as_mut(),
+            columns: &columns,
+            stopped: None,
+        };
+        let outcome = simulation.run(&mut observer, None);
+        let stopped = observer.stopped.take();
+        self.timing.stepping = stepping.elapsed();
+        if let Some(verdict) = stopped {
+            // The units are sound (the metrics stopped the run between steps): reusable.
+            self.keep(simulation);
+            return Err(metric_status(verdict));
+        }
+        outcome.map_err(run_error)?;
+        self.keep(simulation);
+        let computing = Instant::now();
+        let values = accumulator.finish().map_err(metric_status)?;
+        self.timing.metrics = computing.elapsed();
+        if values.len() != self.names.len() {
+            return Err(Status::Error {
+                unit: None,
+                time: None,
+                message: format!(
+                    "metrics: the provider gave {} values for {} names",
+                    values.len(),
+                    self.names.len()
+                ),
+            });
+        }
+        Ok(values)
+    }
+
+    /// The run's simulation, instantiated and parameterised, not yet initialised: the last run's
+    /// instances reset when there are any to reuse, else fresh ones.
+    fn prepare(&mut self, spec: &RunSpec) -> Result<Simulation, Status> {
+        let resolved = self.resolve(spec)?;
+        let path = self.scenario.path.clone();
+        if let Some(previous) = self.previous.take() {
+            match previous.reuse(&path, &self.fmus, resolved.clone()) {
+                Ok(simulation) => return Ok(simulation),
+                // An FMU that cannot reset (fmi2Reset is optional in practice: some return
+                // fmi2Error) gets fresh instances from now on; the run itself goes on.
+                Err(SimulationError::Call(_)) => self.reset_refused = true,
+                Err(other) => return Err(run_error(other)),
+            }
+        }
+        Simulation::from_fmus(&path, &self.fmus, resolved).map_err(run_error)
+    }
+
+    /// Keeps a finished run's simulation for the next run to reset, if the campaign reuses instances.
+    fn keep(&mut self, simulation: Simulation) {
+        if self.campaign.instances == Instances::Reset && !self.reset_refused {
+            self.previous = Some(simulation);
+        }
+    }
+
+    /// The base scenario with the run's values, resolved against the FMUs.
+    fn resolve(&self, spec: &RunSpec) -> Result<Resolved, Status> {
         let mut scenario = self.scenario.clone();
         for (f, elements) in self.factors.iter().enumerate() {
             let factor = &self.campaign.factors[f];
@@ -278,7 +421,7 @@ impl Worker {
             }
         }
         let models: Vec<&ModelDescription> = self.fmus.iter().map(Fmu::model_description).collect();
-        let resolved = scenario::resolve(&scenario, &models, self.overrides).map_err(|e| {
+        scenario::resolve(&scenario, &models, self.overrides).map_err(|e| {
             let unit = e
                 .key
                 .strip_prefix("units.")
@@ -289,45 +432,20 @@ impl Worker {
                 time: None,
                 message: format!("{}: {}", e.key, e.message),
             }
-        })?;
-        let mut simulation =
-            Simulation::from_fmus(&scenario.path, &self.fmus, resolved).map_err(run_error)?;
-        let recording = &mut self.recording;
-        self.timing.setup = started.elapsed();
+        })
+    }
+
+    /// The stepping time of `spec`'s run alone: the same preparation, then initialisation and stepping
+    /// with nothing observing the signals (for the benchmark: a run's time minus this is the
+    /// campaign's per-run overhead).
+    pub fn step_only(&mut self, spec: &RunSpec) -> Result<Duration, Status> {
+        let mut simulation = self.prepare(spec)?;
         let stepping = Instant::now();
-        let outcome = simulation.run(recording, None);
-        drop(simulation);
-        self.timing.stepping = stepping.elapsed();
+        let outcome = simulation.run(&mut NoRecorder, None);
+        let elapsed = stepping.elapsed();
         outcome.map_err(run_error)?;
-        let computing = Instant::now();
-        let recording = &self.recording;
-        if let Some((time, column)) = first_non_finite(recording) {
-            return Err(Status::Diverged {
-                time: Some(time),
-                message: format!("{column} is not finite"),
-            });
-        }
-        let values = self.metrics.compute(recording).map_err(|e| match e {
-            MetricError::Diverged { time, message } => Status::Diverged { time, message },
-            MetricError::Failed(message) => Status::Error {
-                unit: None,
-                time: None,
-                message: format!("metrics: {message}"),
-            },
-        })?;
-        self.timing.metrics = computing.elapsed();
-        if values.len() != self.names.len() {
-            return Err(Status::Error {
-                unit: None,
-                time: None,
-                message: format!(
-                    "metrics: the provider gave {} values for {} names",
-                    values.len(),
-                    self.names.len()
-                ),
-            });
-        }
-        Ok(values)
+        self.keep(simulation);
+        Ok(elapsed)
     }
 }
 

@@ -358,3 +358,56 @@ fn jobs_and_resume_give_the_same_rows_bit_for_bit() {
         assert!(limited.join(name).is_file(), "{name}");
     }
 }
+
+/// The instances a worker resets between runs (the default) give the rows fresh instances give: the
+/// FMUs' fmi2Reset leaves nothing of the last run behind. And an SSP base (the packaged closed loop,
+/// with the ABSTSMC parameter set bound) gives the rows of the TOML scenario it was exported from.
+#[test]
+fn reset_instances_and_an_ssp_base_give_the_same_rows() {
+    let dir = tempfile::tempdir().unwrap();
+    let campaign = auv_campaign(dir.path(), 8);
+    let text = std::fs::read_to_string(&campaign).unwrap();
+    let run = |name: &str, text: String| -> Vec<u8> {
+        let path = dir.path().join(format!("{name}.toml"));
+        std::fs::write(&path, text).unwrap();
+        let out = dir.path().join(name);
+        ok(&sweep(
+            &[
+                path.to_str().unwrap(),
+                "--out",
+                out.to_str().unwrap(),
+                "--jobs",
+                "1",
+            ],
+            dir.path(),
+        ));
+        std::fs::read(out.join("runs.csv")).unwrap()
+    };
+    let reset = run("reset", text.clone());
+    let fresh = run(
+        "fresh",
+        text.replacen("plan = ", "instances = \"instantiate\"\nplan = ", 1),
+    );
+    assert_eq!(reset, fresh);
+    let ssp = workspace().join("target/ssp/AuvClosedLoop.ssp");
+    assert!(
+        ssp.is_file(),
+        "{} is missing: run `cargo run --release -p packaging`",
+        ssp.display()
+    );
+    let base = workspace().join("scenarios/paper-abstsmc.toml");
+    let from_ssp = run(
+        "ssp",
+        text.replace(
+            &format!("base = \"{}\"", base.display()),
+            &format!(
+                "base = \"{}\"\nparameter_set = \"resources/paper-abstsmc.ssv\"",
+                ssp.display()
+            ),
+        ),
+    );
+    let rows = String::from_utf8(from_ssp.clone()).unwrap();
+    assert_eq!(rows.lines().count(), 1 + 16, "{rows}");
+    assert!(rows.lines().skip(1).all(|l| l.contains(",ok,")), "{rows}");
+    assert_eq!(from_ssp, reset);
+}

@@ -284,6 +284,48 @@ impl Simulation {
         Self::assemble(schedule, resolved, units)
     }
 
+    /// The next run from the same FMUs with this simulation's instances, reset (`fmi2Reset`: back to
+    /// the state right after fmi2Instantiate, every variable at its start value) instead of freed and
+    /// instantiated anew, then given `resolved`'s settings. For a campaign worker: an instantiation
+    /// builds the FMU's variable table and model, a reset only the model. `resolved` must come from the
+    /// same scenario as this simulation's (same units, instance names and logging; only values
+    /// differ), which is checked; a unit whose reset fails is reported like any failed call.
+    pub fn reuse(
+        self,
+        scenario: &Path,
+        fmus: &[Fmu],
+        resolved: Resolved,
+    ) -> Result<Simulation, SimulationError> {
+        assert_eq!(fmus.len(), resolved.units.len(), "one FMU per unit");
+        let models: Vec<_> = fmus.iter().map(Fmu::model_description).collect();
+        let schedule = plan_schedule(scenario, &models, &resolved)?;
+        let mut units = self.units;
+        if units.len() != resolved.units.len()
+            || units
+                .iter()
+                .zip(&resolved.units)
+                .any(|(unit, plan)| !matches!(unit, Unit::Fmu(i) if i.name() == plan.instance))
+        {
+            return Err(SimulationError::Scenario(crate::scenario::ScenarioError {
+                file: scenario.to_owned(),
+                key: "units".into(),
+                message: "a simulation can reuse the instances of one with the same FMU units and instance names only".into(),
+            }));
+        }
+        for (unit, plan) in units.iter_mut().zip(&resolved.units) {
+            let Unit::Fmu(instance) = unit else {
+                unreachable!("checked above")
+            };
+            instance.reset()?;
+            if !plan.log_categories.is_empty() {
+                let categories: Vec<&str> =
+                    plan.log_categories.iter().map(String::as_str).collect();
+                instance.set_debug_logging(true, &categories)?;
+            }
+        }
+        Self::assemble(schedule, resolved, units)
+    }
+
     /// Applies the settings to instantiated units and prepares the hot loop from the planned schedule.
     fn assemble(
         schedule: schedule::Schedule,
@@ -433,6 +475,22 @@ impl Simulation {
         }
     }
 
+    /// The time of the last communication point (the last recorded row): the stop time, or the grid's
+    /// last point when the steps divide the interval (equal to the stop time to rounding).
+    pub fn end_time(&self) -> f64 {
+        let (count, h, last) = self.step_plan();
+        if last == h {
+            self.start_time + count as f64 * h
+        } else {
+            self.stop_time
+        }
+    }
+
+    /// The time of the first communication point.
+    pub fn start_time(&self) -> f64 {
+        self.start_time
+    }
+
     /// fmi2SetupExperiment, fmi2EnterInitializationMode, a propagation (so that inputs are consistent
     /// during initialisation), fmi2ExitInitializationMode.
     pub fn initialize(&mut self) -> Result<(), SimulationError> {
@@ -499,11 +557,7 @@ impl Simulation {
                 }
             }
         }
-        let end = if last == h {
-            start + count as f64 * h
-        } else {
-            self.stop_time
-        };
+        let end = self.end_time();
         self.communication_point(end, 0.0);
         // No step follows: read (and with ordered exchange, settle) the final values.
         self.propagate_steps(self.gets)?;

@@ -95,10 +95,11 @@ pub fn run(scenarios: &Path, runs: usize) -> anyhow::Result<()> {
 }
 
 /// `fmu-master bench-sweep`: the cost of a campaign's runs. (1) One worker in this thread runs the
-/// first `runs` runs: the per-run overhead — writing the values, resolving the scenario,
-/// fmi2Instantiate, setting parameters, freeing, the metrics and the row — against the stepping time
-/// (initialisation and doSteps, recording into memory). (2) The same runs as a sweep with 1 and with 2
-/// workers (best of two each, alternated): the throughput ratio.
+/// first `runs` runs twice each, alternated: as the campaign runs them (values written, scenario
+/// resolved, instances reset, parameters set, the metrics accumulated while stepping, the row) and as
+/// bare stepping (initialisation and doSteps with nothing observing). The difference of the two is the
+/// campaign's per-run overhead. (2) The same runs as a sweep with 1 and with 2 workers (best of two
+/// each, alternated): the throughput ratio.
 pub fn sweep(file: &Path, runs: usize) -> anyhow::Result<()> {
     use campaign::{Campaign, SweepOptions, Worker};
     use std::sync::Arc;
@@ -108,7 +109,8 @@ pub fn sweep(file: &Path, runs: usize) -> anyhow::Result<()> {
     let loading = Instant::now();
     let mut worker = Worker::new(Arc::clone(&campaign), Arc::clone(&metrics))?;
     let loading = loading.elapsed();
-    let (mut wall, mut stepping, mut setup, mut computing) = (
+    let (mut wall, mut bare, mut setup, mut observed, mut computing) = (
+        Duration::ZERO,
         Duration::ZERO,
         Duration::ZERO,
         Duration::ZERO,
@@ -120,14 +122,17 @@ pub fn sweep(file: &Path, runs: usize) -> anyhow::Result<()> {
         std::hint::black_box(worker.format_row(&row));
         wall += started.elapsed();
         let timing = worker.last_timing();
-        stepping += timing.stepping;
         setup += timing.setup;
+        observed += timing.stepping;
         computing += timing.metrics;
+        bare += worker
+            .step_only(spec)
+            .map_err(|status| anyhow::anyhow!("run {}: {status:?}", spec.id))?;
     }
     drop(worker);
     let n = specs.len() as f64;
     let ms = |d: Duration| d.as_secs_f64() * 1e3 / n;
-    let overhead = wall.saturating_sub(stepping);
+    let overhead = wall.saturating_sub(bare);
     println!(
         "campaign {}: {} runs of {} s",
         file.display(),
@@ -141,16 +146,17 @@ pub fn sweep(file: &Path, runs: usize) -> anyhow::Result<()> {
         loading.as_secs_f64() * 1e3
     );
     println!(
-        "  per run: {:.2} ms total = {:.2} ms stepping + {:.3} ms overhead ({:.3} setup, {:.3} metrics, rest freeing and the row)",
+        "  per run: {:.2} ms as the campaign runs it, {:.2} ms bare stepping (same runs, alternated): {:.3} ms overhead = {:.3} setup (resolve, fmi2Reset, parameters) + {:.3} accumulating the metrics while stepping + {:.3} final metrics + the rest (the row)",
         ms(wall),
-        ms(stepping),
+        ms(bare),
         ms(overhead),
         ms(setup),
+        ms(observed.saturating_sub(bare)),
         ms(computing)
     );
     println!(
         "  per-run overhead: {:.2} % of the stepping time (target ≤ 5 %)",
-        overhead.as_secs_f64() / stepping.as_secs_f64() * 100.0
+        overhead.as_secs_f64() / bare.as_secs_f64() * 100.0
     );
     let scratch = tempfile::tempdir()?;
     let mut best = [f64::INFINITY; 2];

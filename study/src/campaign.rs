@@ -12,15 +12,20 @@
 //! - `chattering`: mean |Δ thruster_cmd| per communication step after 10 s, averaged over the 8
 //!   thrusters (N per step): how much the commands switch once the transient is over.
 //!
-//! A run whose position error exceeds 100 m (25 spiral radii) is `diverged`; non-finite values are
-//! caught by the runner itself.
+//! A run whose position error exceeds 100 m (25 spiral radii) is `diverged` there and then (the run
+//! stops); non-finite values are caught by the runner itself. The metrics are computed while the run
+//! goes ([`campaign::Accumulator`], [`campaign::SegmentedStatistics`]): the definitions of
+//! `auv::metrics` on a recording, which the paper's tables use; the test below holds them equal (the
+//! maxima bit for bit, the means to a few ulp).
 
 use std::sync::Arc;
 
-use auv::metrics::{self, MetricsError, Window};
+use auv::metrics;
 use auv::THRUSTERS;
-use campaign::{Campaign, CampaignError, MetricError, Metrics, Signals};
-use cosim::recorder::MemoryRecorder;
+use campaign::metrics::column_indices;
+use campaign::{
+    Accumulator, Campaign, CampaignError, MetricError, Metrics, SegmentedStatistics, Signals,
+};
 
 const DOFS: [&str; 6] = ["x", "y", "z", "phi", "theta", "psi"];
 
@@ -57,40 +62,34 @@ pub fn metrics_for(campaign: &Campaign) -> Result<Arc<dyn Metrics>, CampaignErro
 #[derive(Debug, Clone, Copy, Default)]
 pub struct AuvMetrics;
 
-fn failed(e: MetricsError) -> MetricError {
-    MetricError::Failed(e.to_string())
-}
-
-/// The sample index at `t` when a sample lies within 1e-9 of the signal's duration of it.
-fn sample_at(time: &[f64], t: f64) -> Option<usize> {
-    let slack = 1e-9 * (time[time.len() - 1] - time[0]);
-    let k = time.partition_point(|&s| s < t - slack);
-    (k < time.len() && (time[k] - t).abs() <= slack).then_some(k)
-}
-
-/// [`metrics::max_abs`] and [`metrics::mean_integral_abs`] of one signal over one window, in one pass
-/// when both window ends fall on samples (the campaign's hot path: two passes per statistic cost
-/// more than the 5 % of a run's stepping time a campaign may spend outside stepping); otherwise
-/// `auv::metrics` itself. The two agree to rounding (tested).
-fn max_and_mean(time: &[f64], signal: &[f64], window: Window) -> Result<[f64; 2], MetricError> {
-    match (sample_at(time, window.start), sample_at(time, window.end)) {
-        (Some(i), Some(j)) if j > i && signal.len() == time.len() => {
-            let mut max = signal[i].abs();
-            let mut integral = 0.0;
-            let mut previous = max;
-            for k in i + 1..=j {
-                let here = signal[k].abs();
-                max = max.max(here);
-                integral += 0.5 * (here + previous) * (time[k] - time[k - 1]);
-                previous = here;
-            }
-            Ok([max, integral / (time[j] - time[i])])
-        }
-        _ => Ok([
-            metrics::max_abs(time, signal, window).map_err(failed)?,
-            metrics::mean_integral_abs(time, signal, window).map_err(failed)?,
-        ]),
+/// The observed variables, in the order of [`AuvAccumulator`]'s column indices.
+fn observed() -> Vec<String> {
+    let mut names = Vec::with_capacity(2 * 6 + 2 * THRUSTERS);
+    for family in ["plant.eta", "controller.eta_d"] {
+        names.extend((1..=6).map(|i| format!("{family}[{i}]")));
     }
+    for family in ["plant.thrust", "controller.thruster_cmd"] {
+        names.extend((1..=THRUSTERS).map(|i| format!("{family}[{i}]")));
+    }
+    names
+}
+
+/// One run's AUV metrics, sample by sample.
+struct AuvAccumulator {
+    /// Column indices: eta (6), eta_d (6), thrust (8), thruster_cmd (8).
+    eta: [usize; 6],
+    eta_d: [usize; 6],
+    thrust: [usize; THRUSTERS],
+    command: [usize; THRUSTERS],
+    /// The six DOFs' errors and the eight thrusts, over the segments between start, start + 5,
+    /// T − 15 and T (the windows are unions of these).
+    segments: SegmentedStatistics,
+    row: [f64; 6 + THRUSTERS],
+    chattering_from: f64,
+    previous_command: Option<[f64; THRUSTERS]>,
+    /// Per thruster, Σ |Δ command| over the steps ending at or after `chattering_from`, and their count.
+    chattering: [f64; THRUSTERS],
+    chattering_steps: usize,
 }
 
 impl Metrics for AuvMetrics {
@@ -130,76 +129,95 @@ impl Metrics for AuvMetrics {
         .to_vec()
     }
 
-    fn compute(&self, recording: &MemoryRecorder) -> Result<Vec<f64>, MetricError> {
-        let column = |name: String| {
-            recording
-                .column(&name)
-                .ok_or_else(|| MetricError::Failed(format!("`{name}` is not recorded")))
-        };
-        let time = &recording.time;
-        let (Some(&start), Some(&end)) = (time.first(), time.last()) else {
-            return Err(MetricError::Failed("no samples".into()));
-        };
+    fn accumulator(
+        &self,
+        columns: &[String],
+        start: f64,
+        end: f64,
+    ) -> Result<Box<dyn Accumulator>, MetricError> {
         if end - start <= STEADY_WINDOW + CHATTERING_AFTER {
             return Err(MetricError::Failed(format!(
                 "the run covers {start}–{end} s; the metrics need more than {} s",
                 STEADY_WINDOW + CHATTERING_AFTER
             )));
         }
-        let errors: Vec<Vec<f64>> = (0..6)
-            .map(|d| {
-                let eta = column(format!("plant.eta[{}]", d + 1))?;
-                let eta_d = column(format!("controller.eta_d[{}]", d + 1))?;
-                Ok(metrics::tracking_error(d, eta, eta_d))
-            })
-            .collect::<Result<_, MetricError>>()?;
-        for k in 0..time.len() {
-            let distance = (0..3).map(|d| errors[d][k].powi(2)).sum::<f64>().sqrt();
-            if distance > DIVERGED_POSITION_ERROR {
-                return Err(MetricError::Diverged {
-                    time: Some(time[k]),
-                    message: format!(
-                        "position error {distance:.1} m exceeds {DIVERGED_POSITION_ERROR} m"
-                    ),
-                });
+        let indices = column_indices(columns, &observed())?;
+        let take = |from: usize| -> [usize; 6] { std::array::from_fn(|i| indices[from + i]) };
+        let take8 =
+            |from: usize| -> [usize; THRUSTERS] { std::array::from_fn(|i| indices[from + i]) };
+        Ok(Box::new(AuvAccumulator {
+            eta: take(0),
+            eta_d: take(6),
+            thrust: take8(12),
+            command: take8(12 + THRUSTERS),
+            segments: SegmentedStatistics::new(
+                vec![start, start + START_TRANSIENT, end - STEADY_WINDOW, end],
+                6 + THRUSTERS,
+            ),
+            row: [0.0; 6 + THRUSTERS],
+            chattering_from: start + CHATTERING_AFTER,
+            previous_command: None,
+            chattering: [0.0; THRUSTERS],
+            chattering_steps: 0,
+        }))
+    }
+}
+
+impl Accumulator for AuvAccumulator {
+    #[inline]
+    fn sample(&mut self, time: f64, values: &[f64]) -> Result<(), MetricError> {
+        let eta: [f64; 6] = std::array::from_fn(|d| values[self.eta[d]]);
+        let eta_d: [f64; 6] = std::array::from_fn(|d| values[self.eta_d[d]]);
+        let error = metrics::pose_error(&eta, &eta_d);
+        // Squared: no square root per sample (its latency was a tenth of this function's time).
+        let squared = error[0] * error[0] + error[1] * error[1] + error[2] * error[2];
+        if squared > DIVERGED_POSITION_ERROR * DIVERGED_POSITION_ERROR {
+            let distance = squared.sqrt();
+            return Err(MetricError::Diverged {
+                time: Some(time),
+                message: format!(
+                    "position error {distance:.1} m exceeds {DIVERGED_POSITION_ERROR} m"
+                ),
+            });
+        }
+        self.row[..6].copy_from_slice(&error);
+        for (f, &c) in self.row[6..].iter_mut().zip(&self.thrust) {
+            *f = values[c];
+        }
+        self.segments.sample(time, &self.row);
+        let command: [f64; THRUSTERS] = std::array::from_fn(|i| values[self.command[i]]);
+        if let Some(previous) = self.previous_command {
+            if time >= self.chattering_from {
+                for ((sum, now), before) in self.chattering.iter_mut().zip(command).zip(previous) {
+                    *sum += (now - before).abs();
+                }
+                self.chattering_steps += 1;
             }
         }
-        let windows = [
-            Window::new(start, end - STEADY_WINDOW),
-            Window::new(end - STEADY_WINDOW, end),
-            Window::new(start + START_TRANSIENT, end),
-        ];
+        self.previous_command = Some(command);
+        Ok(())
+    }
+
+    fn finish(&mut self) -> Result<Vec<f64>, MetricError> {
+        let unfinished = || MetricError::Failed("the run ended before its stop time".to_owned());
         let mut out = Vec::with_capacity(6 * 6 + 2 * THRUSTERS + 1);
-        for window in windows {
-            let stats: Vec<[f64; 2]> = errors
-                .iter()
-                .map(|e| max_and_mean(time, e, window))
-                .collect::<Result<_, _>>()?;
+        // Breakpoints 0 = start, 1 = start + 5, 2 = T − 15, 3 = T.
+        for (from, to) in [(0, 2), (2, 3), (1, 3)] {
+            let stats = self.segments.window(from, to).ok_or_else(unfinished)?;
             for statistic in 0..2 {
-                for (d, s) in stats.iter().enumerate() {
+                for (d, s) in stats[..6].iter().enumerate() {
                     let value = s[statistic];
                     out.push(if d >= 3 { value.to_degrees() } else { value });
                 }
             }
         }
-        let whole = Window::new(start, end);
-        let thrust: Vec<[f64; 2]> = (1..=THRUSTERS)
-            .map(|i| max_and_mean(time, column(format!("plant.thrust[{i}]"))?, whole))
-            .collect::<Result<_, _>>()?;
+        let whole = self.segments.window(0, 3).ok_or_else(unfinished)?;
+        let thrust = &whole[6..];
         for statistic in 0..2 {
             out.extend(thrust.iter().map(|s| s[statistic]));
         }
-        let from = time.partition_point(|&t| t < start + CHATTERING_AFTER);
-        let mut total = 0.0;
-        let mut count = 0usize;
-        for i in 1..=THRUSTERS {
-            let command = column(format!("controller.thruster_cmd[{i}]"))?;
-            for k in from.max(1)..command.len() {
-                total += (command[k] - command[k - 1]).abs();
-                count += 1;
-            }
-        }
-        out.push(total / count.max(1) as f64);
+        let total: f64 = self.chattering.iter().sum();
+        out.push(total / (self.chattering_steps * THRUSTERS).max(1) as f64);
         Ok(out)
     }
 }
@@ -207,33 +225,156 @@ impl Metrics for AuvMetrics {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use auv::metrics::Window;
+    use cosim::scenario::Scenario;
 
-    /// The one-pass statistics against `auv::metrics` on a sampled signal, windows on samples and
-    /// between them.
+    /// A 40 s closed-loop run of the paper's ABSTSMC scenario (direct calls): every recorded column.
+    fn paper_run(stop_time: f64) -> (Vec<String>, Vec<f64>, Vec<Vec<f64>>) {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../scenarios/paper-abstsmc.toml");
+        let mut scenario = Scenario::load(&path).unwrap();
+        scenario.file.stop_time = Some(stop_time);
+        let mut direct = crate::direct::DirectLoop::from_scenario(&scenario).unwrap();
+        let columns = observed();
+        let mut time = Vec::new();
+        let mut rows = Vec::new();
+        direct
+            .run(|s| {
+                time.push(s.time);
+                let mut row = Vec::with_capacity(columns.len());
+                row.extend(s.eta.iter());
+                row.extend(s.command.eta_d.iter());
+                row.extend(s.thrust);
+                row.extend(s.command.thruster_cmd);
+                rows.push(row);
+            })
+            .unwrap();
+        (columns, time, rows)
+    }
+
+    /// The streaming metrics against `auv::metrics` (what the paper's tables use) on the recording of
+    /// the same run: the windowed statistics bit for bit, the chattering index (summed in another
+    /// order) to 1e-12, and a second, shuffled column order gives the same values.
     #[test]
-    fn one_pass_statistics_agree_with_auv_metrics() {
-        let time: Vec<f64> = (0..=18000).map(|k| k as f64 * 0.01).collect();
-        let signal: Vec<f64> = time
-            .iter()
-            .map(|t| (0.7 * t).sin() * (-0.01 * t).exp() + 0.05 * (13.0 * t).cos())
+    fn streaming_metrics_equal_auv_metrics_on_the_recording() {
+        let (columns, time, rows) = paper_run(40.0);
+        let (start, end) = (time[0], *time.last().unwrap());
+        let column = |c: usize| -> Vec<f64> { rows.iter().map(|r| r[c]).collect() };
+        // The reference, from the recording.
+        let errors: Vec<Vec<f64>> = (0..6)
+            .map(|d| metrics::tracking_error(d, &column(d), &column(6 + d)))
             .collect();
+        let mut reference = Vec::new();
         for window in [
-            Window::new(0.0, 165.0),
-            Window::new(165.0, 180.0),
-            Window::new(5.0, 180.0),
-            Window::new(3.333, 100.005),
+            Window::new(start, end - 15.0),
+            Window::new(end - 15.0, end),
+            Window::new(start + 5.0, end),
         ] {
-            let [max, mean] = max_and_mean(&time, &signal, window).unwrap();
-            let reference = (
-                metrics::max_abs(&time, &signal, window).unwrap(),
-                metrics::mean_integral_abs(&time, &signal, window).unwrap(),
-            );
-            assert_eq!(max, reference.0, "{window:?}");
-            assert!(
-                (mean - reference.1).abs() <= 1e-12 * reference.1,
-                "{window:?}: {mean} vs {}",
-                reference.1
-            );
+            for statistic in 0..2 {
+                for (d, e) in errors.iter().enumerate() {
+                    let value = if statistic == 0 {
+                        metrics::max_abs(&time, e, window).unwrap()
+                    } else {
+                        metrics::mean_integral_abs(&time, e, window).unwrap()
+                    };
+                    reference.push(if d >= 3 { value.to_degrees() } else { value });
+                }
+            }
+        }
+        let whole = Window::new(start, end);
+        for statistic in 0..2 {
+            for i in 0..THRUSTERS {
+                let f = column(12 + i);
+                reference.push(if statistic == 0 {
+                    metrics::max_abs(&time, &f, whole).unwrap()
+                } else {
+                    metrics::mean_integral_abs(&time, &f, whole).unwrap()
+                });
+            }
+        }
+        let from = time.partition_point(|&t| t < start + 10.0);
+        let (mut total, mut count) = (0.0, 0usize);
+        for i in 0..THRUSTERS {
+            let command = column(12 + THRUSTERS + i);
+            for k in from.max(1)..command.len() {
+                total += (command[k] - command[k - 1]).abs();
+                count += 1;
+            }
+        }
+        let chattering = total / count as f64;
+
+        let stream = |columns: &[String], order: &[usize]| -> Vec<f64> {
+            let mut acc = AuvMetrics.accumulator(columns, start, end).unwrap();
+            let mut row = vec![0.0; order.len()];
+            for (t, r) in time.iter().zip(&rows) {
+                for (slot, &c) in order.iter().enumerate() {
+                    row[slot] = r[c];
+                }
+                acc.sample(*t, &row).unwrap();
+            }
+            acc.finish().unwrap()
+        };
+        let identity: Vec<usize> = (0..columns.len()).collect();
+        let values = stream(&columns, &identity);
+        assert_eq!(values.len(), AuvMetrics.names().len());
+        let n = reference.len();
+        // MaxAE and max |f| bit for bit; MIAE and mean |f| to rounding (the segments' sums are added
+        // at the end; 1e-14 relative is ~50 ulp).
+        for (k, (v, r)) in values[..n].iter().zip(&reference).enumerate() {
+            let name = &AuvMetrics.names()[k];
+            if name.contains("max") {
+                assert_eq!(v, r, "{name}");
+            } else {
+                assert!((v - r).abs() <= 1e-14 * r.abs(), "{name}: {v} vs {r}");
+            }
+        }
+        let relative = (values[n] - chattering).abs() / chattering;
+        assert!(
+            chattering > 0.0 && relative < 1e-12,
+            "{} vs {chattering}",
+            values[n]
+        );
+        // The same run with the columns in reverse order (and an extra column) gives the same values.
+        let mut reversed: Vec<usize> = identity.iter().rev().copied().collect();
+        reversed.push(0);
+        let mut names: Vec<String> = reversed.iter().map(|&c| columns[c].clone()).collect();
+        names[columns.len()] = "plant.extra".into();
+        assert_eq!(stream(&names, &reversed), values);
+    }
+
+    #[test]
+    fn a_run_too_short_or_missing_a_column_is_an_error() {
+        let columns = observed();
+        let short = AuvMetrics.accumulator(&columns, 0.0, 20.0).err().unwrap();
+        assert!(
+            matches!(&short, MetricError::Failed(m) if m.contains("more than 25 s")),
+            "{short:?}"
+        );
+        let missing = AuvMetrics
+            .accumulator(&columns[1..], 0.0, 180.0)
+            .err()
+            .unwrap();
+        assert!(
+            matches!(&missing, MetricError::Failed(m) if m.contains("`plant.eta[1]` is not recorded")),
+            "{missing:?}"
+        );
+    }
+
+    /// A position error beyond 100 m stops the run at that sample, with its time.
+    #[test]
+    fn a_diverging_run_is_stopped_where_it_diverges() {
+        let columns = observed();
+        let mut acc = AuvMetrics.accumulator(&columns, 0.0, 180.0).unwrap();
+        let mut row = vec![0.0; columns.len()];
+        acc.sample(0.0, &row).unwrap();
+        row[0] = 60.0;
+        row[1] = 80.1; // |e| = 100.06 m
+        match acc.sample(0.01, &row) {
+            Err(MetricError::Diverged { time, message }) => {
+                assert_eq!(time, Some(0.01));
+                assert!(message.contains("100.1 m exceeds 100 m"), "{message}");
+            }
+            other => panic!("{other:?}"),
         }
     }
 }
