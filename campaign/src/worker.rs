@@ -96,12 +96,10 @@ impl Recorder for Observer<'_> {
 
     #[inline]
     fn sample(&mut self, time: f64, values: &[f64]) -> io::Result<()> {
-        // Non-finite = all exponent bits set: a branch-free OR over the row, searched only if needed.
-        const EXPONENT: u64 = 0x7ff0_0000_0000_0000;
-        let any = values.iter().fold(0u64, |acc, v| {
-            acc | u64::from(v.to_bits() & EXPONENT == EXPONENT)
-        });
-        let verdict = if any != 0 {
+        // x·0 is 0 for every finite x and NaN for ±inf and NaN, so one sum tells whether the row is
+        // finite (the column is searched only when it is not).
+        let probe = values.iter().fold(0.0, |sum, v| sum + v * 0.0);
+        let verdict = if probe != 0.0 {
             let c = values.iter().position(|v| !v.is_finite()).unwrap_or(0);
             Err(MetricError::Diverged {
                 time: Some(time),

@@ -62,7 +62,10 @@ pub fn metrics_for(campaign: &Campaign) -> Result<Arc<dyn Metrics>, CampaignErro
 #[derive(Debug, Clone, Copy, Default)]
 pub struct AuvMetrics;
 
-/// The observed variables, in the order of [`AuvAccumulator`]'s column indices.
+/// How many variables [`observed`] names.
+const OBSERVED: usize = 2 * 6 + 2 * THRUSTERS;
+
+/// The observed variables: eta (6), eta_d (6), thrust (8), thruster_cmd (8).
 fn observed() -> Vec<String> {
     let mut names = Vec::with_capacity(2 * 6 + 2 * THRUSTERS);
     for family in ["plant.eta", "controller.eta_d"] {
@@ -77,16 +80,20 @@ fn observed() -> Vec<String> {
 /// One run's AUV metrics, sample by sample.
 struct AuvAccumulator {
     /// Column indices: eta (6), eta_d (6), thrust (8), thruster_cmd (8).
-    eta: [usize; 6],
-    eta_d: [usize; 6],
-    thrust: [usize; THRUSTERS],
-    command: [usize; THRUSTERS],
+    /// Where each of [`observed`]'s variables is in a sample's values; `None` when they are the
+    /// first `OBSERVED` values in that order (the record list of [`AuvMetrics::record`], the usual
+    /// case: one copy instead of 28 indexed loads).
+    indices: Option<[usize; OBSERVED]>,
+    /// This sample's observed values, in [`observed`]'s order.
+    observed: [f64; OBSERVED],
     /// The six DOFs' errors and the eight thrusts, over the segments between start, start + 5,
     /// T − 15 and T (the windows are unions of these).
     segments: SegmentedStatistics,
     row: [f64; 6 + THRUSTERS],
     chattering_from: f64,
-    previous_command: Option<[f64; THRUSTERS]>,
+    /// The last sample's commands (meaningful once `samples > 0`).
+    previous_command: [f64; THRUSTERS],
+    samples: usize,
     /// Per thruster, Σ |Δ command| over the steps ending at or after `chattering_from`, and their count.
     chattering: [f64; THRUSTERS],
     chattering_steps: usize,
@@ -142,21 +149,18 @@ impl Metrics for AuvMetrics {
             )));
         }
         let indices = column_indices(columns, &observed())?;
-        let take = |from: usize| -> [usize; 6] { std::array::from_fn(|i| indices[from + i]) };
-        let take8 =
-            |from: usize| -> [usize; THRUSTERS] { std::array::from_fn(|i| indices[from + i]) };
+        let in_order = indices.iter().enumerate().all(|(k, &c)| k == c);
         Ok(Box::new(AuvAccumulator {
-            eta: take(0),
-            eta_d: take(6),
-            thrust: take8(12),
-            command: take8(12 + THRUSTERS),
+            indices: (!in_order).then(|| std::array::from_fn(|k| indices[k])),
+            observed: [0.0; OBSERVED],
             segments: SegmentedStatistics::new(
                 vec![start, start + START_TRANSIENT, end - STEADY_WINDOW, end],
                 6 + THRUSTERS,
             ),
             row: [0.0; 6 + THRUSTERS],
             chattering_from: start + CHATTERING_AFTER,
-            previous_command: None,
+            previous_command: [0.0; THRUSTERS],
+            samples: 0,
             chattering: [0.0; THRUSTERS],
             chattering_steps: 0,
         }))
@@ -166,8 +170,17 @@ impl Metrics for AuvMetrics {
 impl Accumulator for AuvAccumulator {
     #[inline]
     fn sample(&mut self, time: f64, values: &[f64]) -> Result<(), MetricError> {
-        let eta: [f64; 6] = std::array::from_fn(|d| values[self.eta[d]]);
-        let eta_d: [f64; 6] = std::array::from_fn(|d| values[self.eta_d[d]]);
+        match &self.indices {
+            None => self.observed.copy_from_slice(&values[..OBSERVED]),
+            Some(indices) => {
+                for (x, &c) in self.observed.iter_mut().zip(indices) {
+                    *x = values[c];
+                }
+            }
+        }
+        let v = &self.observed;
+        let eta: [f64; 6] = std::array::from_fn(|d| v[d]);
+        let eta_d: [f64; 6] = std::array::from_fn(|d| v[6 + d]);
         let error = metrics::pose_error(&eta, &eta_d);
         // Squared: no square root per sample (its latency was a tenth of this function's time).
         let squared = error[0] * error[0] + error[1] * error[1] + error[2] * error[2];
@@ -181,20 +194,22 @@ impl Accumulator for AuvAccumulator {
             });
         }
         self.row[..6].copy_from_slice(&error);
-        for (f, &c) in self.row[6..].iter_mut().zip(&self.thrust) {
-            *f = values[c];
-        }
+        self.row[6..].copy_from_slice(&v[12..12 + THRUSTERS]);
         self.segments.sample(time, &self.row);
-        let command: [f64; THRUSTERS] = std::array::from_fn(|i| values[self.command[i]]);
-        if let Some(previous) = self.previous_command {
-            if time >= self.chattering_from {
-                for ((sum, now), before) in self.chattering.iter_mut().zip(command).zip(previous) {
-                    *sum += (now - before).abs();
-                }
-                self.chattering_steps += 1;
+        let command: [f64; THRUSTERS] = std::array::from_fn(|i| v[12 + THRUSTERS + i]);
+        if self.samples > 0 && time >= self.chattering_from {
+            for ((sum, now), before) in self
+                .chattering
+                .iter_mut()
+                .zip(command)
+                .zip(self.previous_command)
+            {
+                *sum += (now - before).abs();
             }
+            self.chattering_steps += 1;
         }
-        self.previous_command = Some(command);
+        self.previous_command = command;
+        self.samples += 1;
         Ok(())
     }
 
