@@ -86,6 +86,41 @@ def test_local_sweep_rows_are_the_same_for_one_and_two_threads(fm, campaign_dir,
             assert row[10:] == [""] * (len(header) - 10)
 
 
+def test_runs_parquet_holds_the_rows_of_runs_csv(fm, client, campaign_dir, local_runs):
+    """runs.parquet, read by pyarrow (an independent reader), has runs.csv's columns and values: integers as
+    INT64, numbers as the same f64 (runs.csv's shortest round-trip text parses to it exactly), empty fields as
+    nulls (the metrics of error rows; unit, time and message of ok rows). The Dask path writes the same bytes."""
+    import csv
+    import io
+    import math
+
+    import pyarrow.parquet as pq
+
+    rows = list(csv.reader(io.StringIO(local_runs.decode())))
+    header, rows = rows[0], rows[1:]
+    table = pq.read_table(campaign_dir / "local" / "runs.parquet")
+    assert table.column_names == header
+    assert table.num_rows == len(rows) == 60
+    assert str(table.schema.field("run").type) == "int64" and str(table.schema.field("p.k").type) == "double"
+    assert str(table.schema.field("status").type) == "string"
+    columns = table.to_pydict()
+    for i, row in enumerate(rows):
+        for name, text in zip(header, row):
+            value = columns[name][i]
+            if text == "":
+                assert value is None, (name, i)
+            elif name in ("run", "sample"):
+                assert value == int(text), (name, i)
+            elif isinstance(value, float):
+                assert value == float(text) or (math.isnan(value) and text == "NaN"), (name, i, value, text)
+            else:
+                assert value == text, (name, i)
+    assert sum(v is None for v in columns["p.y:final"]) == 20  # the error rows
+    out = campaign_dir / "dask-parquet"
+    fm.run_campaign(campaign_dir / "campaign.toml", out, client, timeout=TIMEOUT)
+    assert (out / "runs.parquet").read_bytes() == (campaign_dir / "local" / "runs.parquet").read_bytes()
+
+
 @pytest.mark.parametrize("chunk_size", [None, 1, 7])
 def test_dask_runs_csv_is_the_local_sweeps(fm, client, campaign_dir, local_runs, chunk_size):
     out = campaign_dir / f"dask-{chunk_size}"

@@ -11,13 +11,15 @@
 //! - [`Worker`] ([`worker`]): loads the base scenario's FMUs once and runs one [`RunSpec`] after the
 //!   other (the same instances, `fmi2Reset` between runs), giving a [`RunRow`]; a [`Metrics`]
 //!   provider's [`Accumulator`] sees each run's signals as they are computed (nothing is recorded).
-//! - [`results`]: the `runs.csv` format (header, one row per run, parsing back for `--resume`).
+//! - [`results`]: the `runs.csv` format (header, one row per run, parsing back for `--resume`);
+//!   [`parquet`]: the same rows, typed, as `runs.parquet`.
 //! - [`sweep()`] ([`runner`]): the parallel runner (threads, a progress bar, resume, nothing lost).
 //! - [`stats`] and [`report`]: distributions, paired differences with bootstrap confidence intervals,
 //!   win shares; `summary.md`, `summary.json` and PNG figures.
 
 pub mod file;
 pub mod metrics;
+pub mod parquet;
 pub mod plan;
 pub mod report;
 pub mod results;

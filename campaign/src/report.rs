@@ -196,7 +196,8 @@ pub fn markdown(
     md
 }
 
-/// Writes summary.md, summary.json and the figures into `out`; returns the summary.
+/// Writes runs.parquet (the rows, typed), summary.md, summary.json and the figures into `out`; returns
+/// the summary.
 pub fn write(
     out: &Path,
     campaign: &Campaign,
@@ -204,6 +205,7 @@ pub fn write(
     rows: &[RunRow],
     headline: &[String],
 ) -> Result<Summary, CampaignError> {
+    crate::parquet::write(&out.join("runs.parquet"), campaign, names, rows)?;
     let summary = summarize(campaign, names, rows);
     let io = |path: &Path, e: String| CampaignError::new(path, "", e);
     let json = serde_json::to_string_pretty(&summary).map_err(|e| io(out, e.to_string()))?;

@@ -421,7 +421,7 @@ fn sweep(
         &metrics.headline(),
     )?;
     eprintln!(
-        "wrote {} (runs.csv, timing.csv, summary.md, summary.json, figures)",
+        "wrote {} (runs.csv, runs.parquet, timing.csv, summary.md, summary.json, figures)",
         out.display()
     );
     if report.rows.len() < total {

@@ -104,12 +104,12 @@ fn invalid_definitions_are_rejected_with_the_variable_named() {
 fn table_guid_equals_the_model_description_guid() {
     use fmi2::{boolean, enumeration, integer, string, BaseUnit};
     use model_description::{SimpleType, SimpleTypeKind};
-    let length = SimpleType {
+    let real_type = |unit: &str| SimpleType {
         name: "Length".into(),
         description: None,
         kind: SimpleTypeKind::Real {
-            quantity: Some("Length".into()),
-            unit: Some("m".into()),
+            quantity: None,
+            unit: Some(unit.into()),
             display_unit: None,
             relative_quantity: None,
             min: None,
@@ -118,6 +118,7 @@ fn table_guid_equals_the_model_description_guid() {
             unbounded: None,
         },
     };
+    let length = real_type("m");
     let count = SimpleType {
         name: "Count".into(),
         description: None,
@@ -170,20 +171,7 @@ fn table_guid_equals_the_model_description_guid() {
     assert_eq!(md.guid, table.guid());
     // And the hash sees the declared type's unit and the items: change either, the GUID changes.
     let mut other = table.definition().clone();
-    other.types[0] = SimpleType {
-        name: "Length".into(),
-        description: None,
-        kind: SimpleTypeKind::Real {
-            quantity: None,
-            unit: Some("s".into()),
-            display_unit: None,
-            relative_quantity: None,
-            min: None,
-            max: None,
-            nominal: None,
-            unbounded: None,
-        },
-    };
+    other.types[0] = real_type("s");
     assert_ne!(Table::build(other).unwrap().guid(), table.guid());
     let mut other = table.definition().clone();
     if let SimpleTypeKind::Enumeration { items, .. } = &mut other.types[2].kind {

@@ -272,9 +272,7 @@ impl Simulation {
         fmus: &[Fmu],
         resolved: Resolved,
     ) -> Result<Simulation, SimulationError> {
-        assert_eq!(fmus.len(), resolved.units.len(), "one FMU per unit");
-        let models: Vec<_> = fmus.iter().map(Fmu::model_description).collect();
-        let schedule = plan_schedule(scenario, &models, &resolved)?;
+        let schedule = plan_for_fmus(scenario, fmus, &resolved)?;
         let units = resolved
             .units
             .iter()
@@ -296,9 +294,7 @@ impl Simulation {
         fmus: &[Fmu],
         resolved: Resolved,
     ) -> Result<Simulation, SimulationError> {
-        assert_eq!(fmus.len(), resolved.units.len(), "one FMU per unit");
-        let models: Vec<_> = fmus.iter().map(Fmu::model_description).collect();
-        let schedule = plan_schedule(scenario, &models, &resolved)?;
+        let schedule = plan_for_fmus(scenario, fmus, &resolved)?;
         let mut units = self.units;
         if units.len() != resolved.units.len()
             || units
@@ -694,6 +690,17 @@ fn plan_schedule(
         scenario: scenario.to_owned(),
         error,
     })
+}
+
+/// [`plan_schedule`] for a simulation of loaded FMUs, one per unit of `resolved`.
+fn plan_for_fmus(
+    scenario: &Path,
+    fmus: &[Fmu],
+    resolved: &Resolved,
+) -> Result<schedule::Schedule, SimulationError> {
+    assert_eq!(fmus.len(), resolved.units.len(), "one FMU per unit");
+    let models: Vec<_> = fmus.iter().map(Fmu::model_description).collect();
+    plan_schedule(scenario, &models, resolved)
 }
 
 /// fmi2Instantiate one unit of a scenario, with its debug-logging categories.

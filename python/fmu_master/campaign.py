@@ -57,7 +57,8 @@ def run_campaign(campaign: str | os.PathLike, out_dir: str | os.PathLike, client
                  timeout: float | None = None, summary: bool = True) -> CampaignReport:
     """Runs every run of the campaign file `campaign` and writes out_dir/runs.csv (and timing.csv).
 
-    Then, with `summary`, writes summary.md, summary.json and the figures as `fmu-master sweep` does.
+    Then, with `summary`, writes runs.parquet (the rows, typed), summary.md, summary.json and the figures as
+    `fmu-master sweep` does.
 
     Without `client`: the local sweep on `jobs` threads (default: all cores). With a `dask.distributed.Client`:
     chunks of `chunk_size` runs (default: about four chunks per worker thread, for load balance) on its workers.
