@@ -134,12 +134,12 @@ pub fn sweep(file: &Path, runs: usize) -> anyhow::Result<()> {
     let ms = |d: Duration| d.as_secs_f64() * 1e3 / n;
     let overhead = wall.saturating_sub(bare);
     println!(
-        "campaign {}: {} runs of {} s",
+        "campaign {}: {} runs, each to {}",
         file.display(),
         specs.len(),
         campaign
             .stop_time
-            .map_or("the base scenario's".to_owned(), |t| t.to_string())
+            .map_or("the base scenario's stop time".to_owned(), |t| format!("{t} s"))
     );
     println!(
         "  worker start-up (unzip + dlopen, once per worker): {:.1} ms",
