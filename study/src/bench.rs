@@ -139,7 +139,9 @@ pub fn sweep(file: &Path, runs: usize) -> anyhow::Result<()> {
         specs.len(),
         campaign
             .stop_time
-            .map_or("the base scenario's stop time".to_owned(), |t| format!("{t} s"))
+            .map_or("the base scenario's stop time".to_owned(), |t| format!(
+                "{t} s"
+            ))
     );
     println!(
         "  worker start-up (unzip + dlopen, once per worker): {:.1} ms",
