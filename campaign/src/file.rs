@@ -138,12 +138,6 @@ pub enum Instances {
     Instantiate,
 }
 
-/// Whether `path` names an SSP system (an .ssp archive or an unpacked .ssd) rather than a TOML scenario.
-pub fn is_ssp(path: &Path) -> bool {
-    path.extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("ssp") || e.eq_ignore_ascii_case("ssd"))
-}
-
 /// A parameter a factor sets: `unit` and `variable` (a scalar, a family base name, or one element
 /// `name[i]`).
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -542,7 +536,7 @@ impl Campaign {
                 ))
             }
         };
-        if file.parameter_set.is_some() && !is_ssp(&base) {
+        if file.parameter_set.is_some() && !ssp::import::is_system(&base) {
             return Err(err(
                 "parameter_set",
                 format!(

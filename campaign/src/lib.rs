@@ -27,7 +27,7 @@ pub mod runner;
 pub mod stats;
 pub mod worker;
 
-pub use file::{is_ssp, Campaign, CampaignError, Factor, Instances, Paired, Target};
+pub use file::{Campaign, CampaignError, Factor, Instances, Paired, Target};
 pub use metrics::{Accumulator, MetricError, Metrics, SegmentedStatistics, Signals};
 pub use plan::{Distribution, Plan, RunSpec, Sample};
 pub use results::{RunRow, Status};

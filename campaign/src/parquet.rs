@@ -71,17 +71,6 @@ fn columns(
             ),
         ));
     }
-    let parts = |r: &RunRow| -> (Option<String>, Option<f64>, Option<String>) {
-        match &r.status {
-            Status::Ok => (None, None, None),
-            Status::Error {
-                unit,
-                time,
-                message,
-            } => (unit.clone(), *time, Some(one_line(message))),
-            Status::Diverged { time, message } => (None, *time, Some(one_line(message))),
-        }
-    };
     out.push((
         "status".to_owned(),
         true,
@@ -91,21 +80,25 @@ fn columns(
                 .collect(),
         ),
     ));
-    out.push((
-        "unit".to_owned(),
-        false,
-        Column::Text(rows.iter().map(|r| parts(r).0).collect()),
-    ));
-    out.push((
-        "time".to_owned(),
-        false,
-        Column::Double(rows.iter().map(|r| parts(r).1).collect()),
-    ));
-    out.push((
-        "message".to_owned(),
-        false,
-        Column::Text(rows.iter().map(|r| parts(r).2).collect()),
-    ));
+    // unit, time and message of each row, split once into their three columns.
+    let (mut units, mut times, mut messages) = (Vec::new(), Vec::new(), Vec::new());
+    for row in rows {
+        let (unit, time, message) = match &row.status {
+            Status::Ok => (None, None, None),
+            Status::Error {
+                unit,
+                time,
+                message,
+            } => (unit.clone(), *time, Some(one_line(message))),
+            Status::Diverged { time, message } => (None, *time, Some(one_line(message))),
+        };
+        units.push(unit);
+        times.push(time);
+        messages.push(message);
+    }
+    out.push(("unit".to_owned(), false, Column::Text(units)));
+    out.push(("time".to_owned(), false, Column::Double(times)));
+    out.push(("message".to_owned(), false, Column::Text(messages)));
     for (m, name) in metric_names.iter().enumerate() {
         out.push((
             name.clone(),

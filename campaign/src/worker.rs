@@ -23,7 +23,7 @@ use cosim::simulation::{Simulation, SimulationError};
 use cosim::variables::{Selection, VariableTable};
 use model_description::{ModelDescription, VariableKind};
 
-use crate::file::{is_ssp, Campaign, CampaignError, Instances, Target};
+use crate::file::{Campaign, CampaignError, Instances, Target};
 use crate::metrics::{Accumulator, MetricError, Metrics};
 use crate::plan::RunSpec;
 use crate::results::{self, RunRow, Status};
@@ -85,8 +85,15 @@ pub struct Worker {
 /// accumulator; a non-finite value or the accumulator's verdict stops the run there.
 struct Observer<'a> {
     accumulator: &'a mut dyn Accumulator,
-    columns: &'a [String],
-    stopped: Option<MetricError>,
+    stopped: Option<Stop>,
+}
+
+/// Why an [`Observer`] stopped a run.
+enum Stop {
+    /// A value was not finite: the time and the column (named after the run, from the simulation).
+    NonFinite { time: f64, column: usize },
+    /// The accumulator's verdict.
+    Metrics(MetricError),
 }
 
 impl Recorder for Observer<'_> {
@@ -100,16 +107,13 @@ impl Recorder for Observer<'_> {
         // finite (the column is searched only when it is not).
         let probe = values.iter().fold(0.0, |sum, v| sum + v * 0.0);
         let verdict = if probe != 0.0 {
-            let c = values.iter().position(|v| !v.is_finite()).unwrap_or(0);
-            Err(MetricError::Diverged {
-                time: Some(time),
-                message: format!("{} is not finite", self.columns[c]),
-            })
+            let column = values.iter().position(|v| !v.is_finite()).unwrap_or(0);
+            Err(Stop::NonFinite { time, column })
         } else {
-            self.accumulator.sample(time, values)
+            self.accumulator.sample(time, values).map_err(Stop::Metrics)
         };
-        verdict.map_err(|e| {
-            self.stopped = Some(e);
+        verdict.map_err(|stop| {
+            self.stopped = Some(stop);
             io::Error::other("the metrics stopped the run")
         })
     }
@@ -167,7 +171,7 @@ impl Worker {
         campaign: Arc<Campaign>,
         metrics: Arc<dyn Metrics>,
     ) -> Result<Worker, CampaignError> {
-        let (mut scenario, imported) = if is_ssp(&campaign.base) {
+        let (mut scenario, imported) = if ssp::import::is_system(&campaign.base) {
             let options = ssp::import::Options {
                 parameter_set: campaign.parameter_set.clone(),
             };
@@ -342,16 +346,21 @@ impl Worker {
                 simulation.end_time(),
             )
             .map_err(metric_status)?;
-        let columns = simulation.columns().to_vec();
         let mut observer = Observer {
             accumulator: accumulator.as_mut(),
-            columns: &columns,
             stopped: None,
         };
         let outcome = simulation.run(&mut observer, None);
         let stopped = observer.stopped.take();
         self.timing.stepping = stepping.elapsed();
-        if let Some(verdict) = stopped {
+        if let Some(stop) = stopped {
+            let verdict = match stop {
+                Stop::NonFinite { time, column } => MetricError::Diverged {
+                    time: Some(time),
+                    message: format!("{} is not finite", simulation.columns()[column]),
+                },
+                Stop::Metrics(verdict) => verdict,
+            };
             // The units are sound (the metrics stopped the run between steps): reusable.
             self.keep(simulation);
             return Err(metric_status(verdict));
@@ -378,18 +387,21 @@ impl Worker {
     /// The run's simulation, instantiated and parameterised, not yet initialised: the last run's
     /// instances reset when there are any to reuse, else fresh ones.
     fn prepare(&mut self, spec: &RunSpec) -> Result<Simulation, Status> {
-        let resolved = self.resolve(spec)?;
-        let path = self.scenario.path.clone();
+        let mut resolved = self.resolve(spec)?;
         if let Some(previous) = self.previous.take() {
-            match previous.reuse(&path, &self.fmus, resolved.clone()) {
+            match previous.reuse(&self.scenario.path, &self.fmus, resolved) {
                 Ok(simulation) => return Ok(simulation),
                 // An FMU that cannot reset (fmi2Reset is optional in practice: some return
-                // fmi2Error) gets fresh instances from now on; the run itself goes on.
-                Err(SimulationError::Call(_)) => self.reset_refused = true,
+                // fmi2Error) gets fresh instances from now on; the run itself goes on, resolved
+                // again (rare: once per worker).
+                Err(SimulationError::Call(_)) => {
+                    self.reset_refused = true;
+                    resolved = self.resolve(spec)?;
+                }
                 Err(other) => return Err(run_error(other)),
             }
         }
-        Simulation::from_fmus(&path, &self.fmus, resolved).map_err(run_error)
+        Simulation::from_fmus(&self.scenario.path, &self.fmus, resolved).map_err(run_error)
     }
 
     /// Keeps a finished run's simulation for the next run to reset, if the campaign reuses instances.

@@ -168,12 +168,6 @@ enum Command {
     },
 }
 
-/// Whether `path` names an SSP system (.ssp archive or .ssd file) rather than a TOML scenario.
-fn is_ssp(path: &Path) -> bool {
-    path.extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("ssp") || e.eq_ignore_ascii_case("ssd"))
-}
-
 fn run(
     scenario: &Path,
     out: Option<PathBuf>,
@@ -183,7 +177,7 @@ fn run(
 ) -> anyhow::Result<()> {
     // An imported SSP's unpacked archive must outlive the run (the scenario points into it).
     let mut _imported = None;
-    let loaded = if is_ssp(scenario) {
+    let loaded = if ssp::import::is_system(scenario) {
         let options = ssp::import::Options { parameter_set };
         let imported = ssp::import::import(scenario, &options)?;
         for warning in &imported.warnings {

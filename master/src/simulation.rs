@@ -16,7 +16,7 @@ use std::path::{Path, PathBuf};
 
 use model_description::ModelDescription;
 
-use crate::fmu::{CallError, Fmu, FmuError};
+use crate::fmu::{CallError, Fmu, FmuError, Instance};
 use crate::recorder::Recorder;
 use crate::remote::pacing::{Pacer, PacingReport};
 use crate::remote::{DcpSpec, DcpUnit, RemoteError, RemoteSpec, RemoteUnit};
@@ -296,27 +296,23 @@ impl Simulation {
     ) -> Result<Simulation, SimulationError> {
         let schedule = plan_for_fmus(scenario, fmus, &resolved)?;
         let mut units = self.units;
-        if units.len() != resolved.units.len()
-            || units
-                .iter()
-                .zip(&resolved.units)
-                .any(|(unit, plan)| !matches!(unit, Unit::Fmu(i) if i.name() == plan.instance))
-        {
-            return Err(SimulationError::Scenario(crate::scenario::ScenarioError {
+        let mismatch = || {
+            SimulationError::Scenario(crate::scenario::ScenarioError {
                 file: scenario.to_owned(),
                 key: "units".into(),
                 message: "a simulation can reuse the instances of one with the same FMU units and instance names only".into(),
-            }));
+            })
+        };
+        if units.len() != resolved.units.len() {
+            return Err(mismatch());
         }
         for (unit, plan) in units.iter_mut().zip(&resolved.units) {
-            let Unit::Fmu(instance) = unit else {
-                unreachable!("checked above")
-            };
-            instance.reset()?;
-            if !plan.log_categories.is_empty() {
-                let categories: Vec<&str> =
-                    plan.log_categories.iter().map(String::as_str).collect();
-                instance.set_debug_logging(true, &categories)?;
+            match unit {
+                Unit::Fmu(instance) if instance.name() == plan.instance => {
+                    instance.reset()?;
+                    apply_log_categories(instance, plan)?;
+                }
+                _ => return Err(mismatch()),
             }
         }
         Self::assemble(schedule, resolved, units)
@@ -712,11 +708,17 @@ fn instantiate(scenario: &Path, fmu: &Fmu, plan: &UnitPlan) -> Result<Unit, Simu
             unit: plan.name.clone(),
             error: Box::new(source),
         })?;
+    apply_log_categories(&mut instance, plan)?;
+    Ok(Unit::Fmu(instance))
+}
+
+/// fmi2SetDebugLogging with the unit's categories, if it names any.
+fn apply_log_categories(instance: &mut Instance, plan: &UnitPlan) -> Result<(), CallError> {
     if !plan.log_categories.is_empty() {
         let categories: Vec<&str> = plan.log_categories.iter().map(String::as_str).collect();
         instance.set_debug_logging(true, &categories)?;
     }
-    Ok(Unit::Fmu(instance))
+    Ok(())
 }
 
 /// Sets parameters and start values before initialisation, one call per type.

@@ -54,6 +54,13 @@ pub struct Imported {
     _unpacked: Option<UnpackedSsp>,
 }
 
+/// Whether `path` names an SSP system this module imports (an .ssp archive or an unpacked .ssd) rather
+/// than, say, a TOML scenario: by its extension, in any case.
+pub fn is_system(path: &Path) -> bool {
+    path.extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("ssp") || e.eq_ignore_ascii_case("ssd"))
+}
+
 /// Imports an .ssp archive or an unpacked SystemStructure.ssd (with its resources beside it).
 pub fn import(path: &Path, options: &Options) -> Result<Imported, SspError> {
     let is_ssp = path
