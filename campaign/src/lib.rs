@@ -28,7 +28,7 @@ pub mod stats;
 pub mod worker;
 
 pub use file::{Campaign, CampaignError, Factor, Instances, Paired, Target};
-pub use metrics::{Accumulator, MetricError, Metrics, SegmentedStatistics, Signals};
+pub use metrics::{Accumulator, MetricError, Metrics, SegmentedStatistics, Signals, BLOCK};
 pub use plan::{Distribution, Plan, RunSpec, Sample};
 pub use results::{RunRow, Status};
 pub use runner::{sweep, SweepOptions, SweepReport};

@@ -1,6 +1,6 @@
 //! What is measured on each run: a [`Metrics`] provider names the metric columns of `runs.csv` and,
-//! per run, gives an [`Accumulator`] that sees every communication point as the master records it and
-//! yields one number per column at the end. Nothing is recorded in between: a 180 s run at 0.01 s
+//! per run, gives an [`Accumulator`] that sees the communication points as the master records them
+//! (in blocks of up to [`BLOCK`] rows) and yields one number per column at the end. Nothing is recorded in between: a 180 s run at 0.01 s
 //! would otherwise write and re-read 18,001 rows of every observed column, which cost more than the
 //! 5 % of a run's stepping time a campaign may spend outside stepping (issue 12). The campaign file
 //! names the provider (`metrics = "…"`); the program that runs the campaign maps names to providers
@@ -44,14 +44,25 @@ pub trait Metrics: Send + Sync {
     }
 }
 
-/// One run's metrics, built up sample by sample.
+/// One run's metrics, built up block by block.
 pub trait Accumulator {
-    /// One communication point, in time order, every value finite (the worker stops a run at the
-    /// first non-finite value itself). `Err(Diverged)` stops the run.
-    fn sample(&mut self, time: f64, values: &[f64]) -> Result<(), MetricError>;
+    /// Consecutive communication points, in time order: the sample at `times[k]` is the row
+    /// `values[k * width..(k + 1) * width]`, `width` being the number of observed columns the
+    /// accumulator was made for; every value is finite (the worker stops a run at the first
+    /// non-finite value itself). The worker hands the samples over in blocks (of up to
+    /// [`BLOCK`] rows) so that a provider can work signal by signal over many samples, its state in
+    /// registers, instead of paying its bookkeeping once per sample. `Err(Diverged)` at the first
+    /// sample that diverges stops the run there (the samples after it are not looked at).
+    fn block(&mut self, times: &[f64], values: &[f64]) -> Result<(), MetricError>;
     /// One value per metric name, after the last sample.
     fn finish(&mut self) -> Result<Vec<f64>, MetricError>;
 }
+
+/// The most rows the worker hands to [`Accumulator::block`] at once: 64 rows of the AUV's 28
+/// observed columns are 14 KiB, which stay in a core's L1 cache while a provider goes over them
+/// signal by signal; a run stops at most this many communication points after a divergence a
+/// provider detects (the row still says where it diverged).
+pub const BLOCK: usize = 64;
 
 /// The index of each of `wanted` in `columns`, or `Failed` naming the first one missing.
 pub fn column_indices(columns: &[String], wanted: &[String]) -> Result<Vec<usize>, MetricError> {
@@ -96,6 +107,9 @@ pub struct SegmentedStatistics {
     /// Per segment (row-major, `signals` each): max |x| and ∫|x| dt.
     max: Vec<f64>,
     integral: Vec<f64>,
+    /// Scratch: a [`Pass`]'s time steps; one row of values for [`SegmentedStatistics::samples`].
+    steps: Vec<f64>,
+    row: Vec<f64>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -128,7 +142,80 @@ impl SegmentedStatistics {
             last: vec![0.0; signals],
             max: vec![0.0; segments * signals],
             integral: vec![0.0; segments * signals],
+            steps: Vec::with_capacity(BLOCK),
+            row: vec![0.0; signals],
         }
+    }
+
+    /// Consecutive samples at `times` (strictly increasing, after every earlier sample), signal `i`
+    /// at `times[k]` being `value(i, k)`: the same, to the bit, as [`SegmentedStatistics::sample`]
+    /// on each row in turn (the same operations on each signal in the same order; tested). A block
+    /// wholly inside one segment, as all but the few around a run's breakpoints are, goes signal by
+    /// signal, that signal's max, integral and last |x| in registers.
+    pub fn block(&mut self, times: &[f64], value: impl Fn(usize, usize) -> f64) {
+        match self.pass(times) {
+            Some(mut pass) => {
+                for i in 0..pass.stats.signals {
+                    pass.signal(i, (0..times.len()).map(|k| value(i, k)));
+                }
+            }
+            None => {
+                let mut row = std::mem::take(&mut self.row);
+                for (k, &t) in times.iter().enumerate() {
+                    for (i, x) in row.iter_mut().enumerate() {
+                        *x = value(i, k);
+                    }
+                    self.sample(t, &row);
+                }
+                self.row = row;
+            }
+        }
+    }
+
+    /// [`SegmentedStatistics::block`] for a signal count known when it is compiled: one row
+    /// `[x_0, …, x_{N−1}]` for each of `times`. Inside a segment the update of all signals at one
+    /// time is one straight-line sequence in vector registers (two signals an instruction), which
+    /// is cheaper than a loop per signal where there are a dozen signals. The same bits again.
+    #[inline]
+    pub fn rows<const N: usize>(
+        &mut self,
+        times: &[f64],
+        rows: impl IntoIterator<Item = [f64; N]>,
+    ) {
+        match self.pass(times) {
+            Some(mut pass) => pass.rows(rows),
+            None => {
+                for (&t, x) in times.iter().zip(rows) {
+                    self.sample(t, &x);
+                }
+            }
+        }
+    }
+
+    /// A pass over consecutive samples at `times` that lie wholly inside one segment; `None` for
+    /// any other block (the first, one that reaches a breakpoint), which goes sample by sample.
+    #[inline]
+    fn pass(&mut self, times: &[f64]) -> Option<Pass<'_>> {
+        let (&first, &end) = (times.first()?, times.last()?);
+        let Phase::Inside(segment) = self.phase else {
+            return None;
+        };
+        if end >= self.breakpoints[segment + 1] || first <= self.last_time {
+            return None;
+        }
+        self.steps.clear();
+        let mut before = self.last_time;
+        self.steps.extend(times.iter().map(|&t| {
+            let dt = t - before;
+            before = t;
+            dt
+        }));
+        self.last_time = end;
+        self.previous_time = end;
+        Some(Pass {
+            offset: segment * self.signals,
+            stats: self,
+        })
     }
 
     /// The next sample (times strictly increasing; one finite value per signal).
@@ -258,6 +345,65 @@ impl SegmentedStatistics {
     }
 }
 
+/// A block of samples inside one segment ([`SegmentedStatistics::pass`]).
+struct Pass<'a> {
+    stats: &'a mut SegmentedStatistics,
+    offset: usize,
+}
+
+impl Pass<'_> {
+    /// Every signal at once, row by row (see [`SegmentedStatistics::rows`]).
+    #[inline]
+    fn rows<const N: usize>(&mut self, rows: impl IntoIterator<Item = [f64; N]>) {
+        let stats = &mut *self.stats;
+        assert_eq!(N, stats.signals, "one value per signal");
+        let at = self.offset;
+        let mut last: [f64; N] = std::array::from_fn(|i| stats.last[i]);
+        let mut max: [f64; N] = std::array::from_fn(|i| stats.max[at + i]);
+        let mut integral: [f64; N] = std::array::from_fn(|i| stats.integral[at + i]);
+        let mut latest: [f64; N] = std::array::from_fn(|i| stats.previous[i]);
+        let mut count = 0;
+        for (x, &dt) in rows.into_iter().zip(&stats.steps) {
+            for i in 0..N {
+                let here = x[i].abs();
+                max[i] = if here > max[i] { here } else { max[i] };
+                integral[i] += 0.5 * (here + last[i]) * dt;
+                last[i] = here;
+            }
+            latest = x;
+            count += 1;
+        }
+        debug_assert_eq!(count, stats.steps.len(), "one row per time");
+        stats.last.copy_from_slice(&last);
+        stats.max[at..at + N].copy_from_slice(&max);
+        stats.integral[at..at + N].copy_from_slice(&integral);
+        stats.previous.copy_from_slice(&latest);
+    }
+
+    /// Signal `i`'s values in the block, one for each of its times, in order. Every signal once.
+    #[inline]
+    fn signal(&mut self, i: usize, values: impl IntoIterator<Item = f64>) {
+        let stats = &mut *self.stats;
+        let at = self.offset + i;
+        let (mut last, mut max, mut integral) = (stats.last[i], stats.max[at], stats.integral[at]);
+        let mut latest = stats.previous[i];
+        let mut count = 0;
+        for (x, &dt) in values.into_iter().zip(&stats.steps) {
+            let here = x.abs();
+            max = if here > max { here } else { max };
+            integral += 0.5 * (here + last) * dt;
+            last = here;
+            latest = x;
+            count += 1;
+        }
+        debug_assert_eq!(count, stats.steps.len(), "signal {i}: one value per time");
+        stats.last[i] = last;
+        stats.max[at] = max;
+        stats.integral[at] = integral;
+        stats.previous[i] = latest;
+    }
+}
+
 /// x at `t` on the line through (ta, xa) and (tb, xb); exactly xb at t = tb.
 #[inline]
 fn interpolate(ta: f64, xa: f64, tb: f64, xb: f64, t: f64) -> f64 {
@@ -284,8 +430,10 @@ impl Signals {
 
 struct SignalsAccumulator {
     columns: Vec<usize>,
+    /// Values in a sample's row.
+    width: usize,
     window: SegmentedStatistics,
-    /// The current sample's values of the signals (the last one's at the end).
+    /// The last sample's values of the signals.
     row: Vec<f64>,
 }
 
@@ -323,6 +471,7 @@ impl Metrics for Signals {
             )));
         }
         Ok(Box::new(SignalsAccumulator {
+            width: columns.len(),
             window: SegmentedStatistics::new(vec![start, end], indices.len()),
             row: vec![f64::NAN; indices.len()],
             columns: indices,
@@ -331,11 +480,15 @@ impl Metrics for Signals {
 }
 
 impl Accumulator for SignalsAccumulator {
-    fn sample(&mut self, time: f64, values: &[f64]) -> Result<(), MetricError> {
-        for (x, &c) in self.row.iter_mut().zip(&self.columns) {
-            *x = values[c];
+    fn block(&mut self, times: &[f64], values: &[f64]) -> Result<(), MetricError> {
+        let (width, columns) = (self.width, &self.columns);
+        self.window
+            .block(times, |i, k| values[k * width + columns[i]]);
+        if let Some(last) = times.len().checked_sub(1) {
+            for (x, &c) in self.row.iter_mut().zip(columns) {
+                *x = values[last * width + c];
+            }
         }
-        self.window.sample(time, &self.row);
         Ok(())
     }
 
@@ -410,6 +563,65 @@ mod tests {
         assert!((mean - 0.9).abs() < 1e-15, "{mean}");
     }
 
+    /// [`SegmentedStatistics::block`] and [`SegmentedStatistics::rows`] against
+    /// [`SegmentedStatistics::sample`], the definition: random signals of both signs on a jittered
+    /// time grid, breakpoints on samples and between them, fed in blocks of random lengths (1 to
+    /// 100, so blocks start, end and lie across breakpoints): every segment's max and integral are
+    /// the same bits.
+    #[test]
+    fn blocks_equal_samples_to_the_bit() {
+        use rand::{RngExt, SeedableRng};
+        const SIGNALS: usize = 3;
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        let mut time = vec![0.0];
+        for _ in 1..2000 {
+            let dt = 0.01 * (0.5 + rng.random::<f64>());
+            time.push(time.last().unwrap() + dt);
+        }
+        let x: Vec<f64> = (0..time.len() * SIGNALS)
+            .map(|_| rng.random::<f64>() * 2.0 - 1.0)
+            .collect();
+        let row = |k: usize| -> [f64; SIGNALS] { std::array::from_fn(|i| x[k * SIGNALS + i]) };
+        // On samples (time[0], time[700]) and between them (the others).
+        let breakpoints = vec![time[0], 1.234_567, time[700], 15.0, time[1990] + 0.003];
+        for start_before in [false, true] {
+            let new = || {
+                let mut s = SegmentedStatistics::new(breakpoints.clone(), SIGNALS);
+                if start_before {
+                    // A sample before the first breakpoint: the `Before` phase.
+                    s.sample(time[0] - 0.5, &[0.3, -0.1, 0.0]);
+                }
+                s
+            };
+            let mut reference = new();
+            for (k, &t) in time.iter().enumerate() {
+                reference.sample(t, &row(k));
+            }
+            let (mut by_block, mut by_rows) = (new(), new());
+            let (mut k, mut passes) = (0, 0);
+            while k < time.len() {
+                let n = rng.random_range(1..=100).min(time.len() - k);
+                let (base, times) = (k, &time[k..k + n]);
+                passes += usize::from(by_block.clone().pass(times).is_some());
+                by_block.block(times, |i, j| x[(base + j) * SIGNALS + i]);
+                by_rows.rows(times, (base..base + n).map(row));
+                k += n;
+            }
+            for s in [&by_block, &by_rows] {
+                assert_eq!(s.phase, Phase::Done);
+                for (a, b) in s.max.iter().zip(&reference.max) {
+                    assert_eq!(a.to_bits(), b.to_bits());
+                }
+                for (a, b) in s.integral.iter().zip(&reference.integral) {
+                    assert_eq!(a.to_bits(), b.to_bits());
+                }
+            }
+            assert!(reference.integral.iter().all(|v| *v > 0.0));
+            // Most blocks went through a pass (about 40 blocks, a handful at the breakpoints).
+            assert!(passes > 25, "{passes} passes");
+        }
+    }
+
     #[test]
     fn a_window_not_reached_has_no_value() {
         assert_eq!(stream(&[0.0, 1.0], &[1.0, 1.0], 0.0, 2.0), None);
@@ -421,9 +633,8 @@ mod tests {
         let columns = vec!["u.other".to_string(), "u.y".to_string()];
         let mut acc = provider.accumulator(&columns, 0.0, 2.0).unwrap();
         // y = 1, −3, 1 at t = 0, 1, 2: |y| trapezoids 2 + 2 = 4 over 2 s.
-        for (t, y) in [(0.0, 1.0), (1.0, -3.0), (2.0, 1.0)] {
-            acc.sample(t, &[99.0, y]).unwrap();
-        }
+        acc.block(&[0.0], &[99.0, 1.0]).unwrap();
+        acc.block(&[1.0, 2.0], &[99.0, -3.0, 99.0, 1.0]).unwrap();
         assert_eq!(acc.finish().unwrap(), vec![1.0, 3.0, 2.0]);
         let missing = provider.accumulator(&columns[..1], 0.0, 2.0).err().unwrap();
         assert!(

@@ -1,10 +1,14 @@
 //! A worker: the base scenario's FMUs loaded once (unpacked and opened), then one run after the other.
 //! The first run instantiates the units (`fmi2Instantiate` from the loaded library); each later run
 //! resets the same instances (`fmi2Reset`; `instances = "instantiate"` in the campaign file makes
-//! fresh ones instead). The run's factor values are written into the scenario's parameter tables and
-//! validated by the master's own scenario resolution (types, min/max), so a bad value is that run's
-//! error and not the campaign's. The metric provider's accumulator sees each communication point as
-//! the master reaches it: nothing is recorded.
+//! fresh ones instead). The first run's factor values are written into the scenario's parameter
+//! tables and the scenario is resolved by the master (names, types, min/max); later runs change the
+//! factor elements' settings of that resolved scenario in place, each value converted and checked as
+//! the resolution does (`cosim::scenario::setting_value`), so that a run costs neither a resolution
+//! nor a schedule; with `instances = "instantiate"` every run is resolved anew (the path the other is
+//! tested against). Either way a bad value is that run's error and not the campaign's. The metric
+//! provider's accumulator sees the communication points in blocks as the master reaches them: nothing
+//! is recorded.
 //!
 //! A worker is single-threaded (`&mut self`); a sweep runs one per thread. Instances of the same FMU
 //! in several workers are independent (FMI 2.0 allows many instances per process; ours keep no global
@@ -24,7 +28,7 @@ use cosim::variables::{Selection, VariableTable};
 use model_description::{ModelDescription, VariableKind};
 
 use crate::file::{Campaign, CampaignError, Instances, Target};
-use crate::metrics::{Accumulator, MetricError, Metrics};
+use crate::metrics::{Accumulator, MetricError, Metrics, BLOCK};
 use crate::plan::RunSpec;
 use crate::results::{self, RunRow, Status};
 
@@ -43,6 +47,20 @@ struct Element {
     key: String,
     kind: Kind,
     base: Option<f64>,
+    /// The unit's position in the scenario and the variable's in its model description.
+    unit_index: usize,
+    variable: usize,
+}
+
+/// A run's resolved scenario, made once and then changed in place per run: the factor elements'
+/// settings are the only thing that differs between runs, so a run converts and checks just those
+/// values (as [`scenario::resolve`] does) instead of resolving the whole scenario again.
+struct Template {
+    resolved: Resolved,
+    /// Per factor, per element, the element's setting in `resolved.units[unit].settings`; then the
+    /// paired elements'.
+    factors: Vec<Vec<usize>>,
+    paired: Vec<usize>,
 }
 
 /// Where the time of one run went (for the benchmark, which measures the stepping alone side by side
@@ -76,16 +94,25 @@ pub struct Worker {
     previous: Option<Simulation>,
     /// An FMU refused fmi2Reset once: every run instantiates.
     reset_refused: bool,
+    /// The first resolved run, which later runs change in place (with `instances = "reset"`).
+    template: Option<Template>,
     timing: RunTiming,
     /// An SSP base's unpacked archive (the scenario's paths point into it).
     _imported: Option<ssp::import::Imported>,
 }
 
-/// The simulation's recorder in a campaign run: every sample goes to the metric provider's
-/// accumulator; a non-finite value or the accumulator's verdict stops the run there.
+/// The simulation's recorder in a campaign run: the samples go to the metric provider's accumulator
+/// in blocks of [`BLOCK`] rows; a non-finite value or the accumulator's verdict stops the run. The
+/// earliest of these wins: a block is handed over (and its values checked) when it is full and when
+/// the run ends, for whatever reason, so a run that fails after it diverged is called diverged, at
+/// the time it diverged.
 struct Observer<'a> {
     accumulator: &'a mut dyn Accumulator,
     stopped: Option<Stop>,
+    /// The pending block: its times and its rows, one after the other.
+    times: Vec<f64>,
+    rows: Vec<f64>,
+    width: usize,
 }
 
 /// Why an [`Observer`] stopped a run.
@@ -96,6 +123,64 @@ enum Stop {
     Metrics(MetricError),
 }
 
+impl<'a> Observer<'a> {
+    fn new(accumulator: &'a mut dyn Accumulator, width: usize) -> Self {
+        Observer {
+            accumulator,
+            stopped: None,
+            times: Vec::with_capacity(BLOCK),
+            rows: Vec::with_capacity(BLOCK * width),
+            width,
+        }
+    }
+
+    /// Hands the pending block to the accumulator, up to its first non-finite value.
+    fn flush(&mut self) -> io::Result<()> {
+        if self.times.is_empty() || self.stopped.is_some() {
+            return Ok(());
+        }
+        // A sum of finite values is finite unless it overflows, and a sum with an infinite or NaN
+        // term is not: four running sums (vector registers) clear a finite block at one addition
+        // a value; the values are searched only when the sum is not finite.
+        let mut sums = [0.0f64; 4];
+        let mut chunks = self.rows.chunks_exact(4);
+        for chunk in &mut chunks {
+            for (sum, v) in sums.iter_mut().zip(chunk) {
+                *sum += v;
+            }
+        }
+        let total = sums.iter().sum::<f64>() + chunks.remainder().iter().sum::<f64>();
+        let first_non_finite = if total.is_finite() {
+            None
+        } else {
+            self.rows.iter().position(|v| !v.is_finite())
+        };
+        let rows = match first_non_finite {
+            None => self.times.len(),
+            Some(at) => {
+                self.stopped = Some(Stop::NonFinite {
+                    time: self.times[at / self.width],
+                    column: at % self.width,
+                });
+                at / self.width
+            }
+        };
+        if let Err(verdict) = self
+            .accumulator
+            .block(&self.times[..rows], &self.rows[..rows * self.width])
+        {
+            // Earlier than any non-finite value of this block.
+            self.stopped = Some(Stop::Metrics(verdict));
+        }
+        self.times.clear();
+        self.rows.clear();
+        match self.stopped {
+            Some(_) => Err(io::Error::other("the metrics stopped the run")),
+            None => Ok(()),
+        }
+    }
+}
+
 impl Recorder for Observer<'_> {
     fn begin(&mut self, _columns: &[String]) -> io::Result<()> {
         Ok(())
@@ -103,23 +188,17 @@ impl Recorder for Observer<'_> {
 
     #[inline]
     fn sample(&mut self, time: f64, values: &[f64]) -> io::Result<()> {
-        // x·0 is 0 for every finite x and NaN for ±inf and NaN, so one sum tells whether the row is
-        // finite (the column is searched only when it is not).
-        let probe = values.iter().fold(0.0, |sum, v| sum + v * 0.0);
-        let verdict = if probe != 0.0 {
-            let column = values.iter().position(|v| !v.is_finite()).unwrap_or(0);
-            Err(Stop::NonFinite { time, column })
-        } else {
-            self.accumulator.sample(time, values).map_err(Stop::Metrics)
-        };
-        verdict.map_err(|stop| {
-            self.stopped = Some(stop);
-            io::Error::other("the metrics stopped the run")
-        })
+        debug_assert_eq!(values.len(), self.width);
+        self.times.push(time);
+        self.rows.extend_from_slice(values);
+        if self.times.len() == BLOCK {
+            self.flush()?;
+        }
+        Ok(())
     }
 
     fn finish(&mut self) -> io::Result<()> {
-        Ok(())
+        self.flush()
     }
 }
 
@@ -229,6 +308,7 @@ impl Worker {
                     fmus[u].model_description(),
                     target,
                     &key,
+                    u,
                 )?);
             }
             Ok(out)
@@ -271,6 +351,7 @@ impl Worker {
             paired,
             previous: None,
             reset_refused: false,
+            template: None,
             timing: RunTiming::default(),
             _imported: imported,
         })
@@ -346,10 +427,7 @@ impl Worker {
                 simulation.end_time(),
             )
             .map_err(metric_status)?;
-        let mut observer = Observer {
-            accumulator: accumulator.as_mut(),
-            stopped: None,
-        };
+        let mut observer = Observer::new(accumulator.as_mut(), simulation.columns().len());
         let outcome = simulation.run(&mut observer, None);
         let stopped = observer.stopped.take();
         self.timing.stepping = stepping.elapsed();
@@ -361,8 +439,11 @@ impl Worker {
                 },
                 Stop::Metrics(verdict) => verdict,
             };
-            // The units are sound (the metrics stopped the run between steps): reusable.
-            self.keep(simulation);
+            // The units are sound when it was the metrics that stopped the run (between steps), not
+            // a failed call after the samples that diverged: reusable.
+            if matches!(outcome, Ok(_) | Err(SimulationError::Record(_))) {
+                self.keep(simulation);
+            }
             return Err(metric_status(verdict));
         }
         outcome.map_err(run_error)?;
@@ -387,21 +468,39 @@ impl Worker {
     /// The run's simulation, instantiated and parameterised, not yet initialised: the last run's
     /// instances reset when there are any to reuse, else fresh ones.
     fn prepare(&mut self, spec: &RunSpec) -> Result<Simulation, Status> {
-        let mut resolved = self.resolve(spec)?;
-        if let Some(previous) = self.previous.take() {
-            match previous.reuse(&self.scenario.path, &self.fmus, resolved) {
-                Ok(simulation) => return Ok(simulation),
-                // An FMU that cannot reset (fmi2Reset is optional in practice: some return
-                // fmi2Error) gets fresh instances from now on; the run itself goes on, resolved
-                // again (rare: once per worker).
-                Err(SimulationError::Call(_)) => {
-                    self.reset_refused = true;
-                    resolved = self.resolve(spec)?;
-                }
-                Err(other) => return Err(run_error(other)),
-            }
+        if self.campaign.instances == Instances::Instantiate {
+            // Each run from scratch: resolved and instantiated anew (the reference the reset path
+            // is tested against).
+            let resolved = self.resolve(spec)?;
+            return Simulation::from_fmus(&self.scenario.path, &self.fmus, resolved)
+                .map_err(run_error);
         }
-        Simulation::from_fmus(&self.scenario.path, &self.fmus, resolved).map_err(run_error)
+        let Some(mut template) = self.template.take() else {
+            // The first run resolves the whole scenario; its result is the template of the others.
+            let resolved = self.resolve(spec)?;
+            let template = self.template_of(&resolved);
+            let simulation = Simulation::from_fmus(&self.scenario.path, &self.fmus, resolved);
+            self.template = Some(template);
+            return simulation.map_err(run_error);
+        };
+        let patched = self.patch(&mut template, spec);
+        let outcome = patched.and_then(|()| match self.previous.take() {
+            Some(mut simulation) => {
+                match simulation.reset(&self.scenario.path, &template.resolved.units) {
+                    Ok(()) => Ok(simulation),
+                    // An FMU that cannot reset (fmi2Reset is optional in practice: some return
+                    // fmi2Error) gets fresh instances from now on; the run itself goes on.
+                    Err(SimulationError::Call(_)) => {
+                        self.reset_refused = true;
+                        self.instantiate(&template)
+                    }
+                    Err(other) => Err(run_error(other)),
+                }
+            }
+            None => self.instantiate(&template),
+        });
+        self.template = Some(template);
+        outcome
     }
 
     /// Keeps a finished run's simulation for the next run to reset, if the campaign reuses instances.
@@ -411,18 +510,90 @@ impl Worker {
         }
     }
 
+    /// Fresh instances with the template's settings.
+    fn instantiate(&self, template: &Template) -> Result<Simulation, Status> {
+        Simulation::from_fmus(&self.scenario.path, &self.fmus, template.resolved.clone())
+            .map_err(run_error)
+    }
+
+    /// Where each factor element's setting is in a resolved run (every element has one: a run sets
+    /// them all).
+    fn template_of(&self, resolved: &Resolved) -> Template {
+        let position = |element: &Element| {
+            let label = format!("{}.{}", element.unit, element.key);
+            resolved.units[element.unit_index]
+                .settings
+                .iter()
+                .position(|s| s.label == label)
+                .expect("a resolved run sets every factor element")
+        };
+        Template {
+            factors: self
+                .factors
+                .iter()
+                .map(|elements| elements.iter().map(position).collect())
+                .collect(),
+            paired: self.paired.iter().map(position).collect(),
+            resolved: resolved.clone(),
+        }
+    }
+
+    /// The run's values written into the template's settings, each converted and checked as
+    /// [`scenario::resolve`] does (the same errors).
+    fn patch(&self, template: &mut Template, spec: &RunSpec) -> Result<(), Status> {
+        let mut write = |element: &Element, at: usize, value: f64, factor: &str| {
+            let value = toml_value(element, value, factor)?;
+            let model = self.fmus[element.unit_index].model_description();
+            let variable = &model.model_variables[element.variable];
+            let setting = &mut template.resolved.units[element.unit_index].settings[at];
+            setting.value =
+                scenario::setting_value(model, variable, &value).map_err(|message| {
+                    Status::Error {
+                        unit: Some(element.unit.clone()),
+                        time: None,
+                        message: format!(
+                            "units.{}.parameters.{}: {message}",
+                            element.unit, element.key
+                        ),
+                    }
+                })?;
+            Ok(())
+        };
+        for (f, elements) in self.factors.iter().enumerate() {
+            let factor = &self.campaign.factors[f];
+            for (element, &at) in elements.iter().zip(&template.factors[f]) {
+                write(element, at, self.value_of(element, f, spec), &factor.name)?;
+            }
+        }
+        if let (Some(value), Some(paired)) = (spec.paired, &self.campaign.paired) {
+            for (element, &at) in self.paired.iter().zip(&template.paired) {
+                write(element, at, value, &paired.name)?;
+            }
+        }
+        Ok(())
+    }
+
+    /// Factor `f`'s value for `element` in the run: the sample's value, or the base value times it.
+    fn value_of(&self, element: &Element, f: usize, spec: &RunSpec) -> f64 {
+        if self.campaign.factors[f].scale {
+            element.base.unwrap_or(f64::NAN) * spec.values[f]
+        } else {
+            spec.values[f]
+        }
+    }
+
     /// The base scenario with the run's values, resolved against the FMUs.
     fn resolve(&self, spec: &RunSpec) -> Result<Resolved, Status> {
         let mut scenario = self.scenario.clone();
         for (f, elements) in self.factors.iter().enumerate() {
             let factor = &self.campaign.factors[f];
             for element in elements {
-                let value = if factor.scale {
-                    element.base.unwrap_or(f64::NAN) * spec.values[f]
-                } else {
-                    spec.values[f]
-                };
-                set(&mut scenario, element, value, &factor.name)?;
+                set(
+                    &mut scenario,
+                    element,
+                    self.value_of(element, f, spec),
+                    &factor.name,
+                )?;
             }
         }
         if let (Some(value), Some(paired)) = (spec.paired, &self.campaign.paired) {
@@ -485,14 +656,14 @@ fn run_error(error: SimulationError) -> Status {
     }
 }
 
-/// Writes one element's value into the scenario (as the parameter's type).
-fn set(scenario: &mut Scenario, element: &Element, value: f64, factor: &str) -> Result<(), Status> {
+/// One element's value as the TOML value of the parameter's type (what a scenario file would say).
+fn toml_value(element: &Element, value: f64, factor: &str) -> Result<toml::Value, Status> {
     let bad = |message: String| Status::Error {
         unit: Some(element.unit.clone()),
         time: None,
         message: format!("factor `{factor}`: {message}"),
     };
-    let toml_value = match element.kind {
+    Ok(match element.kind {
         Kind::Real => toml::Value::Float(value),
         Kind::Integer | Kind::Boolean => {
             if value.fract() != 0.0 || !value.is_finite() || value.abs() > f64::from(i32::MAX) {
@@ -507,13 +678,18 @@ fn set(scenario: &mut Scenario, element: &Element, value: f64, factor: &str) -> 
                 toml::Value::Integer(value as i64)
             }
         }
-    };
+    })
+}
+
+/// Writes one element's value into the scenario (as the parameter's type).
+fn set(scenario: &mut Scenario, element: &Element, value: f64, factor: &str) -> Result<(), Status> {
+    let value = toml_value(element, value, factor)?;
     let unit = scenario
         .file
         .units
         .get_mut(&element.unit)
         .expect("checked when the worker was made");
-    unit.parameters.insert(element.key.clone(), toml_value);
+    unit.parameters.insert(element.key.clone(), value);
     Ok(())
 }
 
@@ -525,6 +701,7 @@ fn explode(
     model: &ModelDescription,
     target: &Target,
     key: &str,
+    unit_index: usize,
 ) -> Result<Vec<Element>, CampaignError> {
     let table = VariableTable::new(model);
     let selection = table.select(&target.variable).ok_or_else(|| {
@@ -600,6 +777,8 @@ fn explode(
                 key: variable.name.clone(),
                 kind,
                 base,
+                unit_index,
+                variable: index,
             })
         })
         .collect()

@@ -411,3 +411,74 @@ fn reset_instances_and_an_ssp_base_give_the_same_rows() {
     assert!(rows.lines().skip(1).all(|l| l.contains(",ok,")), "{rows}");
     assert_eq!(from_ssp, reset);
 }
+
+/// A factor value outside the variable's range is that run's error, with the message a scenario
+/// file with that value gets, whether the worker resolves each run anew (`instances =
+/// "instantiate"`) or changes the first run's resolved settings in place (the default); the first
+/// run failing that way leaves nothing behind. The other runs are the first-order step response
+/// y(2) = k (1 − e^(−2/T)).
+#[test]
+fn out_of_range_values_are_errors_on_either_path() {
+    let dir = tempfile::tempdir().unwrap();
+    let campaign = first_order_campaign(
+        dir.path(),
+        r#"plan = "factorial"
+[[factors]]
+target = "fo.T"
+values = [-0.5, 1.0, -1.0, 2.0]
+[[factors]]
+target = "fo.k"
+values = [1.0, 3.0]
+"#,
+    );
+    let text = std::fs::read_to_string(&campaign).unwrap();
+    let run = |name: &str, text: String| -> Vec<u8> {
+        let path = dir.path().join(format!("{name}.toml"));
+        std::fs::write(&path, text).unwrap();
+        let out = dir.path().join(name);
+        ok(&sweep(
+            &[
+                path.to_str().unwrap(),
+                "--out",
+                out.to_str().unwrap(),
+                "--jobs",
+                "1",
+            ],
+            dir.path(),
+        ));
+        std::fs::read(out.join("runs.csv")).unwrap()
+    };
+    let patched = run("patched", text.clone());
+    let resolved = run(
+        "resolved",
+        text.replacen("plan = ", "instances = \"instantiate\"\nplan = ", 1),
+    );
+    assert_eq!(patched, resolved);
+    let table = rows(&dir.path().join("patched/runs.csv"));
+    let header = &table[0];
+    let column = |name: &str| header.iter().position(|h| h == name).unwrap();
+    assert_eq!(table.len(), 1 + 8);
+    let mut errors = 0;
+    for row in &table[1..] {
+        let t: f64 = row[column("fo.T")].parse().unwrap();
+        let k: f64 = row[column("fo.k")].parse().unwrap();
+        if t < 0.0 {
+            errors += 1;
+            assert_eq!(row[column("status")], "error", "{row:?}");
+            assert_eq!(row[column("unit")], "fo");
+            assert_eq!(
+                row[column("message")],
+                format!("units.fo.parameters.T: {t} is outside the range of `T`: [0, inf]")
+            );
+        } else {
+            assert_eq!(row[column("status")], "ok", "{row:?}");
+            let y: f64 = row[column("fo.y:final")].parse().unwrap();
+            let exact = k * (1.0 - (-2.0 / t).exp());
+            assert!(
+                (y - exact).abs() < 0.02 * k,
+                "T = {t}, k = {k}: y(2) = {y} vs {exact}"
+            );
+        }
+    }
+    assert_eq!(errors, 4);
+}

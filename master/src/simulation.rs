@@ -282,40 +282,38 @@ impl Simulation {
         Self::assemble(schedule, resolved, units)
     }
 
-    /// The next run from the same FMUs with this simulation's instances, reset (`fmi2Reset`: back to
-    /// the state right after fmi2Instantiate, every variable at its start value) instead of freed and
-    /// instantiated anew, then given `resolved`'s settings. For a campaign worker: an instantiation
-    /// builds the FMU's variable table and model, a reset only the model. `resolved` must come from the
-    /// same scenario as this simulation's (same units, instance names and logging; only values
-    /// differ), which is checked; a unit whose reset fails is reported like any failed call.
-    pub fn reuse(
-        self,
-        scenario: &Path,
-        fmus: &[Fmu],
-        resolved: Resolved,
-    ) -> Result<Simulation, SimulationError> {
-        let schedule = plan_for_fmus(scenario, fmus, &resolved)?;
-        let mut units = self.units;
-        let mismatch = || {
-            SimulationError::Scenario(crate::scenario::ScenarioError {
+    /// Makes this simulation ready for another run of the same scenario with other settings: its
+    /// instances reset (`fmi2Reset`: back to the state right after fmi2Instantiate, every variable
+    /// at its start value) instead of freed and instantiated anew, their log categories set again
+    /// and `units`' settings applied. The schedule, the recorded columns and the times stay, so
+    /// `units` must be those of the scenario this simulation was made from, only the settings'
+    /// values changed (a campaign worker patches them per run), which is checked as far as the
+    /// instances tell (count and names). An instantiation builds the FMU's variable table and model,
+    /// a reset only the model; a unit whose reset fails is reported like any failed call.
+    pub fn reset(&mut self, scenario: &Path, units: &[UnitPlan]) -> Result<(), SimulationError> {
+        let same = units.len() == self.units.len()
+            && self.units.iter().zip(units).all(|(unit, plan)| {
+                matches!(unit, Unit::Fmu(instance) if instance.name() == plan.instance)
+            });
+        if !same {
+            return Err(SimulationError::Scenario(crate::scenario::ScenarioError {
                 file: scenario.to_owned(),
                 key: "units".into(),
-                message: "a simulation can reuse the instances of one with the same FMU units and instance names only".into(),
-            })
-        };
-        if units.len() != resolved.units.len() {
-            return Err(mismatch());
+                message: "a simulation can be reset for the same FMU units and instance names only"
+                    .into(),
+            }));
         }
-        for (unit, plan) in units.iter_mut().zip(&resolved.units) {
-            match unit {
-                Unit::Fmu(instance) if instance.name() == plan.instance => {
-                    instance.reset()?;
-                    apply_log_categories(instance, plan)?;
-                }
-                _ => return Err(mismatch()),
+        for (unit, plan) in self.units.iter_mut().zip(units) {
+            if let Unit::Fmu(instance) = unit {
+                instance.reset()?;
+                apply_log_categories(instance, plan)?;
             }
+            apply_settings(unit, &plan.settings)?;
         }
-        Self::assemble(schedule, resolved, units)
+        self.values.fill(0.0);
+        self.row.fill(0.0);
+        self.initialized = false;
+        Ok(())
     }
 
     /// Applies the settings to instantiated units and prepares the hot loop from the planned schedule.

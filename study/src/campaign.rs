@@ -20,7 +20,7 @@
 
 use std::sync::Arc;
 
-use auv::metrics;
+use auv::angles::wrap_to_pi;
 use auv::THRUSTERS;
 use campaign::metrics::column_indices;
 use campaign::{
@@ -77,19 +77,15 @@ fn observed() -> Vec<String> {
     names
 }
 
-/// One run's AUV metrics, sample by sample.
+/// One run's AUV metrics, block by block.
 struct AuvAccumulator {
-    /// Column indices: eta (6), eta_d (6), thrust (8), thruster_cmd (8).
-    /// Where each of [`observed`]'s variables is in a sample's values; `None` when they are the
-    /// first `OBSERVED` values in that order (the record list of [`AuvMetrics::record`], the usual
-    /// case: one copy instead of 28 indexed loads).
-    indices: Option<[usize; OBSERVED]>,
-    /// This sample's observed values, in [`observed`]'s order.
-    observed: [f64; OBSERVED],
+    /// Where each of [`observed`]'s variables is in a sample's row, and the row's length.
+    at: [usize; OBSERVED],
+    in_order: bool,
+    width: usize,
     /// The six DOFs' errors and the eight thrusts, over the segments between start, start + 5,
     /// T − 15 and T (the windows are unions of these).
     segments: SegmentedStatistics,
-    row: [f64; 6 + THRUSTERS],
     chattering_from: f64,
     /// The last sample's commands (meaningful once `samples > 0`).
     previous_command: [f64; THRUSTERS],
@@ -149,15 +145,14 @@ impl Metrics for AuvMetrics {
             )));
         }
         let indices = column_indices(columns, &observed())?;
-        let in_order = indices.iter().enumerate().all(|(k, &c)| k == c);
         Ok(Box::new(AuvAccumulator {
-            indices: (!in_order).then(|| std::array::from_fn(|k| indices[k])),
-            observed: [0.0; OBSERVED],
+            at: std::array::from_fn(|k| indices[k]),
+            in_order: indices.iter().enumerate().all(|(k, &c)| k == c),
+            width: columns.len(),
             segments: SegmentedStatistics::new(
                 vec![start, start + START_TRANSIENT, end - STEADY_WINDOW, end],
                 6 + THRUSTERS,
             ),
-            row: [0.0; 6 + THRUSTERS],
             chattering_from: start + CHATTERING_AFTER,
             previous_command: [0.0; THRUSTERS],
             samples: 0,
@@ -167,50 +162,85 @@ impl Metrics for AuvMetrics {
     }
 }
 
-impl Accumulator for AuvAccumulator {
-    #[inline]
-    fn sample(&mut self, time: f64, values: &[f64]) -> Result<(), MetricError> {
-        match &self.indices {
-            None => self.observed.copy_from_slice(&values[..OBSERVED]),
-            Some(indices) => {
-                for (x, &c) in self.observed.iter_mut().zip(indices) {
-                    *x = values[c];
-                }
+impl AuvAccumulator {
+    /// A block whose row `r` holds the observed variables at `gather(r)` (in [`observed`]'s
+    /// order); compiled once for rows in that order (the usual case: the worker records exactly
+    /// [`AuvMetrics::record`]) and once for any other order.
+    #[inline(always)]
+    fn accumulate(
+        &mut self,
+        times: &[f64],
+        values: &[f64],
+        gather: impl Fn(&[f64]) -> [f64; OBSERVED],
+    ) -> Result<(), MetricError> {
+        let rows = || values.chunks_exact(self.width).map(&gather);
+        // Divergence first: nothing of a diverging block is accumulated (the run's metrics are void).
+        // Squared: no square root per sample.
+        for (v, &time) in rows().zip(times) {
+            let squared = (v[0] - v[6]).powi(2) + (v[1] - v[7]).powi(2) + (v[2] - v[8]).powi(2);
+            if squared > DIVERGED_POSITION_ERROR * DIVERGED_POSITION_ERROR {
+                return Err(MetricError::Diverged {
+                    time: Some(time),
+                    message: format!(
+                        "position error {:.1} m exceeds {DIVERGED_POSITION_ERROR} m",
+                        squared.sqrt()
+                    ),
+                });
             }
         }
-        let v = &self.observed;
-        let eta: [f64; 6] = std::array::from_fn(|d| v[d]);
-        let eta_d: [f64; 6] = std::array::from_fn(|d| v[6 + d]);
-        let error = metrics::pose_error(&eta, &eta_d);
-        // Squared: no square root per sample (its latency was a tenth of this function's time).
-        let squared = error[0] * error[0] + error[1] * error[1] + error[2] * error[2];
-        if squared > DIVERGED_POSITION_ERROR * DIVERGED_POSITION_ERROR {
-            let distance = squared.sqrt();
-            return Err(MetricError::Diverged {
-                time: Some(time),
-                message: format!(
-                    "position error {distance:.1} m exceeds {DIVERGED_POSITION_ERROR} m"
-                ),
-            });
-        }
-        self.row[..6].copy_from_slice(&error);
-        self.row[6..].copy_from_slice(&v[12..12 + THRUSTERS]);
-        self.segments.sample(time, &self.row);
-        let command: [f64; THRUSTERS] = std::array::from_fn(|i| v[12 + THRUSTERS + i]);
-        if self.samples > 0 && time >= self.chattering_from {
-            for ((sum, now), before) in self
-                .chattering
-                .iter_mut()
-                .zip(command)
-                .zip(self.previous_command)
-            {
-                *sum += (now - before).abs();
+        // Signals 0–5: the pose error (`auv::metrics::pose_error`: the angles wrapped); 6–13: the
+        // thrusts.
+        let signals = |v: [f64; OBSERVED]| -> [f64; 6 + THRUSTERS] {
+            std::array::from_fn(|i| match i {
+                0..3 => v[i] - v[6 + i],
+                3..6 => wrap_to_pi(v[i] - v[6 + i]),
+                _ => v[12 + (i - 6)],
+            })
+        };
+        self.segments.rows(times, rows().map(signals));
+        // The chattering index's steps: those ending at or after `chattering_from`, the run's first
+        // sample ending none.
+        let first = times
+            .partition_point(|&t| t < self.chattering_from)
+            .max(usize::from(self.samples == 0));
+        let command = |v: &[f64; OBSERVED]| -> [f64; THRUSTERS] {
+            std::array::from_fn(|i| v[12 + THRUSTERS + i])
+        };
+        let mut before = match first {
+            0 => self.previous_command,
+            k => command(&rows().nth(k - 1).expect("first ≤ the block's length")),
+        };
+        let mut sums = self.chattering;
+        for v in rows().skip(first) {
+            let now = command(&v);
+            for i in 0..THRUSTERS {
+                sums[i] += (now[i] - before[i]).abs();
             }
-            self.chattering_steps += 1;
+            before = now;
         }
-        self.previous_command = command;
-        self.samples += 1;
+        self.chattering = sums;
+        // The block's last commands.
+        self.previous_command = before;
+        self.chattering_steps += times.len().saturating_sub(first);
+        self.samples += times.len();
         Ok(())
+    }
+}
+
+impl Accumulator for AuvAccumulator {
+    fn block(&mut self, times: &[f64], values: &[f64]) -> Result<(), MetricError> {
+        if times.is_empty() {
+            return Ok(());
+        }
+        if self.in_order {
+            self.accumulate(times, values, |r| {
+                let r: &[f64; OBSERVED] = r[..OBSERVED].try_into().expect("width ≥ OBSERVED");
+                *r
+            })
+        } else {
+            let at = self.at;
+            self.accumulate(times, values, move |r| std::array::from_fn(|j| r[at[j]]))
+        }
     }
 
     fn finish(&mut self) -> Result<Vec<f64>, MetricError> {
@@ -240,7 +270,7 @@ impl Accumulator for AuvAccumulator {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use auv::metrics::Window;
+    use auv::metrics::{self, Window};
     use cosim::scenario::Scenario;
 
     /// A 40 s closed-loop run of the paper's ABSTSMC scenario (direct calls): every recorded column.
@@ -318,19 +348,29 @@ mod tests {
         }
         let chattering = total / count as f64;
 
-        let stream = |columns: &[String], order: &[usize]| -> Vec<f64> {
+        // Fed in blocks of the worker's size and, to cross every breakpoint and block edge
+        // differently, of 1, 7 and 333 rows.
+        let stream = |columns: &[String], order: &[usize], block: usize| -> Vec<f64> {
             let mut acc = AuvMetrics.accumulator(columns, start, end).unwrap();
-            let mut row = vec![0.0; order.len()];
-            for (t, r) in time.iter().zip(&rows) {
-                for (slot, &c) in order.iter().enumerate() {
-                    row[slot] = r[c];
+            let mut values = Vec::new();
+            for (times, rows) in time.chunks(block).zip(rows.chunks(block)) {
+                values.clear();
+                for r in rows {
+                    values.extend(order.iter().map(|&c| r[c]));
                 }
-                acc.sample(*t, &row).unwrap();
+                acc.block(times, &values).unwrap();
             }
             acc.finish().unwrap()
         };
         let identity: Vec<usize> = (0..columns.len()).collect();
-        let values = stream(&columns, &identity);
+        let values = stream(&columns, &identity, campaign::BLOCK);
+        for block in [1, 7, 333] {
+            assert_eq!(
+                stream(&columns, &identity, block),
+                values,
+                "blocks of {block}"
+            );
+        }
         assert_eq!(values.len(), AuvMetrics.names().len());
         let n = reference.len();
         // MaxAE and max |f| bit for bit; MIAE and mean |f| to rounding (the segments' sums are added
@@ -354,7 +394,7 @@ mod tests {
         reversed.push(0);
         let mut names: Vec<String> = reversed.iter().map(|&c| columns[c].clone()).collect();
         names[columns.len()] = "plant.extra".into();
-        assert_eq!(stream(&names, &reversed), values);
+        assert_eq!(stream(&names, &reversed, campaign::BLOCK), values);
     }
 
     #[test]
@@ -375,18 +415,21 @@ mod tests {
         );
     }
 
-    /// A position error beyond 100 m stops the run at that sample, with its time.
+    /// A position error beyond 100 m stops the run at that sample, with its time, wherever it lies
+    /// in a block.
     #[test]
     fn a_diverging_run_is_stopped_where_it_diverges() {
         let columns = observed();
+        let width = columns.len();
         let mut acc = AuvMetrics.accumulator(&columns, 0.0, 180.0).unwrap();
-        let mut row = vec![0.0; columns.len()];
-        acc.sample(0.0, &row).unwrap();
-        row[0] = 60.0;
-        row[1] = 80.1; // |e| = 100.06 m
-        match acc.sample(0.01, &row) {
+        let mut values = vec![0.0; 3 * width];
+        values[width] = 60.0;
+        values[width + 1] = 80.0; // |e| = 100 m: not beyond
+        values[2 * width] = 60.0;
+        values[2 * width + 1] = 80.1; // |e| = 100.06 m
+        match acc.block(&[0.0, 0.01, 0.02], &values) {
             Err(MetricError::Diverged { time, message }) => {
-                assert_eq!(time, Some(0.01));
+                assert_eq!(time, Some(0.02));
                 assert!(message.contains("100.1 m exceeds 100 m"), "{message}");
             }
             other => panic!("{other:?}"),

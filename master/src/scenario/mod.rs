@@ -54,7 +54,8 @@ use std::path::{Path, PathBuf};
 use serde::Deserialize;
 
 pub use resolve::{
-    resolve, Connection, Overrides, Port, Resolved, Setting, SettingValue, UnitPlan, ValueKind,
+    resolve, setting_value, Connection, Overrides, Port, Resolved, Setting, SettingValue, UnitPlan,
+    ValueKind,
 };
 
 /// A scenario file as written (see the module documentation for the format).

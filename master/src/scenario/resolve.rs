@@ -590,21 +590,30 @@ fn convert(
     value: &toml::Value,
     key: &str,
 ) -> Result<SettingValue, ScenarioError> {
+    setting_value(table.model, variable, value).map_err(|message| scenario.error(key, message))
+}
+
+/// `value` as a setting of `variable` (one of `model`'s): converted to the variable's type and
+/// checked against its min/max (the variable's own, else its declared type's), or why not. What
+/// [`resolve`] does with each value a scenario sets, for a caller that changes a resolved
+/// scenario's settings in place (a campaign worker, once per run).
+pub fn setting_value(
+    model: &ModelDescription,
+    variable: &model_description::ScalarVariable,
+    value: &toml::Value,
+) -> Result<SettingValue, String> {
     let name = &variable.name;
     let wrong = |expected: &str| {
-        scenario.error(
-            key,
-            format!(
-                "wrong type for `{name}` ({}): expected {expected}, got {}",
-                type_name(&variable.kind),
-                with_article(value.type_str())
-            ),
+        format!(
+            "wrong type for `{name}` ({}): expected {expected}, got {}",
+            type_name(&variable.kind),
+            with_article(value.type_str())
         )
     };
     let declared = |declared_type: &Option<String>| {
         declared_type
             .as_ref()
-            .and_then(|t| table.model.type_definitions.iter().find(|d| &d.name == t))
+            .and_then(|t| model.type_definitions.iter().find(|d| &d.name == t))
             .map(|d| &d.kind)
     };
     match &variable.kind {
@@ -621,13 +630,10 @@ fn convert(
             let (min, max) = (attributes.min.or(type_min), attributes.max.or(type_max));
             if min.is_some_and(|m| number < m) || max.is_some_and(|m| number > m) || number.is_nan()
             {
-                return Err(scenario.error(
-                    key,
-                    format!(
-                        "{number} is outside the range of `{name}`: [{}, {}]",
-                        min.map_or("-inf".into(), |m| m.to_string()),
-                        max.map_or("inf".into(), |m| m.to_string())
-                    ),
+                return Err(format!(
+                    "{number} is outside the range of `{name}`: [{}, {}]",
+                    min.map_or("-inf".into(), |m| m.to_string()),
+                    max.map_or("inf".into(), |m| m.to_string())
                 ));
             }
             Ok(SettingValue::Real(number))
@@ -636,22 +642,18 @@ fn convert(
             let toml::Value::Integer(i) = value else {
                 return Err(wrong("an integer"));
             };
-            let number = i32::try_from(*i).map_err(|_| {
-                scenario.error(key, format!("{i} does not fit a 32-bit fmi2Integer"))
-            })?;
+            let number =
+                i32::try_from(*i).map_err(|_| format!("{i} does not fit a 32-bit fmi2Integer"))?;
             let (type_min, type_max) = match declared(&attributes.declared_type) {
                 Some(SimpleTypeKind::Integer { min, max, .. }) => (*min, *max),
                 _ => (None, None),
             };
             let (min, max) = (attributes.min.or(type_min), attributes.max.or(type_max));
             if min.is_some_and(|m| number < m) || max.is_some_and(|m| number > m) {
-                return Err(scenario.error(
-                    key,
-                    format!(
-                        "{number} is outside the range of `{name}`: [{}, {}]",
-                        min.map_or("-inf".into(), |m| m.to_string()),
-                        max.map_or("inf".into(), |m| m.to_string())
-                    ),
+                return Err(format!(
+                    "{number} is outside the range of `{name}`: [{}, {}]",
+                    min.map_or("-inf".into(), |m| m.to_string()),
+                    max.map_or("inf".into(), |m| m.to_string())
                 ));
             }
             Ok(SettingValue::Integer(number))
@@ -670,17 +672,13 @@ fn convert(
             };
             let number = match value {
                 toml::Value::Integer(i) => {
-                    let number = i32::try_from(*i).map_err(|_| {
-                        scenario.error(key, format!("{i} does not fit a 32-bit fmi2Integer"))
-                    })?;
+                    let number = i32::try_from(*i)
+                        .map_err(|_| format!("{i} does not fit a 32-bit fmi2Integer"))?;
                     if !items.is_empty() && !items.iter().any(|item| item.value == number) {
-                        return Err(scenario.error(
-                            key,
-                            format!(
-                                "{number} is not an item of `{name}` ({}: {})",
-                                attributes.declared_type,
-                                listing()
-                            ),
+                        return Err(format!(
+                            "{number} is not an item of `{name}` ({}: {})",
+                            attributes.declared_type,
+                            listing()
                         ));
                     }
                     number
@@ -690,13 +688,10 @@ fn convert(
                     .find(|item| &item.name == text)
                     .map(|item| item.value)
                     .ok_or_else(|| {
-                        scenario.error(
-                            key,
-                            format!(
-                                "`{text}` is not an item of `{name}` ({}: {})",
-                                attributes.declared_type,
-                                listing()
-                            ),
+                        format!(
+                            "`{text}` is not an item of `{name}` ({}: {})",
+                            attributes.declared_type,
+                            listing()
                         )
                     })?,
                 _ => return Err(wrong("an integer or an item name")),
