@@ -15,7 +15,8 @@
 //!   [`parquet`]: the same rows, typed, as `runs.parquet`.
 //! - [`sweep()`] ([`runner`]): the parallel runner (threads, a progress bar, resume, nothing lost).
 //! - [`stats`] and [`report`]: distributions, paired differences with bootstrap confidence intervals,
-//!   win shares; `summary.md`, `summary.json` and PNG figures.
+//!   win shares; `summary.md`, `summary.json` and PNG figures, their axes in the [`units`] the metric
+//!   provider and the FMUs' model descriptions give.
 
 pub mod file;
 pub mod metrics;
@@ -25,6 +26,7 @@ pub mod report;
 pub mod results;
 pub mod runner;
 pub mod stats;
+pub mod units;
 pub mod worker;
 
 pub use file::{Campaign, CampaignError, Factor, Instances, Paired, Target};
@@ -33,4 +35,5 @@ pub use plan::{Distribution, Plan, RunSpec, Sample};
 pub use results::{RunRow, Status};
 pub use runner::{sweep, SweepOptions, SweepReport};
 pub use stats::{summarize, Summary};
+pub use units::Units;
 pub use worker::Worker;

@@ -42,6 +42,12 @@ pub trait Metrics: Send + Sync {
     fn headline(&self) -> Vec<String> {
         self.names().into_iter().take(4).collect()
     }
+    /// The unit of metric column `name` (`"m"`, `"deg"`), for the summary's axes and tables; `None`
+    /// (the default) when the provider does not know it.
+    fn unit(&self, name: &str) -> Option<String> {
+        let _ = name;
+        None
+    }
 }
 
 /// One run's metrics, built up sample by sample.

@@ -5,7 +5,11 @@
 //! - `paired.png`: per headline metric, the mean paired difference of each arm against the first, in %
 //!   of the first arm's mean, with its 95 % bootstrap interval;
 //! - `sensitivity_<metric>.png`: the metric against each factor, one colour per arm (a log axis for
-//!   log-uniform factors and lists of positive values spanning more than two decades).
+//!   log-uniform factors and lists of positive values spanning more than two decades), the arms'
+//!   legend in a strip above the panels (never on the data).
+//!
+//! Axes and the metric tables carry the [`Units`] the caller gives: `miae_x [m]`, `omega1` (no unit
+//! known), `damping_scale [×]`.
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -17,6 +21,7 @@ use plotters::style::FontStyle;
 use crate::file::{Campaign, CampaignError};
 use crate::results::{RunRow, Status};
 use crate::stats::{summarize, Summary};
+use crate::units::{label, Units};
 
 const FONT: &str = "sans-serif";
 const COLORS: [RGBColor; 6] = [
@@ -63,6 +68,7 @@ pub fn markdown(
     summary: &Summary,
     rows: &[RunRow],
     headline: &[String],
+    units: &Units,
     figures: &[PathBuf],
 ) -> String {
     let mut md = String::new();
@@ -88,8 +94,12 @@ pub fn markdown(
             c.arm, c.runs, c.ok, c.error, c.diverged
         );
     }
+    let unit = |metric: &str| {
+        let m = summary.metrics.iter().position(|s| s.metric == metric);
+        m.and_then(|m| units.metric(m)).unwrap_or_default()
+    };
     let table = |md: &mut String, names: &[&crate::stats::MetricStats]| {
-        md.push_str("\n| metric |");
+        md.push_str("\n| metric | unit |");
         let arms = &names[0].arms;
         for a in arms {
             let _ = write!(md, " {} median [IQR] worst |", a.arm);
@@ -101,7 +111,7 @@ pub fn markdown(
                 p.comparison
             );
         }
-        md.push_str("\n|---|");
+        md.push_str("\n|---|---|");
         for _ in arms {
             md.push_str("---|");
         }
@@ -110,7 +120,7 @@ pub fn markdown(
         }
         md.push('\n');
         for m in names {
-            let _ = write!(md, "| {} |", m.metric);
+            let _ = write!(md, "| {} | {} |", m.metric, unit(&m.metric));
             for a in &m.arms {
                 let _ = write!(
                     md,
@@ -197,13 +207,15 @@ pub fn markdown(
 }
 
 /// Writes runs.parquet (the rows, typed), summary.md, summary.json and the figures into `out`; returns
-/// the summary.
+/// the summary. `units` label the axes and the tables (per metric name and per factor; see
+/// [`Units::load`]).
 pub fn write(
     out: &Path,
     campaign: &Campaign,
     names: &[String],
     rows: &[RunRow],
     headline: &[String],
+    units: &Units,
 ) -> Result<Summary, CampaignError> {
     crate::parquet::write(&out.join("runs.parquet"), campaign, names, rows)?;
     let summary = summarize(campaign, names, rows);
@@ -217,11 +229,11 @@ pub fn write(
         .cloned()
         .collect();
     let figures =
-        figures(out, campaign, names, rows, &summary, &headline).map_err(|e| io(out, e))?;
+        figures(out, campaign, names, rows, &summary, &headline, units).map_err(|e| io(out, e))?;
     let md_path = out.join("summary.md");
     std::fs::write(
         &md_path,
-        markdown(campaign, &summary, rows, &headline, &figures),
+        markdown(campaign, &summary, rows, &headline, units, &figures),
     )
     .map_err(|e| io(&md_path, e.to_string()))?;
     Ok(summary)
@@ -260,6 +272,7 @@ fn figures(
     rows: &[RunRow],
     summary: &Summary,
     headline: &[String],
+    units: &Units,
 ) -> Result<Vec<PathBuf>, String> {
     if headline.is_empty() || rows.is_empty() {
         return Ok(Vec::new());
@@ -271,6 +284,10 @@ fn figures(
         .iter()
         .filter_map(|h| summary.metrics.iter().find(|m| &m.metric == h))
         .collect();
+    let metric_label = |metric: &str| {
+        let m = names.iter().position(|n| n == metric);
+        label(metric, m.and_then(|m| units.metric(m)))
+    };
 
     // Distributions: box per arm.
     let path = out.join("distributions.png");
@@ -279,7 +296,7 @@ fn figures(
         let root = BitMapBackend::new(&path, (420 * c as u32, 340 * r as u32)).into_drawing_area();
         root.fill(&WHITE).map_err(err(&path))?;
         for (area, m) in root.split_evenly((r, c)).iter().zip(&stats) {
-            box_panel(area, m, &labels, &path)?;
+            box_panel(area, m, &metric_label(&m.metric), &labels, &path)?;
         }
         root.present().map_err(err(&path))?;
         drop(root);
@@ -302,19 +319,27 @@ fn figures(
                 name.replace(|c: char| !c.is_ascii_alphanumeric() && c != '_', "_")
             ));
             let (r, c) = grid(campaign.factors.len());
-            let root =
-                BitMapBackend::new(&path, (400 * c as u32, 320 * r as u32)).into_drawing_area();
+            let strip = if labels.len() > 1 { LEGEND_STRIP } else { 0 };
+            let root = BitMapBackend::new(&path, (400 * c as u32, 320 * r as u32 + strip))
+                .into_drawing_area();
             root.fill(&WHITE).map_err(err(&path))?;
-            for (f, area) in root
+            let (top, panels) = root.split_vertically(strip);
+            if strip > 0 {
+                let title = campaign.paired.as_ref().map(|p| p.name.as_str());
+                legend_strip(&top, title, &labels, &path)?;
+            }
+            let y_label = metric_label(name);
+            for (f, area) in panels
                 .split_evenly((r, c))
                 .iter()
                 .enumerate()
                 .take(campaign.factors.len())
             {
-                sensitivity_panel(area, campaign, rows, f, m, name, &labels, &path)?;
+                let x_label = label(&campaign.factors[f].name, units.factor(f));
+                sensitivity_panel(area, campaign, rows, f, m, &x_label, &y_label, &path)?;
             }
             root.present().map_err(err(&path))?;
-            drop(root);
+            drop((root, top, panels));
             written.push(path);
         }
     }
@@ -324,6 +349,7 @@ fn figures(
 fn box_panel(
     area: &DrawingArea<BitMapBackend, Shift>,
     m: &crate::stats::MetricStats,
+    y_label: &str,
     labels: &[String],
     path: &Path,
 ) -> Result<(), String> {
@@ -338,7 +364,7 @@ fn box_panel(
         .caption(&m.metric, (FONT, 18).into_font())
         .margin(10)
         .x_label_area_size(30)
-        .y_label_area_size(60)
+        .y_label_area_size(75)
         .build_cartesian_2d(-0.5f64..n as f64 - 0.5, lo..hi)
         .map_err(err(path))?;
     let names = labels.to_vec();
@@ -354,7 +380,9 @@ fn box_panel(
             }
         })
         .disable_x_mesh()
+        .y_desc(y_label)
         .label_style((FONT, 13))
+        .axis_desc_style((FONT, 14))
         .draw()
         .map_err(err(path))?;
     for (i, a) in m.arms.iter().enumerate() {
@@ -490,6 +518,57 @@ fn paired_figure(
     Ok(())
 }
 
+/// The height (px) of the legend strip above the sensitivity panels.
+const LEGEND_STRIP: u32 = 34;
+
+/// One legend for the whole figure, centred in `area` (a strip outside every panel): `title:` then a
+/// marker and the label of each arm in its colour (the panels' markers, larger).
+fn legend_strip(
+    area: &DrawingArea<BitMapBackend, Shift>,
+    title: Option<&str>,
+    labels: &[String],
+    path: &Path,
+) -> Result<(), String> {
+    let anchor = plotters::style::text_anchor::Pos::new(
+        plotters::style::text_anchor::HPos::Left,
+        plotters::style::text_anchor::VPos::Center,
+    );
+    let font = TextStyle::from((FONT, 14).into_font()).pos(anchor);
+    let bold = TextStyle::from((FONT, 14).into_font().style(FontStyle::Bold)).pos(anchor);
+    let width = |text: &str, font: &TextStyle| -> Result<i32, String> {
+        Ok(area.estimate_text_size(text, font).map_err(err(path))?.0 as i32)
+    };
+    const MARKER: i32 = 14; // the marker and the gap after it
+    const GAP: i32 = 24; // between entries
+    let title = title.map(|t| format!("{t}:"));
+    let mut total = 0;
+    if let Some(t) = &title {
+        total += width(t, &bold)? + GAP / 2;
+    }
+    for l in labels {
+        total += MARKER + width(l, &font)? + GAP;
+    }
+    total -= GAP;
+    let (w, h) = area.dim_in_pixel();
+    let y = h as i32 / 2;
+    let mut x = (w as i32 - total).max(0) / 2;
+    if let Some(t) = &title {
+        area.draw(&Text::new(t.clone(), (x, y), bold.clone()))
+            .map_err(err(path))?;
+        x += width(t, &bold)? + GAP / 2;
+    }
+    for (a, l) in labels.iter().enumerate() {
+        let color = COLORS[a % COLORS.len()];
+        area.draw(&Circle::new((x + 4, y), 5, color.filled()))
+            .map_err(err(path))?;
+        x += MARKER;
+        area.draw(&Text::new(l.clone(), (x, y), font.clone()))
+            .map_err(err(path))?;
+        x += width(l, &font)? + GAP;
+    }
+    Ok(())
+}
+
 #[allow(clippy::too_many_arguments)]
 fn sensitivity_panel(
     area: &DrawingArea<BitMapBackend, Shift>,
@@ -497,8 +576,8 @@ fn sensitivity_panel(
     rows: &[RunRow],
     f: usize,
     m: usize,
-    metric: &str,
-    labels: &[String],
+    x_label: &str,
+    y_label: &str,
     path: &Path,
 ) -> Result<(), String> {
     let points: Vec<(usize, f64, f64)> = rows
@@ -521,46 +600,33 @@ fn sensitivity_panel(
             crate::plan::Distribution::Values(_) => max / min > 100.0,
             _ => false,
         };
-    let title = campaign.factors[f].name.clone();
+    let arms = campaign.arms();
     let mut builder = ChartBuilder::on(area);
     builder
-        .caption(&title, (FONT, 16).into_font())
         .margin(8)
-        .x_label_area_size(30)
-        .y_label_area_size(60);
+        .margin_right(16)
+        .x_label_area_size(45)
+        .y_label_area_size(75);
     macro_rules! scatter {
         ($chart:expr) => {{
             let chart = &mut $chart;
             chart
                 .configure_mesh()
-                .y_desc(metric)
+                .x_desc(x_label)
+                .y_desc(y_label)
                 .label_style((FONT, 12))
+                .axis_desc_style((FONT, 13))
                 .draw()
                 .map_err(err(path))?;
-            for (a, label) in labels.iter().enumerate() {
+            for a in 0..arms {
                 let color = COLORS[a % COLORS.len()];
-                let series = chart
+                chart
                     .draw_series(
                         points
                             .iter()
                             .filter(|p| p.0 == a)
                             .map(|p| Circle::new((p.1, p.2), 2, color.mix(0.6).filled())),
                     )
-                    .map_err(err(path))?;
-                if labels.len() > 1 {
-                    series
-                        .label(label.as_str())
-                        .legend(move |(x, y)| Circle::new((x, y), 4, color.filled()));
-                }
-            }
-            if labels.len() > 1 {
-                chart
-                    .configure_series_labels()
-                    .position(SeriesLabelPosition::UpperRight)
-                    .background_style(WHITE.mix(0.8))
-                    .border_style(RGBColor(160, 160, 160))
-                    .label_font((FONT, 12))
-                    .draw()
                     .map_err(err(path))?;
             }
         }};

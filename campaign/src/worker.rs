@@ -27,6 +27,7 @@ use crate::file::{Campaign, CampaignError, Instances, Target};
 use crate::metrics::{Accumulator, MetricError, Metrics};
 use crate::plan::RunSpec;
 use crate::results::{self, RunRow, Status};
+use crate::units::Units;
 
 /// The type a parameter is set as.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -298,6 +299,15 @@ impl Worker {
     /// Where the time of the last run went.
     pub fn last_timing(&self) -> RunTiming {
         self.timing
+    }
+
+    /// The metric columns' units (the provider's) and the factors' (the FMUs' model descriptions).
+    pub fn units(&self) -> Units {
+        let models: Vec<(&str, &ModelDescription)> = (self.scenario.file.units.keys())
+            .map(String::as_str)
+            .zip(self.fmus.iter().map(Fmu::model_description))
+            .collect();
+        Units::new(&*self.metrics, &self.names, &self.campaign, &models)
     }
 
     /// Runs one sample under one arm. Never fails: what went wrong is the row's status.

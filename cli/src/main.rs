@@ -407,12 +407,15 @@ fn sweep(
         report.count("error"),
         report.count("diverged")
     );
+    // The axes' units: the provider's for the metrics, the FMUs' model descriptions for the factors.
+    let units = campaign::Units::load(std::sync::Arc::clone(&campaign), metrics.clone())?;
     campaign::report::write(
         &out,
         &campaign,
         &report.metric_names,
         &report.rows,
         &metrics.headline(),
+        &units,
     )?;
     eprintln!(
         "wrote {} (runs.csv, runs.parquet, timing.csv, summary.md, summary.json, figures)",

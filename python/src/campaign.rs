@@ -106,7 +106,8 @@ impl Campaign {
     }
 
     /// Writes summary.md, summary.json and the figures (PNG) of out/runs.csv into `out`, as
-    /// `fmu-master sweep` does after its runs.
+    /// `fmu-master sweep` does after its runs (the same units: the FMUs are loaded to read the
+    /// factors').
     fn write_summary(&self, py: Python<'_>, out: PathBuf) -> PyResult<()> {
         let (campaign, names) = (&self.campaign, &self.names);
         let headline = self.metrics.headline();
@@ -116,7 +117,8 @@ impl Campaign {
                 campaign::CampaignError::new(&path, "", format!("cannot read: {e}"))
             })?;
             let rows = results::parse_rows(campaign, names, &path, &text)?;
-            campaign::report::write(&out, campaign, names, &rows, &headline).map(|_| ())
+            let units = campaign::Units::load(Arc::clone(campaign), Arc::clone(&self.metrics))?;
+            campaign::report::write(&out, campaign, names, &rows, &headline, &units).map(|_| ())
         })
         .map_err(to_python)
     }

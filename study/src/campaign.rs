@@ -12,6 +12,8 @@
 //! - `chattering`: mean |Δ thruster_cmd| per communication step after 10 s, averaged over the 8
 //!   thrusters (N per step): how much the commands switch once the transient is over.
 //!
+//! [`Metrics::unit`] gives these units (m, deg, N) to the summary's axes and tables.
+//!
 //! A run whose position error exceeds 100 m (25 spiral radii) is `diverged` there and then (the run
 //! stops); non-finite values are caught by the runner itself. The metrics are computed while the run
 //! goes ([`campaign::Accumulator`], [`campaign::SegmentedStatistics`]): the definitions of
@@ -121,6 +123,25 @@ impl Metrics for AuvMetrics {
         ]
         .map(String::from)
         .to_vec()
+    }
+
+    /// x, y, z errors in m, phi, theta, psi in degrees (converted in [`Accumulator::finish`]); thrusts
+    /// in N (`plant.thrust`); the chattering index in N (`controller.thruster_cmd` is in N; the index
+    /// is its mean change per step).
+    fn unit(&self, name: &str) -> Option<String> {
+        if !self.names().iter().any(|n| n == name) {
+            return None;
+        }
+        let unit = if name == "chattering" || name.starts_with("thrust_") {
+            "N"
+        } else {
+            let (_, dof) = name.rsplit_once('_')?;
+            match DOFS.iter().position(|d| *d == dof)? {
+                0..=2 => "m",
+                _ => "deg",
+            }
+        };
+        Some(unit.to_owned())
     }
 
     fn headline(&self) -> Vec<String> {
@@ -355,6 +376,34 @@ mod tests {
         let mut names: Vec<String> = reversed.iter().map(|&c| columns[c].clone()).collect();
         names[columns.len()] = "plant.extra".into();
         assert_eq!(stream(&names, &reversed), values);
+    }
+
+    /// Every metric column has a unit; a few checked by hand against the module documentation (the
+    /// angles are converted to degrees, thrust and thruster_cmd are in N); a name that is not a
+    /// column has none.
+    #[test]
+    fn every_auv_metric_has_its_unit() {
+        for name in AuvMetrics.names() {
+            assert!(AuvMetrics.unit(&name).is_some(), "{name} has no unit");
+        }
+        for (name, unit) in [
+            ("miae_x", "m"),
+            ("maxae_z", "m"),
+            ("miae_ss_y", "m"),
+            ("maxae5_x", "m"),
+            ("maxae_psi", "deg"),
+            ("miae_phi", "deg"),
+            ("miae_ss_theta", "deg"),
+            ("maxae5_psi", "deg"),
+            ("thrust_max_3", "N"),
+            ("thrust_mean_8", "N"),
+            ("chattering", "N"),
+        ] {
+            assert_eq!(AuvMetrics.unit(name).as_deref(), Some(unit), "{name}");
+        }
+        for name in ["miae_w", "thrust_max_9", "x", "signals"] {
+            assert_eq!(AuvMetrics.unit(name), None, "{name}");
+        }
     }
 
     #[test]
