@@ -114,3 +114,55 @@ fn bstsmc_through_the_fmus_equals_direct_auv() {
 fn abstsmc_through_the_fmus_equals_direct_auv() {
     compare("paper-abstsmc.toml", 30.0);
 }
+
+/// The shipped campaigns' axis units as the summary gets them (`campaign::Units::load`, the packaged
+/// FMUs' model descriptions): checked by hand against fmu-plant/src/variables.rs and
+/// fmu-controller/src/variables.rs (current_direction in rad, current_speed in m/s, fault_time in s;
+/// omega1, fault_effectiveness without a unit, fault_thruster an Integer; scaling factors ×); and
+/// the chattering index in N, the unit controller.thruster_cmd is declared in.
+#[test]
+fn campaign_axes_carry_the_fmus_units() {
+    use campaign::Metrics as _;
+    require_fmus();
+    let units = |file: &str| {
+        let path = workspace().join("scenarios/campaigns").join(file);
+        let campaign = std::sync::Arc::new(campaign::Campaign::load(&path).unwrap());
+        let metrics = auv_study::campaign::metrics_for(&campaign).unwrap();
+        let names: Vec<String> = campaign.factors.iter().map(|f| f.name.clone()).collect();
+        let units = campaign::Units::load(campaign, metrics).unwrap();
+        (names, units)
+    };
+    let (names, u) = units("adaptation-rate.toml");
+    assert_eq!(names, ["omega1", "current_direction"]);
+    assert_eq!(u.factors, [None, Some("rad".to_owned())]);
+    let (names, u) = units("robustness.toml");
+    let expected = [
+        ("current_speed", Some("m/s")),
+        ("current_direction", Some("rad")),
+        ("disturbance_scale", Some("×")),
+        ("fault_thruster", None),
+        ("fault_time", Some("s")),
+        ("fault_effectiveness", None),
+    ];
+    assert_eq!(names.len(), expected.len());
+    for (f, (name, unit)) in expected.iter().enumerate() {
+        assert_eq!(names[f], *name);
+        assert_eq!(u.factor(f), *unit, "{name}");
+    }
+    let (_, u) = units("model-mismatch.toml");
+    assert_eq!(u.factors, vec![Some("×".to_owned()); 3]);
+
+    let metric_names = auv_study::campaign::AuvMetrics.names();
+    let metric = |name: &str| u.metric(metric_names.iter().position(|n| n == name).unwrap());
+    assert_eq!(metric("miae_x"), Some("m"));
+    assert_eq!(metric("maxae_psi"), Some("deg"));
+    let controller =
+        cosim::fmu::Fmu::load(&workspace().join("target/fmu/AuvController.fmu")).unwrap();
+    let md = controller.model_description();
+    let command = md
+        .model_variables
+        .iter()
+        .find(|v| v.name == "thruster_cmd[1]")
+        .unwrap();
+    assert_eq!(metric("chattering"), md.unit_of(command));
+}
