@@ -113,7 +113,7 @@ pub struct SegmentedStatistics {
     /// Per segment (row-major, `signals` each): max |x| and ∫|x| dt.
     max: Vec<f64>,
     integral: Vec<f64>,
-    /// Scratch: a [`Pass`]'s time steps; one row of values for [`SegmentedStatistics::samples`].
+    /// Scratch: a [`Pass`]'s half time steps; one row of values for [`SegmentedStatistics::block`].
     steps: Vec<f64>,
     row: Vec<f64>,
 }
@@ -209,12 +209,13 @@ impl SegmentedStatistics {
         if end >= self.breakpoints[segment + 1] || first <= self.last_time {
             return None;
         }
+        // Half the time steps: the trapezoids' (|x|ₖ₋₁ + |x|ₖ)·Δt/2, as in `sample`.
         self.steps.clear();
         let mut before = self.last_time;
         self.steps.extend(times.iter().map(|&t| {
             let dt = t - before;
             before = t;
-            dt
+            0.5 * dt
         }));
         self.last_time = end;
         self.previous_time = end;
@@ -275,7 +276,7 @@ impl SegmentedStatistics {
             {
                 let end = interpolate(tp, a, t, b, p).abs();
                 *max = if end > *max { end } else { *max };
-                *integral += 0.5 * (end + *last) * dt;
+                *integral += (end + *last) * (0.5 * dt);
                 *last = end;
             }
             segment += 1;
@@ -300,7 +301,7 @@ impl SegmentedStatistics {
             {
                 let here = v.abs();
                 *max = if here > *max { here } else { *max };
-                *integral += 0.5 * (here + *last) * dt;
+                *integral += (here + *last) * (0.5 * dt);
                 *last = here;
             }
             self.last_time = t;
@@ -369,11 +370,11 @@ impl Pass<'_> {
         let mut integral: [f64; N] = std::array::from_fn(|i| stats.integral[at + i]);
         let mut latest: [f64; N] = std::array::from_fn(|i| stats.previous[i]);
         let mut count = 0;
-        for (x, &dt) in rows.into_iter().zip(&stats.steps) {
+        for (x, &half_step) in rows.into_iter().zip(&stats.steps) {
             for i in 0..N {
                 let here = x[i].abs();
                 max[i] = if here > max[i] { here } else { max[i] };
-                integral[i] += 0.5 * (here + last[i]) * dt;
+                integral[i] += (here + last[i]) * half_step;
                 last[i] = here;
             }
             latest = x;
@@ -394,10 +395,10 @@ impl Pass<'_> {
         let (mut last, mut max, mut integral) = (stats.last[i], stats.max[at], stats.integral[at]);
         let mut latest = stats.previous[i];
         let mut count = 0;
-        for (x, &dt) in values.into_iter().zip(&stats.steps) {
+        for (x, &half_step) in values.into_iter().zip(&stats.steps) {
             let here = x.abs();
             max = if here > max { here } else { max };
-            integral += 0.5 * (here + last) * dt;
+            integral += (here + last) * half_step;
             last = here;
             latest = x;
             count += 1;

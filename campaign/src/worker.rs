@@ -141,10 +141,10 @@ impl<'a> Observer<'a> {
             return Ok(());
         }
         // A sum of finite values is finite unless it overflows, and a sum with an infinite or NaN
-        // term is not: four running sums (vector registers) clear a finite block at one addition
+        // term is not: eight running sums (vector registers) clear a finite block at one addition
         // a value; the values are searched only when the sum is not finite.
-        let mut sums = [0.0f64; 4];
-        let mut chunks = self.rows.chunks_exact(4);
+        let mut sums = [0.0f64; 8];
+        let mut chunks = self.rows.chunks_exact(8);
         for chunk in &mut chunks {
             for (sum, v) in sums.iter_mut().zip(chunk) {
                 *sum += v;

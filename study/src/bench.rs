@@ -116,18 +116,38 @@ pub fn sweep(file: &Path, runs: usize) -> anyhow::Result<()> {
         Duration::ZERO,
         Duration::ZERO,
     );
-    for spec in &specs {
-        let started = Instant::now();
-        let row = worker.run(spec);
-        std::hint::black_box(worker.format_row(&row));
-        wall += started.elapsed();
-        let timing = worker.last_timing();
+    // Per run, the overhead (as the campaign runs it − bare stepping) and the bare stepping, for the
+    // medians: a run preempted on a busy machine moves a mean, not a median. The order within a
+    // pair alternates, so that neither side always runs on caches the other warmed.
+    let (mut differences, mut steppings) = (Vec::new(), Vec::new());
+    for (k, spec) in specs.iter().enumerate() {
+        let campaign_run = |worker: &mut Worker| {
+            let started = Instant::now();
+            let row = worker.run(spec);
+            std::hint::black_box(worker.format_row(&row));
+            started.elapsed()
+        };
+        let bare_run = |worker: &mut Worker| {
+            worker
+                .step_only(spec)
+                .map_err(|status| anyhow::anyhow!("run {}: {status:?}", spec.id))
+        };
+        let (this_wall, this_bare, timing) = if k % 2 == 0 {
+            let w = campaign_run(&mut worker);
+            let timing = worker.last_timing();
+            (w, bare_run(&mut worker)?, timing)
+        } else {
+            let b = bare_run(&mut worker)?;
+            let w = campaign_run(&mut worker);
+            (w, b, worker.last_timing())
+        };
+        wall += this_wall;
+        bare += this_bare;
         setup += timing.setup;
         observed += timing.stepping;
         computing += timing.metrics;
-        bare += worker
-            .step_only(spec)
-            .map_err(|status| anyhow::anyhow!("run {}: {status:?}", spec.id))?;
+        differences.push(this_wall.as_secs_f64() - this_bare.as_secs_f64());
+        steppings.push(this_bare.as_secs_f64());
     }
     drop(worker);
     let n = specs.len() as f64;
@@ -148,7 +168,7 @@ pub fn sweep(file: &Path, runs: usize) -> anyhow::Result<()> {
         loading.as_secs_f64() * 1e3
     );
     println!(
-        "  per run: {:.2} ms as the campaign runs it, {:.2} ms bare stepping (same runs, alternated): {:.3} ms overhead = {:.3} setup (resolve, fmi2Reset, parameters) + {:.3} accumulating the metrics while stepping + {:.3} final metrics + the rest (the row)",
+        "  per run: {:.2} ms as the campaign runs it, {:.2} ms bare stepping (same runs, alternated): {:.3} ms overhead = {:.3} setup (fmi2Reset, parameters) + {:.3} accumulating the metrics while stepping + {:.3} final metrics + the rest (the row)",
         ms(wall),
         ms(bare),
         ms(overhead),
@@ -156,9 +176,17 @@ pub fn sweep(file: &Path, runs: usize) -> anyhow::Result<()> {
         ms(observed.saturating_sub(bare)),
         ms(computing)
     );
+    let median = |values: &mut Vec<f64>| {
+        values.sort_by(f64::total_cmp);
+        campaign::stats::quantile_sorted(values, 0.5)
+    };
+    let (difference, stepping) = (median(&mut differences), median(&mut steppings));
     println!(
-        "  per-run overhead: {:.2} % of the stepping time (target ≤ 5 %)",
-        overhead.as_secs_f64() / bare.as_secs_f64() * 100.0
+        "  per-run overhead: {:.2} % of the stepping time in the means, {:.2} % in the medians ({:.3} ms of {:.2} ms; target ≤ 5 %)",
+        overhead.as_secs_f64() / bare.as_secs_f64() * 100.0,
+        difference / stepping * 100.0,
+        difference * 1e3,
+        stepping * 1e3
     );
     let scratch = tempfile::tempdir()?;
     let mut best = [f64::INFINITY; 2];

@@ -20,6 +20,7 @@
 //! `auv::metrics` on a recording, which the paper's tables use; the test below holds them equal (the
 //! maxima bit for bit, the means to a few ulp).
 
+use std::borrow::Borrow;
 use std::sync::Arc;
 
 use auv::angles::wrap_to_pi;
@@ -188,16 +189,17 @@ impl AuvAccumulator {
     /// order); compiled once for rows in that order (the usual case: the worker records exactly
     /// [`AuvMetrics::record`]) and once for any other order.
     #[inline(always)]
-    fn accumulate(
+    fn accumulate<'a, Row: Borrow<[f64; OBSERVED]>>(
         &mut self,
         times: &[f64],
-        values: &[f64],
-        gather: impl Fn(&[f64]) -> [f64; OBSERVED],
+        values: &'a [f64],
+        gather: impl Fn(&'a [f64]) -> Row,
     ) -> Result<(), MetricError> {
         let rows = || values.chunks_exact(self.width).map(&gather);
         // Divergence first: nothing of a diverging block is accumulated (the run's metrics are void).
         // Squared: no square root per sample.
         for (v, &time) in rows().zip(times) {
+            let v = v.borrow();
             let squared = (v[0] - v[6]).powi(2) + (v[1] - v[7]).powi(2) + (v[2] - v[8]).powi(2);
             if squared > DIVERGED_POSITION_ERROR * DIVERGED_POSITION_ERROR {
                 return Err(MetricError::Diverged {
@@ -211,7 +213,8 @@ impl AuvAccumulator {
         }
         // Signals 0–5: the pose error (`auv::metrics::pose_error`: the angles wrapped); 6–13: the
         // thrusts.
-        let signals = |v: [f64; OBSERVED]| -> [f64; 6 + THRUSTERS] {
+        let signals = |v: Row| -> [f64; 6 + THRUSTERS] {
+            let v = v.borrow();
             std::array::from_fn(|i| match i {
                 0..3 => v[i] - v[6 + i],
                 3..6 => wrap_to_pi(v[i] - v[6 + i]),
@@ -229,11 +232,16 @@ impl AuvAccumulator {
         };
         let mut before = match first {
             0 => self.previous_command,
-            k => command(&rows().nth(k - 1).expect("first ≤ the block's length")),
+            k => command(
+                rows()
+                    .nth(k - 1)
+                    .expect("first ≤ the block's length")
+                    .borrow(),
+            ),
         };
         let mut sums = self.chattering;
         for v in rows().skip(first) {
-            let now = command(&v);
+            let now = command(v.borrow());
             for i in 0..THRUSTERS {
                 sums[i] += (now[i] - before[i]).abs();
             }
@@ -248,16 +256,20 @@ impl AuvAccumulator {
     }
 }
 
+/// A row whose first values are the observed variables in order: the row itself, no copy.
+fn in_order(row: &[f64]) -> &[f64; OBSERVED] {
+    row[..OBSERVED]
+        .try_into()
+        .expect("a row holds the observed variables")
+}
+
 impl Accumulator for AuvAccumulator {
     fn block(&mut self, times: &[f64], values: &[f64]) -> Result<(), MetricError> {
         if times.is_empty() {
             return Ok(());
         }
         if self.in_order {
-            self.accumulate(times, values, |r| {
-                let r: &[f64; OBSERVED] = r[..OBSERVED].try_into().expect("width ≥ OBSERVED");
-                *r
-            })
+            self.accumulate(times, values, in_order)
         } else {
             let at = self.at;
             self.accumulate(times, values, move |r| std::array::from_fn(|j| r[at[j]]))
