@@ -482,3 +482,51 @@ values = [1.0, 3.0]
     }
     assert_eq!(errors, 4);
 }
+
+/// The earliest event decides a run's status: with k = 1e308 and y(0) = −1e308 the first step
+/// overflows (y = k + (y0 − k)·e^(−h/T), y0 − k = −∞, so y = −∞ at t = 0.1 s) and the FMU fails
+/// later (fail_at = 0.5 s); the metrics see the samples in blocks, after the failure, and the row
+/// still says the run diverged at 0.1 s. With k = 1 the same failure is the run's error.
+#[test]
+fn a_run_that_fails_after_it_diverged_is_diverged_when_it_diverged() {
+    let dir = tempfile::tempdir().unwrap();
+    let campaign = first_order_campaign(
+        dir.path(),
+        r#"plan = "factorial"
+[[factors]]
+target = "fo.k"
+values = [1.0, 1e308]
+[[factors]]
+target = "fo.y0"
+values = [-1e308]
+[[factors]]
+target = "fo.fail_at"
+values = [0.5]
+"#,
+    );
+    let out = dir.path().join("out");
+    ok(&sweep(
+        &[campaign.to_str().unwrap(), "--out", out.to_str().unwrap()],
+        dir.path(),
+    ));
+    let table = rows(&out.join("runs.csv"));
+    let header = &table[0];
+    let column = |name: &str| header.iter().position(|h| h == name).unwrap();
+    assert_eq!(table.len(), 1 + 2);
+    for row in &table[1..] {
+        let time: f64 = row[column("time")].parse().unwrap();
+        let k: f64 = row[column("fo.k")].parse().unwrap();
+        if k == 1e308 {
+            assert_eq!(row[column("status")], "diverged", "{row:?}");
+            assert!((time - 0.1).abs() < 1e-12, "{row:?}");
+            assert_eq!(row[column("message")], "fo.y is not finite");
+        } else {
+            assert_eq!(row[column("status")], "error", "{row:?}");
+            assert!((time - 0.5).abs() < 1e-9, "{row:?}");
+            assert!(
+                row[column("message")].contains("fail_at reached"),
+                "{row:?}"
+            );
+        }
+    }
+}
