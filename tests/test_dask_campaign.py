@@ -249,3 +249,25 @@ def test_the_native_pieces_reject_bad_input(fm, campaign_dir, tmp_path):
         fm.Campaign(unknown)
     with pytest.raises(TypeError):
         worker.run(["zero"])
+
+
+def test_units_are_read_where_the_fmus_are(fm, client, campaign_dir, local_runs, tmp_path):
+    """Campaign.units(): the factors' units from first_order.xml (k: none, fail_at: s), the signals provider's none;
+    the Dask path reads them on a worker (fmu_master.campaign.units_of) and its summary equals the local one; units
+    of the wrong length are refused, naming the campaign file."""
+    from fmu_master.campaign import units_of
+
+    path = campaign_dir / "campaign.toml"
+    campaign = fm.Campaign(path)
+    metrics, factors = campaign.units()
+    assert factors == [None, "s"]
+    assert metrics == [None] * len(metrics) and len(metrics) == 6  # p.y, p.ku × final, max_abs, mean_abs
+    assert client.submit(units_of, str(path), path.read_text(), pure=False).result(timeout=TIMEOUT) == (metrics,
+                                                                                                        factors)
+    out = tmp_path / "summary"
+    out.mkdir()
+    (out / "runs.csv").write_bytes(local_runs)
+    campaign.write_summary(out, (metrics, factors))
+    assert (out / "summary.md").read_bytes() == (campaign_dir / "local" / "summary.md").read_bytes()
+    with pytest.raises(fm.CampaignError, match=r"campaign\.toml: .*units: 6 metric and 1 factor units"):
+        campaign.write_summary(out, (metrics, factors[:1]))

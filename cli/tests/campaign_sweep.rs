@@ -43,6 +43,25 @@ fn sweep(args: &[&str], cwd: &Path) -> std::process::Output {
     common::fmu_master(&all, cwd)
 }
 
+/// The campaign `text` written to `dir/NAME.toml` and swept on one worker into `dir/NAME`: its
+/// runs.csv.
+fn sweep_text(dir: &Path, name: &str, text: &str) -> Vec<u8> {
+    let path = dir.join(format!("{name}.toml"));
+    std::fs::write(&path, text).unwrap();
+    let out = dir.join(name);
+    ok(&sweep(
+        &[
+            path.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--jobs",
+            "1",
+        ],
+        dir,
+    ));
+    std::fs::read(out.join("runs.csv")).unwrap()
+}
+
 fn ok(output: &std::process::Output) {
     assert!(
         output.status.success(),
@@ -367,22 +386,7 @@ fn reset_instances_and_an_ssp_base_give_the_same_rows() {
     let dir = tempfile::tempdir().unwrap();
     let campaign = auv_campaign(dir.path(), 8);
     let text = std::fs::read_to_string(&campaign).unwrap();
-    let run = |name: &str, text: String| -> Vec<u8> {
-        let path = dir.path().join(format!("{name}.toml"));
-        std::fs::write(&path, text).unwrap();
-        let out = dir.path().join(name);
-        ok(&sweep(
-            &[
-                path.to_str().unwrap(),
-                "--out",
-                out.to_str().unwrap(),
-                "--jobs",
-                "1",
-            ],
-            dir.path(),
-        ));
-        std::fs::read(out.join("runs.csv")).unwrap()
-    };
+    let run = |name: &str, text: String| sweep_text(dir.path(), name, &text);
     let reset = run("reset", text.clone());
     let fresh = run(
         "fresh",
@@ -432,22 +436,7 @@ values = [1.0, 3.0]
 "#,
     );
     let text = std::fs::read_to_string(&campaign).unwrap();
-    let run = |name: &str, text: String| -> Vec<u8> {
-        let path = dir.path().join(format!("{name}.toml"));
-        std::fs::write(&path, text).unwrap();
-        let out = dir.path().join(name);
-        ok(&sweep(
-            &[
-                path.to_str().unwrap(),
-                "--out",
-                out.to_str().unwrap(),
-                "--jobs",
-                "1",
-            ],
-            dir.path(),
-        ));
-        std::fs::read(out.join("runs.csv")).unwrap()
-    };
+    let run = |name: &str, text: String| sweep_text(dir.path(), name, &text);
     let patched = run("patched", text.clone());
     let resolved = run(
         "resolved",

@@ -80,7 +80,10 @@ def run_campaign(campaign: str | os.PathLike, out_dir: str | os.PathLike, client
                               diverged=report["diverged"])
     report = _run_on_dask(path, spec, out, client, resume=resume, chunk_size=chunk_size, timeout=timeout)
     if summary:
-        spec.write_summary(out)
+        # The axes' units come from the FMUs' model descriptions: read on a worker, which has the FMUs
+        # (the client need not).
+        units = client.submit(units_of, str(path), path.read_text(), pure=False).result(timeout=timeout)
+        spec.write_summary(out, units)
     return report
 
 
@@ -118,6 +121,11 @@ def run_chunk(path: str, text: str, ids: list[int]) -> tuple[str, list[tuple[int
     finally:
         idle.put(worker)
     return _worker_name(), rows
+
+
+def units_of(path: str, text: str):
+    """The task that reads a campaign's units (`Campaign.units`) where the FMUs are: on a Dask worker."""
+    return Campaign(path, text).units()
 
 
 def _worker_name() -> str:

@@ -105,19 +105,58 @@ impl Campaign {
         .map_err(to_python)
     }
 
+    /// The units of the metric columns and of the factors, `(metrics, factors)`, each `None` where
+    /// none is known: the metric provider's, and the `unit` of the variables the factors set in the
+    /// FMUs' model descriptions (the FMUs are loaded, nothing is run). On a cluster a worker, which
+    /// has the FMUs, computes them for the client's summary.
+    #[allow(clippy::type_complexity)]
+    fn units(&self, py: Python<'_>) -> PyResult<(Vec<Option<String>>, Vec<Option<String>>)> {
+        py.detach(|| {
+            let units =
+                campaign::Units::load(Arc::clone(&self.campaign), Arc::clone(&self.metrics))?;
+            Ok::<_, campaign::CampaignError>((units.metrics, units.factors))
+        })
+        .map_err(to_python)
+    }
+
     /// Writes summary.md, summary.json and the figures (PNG) of out/runs.csv into `out`, as
-    /// `fmu-master sweep` does after its runs (the same units: the FMUs are loaded to read the
-    /// factors').
-    fn write_summary(&self, py: Python<'_>, out: PathBuf) -> PyResult<()> {
+    /// `fmu-master sweep` does after its runs, with `units` as [`Campaign::units`] gives them
+    /// (without, they are read here, which needs the FMUs where this process runs).
+    #[pyo3(signature = (out, units = None))]
+    #[allow(clippy::type_complexity)]
+    fn write_summary(
+        &self,
+        py: Python<'_>,
+        out: PathBuf,
+        units: Option<(Vec<Option<String>>, Vec<Option<String>>)>,
+    ) -> PyResult<()> {
         let (campaign, names) = (&self.campaign, &self.names);
         let headline = self.metrics.headline();
         py.detach(|| {
+            let units = match units {
+                Some((metrics, factors)) => {
+                    if metrics.len() != names.len() || factors.len() != campaign.factors.len() {
+                        return Err(campaign::CampaignError::new(
+                            &campaign.path,
+                            "",
+                            format!(
+                                "units: {} metric and {} factor units for {} metrics and {} factors",
+                                metrics.len(),
+                                factors.len(),
+                                names.len(),
+                                campaign.factors.len()
+                            ),
+                        ));
+                    }
+                    campaign::Units { metrics, factors }
+                }
+                None => campaign::Units::load(Arc::clone(campaign), Arc::clone(&self.metrics))?,
+            };
             let path = out.join("runs.csv");
             let text = std::fs::read_to_string(&path).map_err(|e| {
                 campaign::CampaignError::new(&path, "", format!("cannot read: {e}"))
             })?;
             let rows = results::parse_rows(campaign, names, &path, &text)?;
-            let units = campaign::Units::load(Arc::clone(campaign), Arc::clone(&self.metrics))?;
             campaign::report::write(&out, campaign, names, &rows, &headline, &units).map(|_| ())
         })
         .map_err(to_python)
