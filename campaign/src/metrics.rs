@@ -1,10 +1,11 @@
 //! What is measured on each run: a [`Metrics`] provider names the metric columns of `runs.csv` and,
 //! per run, gives an [`Accumulator`] that sees the communication points as the master records them
-//! (in blocks of up to [`BLOCK`] rows) and yields one number per column at the end. Nothing is recorded in between: a 180 s run at 0.01 s
-//! would otherwise write and re-read 18,001 rows of every observed column, which cost more than the
-//! 5 % of a run's stepping time a campaign may spend outside stepping (issue 12). The campaign file
-//! names the provider (`metrics = "…"`); the program that runs the campaign maps names to providers
-//! (the `fmu-master` CLI knows `signals`, below, and the AUV study's `auv`).
+//! (in blocks of up to [`BLOCK`] rows) and yields one number per column at the end. Nothing is
+//! recorded in between: a 180 s run at 0.01 s would otherwise write and re-read 18,001 rows of every
+//! observed column, which cost more than the 5 % of a run's stepping time a campaign may spend
+//! outside stepping (issue 12). The campaign file names the provider (`metrics = "…"`); the program
+//! that runs the campaign maps names to providers (the `fmu-master` CLI knows `signals`, below, and
+//! the AUV study's `auv`).
 //!
 //! [`SegmentedStatistics`] is the streaming form of the usual windowed max |x| and mean ∫|x| dt that
 //! providers build on.
@@ -191,9 +192,12 @@ impl SegmentedStatistics {
         match self.pass(times) {
             Some(mut pass) => pass.rows(rows),
             None => {
+                let mut count = 0;
                 for (&t, x) in times.iter().zip(rows) {
                     self.sample(t, &x);
+                    count += 1;
                 }
+                assert_eq!(count, times.len(), "one row per time");
             }
         }
     }
@@ -380,7 +384,7 @@ impl Pass<'_> {
             latest = x;
             count += 1;
         }
-        debug_assert_eq!(count, stats.steps.len(), "one row per time");
+        assert_eq!(count, stats.steps.len(), "one row per time");
         stats.last.copy_from_slice(&last);
         stats.max[at..at + N].copy_from_slice(&max);
         stats.integral[at..at + N].copy_from_slice(&integral);
@@ -403,7 +407,7 @@ impl Pass<'_> {
             latest = x;
             count += 1;
         }
-        debug_assert_eq!(count, stats.steps.len(), "signal {i}: one value per time");
+        assert_eq!(count, stats.steps.len(), "signal {i}: one value per time");
         stats.last[i] = last;
         stats.max[at] = max;
         stats.integral[at] = integral;

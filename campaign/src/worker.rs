@@ -499,8 +499,9 @@ impl Worker {
                 match simulation.reset(&self.scenario.path, &template.resolved.units) {
                     Ok(()) => Ok(simulation),
                     // An FMU that cannot reset (fmi2Reset is optional in practice: some return
-                    // fmi2Error) gets fresh instances from now on; the run itself goes on.
-                    Err(SimulationError::Call(_)) => {
+                    // fmi2Error) gets fresh instances from now on; the run itself goes on. (A value
+                    // the FMU refuses after a good reset is this run's error, below.)
+                    Err(SimulationError::Call(e)) if e.function == "fmi2Reset" => {
                         self.reset_refused = true;
                         self.instantiate(&template)
                     }
