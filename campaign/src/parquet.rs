@@ -83,18 +83,10 @@ fn columns(
     // unit, time and message of each row, split once into their three columns.
     let (mut units, mut times, mut messages) = (Vec::new(), Vec::new(), Vec::new());
     for row in rows {
-        let (unit, time, message) = match &row.status {
-            Status::Ok => (None, None, None),
-            Status::Error {
-                unit,
-                time,
-                message,
-            } => (unit.clone(), *time, Some(one_line(message))),
-            Status::Diverged { time, message } => (None, *time, Some(one_line(message))),
-        };
-        units.push(unit);
+        let (unit, time, message) = row.status.fields();
+        units.push(unit.map(str::to_owned));
         times.push(time);
-        messages.push(message);
+        messages.push(message.map(one_line));
     }
     out.push(("unit".to_owned(), false, Column::Text(units)));
     out.push(("time".to_owned(), false, Column::Double(times)));

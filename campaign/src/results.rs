@@ -42,6 +42,19 @@ impl Status {
             Status::Diverged { .. } => "diverged",
         }
     }
+
+    /// The row's `unit`, `time` and `message` fields (each absent where the status has none).
+    pub fn fields(&self) -> (Option<&str>, Option<f64>, Option<&str>) {
+        match self {
+            Status::Ok => (None, None, None),
+            Status::Error {
+                unit,
+                time,
+                message,
+            } => (unit.as_deref(), *time, Some(message.as_str())),
+            Status::Diverged { time, message } => (None, *time, Some(message.as_str())),
+        }
+    }
 }
 
 /// One run's row.
@@ -107,15 +120,7 @@ pub fn format_row(row: &RunRow, labels: &[String]) -> String {
     }
     out.push(',');
     out.push_str(row.status.name());
-    let (unit, time, message) = match &row.status {
-        Status::Ok => (None, None, None),
-        Status::Error {
-            unit,
-            time,
-            message,
-        } => (unit.as_deref(), *time, Some(message.as_str())),
-        Status::Diverged { time, message } => (None, *time, Some(message.as_str())),
-    };
+    let (unit, time, message) = row.status.fields();
     out.push(',');
     out.push_str(&quote(unit.unwrap_or("")));
     out.push(',');
