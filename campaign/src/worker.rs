@@ -266,10 +266,10 @@ impl Worker {
         scenario.file.record = metrics.record();
         let mut fmus = Vec::with_capacity(scenario.file.units.len());
         for (name, unit) in &scenario.file.units {
-            if unit.udp.is_some() {
+            if let Some(kind) = Scenario::kind_of(unit) {
                 return Err(campaign.error(
                     "base",
-                    format!("unit `{name}` is remote (udp): a campaign runs FMUs only"),
+                    format!("unit `{name}` is remote ({kind}): a campaign runs FMUs only"),
                 ));
             }
             let fmu = Fmu::load(&scenario.fmu_path(unit))

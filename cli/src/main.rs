@@ -168,6 +168,14 @@ enum Command {
     },
 }
 
+/// The unit kinds a scenario may use besides FMUs: HILP (`[units.NAME.udp]`) and DCP
+/// (`[units.NAME.dcp]`).
+fn unit_kinds() -> cosim::kind::UnitKinds {
+    cosim::kind::UnitKinds::new()
+        .with(hilp::Hilp)
+        .with(dcp_fmi::Dcp)
+}
+
 fn run(
     scenario: &Path,
     out: Option<PathBuf>,
@@ -183,14 +191,15 @@ fn run(
         for warning in &imported.warnings {
             eprintln!("warning: {warning}");
         }
-        let loaded = simulation::load_scenario(imported.scenario.clone(), overrides)?;
+        let loaded =
+            simulation::load_scenario_with(imported.scenario.clone(), overrides, &unit_kinds())?;
         _imported = Some(imported);
         loaded
     } else {
         if parameter_set.is_some() {
             anyhow::bail!("--parameter-set applies to an .ssp or .ssd system only");
         }
-        simulation::load(scenario, overrides)?
+        simulation::load_with(scenario, overrides, &unit_kinds())?
     };
     for warning in &loaded.resolved.warnings {
         eprintln!("warning: {warning}");
@@ -211,12 +220,9 @@ fn run(
         simulation.set_realtime(spin);
     } else {
         for unit in simulation.units() {
-            if let cosim::unit::Unit::Dcp(dcp) = unit {
-                if dcp.mode() == dcp::OpMode::Srt {
-                    eprintln!(
-                        "warning: DCP unit `{}` runs in SRT (on its own clock) but this run is not paced: add --realtime",
-                        dcp.name()
-                    );
+            if let cosim::unit::Unit::External(external) = unit {
+                if let Some(warning) = external.unpaced_warning() {
+                    eprintln!("warning: {warning}");
                 }
             }
         }
@@ -280,7 +286,7 @@ fn serve(fmu: &Path, bind: std::net::SocketAddr, once: bool, logging: bool) -> a
     use std::io::Write;
     let loaded = cosim::fmu::Fmu::load(fmu)?;
     let name = loaded.model_description().model_name.clone();
-    let mut server = cosim::remote::serve::Server::bind(loaded, bind, logging)
+    let mut server = hilp::serve::Server::bind(loaded, bind, logging)
         .with_context(|| format!("binding {bind}"))?;
     let address = server.local_addr()?;
     println!("listening on {address}");
@@ -303,7 +309,7 @@ fn serve_dcp(
     use std::io::Write;
     let loaded = cosim::fmu::Fmu::load(fmu)?;
     let name = loaded.model_description().model_name.clone();
-    let mut server = cosim::remote::dcp_slave::DcpServer::bind(loaded, bind, logging)
+    let mut server = dcp_fmi::dcp_slave::DcpServer::bind(loaded, bind, logging)
         .with_context(|| format!("binding {bind}"))?;
     let address = server.local_addr()?;
     if let Some(path) = description {
@@ -330,7 +336,7 @@ fn dcp_description(
     out: Option<&Path>,
 ) -> anyhow::Result<()> {
     let loaded = cosim::fmu::Fmu::load(fmu)?;
-    let xml = cosim::remote::dcp_slave::describe(loaded.model_description(), bind).to_xml();
+    let xml = dcp_fmi::dcp_slave::describe(loaded.model_description(), bind).to_xml();
     match out {
         Some(path) => {
             std::fs::write(path, xml).with_context(|| format!("writing {}", path.display()))?

@@ -11,6 +11,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 use std::time::Duration;
 
+use cosim::kind::UnitKinds;
 use cosim::recorder::MemoryRecorder;
 use cosim::scenario::Overrides;
 use cosim::simulation::{self, Simulation};
@@ -118,7 +119,7 @@ impl FakeSlave {
             .unwrap();
         let address = socket.local_addr().unwrap();
         let description = description(address.port());
-        let config = cosim::remote::dcp_slave::slave_config(&description, address.port());
+        let config = dcp_fmi::dcp_slave::slave_config(&description, address.port());
         let stop = Arc::new(AtomicBool::new(false));
         let flag = Arc::clone(&stop);
         let thread = std::thread::spawn(move || {
@@ -216,7 +217,12 @@ u = 2.0
 }
 
 fn run(path: &Path) -> (Result<(), String>, MemoryRecorder, String) {
-    let loaded = simulation::load(path, Overrides::default()).unwrap();
+    let loaded = simulation::load_with(
+        path,
+        Overrides::default(),
+        &UnitKinds::new().with(dcp_fmi::Dcp),
+    )
+    .unwrap();
     let mut simulation = match Simulation::new(loaded) {
         Ok(s) => s,
         Err(e) => {

@@ -14,10 +14,11 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 
 use cosim::fmu::Fmu;
+use cosim::kind::UnitKinds;
 use cosim::recorder::{CsvRecorder, MemoryRecorder};
-use cosim::remote::dcp_slave::DcpServer;
 use cosim::scenario::Overrides;
 use cosim::simulation::{self, Simulation};
+use dcp_fmi::dcp_slave::DcpServer;
 
 fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
@@ -118,7 +119,12 @@ fn scenario(dir: &Path, dcp: Option<DcpUnit>) -> PathBuf {
 }
 
 fn run(path: &Path) -> MemoryRecorder {
-    let loaded = simulation::load(path, Overrides::default()).unwrap();
+    let loaded = simulation::load_with(
+        path,
+        Overrides::default(),
+        &UnitKinds::new().with(dcp_fmi::Dcp),
+    )
+    .unwrap();
     let mut simulation = Simulation::new(loaded).unwrap();
     let mut recorder = MemoryRecorder::with_capacity(18_001);
     simulation.run(&mut recorder, None).unwrap();
@@ -193,12 +199,13 @@ fn an_srt_run_is_paced_and_exchanges_data_every_step() {
             &[("mode", "SRT".into())],
         )),
     );
-    let loaded = simulation::load(
+    let loaded = simulation::load_with(
         &path,
         Overrides {
             stop_time: Some(1.0),
             ..Default::default()
         },
+        &UnitKinds::new().with(dcp_fmi::Dcp),
     )
     .unwrap();
     let mut simulation = Simulation::new(loaded).unwrap();
@@ -273,7 +280,12 @@ fn a_slave_killed_mid_run_ends_the_run_with_a_clear_message_and_the_csv_kept() {
             &[("timeout", 300.into()), ("retries", 1.into())],
         )),
     );
-    let loaded = simulation::load(&path, Overrides::default()).unwrap();
+    let loaded = simulation::load_with(
+        &path,
+        Overrides::default(),
+        &UnitKinds::new().with(dcp_fmi::Dcp),
+    )
+    .unwrap();
     let mut simulation = Simulation::new(loaded).unwrap();
     let csv = dir.path().join("results.csv");
     let mut recorder = CsvRecorder::new(std::fs::File::create(&csv).unwrap());
@@ -317,7 +329,12 @@ fn a_slave_refusing_registration_names_the_error_code() {
         dir.path(),
         Some(("plant", served.address, &description, &[])),
     );
-    let loaded = simulation::load(&path, Overrides::default()).unwrap();
+    let loaded = simulation::load_with(
+        &path,
+        Overrides::default(),
+        &UnitKinds::new().with(dcp_fmi::Dcp),
+    )
+    .unwrap();
     let error = Simulation::new(loaded).err().unwrap().to_string();
     assert!(
         error.contains("STC_register") && error.contains("INVALID_UUID"),

@@ -15,11 +15,12 @@ use std::sync::Arc;
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
+use cosim::kind::UnitKinds;
 use cosim::recorder::MemoryRecorder;
-use cosim::remote::protocol::{self, MessageType, Reject};
-use cosim::remote::LinkStats;
 use cosim::scenario::Overrides;
 use cosim::simulation::{self, Simulation, SimulationError};
+use hilp::protocol::{self, MessageType, Reject};
+use hilp::{LinkStats, RemoteUnit};
 
 const STEP: f64 = 0.1;
 const STEPS: usize = 20;
@@ -220,11 +221,20 @@ fn run(peer: SocketAddr, udp: &str) -> (Result<(), SimulationError>, Vec<f64>, L
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("faults.toml");
     std::fs::write(&path, text).unwrap();
-    let loaded = simulation::load(&path, Overrides::default()).unwrap();
+    let loaded = simulation::load_with(
+        &path,
+        Overrides::default(),
+        &UnitKinds::new().with(hilp::Hilp),
+    )
+    .unwrap();
     let mut simulation = Simulation::new(loaded).unwrap();
     let mut recorder = MemoryRecorder::with_capacity(STEPS + 1);
     let outcome = simulation.run(&mut recorder, None).map(|_| ());
-    let stats = simulation.units()[0].link_stats().unwrap().clone();
+    let stats = simulation.units()[0]
+        .external::<RemoteUnit>()
+        .unwrap()
+        .stats()
+        .clone();
     let y = recorder
         .column("hw.y")
         .map(<[f64]>::to_vec)

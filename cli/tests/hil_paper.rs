@@ -10,10 +10,11 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 
 use cosim::fmu::Fmu;
+use cosim::kind::UnitKinds;
 use cosim::recorder::MemoryRecorder;
-use cosim::remote::serve::Server;
 use cosim::scenario::Overrides;
 use cosim::simulation::{self, Simulation};
+use hilp::serve::Server;
 
 fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
@@ -119,7 +120,12 @@ fn scenario(dir: &Path, remote: Option<(&str, SocketAddr)>) -> PathBuf {
 }
 
 fn run(path: &Path) -> MemoryRecorder {
-    let loaded = simulation::load(path, Overrides::default()).unwrap();
+    let loaded = simulation::load_with(
+        path,
+        Overrides::default(),
+        &UnitKinds::new().with(hilp::Hilp),
+    )
+    .unwrap();
     let mut simulation = Simulation::new(loaded).unwrap();
     let mut recorder = MemoryRecorder::with_capacity(18_001);
     simulation.run(&mut recorder, None).unwrap();

@@ -11,8 +11,8 @@ use std::sync::Arc;
 use std::time::Duration;
 
 use cosim::fmu::Fmu;
-use cosim::remote::protocol::{self, MessageType, ReplyTiming};
-use cosim::remote::serve::{ServeStats, Server};
+use hilp::protocol::{self, MessageType, ReplyTiming};
+use hilp::serve::{ServeStats, Server};
 
 /// Sends `datagram` and returns the reply, or `None` if nothing comes within 300 ms.
 fn exchange(client: &UdpSocket, server: SocketAddr, datagram: &[u8]) -> Option<Vec<u8>> {

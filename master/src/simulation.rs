@@ -17,9 +17,9 @@ use std::path::{Path, PathBuf};
 use model_description::ModelDescription;
 
 use crate::fmu::{CallError, Fmu, FmuError, Instance};
+use crate::kind::{DeclaredUnit, RunTimes, UnitKinds};
+use crate::pacing::{Pacer, PacingReport};
 use crate::recorder::Recorder;
-use crate::remote::pacing::{Pacer, PacingReport};
-use crate::remote::{DcpSpec, DcpUnit, RemoteError, RemoteSpec, RemoteUnit};
 use crate::scenario::{
     Exchange, Overrides, Resolved, Scenario, ScenarioError, SettingValue, UnitPlan, ValueKind,
 };
@@ -47,7 +47,7 @@ pub enum SimulationError {
     Call(CallError),
     /// Not a `#[source]`: the message already includes the remote error's (no repetition in chains).
     #[error("the run stopped: {0}")]
-    Remote(RemoteError),
+    Remote(crate::unit::ExternalError),
     #[error("writing results: {0}")]
     Record(std::io::Error),
 }
@@ -64,34 +64,26 @@ impl From<std::io::Error> for SimulationError {
     }
 }
 
-impl From<RemoteError> for SimulationError {
-    fn from(error: RemoteError) -> Self {
-        SimulationError::Remote(error)
-    }
-}
-
 impl From<UnitError> for SimulationError {
     fn from(error: UnitError) -> Self {
         match error {
             UnitError::Call(e) => SimulationError::Call(e),
-            UnitError::Remote(e) => SimulationError::Remote(*e),
+            UnitError::Remote(e) => SimulationError::Remote(e),
         }
     }
 }
 
-/// A unit as loaded: an FMU, or the declared interface of a remote unit.
+/// A unit as loaded: an FMU, or the declared interface of a unit of another kind.
 pub enum LoadedUnit {
     Fmu(Fmu),
-    Remote(RemoteSpec),
-    Dcp(DcpSpec),
+    Declared(Box<dyn DeclaredUnit>),
 }
 
 impl LoadedUnit {
     pub fn model_description(&self) -> &ModelDescription {
         match self {
             LoadedUnit::Fmu(fmu) => fmu.model_description(),
-            LoadedUnit::Remote(spec) => spec.model_description(),
-            LoadedUnit::Dcp(spec) => spec.model_description(),
+            LoadedUnit::Declared(unit) => unit.model_description(),
         }
     }
 }
@@ -104,26 +96,46 @@ pub struct Loaded {
     pub resolved: Resolved,
 }
 
-/// Reads `path`, loads every unit's FMU and validates the scenario against them.
+/// Reads `path`, loads every unit's FMU and validates the scenario against them (FMU units only).
 pub fn load(path: &Path, overrides: Overrides) -> Result<Loaded, SimulationError> {
     load_scenario(Scenario::load(path)?, overrides)
 }
 
-/// Loads every unit's FMU of a parsed scenario (or the declared interface of a remote unit) and
-/// validates the scenario against them.
+/// [`load`] with units of the given kinds too.
+pub fn load_with(
+    path: &Path,
+    overrides: Overrides,
+    kinds: &UnitKinds,
+) -> Result<Loaded, SimulationError> {
+    load_scenario_with(Scenario::load(path)?, overrides, kinds)
+}
+
+/// Loads every unit's FMU of a parsed scenario and validates the scenario against them (FMU units
+/// only).
 pub fn load_scenario(scenario: Scenario, overrides: Overrides) -> Result<Loaded, SimulationError> {
+    load_scenario_with(scenario, overrides, &UnitKinds::new())
+}
+
+/// Loads every unit's FMU of a parsed scenario (or declares a unit of one of `kinds` from its table)
+/// and validates the scenario against them.
+pub fn load_scenario_with(
+    scenario: Scenario,
+    overrides: Overrides,
+    kinds: &UnitKinds,
+) -> Result<Loaded, SimulationError> {
     let mut units = Vec::with_capacity(scenario.file.units.len());
     for (name, unit) in &scenario.file.units {
-        if unit.dcp.is_some() {
-            units.push(LoadedUnit::Dcp(DcpSpec::from_scenario(
-                &scenario, name, unit,
-            )?));
-            continue;
-        }
-        if unit.udp.is_some() {
-            units.push(LoadedUnit::Remote(RemoteSpec::from_scenario(
-                &scenario, name, unit,
-            )?));
+        if let Some(table) = Scenario::kind_of(unit) {
+            let kind = kinds.get(table).ok_or_else(|| {
+                scenario.error(
+                    format!("units.{name}.{table}"),
+                    format!(
+                        "`{table}` is not a unit kind this program knows (known: {})",
+                        kinds.describe()
+                    ),
+                )
+            })?;
+            units.push(LoadedUnit::Declared(kind.declare(&scenario, name, unit)?));
             continue;
         }
         let fmu_path = scenario.fmu_path(unit);
@@ -240,15 +252,11 @@ impl Simulation {
         for (plan, loaded) in resolved.units.iter().zip(&loaded_units) {
             units.push(match loaded {
                 LoadedUnit::Fmu(fmu) => instantiate(&scenario.path, fmu, plan)?,
-                LoadedUnit::Remote(spec) => {
-                    Unit::Remote(RemoteUnit::connect(spec.clone(), resolved.step)?)
-                }
-                LoadedUnit::Dcp(spec) => Unit::Dcp(DcpUnit::connect(
-                    spec.clone(),
-                    resolved.start_time,
-                    resolved.stop_time,
-                    resolved.step,
-                )?),
+                LoadedUnit::Declared(unit) => Unit::External(unit.connect(RunTimes {
+                    start_time: resolved.start_time,
+                    stop_time: resolved.stop_time,
+                    step: resolved.step,
+                })?),
             });
         }
         let mut simulation = Self::assemble(schedule, resolved, units)?;
@@ -256,7 +264,7 @@ impl Simulation {
             .into_iter()
             .filter_map(|unit| match unit {
                 LoadedUnit::Fmu(fmu) => Some(fmu),
-                LoadedUnit::Remote(_) | LoadedUnit::Dcp(_) => None,
+                LoadedUnit::Declared(_) => None,
             })
             .collect();
         Ok(simulation)
@@ -423,7 +431,7 @@ impl Simulation {
     }
 
     /// Paces the run to the wall clock from now on (`run --realtime`, see
-    /// [`crate::remote::pacing`]), spinning the last `spin` before each communication point, and adds
+    /// [`crate::pacing`]), spinning the last `spin` before each communication point, and adds
     /// the column `wallclock_lateness` (s) to the recorded ones.
     pub fn set_realtime(&mut self, spin: std::time::Duration) {
         if self.pacer.is_none() {

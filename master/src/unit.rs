@@ -1,11 +1,16 @@
-//! A unit of the co-simulation: an FMU instance in this process, or a remote unit reached over UDP
-//! ([`crate::remote`]). The simulation loop drives both through the same handful of calls; for an FMU
+//! A unit of the co-simulation: an FMU instance in this process, or a unit that lives elsewhere (a HILP
+//! peer, a DCP slave, a ROS 2 node) behind an [`ExternalUnit`], supplied by the crate of its kind
+//! ([`crate::kind`]). The simulation loop drives both through the same handful of calls; for an FMU
 //! each is a direct forward to [`Instance`], forced inline (`#[inline(always)]`: with plain `#[inline]`
 //! the extra level kept LLVM from inlining `Instance`'s calls into the loop, measured at +25 %
 //! instructions on a FirstOrder loop), so the in-process path costs what it did.
 
+use std::sync::Arc;
+
 use crate::fmu::{CallError, Instance};
-use crate::remote::{DcpUnit, LinkStats, RemoteError, RemoteUnit};
+
+/// The error of an external unit: its own type (a link timeout, a peer's refusal, …), kept whole.
+pub type ExternalError = Arc<dyn std::error::Error + Send + Sync>;
 
 /// Why a call to a unit failed.
 #[derive(Debug, Clone, thiserror::Error)]
@@ -13,60 +18,91 @@ pub enum UnitError {
     #[error(transparent)]
     Call(#[from] CallError),
     #[error(transparent)]
-    Remote(Box<RemoteError>),
+    Remote(ExternalError),
 }
 
-impl From<RemoteError> for UnitError {
-    fn from(error: RemoteError) -> Self {
-        UnitError::Remote(Box::new(error))
+impl UnitError {
+    /// An external unit's error.
+    pub fn external(error: impl std::error::Error + Send + Sync + 'static) -> UnitError {
+        UnitError::Remote(Arc::new(error))
     }
+}
+
+/// A unit outside this process, driven through the calls an FMU instance gets. Values cross as f64
+/// (the declared interface is Real); a kind that carries other types overrides the Integer/Boolean/
+/// String calls, which otherwise refuse with [`ExternalUnit::real_only`]. `Send`: a simulation may
+/// run on a worker thread.
+pub trait ExternalUnit: Send {
+    fn name(&self) -> &str;
+    /// One line on the unit's link for the end of a run: `link `NAME` (PEER): statistics`.
+    fn link_report(&self) -> Option<String>;
+    /// A warning for a run that is not paced to the wall clock, if the unit runs on its own clock.
+    fn unpaced_warning(&self) -> Option<String> {
+        None
+    }
+    /// The error for a call the unit cannot carry (`what` names it: `fmi2GetInteger`).
+    fn real_only(&self, what: &str) -> UnitError;
+    fn setup_experiment(
+        &mut self,
+        tolerance: Option<f64>,
+        start: f64,
+        stop: Option<f64>,
+    ) -> Result<(), UnitError>;
+    fn enter_initialization_mode(&mut self) -> Result<(), UnitError>;
+    fn exit_initialization_mode(&mut self) -> Result<(), UnitError>;
+    /// Announces communication point `time` and the step `step` that follows it (0 at the stop time).
+    fn communication_point(&mut self, time: f64, step: f64);
+    fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Result<(), UnitError>;
+    fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), UnitError>;
+    fn get_integer(&mut self, _vrs: &[u32], _values: &mut [i32]) -> Result<(), UnitError> {
+        Err(self.real_only("fmi2GetInteger"))
+    }
+    fn set_integer(&mut self, _vrs: &[u32], _values: &[i32]) -> Result<(), UnitError> {
+        Err(self.real_only("fmi2SetInteger"))
+    }
+    fn get_boolean(&mut self, _vrs: &[u32], _values: &mut [i32]) -> Result<(), UnitError> {
+        Err(self.real_only("fmi2GetBoolean"))
+    }
+    fn set_boolean(&mut self, _vrs: &[u32], _values: &[i32]) -> Result<(), UnitError> {
+        Err(self.real_only("fmi2SetBoolean"))
+    }
+    fn set_string(&mut self, _vrs: &[u32], _values: &[&str]) -> Result<(), UnitError> {
+        Err(self.real_only("fmi2SetString"))
+    }
+    fn do_step(&mut self, time: f64, step: f64) -> Result<(), UnitError>;
+    fn terminate(&mut self) -> Result<(), UnitError>;
+    /// The unit as its own type (for a kind's statistics, in tests and reports).
+    fn as_any(&self) -> &dyn std::any::Any;
 }
 
 pub enum Unit {
     Fmu(Instance),
-    Remote(RemoteUnit),
-    /// A DCP 1.0 slave ([`crate::remote::dcp_unit`]).
-    Dcp(DcpUnit),
-}
-
-/// A remote unit carries Real values only (a DCP unit also takes Integer parameters) (the declared interface has nothing else to set or get).
-#[cold]
-fn real_only(unit: &str, peer: std::net::SocketAddr, what: &str) -> UnitError {
-    UnitError::from(RemoteError::Usage {
-        unit: unit.to_owned(),
-        peer,
-        message: format!("{what}: a remote unit carries Real values only"),
-    })
+    /// A unit of another kind ([`crate::kind`]).
+    External(Box<dyn ExternalUnit>),
 }
 
 impl Unit {
     pub fn name(&self) -> &str {
         match self {
             Unit::Fmu(instance) => instance.name(),
-            Unit::Remote(remote) => remote.name(),
-            Unit::Dcp(dcp) => dcp.name(),
+            Unit::External(unit) => unit.name(),
         }
     }
 
-    /// One line on a remote unit's link for the end of a run: `link `NAME` (PEER): statistics`.
+    /// One line on an external unit's link for the end of a run: `link `NAME` (PEER): statistics`.
     pub fn link_report(&self) -> Option<String> {
         match self {
             Unit::Fmu(_) => None,
-            Unit::Remote(r) => Some(format!("link `{}` ({}): {}", r.name(), r.peer(), r.stats())),
-            Unit::Dcp(d) => Some(format!("link `{}` ({}): {}", d.name(), d.peer(), d.stats())),
+            Unit::External(unit) => unit.link_report(),
         }
     }
 
-    /// The link statistics of a remote unit.
-    pub fn link(&self) -> Option<&RemoteUnit> {
+    /// The external unit as its own type `T`, if it is one.
+    pub fn external<T: 'static>(&self) -> Option<&T> {
         match self {
-            Unit::Fmu(_) | Unit::Dcp(_) => None,
-            Unit::Remote(remote) => Some(remote),
+            Unit::Fmu(_) => None,
+            Unit::External(unit) => unit.as_any().downcast_ref::<T>(),
         }
-    }
-
-    pub fn link_stats(&self) -> Option<&LinkStats> {
-        self.link().map(RemoteUnit::stats)
     }
 
     pub fn setup_experiment(
@@ -77,30 +113,21 @@ impl Unit {
     ) -> Result<(), UnitError> {
         match self {
             Unit::Fmu(instance) => Ok(instance.setup_experiment(tolerance, start, stop)?),
-            Unit::Remote(remote) => {
-                remote.setup_experiment(tolerance, start, stop);
-                Ok(())
-            }
-            Unit::Dcp(dcp) => Ok(dcp.setup_experiment(start)?),
+            Unit::External(unit) => unit.setup_experiment(tolerance, start, stop),
         }
     }
 
     pub fn enter_initialization_mode(&mut self) -> Result<(), UnitError> {
         match self {
             Unit::Fmu(instance) => Ok(instance.enter_initialization_mode()?),
-            Unit::Remote(remote) => {
-                remote.enter_initialization_mode();
-                Ok(())
-            }
-            Unit::Dcp(_) => Ok(()),
+            Unit::External(unit) => unit.enter_initialization_mode(),
         }
     }
 
     pub fn exit_initialization_mode(&mut self) -> Result<(), UnitError> {
         match self {
             Unit::Fmu(instance) => Ok(instance.exit_initialization_mode()?),
-            Unit::Remote(remote) => Ok(remote.exit_initialization_mode()?),
-            Unit::Dcp(dcp) => Ok(dcp.exit_initialization_mode()?),
+            Unit::External(unit) => unit.exit_initialization_mode(),
         }
     }
 
@@ -110,8 +137,7 @@ impl Unit {
     pub fn communication_point(&mut self, time: f64, step: f64) {
         match self {
             Unit::Fmu(_) => {}
-            Unit::Remote(remote) => remote.communication_point(time, step),
-            Unit::Dcp(dcp) => dcp.communication_point(time, step),
+            Unit::External(unit) => unit.communication_point(time, step),
         }
     }
 
@@ -119,8 +145,7 @@ impl Unit {
     pub fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Result<(), UnitError> {
         match self {
             Unit::Fmu(instance) => Ok(instance.get_real(vrs, values)?),
-            Unit::Remote(remote) => Ok(remote.get_real(vrs, values)?),
-            Unit::Dcp(dcp) => Ok(dcp.get_real(vrs, values)?),
+            Unit::External(unit) => unit.get_real(vrs, values),
         }
     }
 
@@ -128,8 +153,7 @@ impl Unit {
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), UnitError> {
         match self {
             Unit::Fmu(instance) => Ok(instance.set_real(vrs, values)?),
-            Unit::Remote(remote) => Ok(remote.set_real(vrs, values)?),
-            Unit::Dcp(dcp) => Ok(dcp.set_real(vrs, values)?),
+            Unit::External(unit) => unit.set_real(vrs, values),
         }
     }
 
@@ -137,8 +161,7 @@ impl Unit {
     pub fn get_integer(&mut self, vrs: &[u32], values: &mut [i32]) -> Result<(), UnitError> {
         match self {
             Unit::Fmu(instance) => Ok(instance.get_integer(vrs, values)?),
-            Unit::Remote(remote) => Err(real_only(remote.name(), remote.peer(), "fmi2GetInteger")),
-            Unit::Dcp(dcp) => Err(real_only(dcp.name(), dcp.peer(), "fmi2GetInteger")),
+            Unit::External(unit) => unit.get_integer(vrs, values),
         }
     }
 
@@ -146,8 +169,7 @@ impl Unit {
     pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Result<(), UnitError> {
         match self {
             Unit::Fmu(instance) => Ok(instance.set_integer(vrs, values)?),
-            Unit::Remote(remote) => Err(real_only(remote.name(), remote.peer(), "fmi2SetInteger")),
-            Unit::Dcp(dcp) => Ok(dcp.set_integer(vrs, values)?),
+            Unit::External(unit) => unit.set_integer(vrs, values),
         }
     }
 
@@ -155,8 +177,7 @@ impl Unit {
     pub fn get_boolean(&mut self, vrs: &[u32], values: &mut [i32]) -> Result<(), UnitError> {
         match self {
             Unit::Fmu(instance) => Ok(instance.get_boolean(vrs, values)?),
-            Unit::Remote(remote) => Err(real_only(remote.name(), remote.peer(), "fmi2GetBoolean")),
-            Unit::Dcp(dcp) => Err(real_only(dcp.name(), dcp.peer(), "fmi2GetBoolean")),
+            Unit::External(unit) => unit.get_boolean(vrs, values),
         }
     }
 
@@ -164,16 +185,14 @@ impl Unit {
     pub fn set_boolean(&mut self, vrs: &[u32], values: &[i32]) -> Result<(), UnitError> {
         match self {
             Unit::Fmu(instance) => Ok(instance.set_boolean(vrs, values)?),
-            Unit::Remote(remote) => Err(real_only(remote.name(), remote.peer(), "fmi2SetBoolean")),
-            Unit::Dcp(dcp) => Err(real_only(dcp.name(), dcp.peer(), "fmi2SetBoolean")),
+            Unit::External(unit) => unit.set_boolean(vrs, values),
         }
     }
 
     pub fn set_string(&mut self, vrs: &[u32], values: &[&str]) -> Result<(), UnitError> {
         match self {
             Unit::Fmu(instance) => Ok(instance.set_string(vrs, values)?),
-            Unit::Remote(remote) => Err(real_only(remote.name(), remote.peer(), "fmi2SetString")),
-            Unit::Dcp(dcp) => Err(real_only(dcp.name(), dcp.peer(), "fmi2SetString")),
+            Unit::External(unit) => unit.set_string(vrs, values),
         }
     }
 
@@ -181,16 +200,14 @@ impl Unit {
     pub fn do_step(&mut self, time: f64, step: f64) -> Result<(), UnitError> {
         match self {
             Unit::Fmu(instance) => Ok(instance.do_step(time, step)?),
-            Unit::Remote(remote) => Ok(remote.do_step(time, step)?),
-            Unit::Dcp(dcp) => Ok(dcp.do_step(time, step)?),
+            Unit::External(unit) => unit.do_step(time, step),
         }
     }
 
     pub fn terminate(&mut self) -> Result<(), UnitError> {
         match self {
             Unit::Fmu(instance) => Ok(instance.terminate()?),
-            Unit::Remote(remote) => Ok(remote.terminate()?),
-            Unit::Dcp(dcp) => Ok(dcp.terminate()?),
+            Unit::External(unit) => unit.terminate(),
         }
     }
 }

@@ -72,7 +72,11 @@ fn run(path: PathBuf, overrides: Vec<Override>, settings: Overrides) -> Outcome 
     let prepared = (|| {
         let mut scenario = Scenario::load(&path)?;
         overrides::apply(&mut scenario, overrides)?;
-        let loaded = simulation::load_scenario(scenario, settings)
+        // The unit kinds of `fmu-master run`: a scenario with HILP or DCP units runs here too.
+        let kinds = cosim::kind::UnitKinds::new()
+            .with(hilp::Hilp)
+            .with(dcp_fmi::Dcp);
+        let loaded = simulation::load_scenario_with(scenario, settings, &kinds)
             .map_err(|error| overrides::name_override(error, &keys))?;
         outcome.warnings = loaded.resolved.warnings.clone();
         Simulation::new(loaded)

@@ -331,13 +331,12 @@ impl Importer<'_> {
         for (u, unit) in units.iter().enumerate() {
             let mut unit_file = UnitFile {
                 fmu: unit.fmu.clone(),
-                udp: None,
-                dcp: None,
                 instance: None,
                 logging: false,
                 log_categories: Vec::new(),
                 parameters: BTreeMap::new(),
                 start: BTreeMap::new(),
+                kinds: BTreeMap::new(),
             };
             for ((owner, name), (value, is_parameter)) in &values {
                 if *owner == u {

@@ -36,8 +36,9 @@
 //! [units.plant.start]                     # start values of inputs (used where not connected)
 //! thruster_cmd = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
 //!
-//! [units.controller.udp]                  # instead of `fmu`: a remote (hardware) unit over UDP,
-//! peer = "127.0.0.1:40000"                # see crate::remote for the keys
+//! [units.controller.udp]                  # instead of `fmu`: a unit of another kind (a remote
+//! peer = "127.0.0.1:40000"                # unit over UDP here), its table parsed by its kind's
+//!                                         # crate (see crate::kind)
 //! ```
 //!
 //! Checks (each error names the file and the key): unknown unit or variable; a connection whose source
@@ -123,17 +124,10 @@ impl std::str::FromStr for Exchange {
 
 /// One `[units.NAME]` table.
 #[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
 pub struct UnitFile {
-    /// The .fmu; empty for a remote unit.
+    /// The .fmu; empty for a unit of another kind.
     #[serde(default)]
     pub fmu: PathBuf,
-    /// A remote (hardware-in-the-loop) unit instead of an FMU: see [`crate::remote`].
-    #[serde(default)]
-    pub udp: Option<crate::remote::RemoteFile>,
-    /// A DCP 1.0 slave instead of an FMU: see [`crate::remote::dcp_unit`].
-    #[serde(default)]
-    pub dcp: Option<crate::remote::DcpFile>,
     #[serde(default)]
     pub instance: Option<String>,
     #[serde(default)]
@@ -144,7 +138,15 @@ pub struct UnitFile {
     pub parameters: BTreeMap<String, toml::Value>,
     #[serde(default)]
     pub start: BTreeMap<String, toml::Value>,
+    /// Every other key: the table of a unit kind (`[units.NAME.udp]`, …, see [`crate::kind`]),
+    /// parsed by the kind's crate. (Serde's `deny_unknown_fields` cannot be combined with this;
+    /// [`Scenario::parse`] refuses keys that are not tables.)
+    #[serde(flatten)]
+    pub kinds: BTreeMap<String, toml::Value>,
 }
+
+/// The keys of a unit table that are not a kind's table.
+const UNIT_KEYS: &str = "`fmu`, `instance`, `logging`, `log_categories`, `parameters`, `start`";
 
 /// What is wrong with a scenario: the file, the key path and the problem.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -195,9 +197,71 @@ impl Scenario {
             file,
         };
         for (name, unit) in &scenario.file.units {
-            crate::remote::check_unit_kind(&scenario, name, unit)?;
+            scenario.check_unit_kind(name, unit)?;
         }
         Ok(scenario)
+    }
+
+    /// Checks that a unit is exactly one of an FMU (`fmu = "…"`) or a unit of another kind (one
+    /// `[units.NAME.KIND]` table), and that FMU-only keys are not given to another kind. Which
+    /// kinds exist is known when the scenario is loaded ([`crate::simulation::load_with`]).
+    fn check_unit_kind(&self, name: &str, unit: &UnitFile) -> Result<(), ScenarioError> {
+        for (key, value) in &unit.kinds {
+            if !value.is_table() {
+                return Err(self.error(
+                    format!("units.{name}.{key}"),
+                    format!("unknown field `{key}`, expected one of {UNIT_KEYS}, or a unit kind's table [units.{name}.KIND]"),
+                ));
+            }
+        }
+        let has_fmu = !unit.fmu.as_os_str().is_empty();
+        let kinds = usize::from(has_fmu) + unit.kinds.len();
+        if kinds > 1 {
+            return Err(self.error(
+                format!("units.{name}"),
+                "give either `fmu = \"…\"` (an FMU) or one table [units.NAME.KIND] of another unit kind (a remote unit), not both",
+            ));
+        }
+        if kinds == 0 {
+            return Err(self.error(
+                format!("units.{name}"),
+                "missing `fmu = \"path.fmu\"` (or a table [units.NAME.KIND] of another unit kind for a remote unit)",
+            ));
+        }
+        if !has_fmu && unit.instance.is_some() {
+            return Err(self.error(
+                format!("units.{name}.instance"),
+                "a remote unit has no FMU instance name (remove `instance`)",
+            ));
+        }
+        if !has_fmu && (unit.logging || !unit.log_categories.is_empty()) {
+            return Err(self.error(
+                format!("units.{name}.logging"),
+                "`logging` is for FMU units; a remote unit's link is reported at the end of the run",
+            ));
+        }
+        Ok(())
+    }
+
+    /// The kind table `[units.NAME.<table>]` of unit `name`, parsed as `T`; errors name the table.
+    pub fn unit_table<T: serde::de::DeserializeOwned>(
+        &self,
+        name: &str,
+        unit: &UnitFile,
+        table: &str,
+    ) -> Result<T, ScenarioError> {
+        let key = format!("units.{name}.{table}");
+        let value = unit
+            .kinds
+            .get(table)
+            .ok_or_else(|| self.error(&key, format!("missing [{key}]")))?;
+        T::deserialize(value.clone())
+            .map_err(|e| self.error(&key, e.to_string().trim_end().replace('\n', "\n    ")))
+    }
+
+    /// The unit kind table of a unit that is not an FMU: its key (`udp`, `dcp`, …).
+    pub fn kind_of(unit: &UnitFile) -> Option<&str> {
+        unit.kinds.keys().next().map(String::as_str)
     }
 
     /// The FMU path of a unit, resolved against the scenario file's directory.
@@ -209,11 +273,8 @@ impl Scenario {
         }
     }
 
-    pub(crate) fn error(
-        &self,
-        key: impl Into<String>,
-        message: impl Into<String>,
-    ) -> ScenarioError {
+    /// An error at `key` of this scenario file.
+    pub fn error(&self, key: impl Into<String>, message: impl Into<String>) -> ScenarioError {
         ScenarioError {
             file: self.path.clone(),
             key: key.into(),

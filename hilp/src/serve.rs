@@ -27,8 +27,8 @@ use std::time::Duration;
 use model_description::{Causality, Variability, VariableKind};
 
 use super::protocol::{self, Header, MessageType, Reject, ReplyTiming};
-use crate::fmu::{Fmu, Instance};
-use crate::variables::VariableTable;
+use cosim::fmu::{Fmu, Instance};
+use cosim::variables::VariableTable;
 
 /// How often the receive loop looks at the stop flag.
 const POLL: Duration = Duration::from_millis(100);
@@ -539,12 +539,12 @@ fn start_session(
         let (index, vr) = real(name, Causality::Output, "an output")?;
         output_vrs.push(vr);
         if init.block.timing == ReplyTiming::AfterStep {
-            let feeds = match crate::schedule::reads(model, index) {
-                crate::schedule::Reads::Nothing => false,
-                crate::schedule::Reads::Inputs(list) => {
+            let feeds = match cosim::schedule::reads(model, index) {
+                cosim::schedule::Reads::Nothing => false,
+                cosim::schedule::Reads::Inputs(list) => {
                     list.iter().any(|d| input_indices.contains(d))
                 }
-                crate::schedule::Reads::AllInputs => !input_indices.is_empty(),
+                cosim::schedule::Reads::AllInputs => !input_indices.is_empty(),
             };
             if feeds {
                 warnings.push(format!(
@@ -556,7 +556,7 @@ fn start_session(
     }
     let name = format!("served_{}", model.model_name);
     let mut instance = fmu.instantiate(&name, logging).map_err(|e| e.to_string())?;
-    let call = |r: Result<(), crate::fmu::CallError>| r.map_err(|e| e.to_string());
+    let call = |r: Result<(), cosim::fmu::CallError>| r.map_err(|e| e.to_string());
     if !real_parameters.0.is_empty() {
         call(instance.set_real(&real_parameters.0, &real_parameters.1))?;
     }

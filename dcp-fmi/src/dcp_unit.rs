@@ -110,10 +110,7 @@ impl DcpSpec {
         name: &str,
         unit: &UnitFile,
     ) -> Result<DcpSpec, ScenarioError> {
-        let file = unit
-            .dcp
-            .as_ref()
-            .ok_or_else(|| scenario.error(format!("units.{name}"), "not a DCP unit"))?;
+        let file: DcpFile = scenario.unit_table(name, unit, "dcp")?;
         let key = |k: &str| format!("units.{name}.dcp.{k}");
         let v4 = |text: &str, k: &str| -> Result<SocketAddrV4, ScenarioError> {
             use std::net::ToSocketAddrs;

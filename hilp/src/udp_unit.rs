@@ -75,7 +75,7 @@ pub enum RemoteError {
         peer: SocketAddr,
         message: String,
     },
-    /// A DCP slave (see [`super::dcp_unit`]) refused a request, reported an error, or stopped answering.
+    /// A DCP slave (see the `dcp-fmi` crate) refused a request, reported an error, or stopped answering.
     #[error("DCP unit `{unit}` ({peer}) at t = {time} s: {message}")]
     Dcp {
         unit: String,
