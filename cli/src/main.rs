@@ -97,6 +97,11 @@ enum Command {
         /// With --dcp: write the DCP slave description (with the bound address) to this file.
         #[arg(long, requires = "dcp")]
         description: Option<PathBuf>,
+        /// With --dcp: the outputs a slave with direct feedthrough sends after STC_do_step from t_k:
+        /// after-step (the spec's reading: those at t_k + h) or before-step (those at t_k for the
+        /// inputs of t_k, for lockstep with a scenario's `outputs = "before-step"`).
+        #[arg(long, requires = "dcp", value_enum, default_value = "after-step")]
+        dcp_outputs: DcpOutputs,
         /// Turn on the FMU's logging (loggingOn) and print its OK messages too.
         #[arg(long)]
         logging: bool,
@@ -286,10 +291,37 @@ fn serve(fmu: &Path, bind: std::net::SocketAddr, once: bool, logging: bool) -> a
     println!("listening on {address}");
     std::io::stdout().flush()?;
     eprintln!("serve: {} ({name}) on udp {address}", fmu.display());
-    let stop = std::sync::atomic::AtomicBool::new(false);
+    let stop = stop_on_signals()?;
     let outcome = server.run(&stop, once);
     eprintln!("serve: {}", server.stats);
     Ok(outcome?)
+}
+
+/// A flag SIGINT and SIGTERM set, so that a server stops its loop (within its poll interval) and
+/// still prints its counters.
+fn stop_on_signals() -> anyhow::Result<std::sync::Arc<std::sync::atomic::AtomicBool>> {
+    let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+    for signal in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
+        signal_hook::flag::register(signal, std::sync::Arc::clone(&stop))
+            .with_context(|| format!("installing the handler of signal {signal}"))?;
+    }
+    Ok(stop)
+}
+
+/// `serve --dcp --dcp-outputs`.
+#[derive(Debug, Clone, Copy, clap::ValueEnum)]
+enum DcpOutputs {
+    AfterStep,
+    BeforeStep,
+}
+
+impl From<DcpOutputs> for dcp::slave::Outputs {
+    fn from(o: DcpOutputs) -> Self {
+        match o {
+            DcpOutputs::AfterStep => dcp::slave::Outputs::AfterStep,
+            DcpOutputs::BeforeStep => dcp::slave::Outputs::BeforeStep,
+        }
+    }
 }
 
 /// `serve --dcp`: like `serve`, for DCP; writes the slave description first if asked.
@@ -299,11 +331,12 @@ fn serve_dcp(
     once: bool,
     logging: bool,
     description: Option<&Path>,
+    outputs: dcp::slave::Outputs,
 ) -> anyhow::Result<()> {
     use std::io::Write;
     let loaded = cosim::fmu::Fmu::load(fmu)?;
     let name = loaded.model_description().model_name.clone();
-    let mut server = cosim::remote::dcp_slave::DcpServer::bind(loaded, bind, logging)
+    let mut server = cosim::remote::dcp_slave::DcpServer::bind(loaded, bind, logging, outputs)
         .with_context(|| format!("binding {bind}"))?;
     let address = server.local_addr()?;
     if let Some(path) = description {
@@ -317,7 +350,7 @@ fn serve_dcp(
         fmu.display(),
         dcp::description::uuid_text(&server.description().uuid)
     );
-    let stop = std::sync::atomic::AtomicBool::new(false);
+    let stop = stop_on_signals()?;
     let outcome = server.run(&stop, once);
     eprintln!("serve --dcp: {}", server.counters());
     Ok(outcome?)
@@ -465,7 +498,15 @@ fn main() -> ExitCode {
             logging,
             dcp: true,
             description,
-        } => serve_dcp(&fmu, bind, once, logging, description.as_deref()),
+            dcp_outputs,
+        } => serve_dcp(
+            &fmu,
+            bind,
+            once,
+            logging,
+            description.as_deref(),
+            dcp_outputs.into(),
+        ),
         Command::Serve {
             fmu,
             bind,

@@ -118,7 +118,11 @@ impl FakeSlave {
             .unwrap();
         let address = socket.local_addr().unwrap();
         let description = description(address.port());
-        let config = cosim::remote::dcp_slave::slave_config(&description, address.port());
+        let config = cosim::remote::dcp_slave::slave_config(
+            &description,
+            address.port(),
+            dcp::slave::Outputs::AfterStep,
+        );
         let stop = Arc::new(AtomicBool::new(false));
         let flag = Arc::clone(&stop);
         let thread = std::thread::spawn(move || {

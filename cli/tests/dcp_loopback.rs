@@ -18,6 +18,7 @@ use cosim::recorder::{CsvRecorder, MemoryRecorder};
 use cosim::remote::dcp_slave::DcpServer;
 use cosim::scenario::Overrides;
 use cosim::simulation::{self, Simulation};
+use dcp::slave::Outputs;
 
 fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
@@ -43,11 +44,12 @@ struct Served {
 }
 
 impl Served {
-    fn start(dir: &Path, name: &str) -> Served {
+    fn start(dir: &Path, name: &str, outputs: Outputs) -> Served {
         let server = DcpServer::bind(
             Fmu::load(&fmu(name)).unwrap(),
             "127.0.0.1:0".parse().unwrap(),
             false,
+            outputs,
         )
         .unwrap()
         .quiet();
@@ -145,14 +147,14 @@ fn assert_identical(local: &MemoryRecorder, remote: &MemoryRecorder) {
 fn the_paper_loop_with_the_controller_as_a_dcp_slave_is_identical() {
     let dir = tempfile::tempdir().unwrap();
     let local = run(&scenario(dir.path(), None));
-    let served = Served::start(dir.path(), "AuvController");
+    let served = Served::start(dir.path(), "AuvController", Outputs::BeforeStep);
     let path = scenario(
         dir.path(),
         Some((
             "controller",
             served.address,
             &served.description.clone(),
-            &[],
+            &[("outputs", "before-step".into())],
         )),
     );
     let remote = run(&path);
@@ -170,7 +172,7 @@ fn the_paper_loop_with_the_controller_as_a_dcp_slave_is_identical() {
 fn the_paper_loop_with_the_plant_as_a_dcp_slave_is_identical() {
     let dir = tempfile::tempdir().unwrap();
     let local = run(&scenario(dir.path(), None));
-    let served = Served::start(dir.path(), "AuvPlant");
+    let served = Served::start(dir.path(), "AuvPlant", Outputs::AfterStep);
     let path = scenario(
         dir.path(),
         Some(("plant", served.address, &served.description.clone(), &[])),
@@ -183,7 +185,7 @@ fn the_paper_loop_with_the_plant_as_a_dcp_slave_is_identical() {
 #[test]
 fn an_srt_run_is_paced_and_exchanges_data_every_step() {
     let dir = tempfile::tempdir().unwrap();
-    let served = Served::start(dir.path(), "AuvController");
+    let served = Served::start(dir.path(), "AuvController", Outputs::AfterStep);
     let path = scenario(
         dir.path(),
         Some((
@@ -301,7 +303,7 @@ fn a_slave_killed_mid_run_ends_the_run_with_a_clear_message_and_the_csv_kept() {
 #[test]
 fn a_slave_refusing_registration_names_the_error_code() {
     let dir = tempfile::tempdir().unwrap();
-    let served = Served::start(dir.path(), "AuvPlant");
+    let served = Served::start(dir.path(), "AuvPlant", Outputs::AfterStep);
     // The description of another slave: its uuid differs.
     let text = std::fs::read_to_string(&served.description).unwrap();
     let uuid = dcp::description::SlaveDescription::from_xml(&text)

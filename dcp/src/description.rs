@@ -381,6 +381,32 @@ impl SlaveDescription {
                         v.start = at("start");
                     }
                 }
+                // What this implementation cannot run is refused by name, never read as something
+                // else: a structural parameter sizes other variables, and a variable with
+                // Dimensions is an array whose values would not fit a scalar's place in a PDU.
+                ("Variable", "StructuralParameter") => {
+                    let var = current.as_ref().map_or("?", |v| v.name.as_str());
+                    return Err(invalid(
+                        &format!("Variable {var}"),
+                        "StructuralParameter: structural parameters (§5.13.6, Figure 31) are not supported; this implementation exchanges scalar inputs, outputs and parameters only",
+                    ));
+                }
+                ("Input" | "Output" | "Parameter", "Dimensions") | ("Dimensions", "Dimension")
+                    if empty || name == "Dimension" =>
+                {
+                    let (var, causality) = current
+                        .as_ref()
+                        .map_or(("?", "?"), |v| (v.name.as_str(), v.causality.element()));
+                    let size = match (at("constant"), at("linkedVR")) {
+                        (Some(c), _) => format!(" constant=\"{c}\""),
+                        (None, Some(l)) => format!(" linkedVR=\"{l}\""),
+                        (None, None) => String::new(),
+                    };
+                    return Err(invalid(
+                        &format!("Variable {var}"),
+                        format!("{causality}/Dimensions{}{size}: arrays (Dimensions, §5.13.6) are not supported; this implementation exchanges scalar inputs, outputs and parameters only", if name == "Dimension" { "/Dimension" } else { "" }),
+                    ));
+                }
                 ("Run", "Dependency") => {
                     if let Some(v) = current.as_mut() {
                         let vr = number("vr")?.ok_or_else(|| invalid(&name, "missing vr"))?;
@@ -489,5 +515,70 @@ mod tests {
         )
         .unwrap_err();
         assert!(e.to_string().contains("uuid"), "{e}");
+    }
+
+    /// DCPLib's example/struc_param_master/StrucParam-Slave-Description.xml, its Variables as
+    /// written there: an array output and input sized by a structural parameter.
+    const STRUC_PARAM_VARIABLES: &str = r#"<Variables>
+		<Variable name="y" valueReference="1" >
+			<Output>
+				<Float64 />
+				<Dimensions>
+					<Dimension linkedVR="3" />
+				</Dimensions>
+			</Output>
+		</Variable>
+		<Variable name="a" valueReference="2" >
+			<Input>
+				<Float64 start="0 " />
+				<Dimensions>
+					<Dimension linkedVR="3" />
+				</Dimensions>
+			</Input>
+		</Variable>
+		<Variable name="dim" valueReference="3" variability="fixed" >
+			<StructuralParameter>
+				<Uint16 start="8" />
+			</StructuralParameter>
+		</Variable>
+	</Variables>"#;
+
+    fn with_variables(variables: &str) -> String {
+        format!(
+            r#"<dcpSlaveDescription dcpMajorVersion="1" dcpMinorVersion="0" dcpSlaveName="s" uuid="b5279485-720d-4542-9f29-bee4d9a75ef9"><OpMode><NonRealTime/></OpMode>{variables}</dcpSlaveDescription>"#
+        )
+    }
+
+    #[test]
+    fn arrays_and_structural_parameters_are_refused_by_name() {
+        let e = SlaveDescription::from_xml(&with_variables(STRUC_PARAM_VARIABLES)).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "Variable y: Output/Dimensions/Dimension linkedVR=\"3\": arrays (Dimensions, §5.13.6) are not supported; this implementation exchanges scalar inputs, outputs and parameters only"
+        );
+        // Without the arrays, the structural parameter is named.
+        let only_dim = STRUC_PARAM_VARIABLES
+            .split("<Variable name=\"dim\"")
+            .nth(1)
+            .unwrap();
+        let e = SlaveDescription::from_xml(&with_variables(&format!(
+            "<Variables><Variable name=\"dim\"{only_dim}"
+        )))
+        .unwrap_err();
+        assert!(
+            e.to_string()
+                .starts_with("Variable dim: StructuralParameter: structural parameters"),
+            "{e}"
+        );
+        // A constant size is named the same way.
+        let e = SlaveDescription::from_xml(&with_variables(
+            r#"<Variables><Variable name="v" valueReference="4"><Input><Float64/><Dimensions><Dimension constant="3"/></Dimensions></Input></Variable></Variables>"#,
+        ))
+        .unwrap_err();
+        assert!(
+            e.to_string()
+                .contains("Input/Dimensions/Dimension constant=\"3\": arrays"),
+            "{e}"
+        );
     }
 }

@@ -67,13 +67,30 @@ pub struct SlaveConfig {
     pub input_starts: Vec<f64>,
     pub outputs: Vec<u64>,
     pub parameters: Vec<(u64, DataType)>,
-    /// Outputs depend on inputs of the same instant: in a step the outputs are read after the inputs
-    /// are applied and before the state advances.
-    pub feedthrough: bool,
+    /// What the outputs sent after STC_do_step are (see [`Outputs`]).
+    pub outputs_after: Outputs,
     /// The resolution used when the master sends no CFG_time_res.
     pub default_resolution: Resolution,
     /// The UDP port DAT_input_output is received on (the slave description's AvailablePort).
     pub data_port: u16,
+}
+
+/// When, in an NRT step, the outputs the slave sends in SENDING_D are read.
+///
+/// The spec's reading (§3.2.4.13–14, Table 26: in COMPUTING "the virtual simulation time is
+/// incremented", and COMPUTED holds "the computation results"): after STC_do_step from t_k the
+/// outputs are those at t_k + h, computed with the most recent inputs — for every slave, with or
+/// without direct feedthrough. A generic master (DCPLib's) takes them as the values at t_k + h.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Outputs {
+    /// The standard: set the inputs, advance over [t_k, t_k + h), read the outputs at t_k + h.
+    #[default]
+    AfterStep,
+    /// Lockstep for a direct-feedthrough slave (HILP's "mode 1"): set the inputs of t_k, read the
+    /// outputs y(t_k), then advance. A master that reads y(t_k) for u(t_k) in the same
+    /// communication point (fmu-master with `outputs = "before_step"`) gets exactly the values
+    /// of an in-process run; a generic master sees them one step late.
+    BeforeStep,
 }
 
 /// One PDU to send.
@@ -186,6 +203,8 @@ pub struct Slave {
     out_seq: HashMap<u16, u16>,
     /// Resolution intervals elapsed since the run started.
     ticks: u64,
+    /// The state of the Run superstate the last STC_do_step left, re-entered after SENDING_D.
+    run_state: State,
     error: ErrorCode,
     /// The model's last error text.
     pub last_error: Option<String>,
@@ -221,6 +240,7 @@ impl Slave {
             last_data_seq: HashMap::new(),
             out_seq: HashMap::new(),
             ticks: 0,
+            run_state: State::Running,
             error: ErrorCode::None,
             last_error: None,
             realtime: None,
@@ -240,10 +260,10 @@ impl Slave {
         self.master
     }
 
-    /// When the next real-time step is due (SRT in RUNNING), for the caller's receive timeout.
+    /// When the next real-time step is due (SRT in the Run superstate), for the caller's receive timeout.
     pub fn next_due(&self) -> Option<Instant> {
         match (self.state, self.realtime) {
-            (State::Running, Some((start, step, _))) => {
+            (state, Some((start, step, _))) if state.is_run() => {
                 Some(start + step * self.ticks_in_steps() as u32)
             }
             _ => None,
@@ -666,7 +686,8 @@ impl Slave {
                     } else {
                         self.enter(State::SendingD, out);
                         self.send_outputs(SCOPE_RUN, out);
-                        self.enter(State::Running, out);
+                        // Back to the state of the Run superstate the step left (§3.2.3.4, History).
+                        self.enter(self.run_state, out);
                     }
                 }
                 PduType::StcStop => {
@@ -677,6 +698,11 @@ impl Slave {
                 }
                 _ => {}
             },
+            // CONFIGURED → SYNCHRONIZING (Table 52), and at once SYNCHRONIZED (Table 53: an FMU has
+            // no transient to wait out); a second STC_run in SYNCHRONIZED → RUNNING (§3.3.7.6).
+            Pdu::StcRun { .. } if self.state == State::Synchronized => {
+                self.enter(State::Running, out);
+            }
             Pdu::StcRun { time, .. } => match model.run() {
                 Ok(()) => {
                     self.ticks = 0;
@@ -696,11 +722,13 @@ impl Slave {
                         };
                         self.realtime = Some((Instant::now() + delay, step, steps));
                     }
-                    self.enter(State::Running, out);
+                    self.enter(State::Synchronizing, out);
+                    self.enter(State::Synchronized, out);
                 }
                 Err(e) => self.fail(e, model, out),
             },
             Pdu::StcDoStep { steps, .. } => {
+                self.run_state = self.state;
                 self.enter(State::Computing, out);
                 match self.compute(steps, model) {
                     Ok(()) => self.enter(State::Computed, out),
@@ -828,12 +856,15 @@ impl Slave {
         let time = resolution.time(self.ticks);
         let step = resolution.seconds() * f64::from(steps);
         model.set_inputs(&self.config.inputs, &self.inputs)?;
-        if self.config.feedthrough {
-            model.get_outputs(&self.config.outputs, &mut self.outputs)?;
-            model.do_step(time, step)?;
-        } else {
-            model.do_step(time, step)?;
-            model.get_outputs(&self.config.outputs, &mut self.outputs)?;
+        match self.config.outputs_after {
+            Outputs::BeforeStep => {
+                model.get_outputs(&self.config.outputs, &mut self.outputs)?;
+                model.do_step(time, step)?;
+            }
+            Outputs::AfterStep => {
+                model.do_step(time, step)?;
+                model.get_outputs(&self.config.outputs, &mut self.outputs)?;
+            }
         }
         self.ticks += u64::from(steps);
         self.counters.steps += 1;
@@ -920,13 +951,13 @@ impl Slave {
         }
     }
 
-    /// SRT in RUNNING: performs the step that is due at `now`, if any, and sends the outputs.
+    /// SRT in the Run superstate: performs the step that is due at `now`, if any, and sends the outputs.
     pub fn tick(&mut self, now: Instant, model: &mut dyn Model) -> Vec<Outgoing> {
         let mut out = Vec::new();
         let Some((start, step, steps)) = self.realtime else {
             return out;
         };
-        if self.state != State::Running {
+        if !self.state.is_run() {
             return out;
         }
         let k = self.ticks_in_steps();

@@ -78,6 +78,14 @@ impl State {
         }
     }
 
+    /// The Run superstate (§3.2.3.4): simulation time may elapse.
+    pub fn is_run(self) -> bool {
+        matches!(
+            self,
+            State::Synchronizing | State::Synchronized | State::Running
+        )
+    }
+
     /// The Error superstate (§3.2.3.2).
     pub fn is_error(self) -> bool {
         matches!(self, State::ErrorHandling | State::ErrorResolved)
@@ -102,9 +110,21 @@ pub enum Reception {
     NotAllowed,
 }
 
-/// Table 63 for the PDUs a slave receives, in operating mode `mode` (notes 1 and 2 depend on it; the
+/// Table 63 for the PDUs a slave receives, in operating mode `mode` (note 1 depends on it; the
 /// others concern how data is used, not whether it is accepted). PDUs a slave only sends (RSP, NTF)
 /// are never received: `NotAllowed`.
+///
+/// Where the spec speaks twice, this follows the transition tables and the PDU texts, as DCPLib
+/// does, and Table 63 only where they agree:
+/// - STC_run is received in CONFIGURED (→ SYNCHRONIZING, Table 52) and in SYNCHRONIZED (→ RUNNING,
+///   §3.3.7.6 "SYNCHRONIZING → RUNNING: the actual simulation experiment must start"); Table 63
+///   lists CONFIGURED only, and Table 44 a direct CONFIGURED → RUNNING.
+/// - STC_do_step is received in SYNCHRONIZING, SYNCHRONIZED and RUNNING (Table 47); Table 63 lists
+///   RUNNING only.
+/// - CFG_steps is received in CONFIGURATION in every mode: Table 105 (INCOMPLETE_CONFIG_STEPS)
+///   requires one for every output data_id, whatever the mode, and a master following it (DCPLib's)
+///   sends it in NRT too; Table 63 note 2 says real-time modes only. In NRT the slave checks it
+///   (steps ≥ 1) and keeps it, but the steps of each STC_do_step are what count (§3.1.17).
 pub fn reception(kind: PduType, state: State, mode: OpMode) -> Reception {
     use State::*;
     let nrt = mode == OpMode::Nrt;
@@ -120,9 +140,10 @@ pub fn reception(kind: PduType, state: State, mode: OpMode) -> Reception {
         PduType::StcDeregister => yes(matches!(state, Configuration | Stopped | ErrorResolved)),
         PduType::StcPrepare => yes(state == Configuration),
         PduType::StcConfigure => yes(state == Prepared),
-        PduType::StcInitialize | PduType::StcRun => yes(state == Configured),
-        // Note 1: only in NRT.
-        PduType::StcDoStep => yes(state == Running && nrt),
+        PduType::StcInitialize => yes(state == Configured),
+        PduType::StcRun => yes(matches!(state, Configured | Synchronized)),
+        // Note 1: only in NRT; from every state of the Run superstate (Table 47).
+        PduType::StcDoStep => yes(state.is_run() && nrt),
         PduType::StcSendOutputs => yes(state == Initialized || (state == Computed && nrt)),
         PduType::StcStop => yes(matches!(
             state,
@@ -144,9 +165,8 @@ pub fn reception(kind: PduType, state: State, mode: OpMode) -> Reception {
         PduType::InfState => Reception::Process,
         PduType::InfError => yes(state.is_error()),
         PduType::InfLog => yes(state != Alive),
-        // Note 2: only in the real-time modes.
-        PduType::CfgSteps => yes(state == Configuration && !nrt),
-        PduType::CfgTimeRes
+        PduType::CfgSteps
+        | PduType::CfgTimeRes
         | PduType::CfgInput
         | PduType::CfgOutput
         | PduType::CfgClear

@@ -5,7 +5,7 @@
 use std::net::SocketAddr;
 
 use dcp::pdu::{NetworkInformation, Pdu, PduType};
-use dcp::slave::{Model, Slave, SlaveConfig, Value};
+use dcp::slave::{Model, Outputs, Slave, SlaveConfig, Value};
 use dcp::state::{reception, Reception};
 use dcp::time::Resolution;
 use dcp::{DataType, ErrorCode, OpMode, State};
@@ -224,6 +224,50 @@ const TABLE_63: &[(&str, [&str; 19])] = &[
     ),
 ];
 
+/// Where the spec speaks twice, the engine follows the state transition tables and the PDU texts
+/// (as DCPLib does) over Table 63: these cells, each with the text it comes from.
+const AMENDMENTS: &[(&str, State, &str, &str)] = &[
+    (
+        "STC_run",
+        State::Synchronized,
+        "R",
+        "§3.3.7.6: SYNCHRONIZING → RUNNING, \"the actual simulation experiment must start\"",
+    ),
+    (
+        "STC_do_step",
+        State::Synchronizing,
+        "1",
+        "Table 47: SYNCHRONIZING → COMPUTING",
+    ),
+    (
+        "STC_do_step",
+        State::Synchronized,
+        "1",
+        "Table 47: SYNCHRONIZED → COMPUTING",
+    ),
+    (
+        "CFG_steps",
+        State::Configuration,
+        "R",
+        "Table 105: INCOMPLETE_CONFIG_STEPS for every output data_id, in every mode",
+    ),
+];
+
+/// The cell of Table 63 for `name` in `state`, amended.
+fn cell(name: &str, state: State) -> &'static str {
+    if let Some((.., c, _)) = AMENDMENTS
+        .iter()
+        .find(|(n, s, ..)| *n == name && *s == state)
+    {
+        return c;
+    }
+    TABLE_63
+        .iter()
+        .find(|(n, _)| *n == name)
+        .map(|(_, cells)| cells[state as usize])
+        .unwrap_or_else(|| panic!("no row {name}"))
+}
+
 fn kind(name: &str) -> PduType {
     PduType::ALL
         .iter()
@@ -251,11 +295,11 @@ fn reception_is_table_63_for_every_state_and_pdu() {
         "every PDU type has a row"
     );
     for mode in [OpMode::Nrt, OpMode::Srt] {
-        for (name, cells) in TABLE_63 {
-            for (state, cell) in State::ALL.iter().zip(cells) {
+        for (name, _) in TABLE_63 {
+            for state in State::ALL {
                 assert_eq!(
-                    reception(kind(name), *state, mode),
-                    expected(cell, mode),
+                    reception(kind(name), state, mode),
+                    expected(cell(name, state), mode),
                     "{name} in {state} ({})",
                     mode.name()
                 );
@@ -325,7 +369,7 @@ fn config() -> SlaveConfig {
         input_starts: vec![0.5],
         outputs: vec![OUT_VR],
         parameters: vec![(PARAM_VR, DataType::Int32)],
-        feedthrough: false,
+        outputs_after: Outputs::AfterStep,
         default_resolution: Resolution {
             numerator: 1,
             denominator: 100,
@@ -401,6 +445,15 @@ impl Rig {
                 PduType::StcConfigure,
                 PduType::StcInitialize,
             ],
+            State::Synchronized => &[
+                PduType::StcRegister,
+                PduType::CfgClear,
+                PduType::StcPrepare,
+                PduType::StcConfigure,
+                PduType::StcInitialize,
+                PduType::StcSendOutputs,
+                PduType::StcRun,
+            ],
             State::Running | State::Computed | State::Stopped | State::ErrorResolved => &[
                 PduType::StcRegister,
                 PduType::CfgClear,
@@ -408,6 +461,7 @@ impl Rig {
                 PduType::StcConfigure,
                 PduType::StcInitialize,
                 PduType::StcSendOutputs,
+                PduType::StcRun,
                 PduType::StcRun,
             ],
             other => panic!("{other} is transient in this slave"),
@@ -588,12 +642,13 @@ fn request(kind: PduType, seq: u16, state_id: u8) -> Vec<u8> {
 
 /// The states this synchronous slave rests in between PDUs (the others are passed through within
 /// the handling of one PDU, each reported by NTF_state_changed).
-const RESTING: [State; 9] = [
+const RESTING: [State; 10] = [
     State::Alive,
     State::Configuration,
     State::Prepared,
     State::Configured,
     State::Initialized,
+    State::Synchronized,
     State::Running,
     State::Computed,
     State::Stopped,
@@ -610,14 +665,14 @@ const UNSUPPORTED: [PduType; 4] = [
 #[test]
 fn every_request_in_every_resting_state_is_answered_as_table_63_and_107_say() {
     for state in RESTING {
-        for (name, cells) in TABLE_63 {
+        for (name, _) in TABLE_63 {
             let kind = kind(name);
             if kind.family() != dcp::pdu::Family::Request {
                 continue;
             }
             let mut rig = Rig::at(state);
             let replies = rig.stc(kind);
-            let allowed = expected(cells[state as usize], OpMode::Nrt) == Reception::Process;
+            let allowed = expected(cell(name, state), OpMode::Nrt) == Reception::Process;
             let first = replies.first().cloned();
             let code = match first {
                 Some(Pdu::RspNack { error_code, .. }) => Some(error_code),
@@ -918,7 +973,7 @@ fn a_failing_model_goes_through_the_error_superstate() {
 #[test]
 fn the_readme_step_example_is_what_the_slave_does() {
     let mut rig = Rig::at(State::Running);
-    assert_eq!(rig.seq, 0x0E, "the README's pdu_seq_id");
+    assert_eq!(rig.seq, 0x0F, "the README's pdu_seq_id");
     let hex = |text: &str| -> Vec<u8> {
         text.split_whitespace()
             .map(|b| u8::from_str_radix(b, 16).unwrap())
@@ -929,24 +984,196 @@ fn the_readme_step_example_is_what_the_slave_does() {
         .is_empty());
     let out: Vec<Vec<u8>> = rig
         .slave
-        .handle(&hex("07 0E 00 01 0B 01 00 00 00"), master(), &mut rig.model)
+        .handle(&hex("07 0F 00 01 0B 01 00 00 00"), master(), &mut rig.model)
         .into_iter()
         .map(|o| o.bytes)
         .collect();
-    assert_eq!(out, [hex("B0 0E 00 01"), hex("E0 01 0C"), hex("E0 01 0D")]);
+    assert_eq!(out, [hex("B0 0F 00 01"), hex("E0 01 0C"), hex("E0 01 0D")]);
     let out: Vec<Vec<u8>> = rig
         .slave
-        .handle(&hex("08 0F 00 01 0D"), master(), &mut rig.model)
+        .handle(&hex("08 10 00 01 0D"), master(), &mut rig.model)
         .into_iter()
         .map(|o| o.bytes)
         .collect();
     assert_eq!(
         out,
         [
-            hex("B0 0F 00 01"),
+            hex("B0 10 00 01"),
             hex("E0 01 0E"),
             hex("F0 01 00 02 00 00 00 00 00 00 00 08 40"),
             hex("E0 01 0B")
         ]
     );
+}
+
+fn states(replies: &[Pdu]) -> Vec<State> {
+    replies
+        .iter()
+        .filter_map(|p| match p {
+            Pdu::NtfStateChanged { state_id, .. } => State::from_id(*state_id),
+            _ => None,
+        })
+        .collect()
+}
+
+/// Table 52/53 and §3.3.7.6: STC_run in CONFIGURED goes through SYNCHRONIZING to SYNCHRONIZED (an
+/// FMU has no transient to wait for); a step there returns to SYNCHRONIZED (the History of the Run
+/// superstate); a second STC_run starts the experiment (RUNNING).
+#[test]
+fn stc_run_synchronizes_then_runs() {
+    let mut rig = Rig::at(State::Configured);
+    let replies = rig.stc(PduType::StcRun);
+    assert!(matches!(replies[0], Pdu::RspAck { .. }));
+    assert_eq!(
+        states(&replies),
+        [State::Synchronizing, State::Synchronized]
+    );
+    rig.expect_ack(PduType::StcDoStep);
+    let replies = rig.stc(PduType::StcSendOutputs);
+    assert_eq!(states(&replies), [State::SendingD, State::Synchronized]);
+    let replies = rig.stc(PduType::StcRun);
+    assert_eq!(states(&replies), [State::Running]);
+    // The model left initialisation once, at the first STC_run.
+    assert_eq!(rig.model.calls.iter().filter(|c| *c == "run").count(), 1);
+    // STC_do_step carries the state the slave is in: the one it reported last.
+    let seq = rig.next();
+    let stale = request(PduType::StcDoStep, seq, State::Synchronized as u8);
+    assert!(matches!(
+        rig.send_raw(&stale)[0],
+        Pdu::RspNack { error_code, .. } if error_code == ErrorCode::InvalidStateId as u16
+    ));
+}
+
+/// CFG_steps in NRT (DCPLib's master sends it for every output data_id): accepted and checked,
+/// steps = 0 refused with INVALID_STEPS (Table 122).
+#[test]
+fn cfg_steps_is_accepted_in_nrt_and_checked() {
+    let mut rig = Rig::at(State::Configuration);
+    assert_eq!(rig.slave.op_mode(), OpMode::Nrt);
+    let seq = rig.next();
+    let steps = |seq, steps| {
+        Pdu::CfgSteps {
+            seq,
+            receiver: 1,
+            steps,
+            data_id: 2,
+        }
+        .to_bytes()
+    };
+    assert_eq!(
+        rig.send_raw(&steps(seq, 1)),
+        [Pdu::RspAck { seq, sender: 1 }]
+    );
+    let seq = rig.next();
+    assert!(matches!(
+        rig.send_raw(&steps(seq, 0))[0],
+        Pdu::RspNack { error_code, .. } if error_code == ErrorCode::InvalidSteps as u16
+    ));
+}
+
+/// x' = u, y = x + u: a model with direct feedthrough whose output tells when it was read.
+#[derive(Default)]
+struct Feedthrough {
+    x: f64,
+    u: f64,
+}
+
+impl Model for Feedthrough {
+    fn configure(&mut self, _: &[(u64, Value)]) -> Result<(), String> {
+        Ok(())
+    }
+    fn initialize(&mut self, _: &[u64], values: &[f64]) -> Result<(), String> {
+        self.u = values[0];
+        Ok(())
+    }
+    fn set_inputs(&mut self, _: &[u64], values: &[f64]) -> Result<(), String> {
+        self.u = values[0];
+        Ok(())
+    }
+    fn get_outputs(&mut self, _: &[u64], values: &mut [f64]) -> Result<(), String> {
+        values[0] = self.x + self.u;
+        Ok(())
+    }
+    fn run(&mut self) -> Result<(), String> {
+        Ok(())
+    }
+    fn do_step(&mut self, _: f64, step: f64) -> Result<(), String> {
+        self.x += self.u * step;
+        Ok(())
+    }
+    fn stop(&mut self) {}
+}
+
+/// After STC_do_step from t_0 = 0 with u = 0.5 (the input's start) and h = 1/100: the spec's reading
+/// sends y(h) = x(h) + u = 0.005 + 0.5; before-step (lockstep) sends y(0) = 0 + 0.5.
+#[test]
+fn feedthrough_outputs_after_the_step_by_default_before_it_on_request() {
+    for (outputs, y) in [
+        (Outputs::AfterStep, 0.5 * 0.01 + 0.5),
+        (Outputs::BeforeStep, 0.5),
+    ] {
+        let slave = &mut Slave::new(SlaveConfig {
+            outputs_after: outputs,
+            ..config()
+        });
+        let mut model = Feedthrough::default();
+        let seq = std::cell::Cell::new(0u16);
+        let next = || {
+            let s = seq.get();
+            seq.set(s + 1);
+            s
+        };
+        let send_bytes = |slave: &mut Slave, model: &mut Feedthrough, bytes: Vec<u8>| {
+            slave
+                .handle(&bytes, master(), model)
+                .into_iter()
+                .map(|o| Pdu::decode(&o.bytes).unwrap())
+                .collect::<Vec<_>>()
+        };
+        let send = |slave: &mut Slave, model: &mut Feedthrough, kind: PduType| {
+            let bytes = request(kind, next(), slave.state() as u8);
+            send_bytes(slave, model, bytes)
+        };
+        send(slave, &mut model, PduType::StcRegister);
+        for kind in [
+            PduType::CfgTimeRes,
+            PduType::CfgInput,
+            PduType::CfgOutput,
+            PduType::CfgScope,
+            PduType::CfgSourceNetworkInformation,
+            PduType::CfgTargetNetworkInformation,
+        ] {
+            send(slave, &mut model, kind);
+        }
+        let scope = Pdu::CfgScope {
+            seq: next(),
+            receiver: 1,
+            data_id: 2,
+            scope: 0,
+        };
+        send_bytes(slave, &mut model, scope.to_bytes());
+        for kind in [
+            PduType::StcPrepare,
+            PduType::StcConfigure,
+            PduType::StcInitialize,
+            PduType::StcSendOutputs,
+            PduType::StcRun,
+            PduType::StcRun,
+            PduType::StcDoStep,
+        ] {
+            send(slave, &mut model, kind);
+        }
+        assert_eq!(slave.state(), State::Computed);
+        let replies = send(slave, &mut model, PduType::StcSendOutputs);
+        let sent = replies
+            .iter()
+            .find_map(|p| match p {
+                Pdu::Dat { payload, .. } => {
+                    Some(f64::from_le_bytes(payload[..8].try_into().unwrap()))
+                }
+                _ => None,
+            })
+            .unwrap();
+        assert_eq!(sent, y, "{outputs:?}");
+    }
 }

@@ -11,8 +11,9 @@
 //! The FMU sees the calls an in-process master makes: STC_configure instantiates it and sets the
 //! parameters, STC_initialize calls fmi2SetupExperiment(start 0, no stop time),
 //! fmi2EnterInitializationMode and sets the inputs, STC_run fmi2ExitInitializationMode; each NRT
-//! STC_do_step sets the inputs and calls fmi2DoStep(k·h, h) — for a slave whose outputs depend on
-//! its inputs, the outputs are read between the two (see [`dcp::slave::SlaveConfig::feedthrough`]).
+//! STC_do_step sets the inputs and calls fmi2DoStep(k·h, h), and the outputs are read after it (the
+//! spec's reading); `--dcp-outputs before-step` reads the outputs of a slave whose outputs depend
+//! on its inputs between the two, for lockstep (see [`dcp::slave::Outputs`]).
 //! STC_stop calls fmi2Terminate.
 
 use std::io::ErrorKind;
@@ -21,7 +22,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 use dcp::description::{Causality as DcpCausality, SlaveDescription, Variable};
-use dcp::slave::{Model, Slave, SlaveConfig, Value};
+use dcp::slave::{Model, Outputs, Slave, SlaveConfig, Value};
 use dcp::time::Resolution;
 use dcp::{DataType, OpMode};
 use model_description::{Causality, ModelDescription, Variability, VariableKind};
@@ -138,8 +139,9 @@ pub fn describe(model: &ModelDescription, address: Option<SocketAddr>) -> SlaveD
     }
 }
 
-/// The engine's fixed side for a description, served on `port`.
-pub fn slave_config(description: &SlaveDescription, port: u16) -> SlaveConfig {
+/// The engine's fixed side for a description, served on `port`. `outputs` applies to a slave with
+/// direct feedthrough; a slave without sends its outputs after the step either way.
+pub fn slave_config(description: &SlaveDescription, port: u16, outputs: Outputs) -> SlaveConfig {
     let of = |c: DcpCausality| {
         description
             .variables
@@ -166,7 +168,11 @@ pub fn slave_config(description: &SlaveDescription, port: u16) -> SlaveConfig {
         parameters: of(DcpCausality::Parameter)
             .map(|v| (v.value_reference, v.data_type))
             .collect(),
-        feedthrough,
+        outputs_after: if feedthrough {
+            outputs
+        } else {
+            Outputs::AfterStep
+        },
         default_resolution: description.resolution,
         data_port: port,
     }
@@ -324,8 +330,14 @@ pub struct DcpServer {
 }
 
 impl DcpServer {
-    /// Binds `address` (IPv4; port 0: the OS picks one, see [`DcpServer::local_addr`]).
-    pub fn bind(fmu: Fmu, address: SocketAddr, logging: bool) -> std::io::Result<DcpServer> {
+    /// Binds `address` (IPv4; port 0: the OS picks one, see [`DcpServer::local_addr`]); `outputs`:
+    /// when a feedthrough slave reads the outputs it sends after STC_do_step.
+    pub fn bind(
+        fmu: Fmu,
+        address: SocketAddr,
+        logging: bool,
+        outputs: Outputs,
+    ) -> std::io::Result<DcpServer> {
         if !address.is_ipv4() {
             return Err(std::io::Error::new(
                 ErrorKind::InvalidInput,
@@ -335,7 +347,7 @@ impl DcpServer {
         let socket = UdpSocket::bind(address)?;
         let local = socket.local_addr()?;
         let description = describe(fmu.model_description(), Some(local));
-        let slave = Slave::new(slave_config(&description, local.port()));
+        let slave = Slave::new(slave_config(&description, local.port(), outputs));
         let model = FmuModel::new(fmu, &description, logging);
         Ok(DcpServer {
             socket,

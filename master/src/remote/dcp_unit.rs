@@ -8,6 +8,7 @@
 //! mode = "NRT"                        # "NRT" (lockstep, default) or "SRT" (paced by the wall clock)
 //! timeout = 1000                      # ms to wait for each response or state change (default 1000)
 //! retries = 2                         # resends of an unanswered request (default 2)
+//! outputs = "after-step"              # or "before-step": see "Timing" (default "after-step")
 //! # bind = "127.0.0.1:0"              # local address (default 0.0.0.0, OS-assigned port)
 //! ```
 //!
@@ -15,19 +16,27 @@
 //! of the description, slave id 1); before initialisation the master sends the configuration —
 //! CFG_time_res (one resolution interval = one communication step), CFG_input/CFG_output (data_id
 //! 1: the inputs, master → slave; data_id 2: the outputs, slave → master; each value a Float64 at
-//! its position), CFG_scope, CFG_steps (SRT), CFG_source/target_network_information (the slave's
+//! its position), CFG_scope, CFG_steps (every mode: Table 105 requires it for each output data_id;
+//! an NRT slave uses the steps of STC_do_step), CFG_source/target_network_information (the slave's
 //! data port; this socket), CFG_parameter for every parameter set in the scenario — then
 //! STC_prepare and STC_configure. Initialisation: DAT_input_output with the inputs, STC_initialize,
-//! STC_send_outputs (the outputs at the start come back in a DAT_input_output), STC_run. Each NRT
-//! step: DAT_input_output(inputs), STC_do_step(1), STC_send_outputs; the slave answers each request
+//! STC_send_outputs (the outputs at the start come back in a DAT_input_output), STC_run (CONFIGURED →
+//! SYNCHRONIZING → SYNCHRONIZED, Tables 52–53) and a second STC_run (SYNCHRONIZED → RUNNING,
+//! §3.3.7.6); a slave that goes straight to RUNNING (Table 44) gets no second one. Each NRT
+//! step: DAT_input_output(inputs), STC_do_step(1) with the state the slave last reported,
+//! STC_send_outputs; the slave answers each request
 //! with RSP_ack and reports every state it enters with NTF_state_changed, and sends its outputs in
 //! SENDING_D. At the end STC_stop and STC_deregister.
 //!
-//! Timing, as for an FMU (design.md §4): a slave whose outputs depend on no input (a plant) is
-//! stepped in `do_step(t_k, h)` and its outputs are those at t_k + h, read at the next point. A slave
-//! with direct feedthrough (an output with `Dependencies/Run`, a controller) is stepped when its
-//! outputs are first read at t_k, after its inputs are set: it applies u_k, computes y_k, sends it,
-//! then advances over [t_k, t_k + h) — so at the stop time it is stepped once more to give the last
+//! Timing. The spec's reading (`outputs = "after-step"`, the default): the outputs a slave sends after
+//! STC_do_step from t_k are those at t_k + h (§3.2.4.13–14), so every slave is stepped in
+//! `do_step(t_k, h)` and its outputs are read at the next point; for a slave with direct
+//! feedthrough they were computed with the inputs of t_k, so the interface declares no output
+//! dependencies (a one-step delay, as with any standard DCP slave). `outputs = "before-step"`, for
+//! a slave served with `serve --dcp --dcp-outputs before-step`: a slave with direct feedthrough (an
+//! output with `Dependencies/Run`, a controller) is stepped when its outputs are first read at t_k,
+//! after its inputs are set: it applies u_k, sends y_k, then advances over [t_k, t_k + h) — lockstep,
+//! as for an FMU in process (design.md §4); at the stop time it is stepped once more to give the last
 //! outputs (one step past the stop time, after the last recorded row).
 //!
 //! SRT: after STC_run the slave steps on its own clock and sends its outputs each step; the master
@@ -82,6 +91,8 @@ pub struct DcpFile {
     pub retries: Option<u32>,
     #[serde(default)]
     pub bind: Option<String>,
+    #[serde(default)]
+    pub outputs: Option<String>,
 }
 
 /// A DCP unit, validated.
@@ -100,6 +111,7 @@ pub struct DcpSpec {
     parameters: Vec<(u64, DataType)>,
     inputs: Vec<u64>,
     outputs: Vec<u64>,
+    /// A feedthrough slave whose outputs are read before its step (`outputs = "before-step"`).
     feedthrough: bool,
     model: ModelDescription,
 }
@@ -220,8 +232,25 @@ impl DcpSpec {
         let outputs: Vec<u64> = of(DcpCausality::Output)
             .map(|v| v.value_reference)
             .collect();
-        let feedthrough = of(DcpCausality::Output).any(|v| !v.depends_on.is_empty());
-        let model = interface_model(name, &description, &parameters, &inputs, &outputs);
+        let before_step = match file.outputs.as_deref().unwrap_or("after-step") {
+            "after-step" => false,
+            "before-step" => true,
+            other => {
+                return Err(scenario.error(
+                    key("outputs"),
+                    format!("`{other}`: give \"after-step\" (the spec's reading, default) or \"before-step\" (lockstep with `serve --dcp --dcp-outputs before-step`)"),
+                ))
+            }
+        };
+        let feedthrough = before_step && of(DcpCausality::Output).any(|v| !v.depends_on.is_empty());
+        let model = interface_model(
+            name,
+            &description,
+            &parameters,
+            &inputs,
+            &outputs,
+            feedthrough,
+        );
         let ms = file.timeout.unwrap_or(DEFAULT_TIMEOUT_MS);
         if ms == 0 || ms > 3_600_000 {
             return Err(scenario.error(key("timeout"), "must be 1 ms … one hour"));
@@ -256,6 +285,7 @@ fn interface_model(
     parameters: &[(u64, DataType)],
     inputs: &[u64],
     outputs: &[u64],
+    feedthrough: bool,
 ) -> ModelDescription {
     let mut model_variables = Vec::new();
     let find = |vr: u64| {
@@ -317,6 +347,7 @@ fn interface_model(
         let dependencies = v
             .depends_on
             .iter()
+            .filter(|_| feedthrough)
             .filter_map(|d| inputs.iter().position(|i| i == d))
             .map(|i| (first_input + i) as u32)
             .collect();
@@ -789,24 +820,26 @@ impl DcpUnit {
         self.stats.round_trip_max = self.stats.round_trip_max.max(rt);
     }
 
-    /// Waits until the slave reports `state` (and, with `outputs`, sent its outputs).
+    /// Waits until the slave reports one of `states` (and, with `outputs`, sent its outputs).
     fn await_until(
         &mut self,
-        state: State,
+        states: &[State],
         outputs: bool,
         after: PduType,
     ) -> Result<(), RemoteError> {
         let deadline = Instant::now() + self.spec.timeout;
-        while self.slave_state != state || (outputs && !self.fresh_outputs) {
+        while !states.contains(&self.slave_state) || (outputs && !self.fresh_outputs) {
             match self.receive_one(deadline, after)? {
                 Some(pdu) => self.absorb(pdu)?,
                 None => {
+                    let names: Vec<&str> = states.iter().map(|s| s.name()).collect();
                     return Err(self.error(format!(
-                        "after {after} the slave did not report {state}{} within {} ms (last reported state {})",
+                        "after {after} the slave did not report {}{} within {} ms (last reported state {})",
+                        names.join(" or "),
                         if outputs { " with its outputs" } else { "" },
                         self.spec.timeout.as_millis(),
                         self.slave_state
-                    )))
+                    )));
                 }
             }
         }
@@ -814,7 +847,7 @@ impl DcpUnit {
     }
 
     fn await_state(&mut self, state: State, after: PduType) -> Result<(), RemoteError> {
-        self.await_until(state, false, after)
+        self.await_until(&[state], false, after)
     }
 
     fn stc(&mut self, kind: PduType) -> Result<(), RemoteError> {
@@ -910,14 +943,12 @@ impl DcpUnit {
                 data_id: OUTPUT_DATA,
                 scope: 0,
             })?;
-            if self.spec.mode != OpMode::Nrt {
-                self.request(Pdu::CfgSteps {
-                    seq: 0,
-                    receiver: SLAVE_ID,
-                    steps: 1,
-                    data_id: OUTPUT_DATA,
-                })?;
-            }
+            self.request(Pdu::CfgSteps {
+                seq: 0,
+                receiver: SLAVE_ID,
+                steps: 1,
+                data_id: OUTPUT_DATA,
+            })?;
             self.request(Pdu::CfgNetworkInformation {
                 kind: PduType::CfgTargetNetworkInformation,
                 seq: 0,
@@ -974,7 +1005,7 @@ impl DcpUnit {
         self.await_state(State::Initialized, PduType::StcInitialize)?;
         self.fresh_outputs = self.outputs.is_empty();
         self.stc(PduType::StcSendOutputs)?;
-        self.await_until(State::Configured, true, PduType::StcSendOutputs)?;
+        self.await_until(&[State::Configured], true, PduType::StcSendOutputs)?;
         self.phase = Phase::Initialized;
         Ok(())
     }
@@ -983,14 +1014,24 @@ impl DcpUnit {
         if self.phase != Phase::Initialized {
             self.initialize()?;
         }
-        let pdu = Pdu::StcRun {
-            seq: 0,
-            receiver: SLAVE_ID,
-            state_id: self.slave_state as u8,
-            time: 0,
-        };
-        self.request(pdu)?;
-        self.await_state(State::Running, PduType::StcRun)?;
+        // CONFIGURED → SYNCHRONIZING → SYNCHRONIZED, then SYNCHRONIZED → RUNNING.
+        for _ in 0..2 {
+            let pdu = Pdu::StcRun {
+                seq: 0,
+                receiver: SLAVE_ID,
+                state_id: self.slave_state as u8,
+                time: 0,
+            };
+            self.request(pdu)?;
+            self.await_until(
+                &[State::Synchronized, State::Running],
+                false,
+                PduType::StcRun,
+            )?;
+            if self.slave_state == State::Running {
+                break;
+            }
+        }
         self.phase = Phase::Running;
         self.exchanged = false;
         Ok(())
@@ -1007,17 +1048,19 @@ impl DcpUnit {
     /// One NRT step with the current inputs: the slave's outputs come back.
     fn step_exchange(&mut self) -> Result<(), RemoteError> {
         self.send_inputs()?;
+        // The slave returns to the state of the Run superstate it left (§3.2.3.4).
+        let run_state = self.slave_state;
         let pdu = Pdu::StcDoStep {
             seq: 0,
             receiver: SLAVE_ID,
-            state_id: State::Running as u8,
+            state_id: run_state as u8,
             steps: 1,
         };
         self.request(pdu)?;
         self.await_state(State::Computed, PduType::StcDoStep)?;
         self.fresh_outputs = self.outputs.is_empty();
         self.stc(PduType::StcSendOutputs)?;
-        self.await_until(State::Running, true, PduType::StcSendOutputs)?;
+        self.await_until(&[run_state], true, PduType::StcSendOutputs)?;
         self.ticks += 1;
         Ok(())
     }
@@ -1410,10 +1453,19 @@ mod tests {
             model.model_variables[0].kind,
             VariableKind::Integer(_)
         ));
-        // y depends on u (index 2, 1-based) in the interface's ModelStructure: feedthrough.
+        // The spec's reading: y after do_step from t_k is y(t_k + h), computed with u(t_k), so at a
+        // communication point it depends on no input of that point.
+        assert_eq!(model.model_structure.outputs[0].dependencies, Some(vec![]));
+        assert!(!spec.feedthrough);
+        assert_eq!(spec.mode, OpMode::Nrt);
+        // Lockstep: y depends on u (index 2, 1-based) in the interface's ModelStructure.
+        let spec = spec(
+            "[units.s.dcp]\npeer = \"127.0.0.1:4000\"\ndescription = \"s.dcpx\"\noutputs = \"before-step\"",
+        )
+        .unwrap();
+        let model = spec.model_description();
         assert_eq!(model.model_structure.outputs[0].dependencies, Some(vec![2]));
         assert!(spec.feedthrough);
-        assert_eq!(spec.mode, OpMode::Nrt);
     }
 
     #[test]
@@ -1425,6 +1477,7 @@ mod tests {
             ("[units.s.dcp]\npeer = \"[::1]:4000\"\ndescription = \"s.dcpx\"", "units.s.dcp.peer"),
             ("[units.s.dcp]\npeer = \"127.0.0.1:0\"\ndescription = \"s.dcpx\"", "units.s.dcp.peer"),
             ("[units.s.dcp]\npeer = \"127.0.0.1:4000\"\ndescription = \"s.dcpx\"\ntimeout = 0", "units.s.dcp.timeout"),
+            ("[units.s.dcp]\npeer = \"127.0.0.1:4000\"\ndescription = \"s.dcpx\"\noutputs = \"before\"", "units.s.dcp.outputs"),
             ("fmu = \"a.fmu\"\n[units.s.dcp]\npeer = \"127.0.0.1:4000\"\ndescription = \"s.dcpx\"", "units.s"),
         ];
         for (table, key) in cases {
