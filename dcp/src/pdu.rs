@@ -149,43 +149,6 @@ impl PduType {
             _ => Family::Data,
         }
     }
-
-    /// The length in bytes of a PDU of this type, `Exact(n)`, or `AtLeast(n)` for those with a
-    /// payload (a fixed part of n bytes, then data).
-    pub fn length(self) -> Length {
-        use Length::{AtLeast, Exact};
-        match self {
-            PduType::StcRegister => Exact(24),
-            PduType::StcRun => Exact(13),
-            PduType::StcDoStep => Exact(9),
-            PduType::StcDeregister
-            | PduType::StcPrepare
-            | PduType::StcConfigure
-            | PduType::StcInitialize
-            | PduType::StcSendOutputs
-            | PduType::StcStop
-            | PduType::StcReset => Exact(5),
-            PduType::InfState | PduType::InfError | PduType::CfgClear => Exact(4),
-            PduType::InfLog => Exact(6),
-            PduType::CfgTimeRes => Exact(12),
-            PduType::CfgSteps => Exact(10),
-            PduType::CfgInput | PduType::CfgTunableParameter => Exact(17),
-            PduType::CfgOutput => Exact(16),
-            PduType::CfgTargetNetworkInformation
-            | PduType::CfgSourceNetworkInformation
-            | PduType::CfgParamNetworkInformation => AtLeast(7),
-            PduType::CfgParameter => AtLeast(13),
-            PduType::CfgLogging | PduType::CfgScope => Exact(7),
-            PduType::RspAck => Exact(4),
-            PduType::RspNack => Exact(8),
-            PduType::RspStateAck => Exact(5),
-            PduType::RspErrorAck => Exact(6),
-            PduType::RspLogAck => AtLeast(4),
-            PduType::NtfStateChanged => Exact(3),
-            PduType::NtfLog => AtLeast(11),
-            PduType::DatInputOutput | PduType::DatParameter => AtLeast(5),
-        }
-    }
 }
 
 impl std::fmt::Display for PduType {
@@ -473,11 +436,175 @@ pub enum NetworkInformation {
     },
 }
 
-/// A PDU. Field names are the spec's (Table 57); `seq` is `pdu_seq_id` in requests and data PDUs and
-/// `resp_seq_id` in responses.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Pdu {
-    StcRegister {
+/// One field of a PDU's table (§3.3.7): its bytes, little-endian (§3.1.11), no padding.
+trait Field: Sized {
+    /// Bytes of the field in the PDU's fixed part.
+    const SIZE: usize;
+    /// The field runs to the end of the datagram (a payload): the PDU's length is "at least".
+    const TRAILING: bool = false;
+    fn put(&self, out: &mut Vec<u8>);
+    /// Reads the field; `Err` gives the length the PDU should have had (the fixed part was
+    /// checked before, so only a field that sizes the rest can fail).
+    fn get(r: &mut Reader) -> Result<Self, &'static str>;
+}
+
+macro_rules! little_endian_fields {
+    ($($t:ty),*) => {$(
+        impl Field for $t {
+            const SIZE: usize = std::mem::size_of::<$t>();
+            fn put(&self, out: &mut Vec<u8>) {
+                out.extend_from_slice(&self.to_le_bytes());
+            }
+            fn get(r: &mut Reader) -> Result<Self, &'static str> {
+                Ok(<$t>::from_le_bytes(r.take()))
+            }
+        }
+    )*};
+}
+little_endian_fields!(u8, u16, u32, u64, i64);
+
+/// A uuid (§3.3.3.22): 16 bytes as they are.
+impl Field for [u8; 16] {
+    const SIZE: usize = 16;
+    fn put(&self, out: &mut Vec<u8>) {
+        out.extend_from_slice(self);
+    }
+    fn get(r: &mut Reader) -> Result<Self, &'static str> {
+        Ok(r.take())
+    }
+}
+
+/// A payload: the rest of the datagram.
+impl Field for Vec<u8> {
+    const SIZE: usize = 0;
+    const TRAILING: bool = true;
+    fn put(&self, out: &mut Vec<u8>) {
+        out.extend_from_slice(self);
+    }
+    fn get(r: &mut Reader) -> Result<Self, &'static str> {
+        let rest = r.bytes[r.at..].to_vec();
+        r.at = r.bytes.len();
+        Ok(rest)
+    }
+}
+
+/// The type of a PDU shared by several types (`kind`): written as type_id, not again.
+impl Field for PduType {
+    const SIZE: usize = 0;
+    fn put(&self, _: &mut Vec<u8>) {}
+    fn get(r: &mut Reader) -> Result<Self, &'static str> {
+        Ok(r.kind)
+    }
+}
+
+/// transport_protocol, then its part: for UDP/IPv4 port and address (Tables 133–135, 6 bytes).
+impl Field for NetworkInformation {
+    const SIZE: usize = 1;
+    const TRAILING: bool = true;
+    fn put(&self, out: &mut Vec<u8>) {
+        match self {
+            NetworkInformation::UdpIpv4 { port, ip } => {
+                out.push(crate::UDP_IPV4);
+                port.put(out);
+                u32::from(*ip).put(out);
+            }
+            NetworkInformation::Other {
+                transport_protocol,
+                data,
+            } => {
+                out.push(*transport_protocol);
+                out.extend_from_slice(data);
+            }
+        }
+    }
+    fn get(r: &mut Reader) -> Result<Self, &'static str> {
+        let transport_protocol = u8::get(r)?;
+        if transport_protocol != crate::UDP_IPV4 {
+            return Ok(NetworkInformation::Other {
+                transport_protocol,
+                data: Vec::get(r)?,
+            });
+        }
+        if r.bytes.len() - r.at != 6 {
+            return Err("13 (UDP/IPv4)");
+        }
+        Ok(NetworkInformation::UdpIpv4 {
+            port: u16::get(r)?,
+            ip: Ipv4Addr::from(u32::get(r)?),
+        })
+    }
+}
+
+/// Each PDU described once, its fields in the order of its table: the enum, the length of each
+/// type (1 for type_id plus the fields' sizes; "at least" with a payload), encode and decode all
+/// come from this list. `[types]` are the PDU types laid out so; `(kind)` names the field that
+/// tells them apart when there are several.
+macro_rules! pdus {
+    ($(
+        $(#[$doc:meta])*
+        $variant:ident [$($kind:ident),+] $(($kf:ident))? {
+            $($(#[$fdoc:meta])* $field:ident : $ty:ty),* $(,)?
+        }
+    )*) => {
+        /// A PDU. Field names are the spec's (Table 57); `seq` is `pdu_seq_id` in requests and data
+        /// PDUs and `resp_seq_id` in responses.
+        #[derive(Debug, Clone, PartialEq)]
+        pub enum Pdu {
+            $($(#[$doc])* $variant { $($kf: PduType,)? $($(#[$fdoc])* $field: $ty),* },)*
+        }
+
+        impl PduType {
+            /// The length in bytes of a PDU of this type, `Exact(n)`, or `AtLeast(n)` for those with
+            /// a payload (a fixed part of n bytes, then data).
+            pub fn length(self) -> Length {
+                match self {
+                    $($(PduType::$kind)|+ => {
+                        let fixed = 1 $(+ <$ty as Field>::SIZE)*;
+                        if false $(|| <$ty as Field>::TRAILING)* {
+                            Length::AtLeast(fixed)
+                        } else {
+                            Length::Exact(fixed)
+                        }
+                    })*
+                }
+            }
+        }
+
+        impl Pdu {
+            /// The type of this PDU.
+            pub fn kind(&self) -> PduType {
+                match self {
+                    $(Pdu::$variant { $($kf,)? .. } => pdus!(@kind [$(PduType::$kind),+] $($kf)?),)*
+                }
+            }
+
+            /// Appends the PDU's bytes to `out`.
+            pub fn encode(&self, out: &mut Vec<u8>) {
+                out.push(self.kind() as u8);
+                match self {
+                    $(Pdu::$variant { $($field,)* .. } => { $(Field::put($field, out);)* })*
+                }
+            }
+
+            /// The fields after type_id, in the table's order (struct fields evaluate in order).
+            fn fields(r: &mut Reader) -> Result<Pdu, &'static str> {
+                let kind = r.kind;
+                Ok(match kind {
+                    $($(PduType::$kind)|+ => Pdu::$variant {
+                        $($kf: kind,)?
+                        $($field: Field::get(r)?,)*
+                    },)*
+                })
+            }
+        }
+    };
+    (@kind [$single:expr]) => { $single };
+    (@kind [$($k:expr),+] $kf:ident) => { *$kf };
+}
+
+pdus! {
+    /// Table 65.
+    StcRegister [StcRegister] {
         seq: u16,
         receiver: u8,
         state_id: u8,
@@ -485,146 +612,160 @@ pub enum Pdu {
         op_mode: u8,
         major_version: u8,
         minor_version: u8,
-    },
-    /// The STC PDUs made of `pdu_seq_id`, `receiver`, `state_id` only: deregister, prepare, configure,
-    /// initialize, send_outputs, stop, reset.
-    Stc {
-        kind: PduType,
+    }
+    /// The STC PDUs made of `pdu_seq_id`, `receiver`, `state_id` only: deregister, prepare,
+    /// configure, initialize, send_outputs, stop, reset (Tables 66–69, 72–74).
+    Stc [StcDeregister, StcPrepare, StcConfigure, StcInitialize, StcSendOutputs, StcStop, StcReset] (kind) {
         seq: u16,
         receiver: u8,
         state_id: u8,
-    },
-    StcRun {
+    }
+    /// Table 70.
+    StcRun [StcRun] {
         seq: u16,
         receiver: u8,
         state_id: u8,
         /// Absolute time (UNIX seconds, §3.1.14.1) to start at; 0 = now.
         time: i64,
-    },
-    StcDoStep {
+    }
+    /// Table 71.
+    StcDoStep [StcDoStep] {
         seq: u16,
         receiver: u8,
         state_id: u8,
         steps: u32,
-    },
-    /// INF_state, INF_error, CFG_clear: `pdu_seq_id` and `receiver` only.
-    Short {
-        kind: PduType,
+    }
+    /// INF_state, INF_error, CFG_clear: `pdu_seq_id` and `receiver` only (Tables 75, 76, 82).
+    Short [InfState, InfError, CfgClear] (kind) {
         seq: u16,
         receiver: u8,
-    },
-    InfLog {
+    }
+    /// Table 77.
+    InfLog [InfLog] {
         seq: u16,
         receiver: u8,
         log_category: u8,
         log_max_num: u8,
-    },
-    CfgTimeRes {
+    }
+    /// Table 78.
+    CfgTimeRes [CfgTimeRes] {
         seq: u16,
         receiver: u8,
         numerator: u32,
         denominator: u32,
-    },
-    CfgSteps {
+    }
+    /// Table 79.
+    CfgSteps [CfgSteps] {
         seq: u16,
         receiver: u8,
         steps: u32,
         data_id: u16,
-    },
-    CfgInput {
+    }
+    /// Table 80.
+    CfgInput [CfgInput] {
         seq: u16,
         receiver: u8,
         data_id: u16,
         pos: u16,
         target_vr: u64,
         source_data_type: u8,
-    },
-    CfgOutput {
+    }
+    /// Table 81.
+    CfgOutput [CfgOutput] {
         seq: u16,
         receiver: u8,
         data_id: u16,
         pos: u16,
         source_vr: u64,
-    },
+    }
     /// CFG_target_network_information, CFG_source_network_information (`id` = data_id),
-    /// CFG_param_network_information (`id` = param_id).
-    CfgNetworkInformation {
-        kind: PduType,
+    /// CFG_param_network_information (`id` = param_id): Tables 83, 84, 87.
+    CfgNetworkInformation [CfgTargetNetworkInformation, CfgSourceNetworkInformation, CfgParamNetworkInformation] (kind) {
         seq: u16,
         receiver: u8,
         id: u16,
         network: NetworkInformation,
-    },
-    CfgParameter {
+    }
+    /// Table 85.
+    CfgParameter [CfgParameter] {
         seq: u16,
         receiver: u8,
         parameter_vr: u64,
         source_data_type: u8,
         payload: Vec<u8>,
-    },
-    CfgTunableParameter {
+    }
+    /// Table 86.
+    CfgTunableParameter [CfgTunableParameter] {
         seq: u16,
         receiver: u8,
         param_id: u16,
         pos: u16,
         parameter_vr: u64,
         source_data_type: u8,
-    },
-    CfgLogging {
+    }
+    /// Table 88.
+    CfgLogging [CfgLogging] {
         seq: u16,
         receiver: u8,
         log_category: u8,
         log_level: u8,
         log_mode: u8,
-    },
-    CfgScope {
+    }
+    /// Table 89.
+    CfgScope [CfgScope] {
         seq: u16,
         receiver: u8,
         data_id: u16,
         scope: u8,
-    },
-    RspAck {
+    }
+    /// Table 90.
+    RspAck [RspAck] {
         seq: u16,
         sender: u8,
-    },
-    RspNack {
+    }
+    /// Table 91.
+    RspNack [RspNack] {
         seq: u16,
         sender: u8,
         exp_seq_id: u16,
         error_code: u16,
-    },
-    RspStateAck {
+    }
+    /// Table 92.
+    RspStateAck [RspStateAck] {
         seq: u16,
         sender: u8,
         state_id: u8,
-    },
-    RspErrorAck {
+    }
+    /// Table 93.
+    RspErrorAck [RspErrorAck] {
         seq: u16,
         sender: u8,
         error_code: u16,
-    },
-    RspLogAck {
+    }
+    /// Table 94.
+    RspLogAck [RspLogAck] {
         seq: u16,
         sender: u8,
         log_entries: Vec<u8>,
-    },
-    NtfStateChanged {
+    }
+    /// Table 96.
+    NtfStateChanged [NtfStateChanged] {
         sender: u8,
         state_id: u8,
-    },
-    NtfLog {
+    }
+    /// Table 97.
+    NtfLog [NtfLog] {
         sender: u8,
         time: i64,
         log_template_id: u8,
         log_arg_val: Vec<u8>,
-    },
-    /// DAT_input_output (`id` = data_id) and DAT_parameter (`id` = param_id).
-    Dat {
-        kind: PduType,
+    }
+    /// DAT_input_output (`id` = data_id) and DAT_parameter (`id` = param_id): Tables 98, 99.
+    Dat [DatInputOutput, DatParameter] (kind) {
         seq: u16,
         id: u16,
         payload: Vec<u8>,
-    },
+    }
 }
 
 /// Why a datagram is not a PDU.
@@ -642,9 +783,11 @@ pub enum DecodeError {
     },
 }
 
+/// The datagram being decoded, its type read.
 struct Reader<'a> {
     bytes: &'a [u8],
     at: usize,
+    kind: PduType,
 }
 
 impl Reader<'_> {
@@ -653,26 +796,6 @@ impl Reader<'_> {
         out.copy_from_slice(&self.bytes[self.at..self.at + N]);
         self.at += N;
         out
-    }
-    fn u8(&mut self) -> u8 {
-        self.take::<1>()[0]
-    }
-    fn u16(&mut self) -> u16 {
-        u16::from_le_bytes(self.take())
-    }
-    fn u32(&mut self) -> u32 {
-        u32::from_le_bytes(self.take())
-    }
-    fn u64(&mut self) -> u64 {
-        u64::from_le_bytes(self.take())
-    }
-    fn i64(&mut self) -> i64 {
-        i64::from_le_bytes(self.take())
-    }
-    fn rest(&mut self) -> Vec<u8> {
-        let rest = self.bytes[self.at..].to_vec();
-        self.at = self.bytes.len();
-        rest
     }
 }
 
@@ -702,287 +825,6 @@ fn expected_text(length: Length) -> &'static str {
 }
 
 impl Pdu {
-    /// The type of this PDU.
-    pub fn kind(&self) -> PduType {
-        match self {
-            Pdu::StcRegister { .. } => PduType::StcRegister,
-            Pdu::Stc { kind, .. }
-            | Pdu::Short { kind, .. }
-            | Pdu::CfgNetworkInformation { kind, .. }
-            | Pdu::Dat { kind, .. } => *kind,
-            Pdu::StcRun { .. } => PduType::StcRun,
-            Pdu::StcDoStep { .. } => PduType::StcDoStep,
-            Pdu::InfLog { .. } => PduType::InfLog,
-            Pdu::CfgTimeRes { .. } => PduType::CfgTimeRes,
-            Pdu::CfgSteps { .. } => PduType::CfgSteps,
-            Pdu::CfgInput { .. } => PduType::CfgInput,
-            Pdu::CfgOutput { .. } => PduType::CfgOutput,
-            Pdu::CfgParameter { .. } => PduType::CfgParameter,
-            Pdu::CfgTunableParameter { .. } => PduType::CfgTunableParameter,
-            Pdu::CfgLogging { .. } => PduType::CfgLogging,
-            Pdu::CfgScope { .. } => PduType::CfgScope,
-            Pdu::RspAck { .. } => PduType::RspAck,
-            Pdu::RspNack { .. } => PduType::RspNack,
-            Pdu::RspStateAck { .. } => PduType::RspStateAck,
-            Pdu::RspErrorAck { .. } => PduType::RspErrorAck,
-            Pdu::RspLogAck { .. } => PduType::RspLogAck,
-            Pdu::NtfStateChanged { .. } => PduType::NtfStateChanged,
-            Pdu::NtfLog { .. } => PduType::NtfLog,
-        }
-    }
-
-    /// Appends the PDU's bytes to `out`.
-    pub fn encode(&self, out: &mut Vec<u8>) {
-        out.push(self.kind() as u8);
-        let u16 = |out: &mut Vec<u8>, v: u16| out.extend_from_slice(&v.to_le_bytes());
-        let u32 = |out: &mut Vec<u8>, v: u32| out.extend_from_slice(&v.to_le_bytes());
-        let u64 = |out: &mut Vec<u8>, v: u64| out.extend_from_slice(&v.to_le_bytes());
-        match self {
-            Pdu::StcRegister {
-                seq,
-                receiver,
-                state_id,
-                slave_uuid,
-                op_mode,
-                major_version,
-                minor_version,
-            } => {
-                u16(out, *seq);
-                out.extend_from_slice(&[*receiver, *state_id]);
-                out.extend_from_slice(slave_uuid);
-                out.extend_from_slice(&[*op_mode, *major_version, *minor_version]);
-            }
-            Pdu::Stc {
-                seq,
-                receiver,
-                state_id,
-                ..
-            } => {
-                u16(out, *seq);
-                out.extend_from_slice(&[*receiver, *state_id]);
-            }
-            Pdu::StcRun {
-                seq,
-                receiver,
-                state_id,
-                time,
-            } => {
-                u16(out, *seq);
-                out.extend_from_slice(&[*receiver, *state_id]);
-                out.extend_from_slice(&time.to_le_bytes());
-            }
-            Pdu::StcDoStep {
-                seq,
-                receiver,
-                state_id,
-                steps,
-            } => {
-                u16(out, *seq);
-                out.extend_from_slice(&[*receiver, *state_id]);
-                u32(out, *steps);
-            }
-            Pdu::Short { seq, receiver, .. } => {
-                u16(out, *seq);
-                out.push(*receiver);
-            }
-            Pdu::InfLog {
-                seq,
-                receiver,
-                log_category,
-                log_max_num,
-            } => {
-                u16(out, *seq);
-                out.extend_from_slice(&[*receiver, *log_category, *log_max_num]);
-            }
-            Pdu::CfgTimeRes {
-                seq,
-                receiver,
-                numerator,
-                denominator,
-            } => {
-                u16(out, *seq);
-                out.push(*receiver);
-                u32(out, *numerator);
-                u32(out, *denominator);
-            }
-            Pdu::CfgSteps {
-                seq,
-                receiver,
-                steps,
-                data_id,
-            } => {
-                u16(out, *seq);
-                out.push(*receiver);
-                u32(out, *steps);
-                u16(out, *data_id);
-            }
-            Pdu::CfgInput {
-                seq,
-                receiver,
-                data_id,
-                pos,
-                target_vr,
-                source_data_type,
-            } => {
-                u16(out, *seq);
-                out.push(*receiver);
-                u16(out, *data_id);
-                u16(out, *pos);
-                u64(out, *target_vr);
-                out.push(*source_data_type);
-            }
-            Pdu::CfgOutput {
-                seq,
-                receiver,
-                data_id,
-                pos,
-                source_vr,
-            } => {
-                u16(out, *seq);
-                out.push(*receiver);
-                u16(out, *data_id);
-                u16(out, *pos);
-                u64(out, *source_vr);
-            }
-            Pdu::CfgNetworkInformation {
-                seq,
-                receiver,
-                id,
-                network,
-                ..
-            } => {
-                u16(out, *seq);
-                out.push(*receiver);
-                u16(out, *id);
-                match network {
-                    NetworkInformation::UdpIpv4 { port, ip } => {
-                        out.push(crate::UDP_IPV4);
-                        u16(out, *port);
-                        u32(out, u32::from(*ip));
-                    }
-                    NetworkInformation::Other {
-                        transport_protocol,
-                        data,
-                    } => {
-                        out.push(*transport_protocol);
-                        out.extend_from_slice(data);
-                    }
-                }
-            }
-            Pdu::CfgParameter {
-                seq,
-                receiver,
-                parameter_vr,
-                source_data_type,
-                payload,
-            } => {
-                u16(out, *seq);
-                out.push(*receiver);
-                u64(out, *parameter_vr);
-                out.push(*source_data_type);
-                out.extend_from_slice(payload);
-            }
-            Pdu::CfgTunableParameter {
-                seq,
-                receiver,
-                param_id,
-                pos,
-                parameter_vr,
-                source_data_type,
-            } => {
-                u16(out, *seq);
-                out.push(*receiver);
-                u16(out, *param_id);
-                u16(out, *pos);
-                u64(out, *parameter_vr);
-                out.push(*source_data_type);
-            }
-            Pdu::CfgLogging {
-                seq,
-                receiver,
-                log_category,
-                log_level,
-                log_mode,
-            } => {
-                u16(out, *seq);
-                out.extend_from_slice(&[*receiver, *log_category, *log_level, *log_mode]);
-            }
-            Pdu::CfgScope {
-                seq,
-                receiver,
-                data_id,
-                scope,
-            } => {
-                u16(out, *seq);
-                out.push(*receiver);
-                u16(out, *data_id);
-                out.push(*scope);
-            }
-            Pdu::RspAck { seq, sender } => {
-                u16(out, *seq);
-                out.push(*sender);
-            }
-            Pdu::RspNack {
-                seq,
-                sender,
-                exp_seq_id,
-                error_code,
-            } => {
-                u16(out, *seq);
-                out.push(*sender);
-                u16(out, *exp_seq_id);
-                u16(out, *error_code);
-            }
-            Pdu::RspStateAck {
-                seq,
-                sender,
-                state_id,
-            } => {
-                u16(out, *seq);
-                out.extend_from_slice(&[*sender, *state_id]);
-            }
-            Pdu::RspErrorAck {
-                seq,
-                sender,
-                error_code,
-            } => {
-                u16(out, *seq);
-                out.push(*sender);
-                u16(out, *error_code);
-            }
-            Pdu::RspLogAck {
-                seq,
-                sender,
-                log_entries,
-            } => {
-                u16(out, *seq);
-                out.push(*sender);
-                out.extend_from_slice(log_entries);
-            }
-            Pdu::NtfStateChanged { sender, state_id } => {
-                out.extend_from_slice(&[*sender, *state_id]);
-            }
-            Pdu::NtfLog {
-                sender,
-                time,
-                log_template_id,
-                log_arg_val,
-            } => {
-                out.push(*sender);
-                out.extend_from_slice(&time.to_le_bytes());
-                out.push(*log_template_id);
-                out.extend_from_slice(log_arg_val);
-            }
-            Pdu::Dat {
-                seq, id, payload, ..
-            } => {
-                u16(out, *seq);
-                u16(out, *id);
-                out.extend_from_slice(payload);
-            }
-        }
-    }
-
     /// The PDU's bytes.
     pub fn to_bytes(&self) -> Vec<u8> {
         let mut out = Vec::new();
@@ -990,194 +832,20 @@ impl Pdu {
         out
     }
 
-    /// Reads one PDU (the whole datagram).
+    /// Reads one PDU (the whole datagram); refuses a length that is not the table's.
     pub fn decode(bytes: &[u8]) -> Result<Pdu, DecodeError> {
         let id = *bytes.first().ok_or(DecodeError::Empty)?;
         let kind = PduType::from_id(id).ok_or(DecodeError::UnknownType(id))?;
         let length = kind.length();
+        let refused = |expected| DecodeError::Length {
+            kind,
+            length: bytes.len(),
+            expected,
+        };
         if !length.accepts(bytes.len()) {
-            return Err(DecodeError::Length {
-                kind,
-                length: bytes.len(),
-                expected: expected_text(length),
-            });
+            return Err(refused(expected_text(length)));
         }
-        let mut r = Reader { bytes, at: 1 };
-        Ok(match kind {
-            PduType::StcRegister => Pdu::StcRegister {
-                seq: r.u16(),
-                receiver: r.u8(),
-                state_id: r.u8(),
-                slave_uuid: r.take(),
-                op_mode: r.u8(),
-                major_version: r.u8(),
-                minor_version: r.u8(),
-            },
-            PduType::StcDeregister
-            | PduType::StcPrepare
-            | PduType::StcConfigure
-            | PduType::StcInitialize
-            | PduType::StcSendOutputs
-            | PduType::StcStop
-            | PduType::StcReset => Pdu::Stc {
-                kind,
-                seq: r.u16(),
-                receiver: r.u8(),
-                state_id: r.u8(),
-            },
-            PduType::StcRun => Pdu::StcRun {
-                seq: r.u16(),
-                receiver: r.u8(),
-                state_id: r.u8(),
-                time: r.i64(),
-            },
-            PduType::StcDoStep => Pdu::StcDoStep {
-                seq: r.u16(),
-                receiver: r.u8(),
-                state_id: r.u8(),
-                steps: r.u32(),
-            },
-            PduType::InfState | PduType::InfError | PduType::CfgClear => Pdu::Short {
-                kind,
-                seq: r.u16(),
-                receiver: r.u8(),
-            },
-            PduType::InfLog => Pdu::InfLog {
-                seq: r.u16(),
-                receiver: r.u8(),
-                log_category: r.u8(),
-                log_max_num: r.u8(),
-            },
-            PduType::CfgTimeRes => Pdu::CfgTimeRes {
-                seq: r.u16(),
-                receiver: r.u8(),
-                numerator: r.u32(),
-                denominator: r.u32(),
-            },
-            PduType::CfgSteps => Pdu::CfgSteps {
-                seq: r.u16(),
-                receiver: r.u8(),
-                steps: r.u32(),
-                data_id: r.u16(),
-            },
-            PduType::CfgInput => Pdu::CfgInput {
-                seq: r.u16(),
-                receiver: r.u8(),
-                data_id: r.u16(),
-                pos: r.u16(),
-                target_vr: r.u64(),
-                source_data_type: r.u8(),
-            },
-            PduType::CfgOutput => Pdu::CfgOutput {
-                seq: r.u16(),
-                receiver: r.u8(),
-                data_id: r.u16(),
-                pos: r.u16(),
-                source_vr: r.u64(),
-            },
-            PduType::CfgTargetNetworkInformation
-            | PduType::CfgSourceNetworkInformation
-            | PduType::CfgParamNetworkInformation => {
-                let seq = r.u16();
-                let receiver = r.u8();
-                let id = r.u16();
-                let transport_protocol = r.u8();
-                let network = if transport_protocol == crate::UDP_IPV4 {
-                    if bytes.len() != 13 {
-                        return Err(DecodeError::Length {
-                            kind,
-                            length: bytes.len(),
-                            expected: "13 (UDP/IPv4)",
-                        });
-                    }
-                    NetworkInformation::UdpIpv4 {
-                        port: r.u16(),
-                        ip: Ipv4Addr::from(r.u32()),
-                    }
-                } else {
-                    NetworkInformation::Other {
-                        transport_protocol,
-                        data: r.rest(),
-                    }
-                };
-                Pdu::CfgNetworkInformation {
-                    kind,
-                    seq,
-                    receiver,
-                    id,
-                    network,
-                }
-            }
-            PduType::CfgParameter => Pdu::CfgParameter {
-                seq: r.u16(),
-                receiver: r.u8(),
-                parameter_vr: r.u64(),
-                source_data_type: r.u8(),
-                payload: r.rest(),
-            },
-            PduType::CfgTunableParameter => Pdu::CfgTunableParameter {
-                seq: r.u16(),
-                receiver: r.u8(),
-                param_id: r.u16(),
-                pos: r.u16(),
-                parameter_vr: r.u64(),
-                source_data_type: r.u8(),
-            },
-            PduType::CfgLogging => Pdu::CfgLogging {
-                seq: r.u16(),
-                receiver: r.u8(),
-                log_category: r.u8(),
-                log_level: r.u8(),
-                log_mode: r.u8(),
-            },
-            PduType::CfgScope => Pdu::CfgScope {
-                seq: r.u16(),
-                receiver: r.u8(),
-                data_id: r.u16(),
-                scope: r.u8(),
-            },
-            PduType::RspAck => Pdu::RspAck {
-                seq: r.u16(),
-                sender: r.u8(),
-            },
-            PduType::RspNack => Pdu::RspNack {
-                seq: r.u16(),
-                sender: r.u8(),
-                exp_seq_id: r.u16(),
-                error_code: r.u16(),
-            },
-            PduType::RspStateAck => Pdu::RspStateAck {
-                seq: r.u16(),
-                sender: r.u8(),
-                state_id: r.u8(),
-            },
-            PduType::RspErrorAck => Pdu::RspErrorAck {
-                seq: r.u16(),
-                sender: r.u8(),
-                error_code: r.u16(),
-            },
-            PduType::RspLogAck => Pdu::RspLogAck {
-                seq: r.u16(),
-                sender: r.u8(),
-                log_entries: r.rest(),
-            },
-            PduType::NtfStateChanged => Pdu::NtfStateChanged {
-                sender: r.u8(),
-                state_id: r.u8(),
-            },
-            PduType::NtfLog => Pdu::NtfLog {
-                sender: r.u8(),
-                time: r.i64(),
-                log_template_id: r.u8(),
-                log_arg_val: r.rest(),
-            },
-            PduType::DatInputOutput | PduType::DatParameter => Pdu::Dat {
-                kind,
-                seq: r.u16(),
-                id: r.u16(),
-                payload: r.rest(),
-            },
-        })
+        Pdu::fields(&mut Reader { bytes, at: 1, kind }).map_err(refused)
     }
 }
 

@@ -16,8 +16,10 @@ fn check(bytes: &[u8], pdu: Pdu) {
     assert_eq!(pdu.to_bytes(), bytes, "encoding {pdu:?}");
     // One byte more or less is refused (exact-length PDUs) or, for PDUs with a payload, one less
     // than the fixed part is.
+    // The length derived from the PDU's field list is the table's: these bytes are written from it.
     let fixed = match pdu.kind().length() {
         dcp::pdu::Length::Exact(n) => {
+            assert_eq!(n, bytes.len(), "{} length", pdu.kind());
             let mut longer = bytes.to_vec();
             longer.push(0);
             assert!(
@@ -27,7 +29,10 @@ fn check(bytes: &[u8], pdu: Pdu) {
             );
             n
         }
-        dcp::pdu::Length::AtLeast(n) => n,
+        dcp::pdu::Length::AtLeast(n) => {
+            assert!(n <= bytes.len(), "{} fixed part", pdu.kind());
+            n
+        }
     };
     assert!(
         matches!(
