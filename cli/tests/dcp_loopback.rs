@@ -374,3 +374,72 @@ fn dcp_description_describes_the_fmu_interface() {
         dcp::DataType::Int32
     );
 }
+
+/// `serve --dcp` stopped by SIGTERM or SIGINT (Ctrl-C) still prints its counters and exits cleanly.
+#[test]
+fn serve_dcp_prints_its_counters_on_sigterm_and_sigint() {
+    let dir = tempfile::tempdir().unwrap();
+    for signal in ["TERM", "INT"] {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_fmu-master"))
+            .arg("serve")
+            .arg(fmu("AuvPlant"))
+            .args(["--dcp", "--bind", "127.0.0.1:0", "--description"])
+            .arg(dir.path().join("plant.dcpx"))
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        let mut line = String::new();
+        BufReader::new(child.stdout.take().unwrap())
+            .read_line(&mut line)
+            .unwrap();
+        let address: SocketAddr = line
+            .trim()
+            .strip_prefix("listening on ")
+            .unwrap_or_else(|| panic!("unexpected first line {line:?}"))
+            .parse()
+            .unwrap();
+        // A datagram that is no PDU (dropped), then a STC_register with a wrong uuid: its RSP_nack
+        // says that both were handled, so the counters have something to say.
+        let socket = std::net::UdpSocket::bind("127.0.0.1:0").unwrap();
+        socket
+            .set_read_timeout(Some(std::time::Duration::from_secs(10)))
+            .unwrap();
+        socket.send_to(&[0xFF], address).unwrap();
+        let register = dcp::Pdu::StcRegister {
+            seq: 0,
+            receiver: 1,
+            state_id: 0,
+            slave_uuid: [0; 16],
+            op_mode: dcp::OpMode::Nrt as u8,
+            major_version: 1,
+            minor_version: 0,
+        };
+        socket.send_to(&register.to_bytes(), address).unwrap();
+        let mut buffer = [0u8; 64];
+        let n = socket.recv(&mut buffer).unwrap();
+        assert!(matches!(
+            dcp::Pdu::decode(&buffer[..n]),
+            Ok(dcp::Pdu::RspNack { error_code, .. }) if error_code == dcp::ErrorCode::InvalidUuid as u16
+        ));
+        let status = Command::new("kill")
+            .arg(format!("-{signal}"))
+            .arg(child.id().to_string())
+            .status()
+            .unwrap();
+        assert!(status.success());
+        let output = child.wait_with_output().unwrap();
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        assert!(
+            output.status.success(),
+            "SIG{signal}: {:?} {stderr}",
+            output.status
+        );
+        assert!(
+            stderr.contains(
+                "serve --dcp: 2 datagrams, 0 sessions, 0 steps, 1 dropped, 1 RSP_nack (1 INVALID_UUID), 0 DAT received"
+            ),
+            "SIG{signal}: {stderr}"
+        );
+    }
+}

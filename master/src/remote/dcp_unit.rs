@@ -1015,22 +1015,21 @@ impl DcpUnit {
             self.initialize()?;
         }
         // CONFIGURED → SYNCHRONIZING → SYNCHRONIZED, then SYNCHRONIZED → RUNNING.
-        for _ in 0..2 {
-            let pdu = Pdu::StcRun {
-                seq: 0,
-                receiver: SLAVE_ID,
-                state_id: self.slave_state as u8,
-                time: 0,
-            };
-            self.request(pdu)?;
-            self.await_until(
-                &[State::Synchronized, State::Running],
-                false,
-                PduType::StcRun,
-            )?;
-            if self.slave_state == State::Running {
-                break;
-            }
+        let run = |state: State| Pdu::StcRun {
+            seq: 0,
+            receiver: SLAVE_ID,
+            state_id: state as u8,
+            time: 0,
+        };
+        self.request(run(self.slave_state))?;
+        self.await_until(
+            &[State::Synchronized, State::Running],
+            false,
+            PduType::StcRun,
+        )?;
+        if self.slave_state == State::Synchronized {
+            self.request(run(State::Synchronized))?;
+            self.await_state(State::Running, PduType::StcRun)?;
         }
         self.phase = Phase::Running;
         self.exchanged = false;
