@@ -193,8 +193,8 @@ fn fmu_master_driving_dcplib_slave_replays_byte_for_byte() {
                     let mut ours = buffer[..n].to_vec();
                     let mut expected = recorded.clone();
                     if ours.len() == 13 && ours[0] == expected[0] {
-                        // UDP/IPv4 network information: port at bytes 6–7.
-                        let port = u16::from_le_bytes([ours[6], ours[7]]);
+                        // UDP/IPv4 network information (Tables 83, 84, 133): port at bytes 7–8.
+                        let port = u16::from_le_bytes([ours[7], ours[8]]);
                         if ours[0] == PduType::CfgTargetNetworkInformation as u8 {
                             assert_eq!(port, from.port(), "the master's own port");
                         } else if ours[0] == PduType::CfgSourceNetworkInformation as u8 {
@@ -203,8 +203,8 @@ fn fmu_master_driving_dcplib_slave_replays_byte_for_byte() {
                         if ours[0] == PduType::CfgTargetNetworkInformation as u8
                             || ours[0] == PduType::CfgSourceNetworkInformation as u8
                         {
-                            ours[6..8].fill(0);
-                            expected[6..8].fill(0);
+                            ours[7..9].fill(0);
+                            expected[7..9].fill(0);
                         }
                     }
                     assert_eq!(
