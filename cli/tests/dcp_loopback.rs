@@ -239,13 +239,18 @@ fn an_srt_run_is_paced_and_exchanges_data_every_step() {
 
 /// `fmu-master serve FMU --dcp --bind 127.0.0.1:0 --description FILE` as a child process.
 fn spawn_slave(fmu_path: &Path, description: &Path) -> (Child, SocketAddr) {
+    spawn_serve(fmu_path, description, Stdio::null())
+}
+
+/// As [`spawn_slave`], its stderr going to `stderr`.
+fn spawn_serve(fmu_path: &Path, description: &Path, stderr: Stdio) -> (Child, SocketAddr) {
     let mut child = Command::new(env!("CARGO_BIN_EXE_fmu-master"))
         .arg("serve")
         .arg(fmu_path)
         .args(["--dcp", "--bind", "127.0.0.1:0", "--description"])
         .arg(description)
         .stdout(Stdio::piped())
-        .stderr(Stdio::null())
+        .stderr(stderr)
         .spawn()
         .unwrap();
     let mut line = String::new();
@@ -380,25 +385,11 @@ fn dcp_description_describes_the_fmu_interface() {
 fn serve_dcp_prints_its_counters_on_sigterm_and_sigint() {
     let dir = tempfile::tempdir().unwrap();
     for signal in ["TERM", "INT"] {
-        let mut child = Command::new(env!("CARGO_BIN_EXE_fmu-master"))
-            .arg("serve")
-            .arg(fmu("AuvPlant"))
-            .args(["--dcp", "--bind", "127.0.0.1:0", "--description"])
-            .arg(dir.path().join("plant.dcpx"))
-            .stdout(Stdio::piped())
-            .stderr(Stdio::piped())
-            .spawn()
-            .unwrap();
-        let mut line = String::new();
-        BufReader::new(child.stdout.take().unwrap())
-            .read_line(&mut line)
-            .unwrap();
-        let address: SocketAddr = line
-            .trim()
-            .strip_prefix("listening on ")
-            .unwrap_or_else(|| panic!("unexpected first line {line:?}"))
-            .parse()
-            .unwrap();
+        let (child, address) = spawn_serve(
+            &fmu("AuvPlant"),
+            &dir.path().join("plant.dcpx"),
+            Stdio::piped(),
+        );
         // A datagram that is no PDU (dropped), then a STC_register with a wrong uuid: its RSP_nack
         // says that both were handled, so the counters have something to say.
         let socket = std::net::UdpSocket::bind("127.0.0.1:0").unwrap();

@@ -1436,9 +1436,9 @@ mod tests {
 
     #[test]
     fn the_interface_comes_from_the_description() {
-        let spec =
+        let standard =
             spec("[units.s.dcp]\npeer = \"127.0.0.1:4000\"\ndescription = \"s.dcpx\"").unwrap();
-        let model = spec.model_description();
+        let model = standard.model_description();
         if let Err(violations) = model.validate() {
             panic!("{violations:?}");
         }
@@ -1455,16 +1455,16 @@ mod tests {
         // The spec's reading: y after do_step from t_k is y(t_k + h), computed with u(t_k), so at a
         // communication point it depends on no input of that point.
         assert_eq!(model.model_structure.outputs[0].dependencies, Some(vec![]));
-        assert!(!spec.feedthrough);
-        assert_eq!(spec.mode, OpMode::Nrt);
+        assert!(!standard.feedthrough);
+        assert_eq!(standard.mode, OpMode::Nrt);
         // Lockstep: y depends on u (index 2, 1-based) in the interface's ModelStructure.
-        let spec = spec(
+        let lockstep = spec(
             "[units.s.dcp]\npeer = \"127.0.0.1:4000\"\ndescription = \"s.dcpx\"\noutputs = \"before-step\"",
         )
         .unwrap();
-        let model = spec.model_description();
+        let model = lockstep.model_description();
         assert_eq!(model.model_structure.outputs[0].dependencies, Some(vec![2]));
-        assert!(spec.feedthrough);
+        assert!(lockstep.feedthrough);
     }
 
     #[test]
