@@ -58,8 +58,12 @@ fn read_trace(name: &str) -> Trace {
         if let Some(comment) = line.strip_prefix('#') {
             let mut words = comment.split_whitespace();
             match (words.next(), words.next()) {
-                (Some("master"), Some(a)) => master = Some(a.parse().expect(&at())),
-                (Some("slave"), Some(a)) => slave = Some(a.parse().expect(&at())),
+                (Some("master"), Some(a)) => {
+                    master = Some(a.parse().unwrap_or_else(|e| panic!("{}: {e}", at())))
+                }
+                (Some("slave"), Some(a)) => {
+                    slave = Some(a.parse().unwrap_or_else(|e| panic!("{}: {e}", at())))
+                }
                 _ => {}
             }
             continue;
