@@ -18,6 +18,7 @@ use cosim::kind::UnitKinds;
 use cosim::recorder::{CsvRecorder, MemoryRecorder};
 use cosim::scenario::Overrides;
 use cosim::simulation::{self, Simulation};
+use dcp::slave::Outputs;
 use dcp_fmi::dcp_slave::DcpServer;
 
 fn root() -> PathBuf {
@@ -44,11 +45,12 @@ struct Served {
 }
 
 impl Served {
-    fn start(dir: &Path, name: &str) -> Served {
+    fn start(dir: &Path, name: &str, outputs: Outputs) -> Served {
         let server = DcpServer::bind(
             Fmu::load(&fmu(name)).unwrap(),
             "127.0.0.1:0".parse().unwrap(),
             false,
+            outputs,
         )
         .unwrap()
         .quiet();
@@ -151,14 +153,14 @@ fn assert_identical(local: &MemoryRecorder, remote: &MemoryRecorder) {
 fn the_paper_loop_with_the_controller_as_a_dcp_slave_is_identical() {
     let dir = tempfile::tempdir().unwrap();
     let local = run(&scenario(dir.path(), None));
-    let served = Served::start(dir.path(), "AuvController");
+    let served = Served::start(dir.path(), "AuvController", Outputs::BeforeStep);
     let path = scenario(
         dir.path(),
         Some((
             "controller",
             served.address,
             &served.description.clone(),
-            &[],
+            &[("outputs", "before-step".into())],
         )),
     );
     let remote = run(&path);
@@ -176,7 +178,7 @@ fn the_paper_loop_with_the_controller_as_a_dcp_slave_is_identical() {
 fn the_paper_loop_with_the_plant_as_a_dcp_slave_is_identical() {
     let dir = tempfile::tempdir().unwrap();
     let local = run(&scenario(dir.path(), None));
-    let served = Served::start(dir.path(), "AuvPlant");
+    let served = Served::start(dir.path(), "AuvPlant", Outputs::AfterStep);
     let path = scenario(
         dir.path(),
         Some(("plant", served.address, &served.description.clone(), &[])),
@@ -189,7 +191,7 @@ fn the_paper_loop_with_the_plant_as_a_dcp_slave_is_identical() {
 #[test]
 fn an_srt_run_is_paced_and_exchanges_data_every_step() {
     let dir = tempfile::tempdir().unwrap();
-    let served = Served::start(dir.path(), "AuvController");
+    let served = Served::start(dir.path(), "AuvController", Outputs::AfterStep);
     let path = scenario(
         dir.path(),
         Some((
@@ -244,13 +246,18 @@ fn an_srt_run_is_paced_and_exchanges_data_every_step() {
 
 /// `fmu-master serve FMU --dcp --bind 127.0.0.1:0 --description FILE` as a child process.
 fn spawn_slave(fmu_path: &Path, description: &Path) -> (Child, SocketAddr) {
+    spawn_serve(fmu_path, description, Stdio::null())
+}
+
+/// As [`spawn_slave`], its stderr going to `stderr`.
+fn spawn_serve(fmu_path: &Path, description: &Path, stderr: Stdio) -> (Child, SocketAddr) {
     let mut child = Command::new(env!("CARGO_BIN_EXE_fmu-master"))
         .arg("serve")
         .arg(fmu_path)
         .args(["--dcp", "--bind", "127.0.0.1:0", "--description"])
         .arg(description)
         .stdout(Stdio::piped())
-        .stderr(Stdio::null())
+        .stderr(stderr)
         .spawn()
         .unwrap();
     let mut line = String::new();
@@ -313,7 +320,7 @@ fn a_slave_killed_mid_run_ends_the_run_with_a_clear_message_and_the_csv_kept() {
 #[test]
 fn a_slave_refusing_registration_names_the_error_code() {
     let dir = tempfile::tempdir().unwrap();
-    let served = Served::start(dir.path(), "AuvPlant");
+    let served = Served::start(dir.path(), "AuvPlant", Outputs::AfterStep);
     // The description of another slave: its uuid differs.
     let text = std::fs::read_to_string(&served.description).unwrap();
     let uuid = dcp::description::SlaveDescription::from_xml(&text)
@@ -388,4 +395,59 @@ fn dcp_description_describes_the_fmu_interface() {
         d.variable("controller").unwrap().data_type,
         dcp::DataType::Int32
     );
+}
+
+/// `serve --dcp` stopped by SIGTERM or SIGINT (Ctrl-C) still prints its counters and exits cleanly.
+#[test]
+fn serve_dcp_prints_its_counters_on_sigterm_and_sigint() {
+    let dir = tempfile::tempdir().unwrap();
+    for signal in ["TERM", "INT"] {
+        let (child, address) = spawn_serve(
+            &fmu("AuvPlant"),
+            &dir.path().join("plant.dcpx"),
+            Stdio::piped(),
+        );
+        // A datagram that is no PDU (dropped), then a STC_register with a wrong uuid: its RSP_nack
+        // says that both were handled, so the counters have something to say.
+        let socket = std::net::UdpSocket::bind("127.0.0.1:0").unwrap();
+        socket
+            .set_read_timeout(Some(std::time::Duration::from_secs(10)))
+            .unwrap();
+        socket.send_to(&[0xFF], address).unwrap();
+        let register = dcp::Pdu::StcRegister {
+            seq: 0,
+            receiver: 1,
+            state_id: 0,
+            slave_uuid: [0; 16],
+            op_mode: dcp::OpMode::Nrt as u8,
+            major_version: 1,
+            minor_version: 0,
+        };
+        socket.send_to(&register.to_bytes(), address).unwrap();
+        let mut buffer = [0u8; 64];
+        let n = socket.recv(&mut buffer).unwrap();
+        assert!(matches!(
+            dcp::Pdu::decode(&buffer[..n]),
+            Ok(dcp::Pdu::RspNack { error_code, .. }) if error_code == dcp::ErrorCode::InvalidUuid as u16
+        ));
+        let status = Command::new("kill")
+            .arg(format!("-{signal}"))
+            .arg(child.id().to_string())
+            .status()
+            .unwrap();
+        assert!(status.success());
+        let output = child.wait_with_output().unwrap();
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        assert!(
+            output.status.success(),
+            "SIG{signal}: {:?} {stderr}",
+            output.status
+        );
+        assert!(
+            stderr.contains(
+                "serve --dcp: 2 datagrams, 0 sessions, 0 steps, 1 dropped, 1 RSP_nack (1 INVALID_UUID), 0 DAT received"
+            ),
+            "SIG{signal}: {stderr}"
+        );
+    }
 }
