@@ -164,7 +164,9 @@ def test_several_threads_per_worker_process(fm, campaign_dir, local_runs):
         assert report.workers == 2
         assert (out / "runs.csv").read_bytes() == local_runs
         (made,) = client.run(workers_made).values()
-        assert made[str((campaign_dir / "campaign.toml").resolve())] in (1, 2)
+        # 30 chunks on 2 threads that release the GIL: both threads run chunks at once, each with its own
+        # native worker; the process makes exactly two, however many chunks follow.
+        assert made[str((campaign_dir / "campaign.toml").resolve())] == 2, made
 
 
 def test_dask_resumes_an_interrupted_campaign(fm, client, campaign_dir, local_runs):

@@ -255,6 +255,31 @@ mod tests {
         assert_eq!(bootstrap_mean_ci(&[2.5; 20], 100, 1), (2.5, 2.5));
     }
 
+    /// n = 2 values {0, 1}: a resample of two draws with replacement has mean 0, ½ or 1 with
+    /// probability ¼, ½, ¼ (Binomial(2, ½)/2), so the 2.5 % and 97.5 % quantiles of the resampled
+    /// means are exactly 0 and 1 (without replacement every mean would be ½).
+    #[test]
+    fn bootstrap_interval_of_two_values_is_exact() {
+        assert_eq!(bootstrap_mean_ci(&[0.0, 1.0], 4000, 7), (0.0, 1.0));
+    }
+
+    /// An exactly known case where the percentiles matter: seven values, four of them 1. The number
+    /// of ones in a resample is Binomial(7, 4/7): P(K = 0) = (3/7)^7 = 0.00266, P(K ≤ 1) = 0.02744.
+    /// So the 2.5 % quantile of the resampled means is 1/7, while 3 % (or 5 %) would give 2/7. With
+    /// 200,000 resamples the empirical P(K ≤ 1) is within 0.0004 (1 σ) of 0.02744: both margins, to
+    /// 0.025 and 0.03, are 6 σ. Mirrored (three ones), the 97.5 % quantile is 6/7 (97 % would give 5/7).
+    #[test]
+    fn bootstrap_percentiles_are_the_2_5_and_97_5_ones() {
+        let cdf_le_1 = (3.0f64 / 7.0).powi(7) + 7.0 * (4.0 / 7.0) * (3.0f64 / 7.0).powi(6);
+        assert!((cdf_le_1 - 0.02744).abs() < 1e-5, "{cdf_le_1}");
+        let four = [1.0, 1.0, 1.0, 1.0, 0.0, 0.0, 0.0];
+        let (lo, _) = bootstrap_mean_ci(&four, 200_000, 5);
+        assert_eq!(lo, 1.0 / 7.0);
+        let three = four.map(|v| 1.0 - v);
+        let (_, hi) = bootstrap_mean_ci(&three, 200_000, 6);
+        assert_eq!(hi, 6.0 / 7.0);
+    }
+
     /// For n normal-ish values the bootstrap interval of the mean is close to mean ± 1.96 s/√n.
     #[test]
     fn bootstrap_interval_matches_the_normal_theory_width() {

@@ -38,6 +38,16 @@ const STATES: [S; 7] = [
     S::Error,
     S::Fatal,
 ];
+/// The standard's names of the states, as the layer logs them.
+const STATE_NAMES: [&str; 7] = [
+    "instantiated",
+    "initializationMode",
+    "stepComplete",
+    "stepFailed",
+    "terminated",
+    "error",
+    "fatal",
+];
 
 fn table() -> Vec<(&'static str, [bool; 7])> {
     support::standard_table()
@@ -166,14 +176,12 @@ fn call(name: &str, f: &Fmu, snap: fmi2FMUstate, bytes: &[u8]) -> fmi2Status {
 
 /// The status of an allowed call with valid arguments, per the standard and this FMU's
 /// capabilities (no directional or input/output derivatives, no asynchronous steps).
-fn allowed_status(name: &str, state: S) -> fmi2Status {
+fn allowed_status(name: &str) -> fmi2Status {
     match name {
         "fmi2GetDirectionalDerivative"
         | "fmi2SetRealInputDerivatives"
         | "fmi2GetRealOutputDerivatives" => fmi2Error,
         "fmi2GetStatus" | "fmi2GetIntegerStatus" | "fmi2GetStringStatus" => fmi2Discard,
-        // The test model's fault (stepFailed: 1) persists in the states reached through it.
-        "fmi2DoStep" if state == S::Complete => fmi2OK,
         _ => fmi2OK,
     }
 }
@@ -198,15 +206,33 @@ fn every_function_in_every_state() {
         for (col, &state) in STATES.iter().enumerate() {
             let (f, snap, bytes) = drive(state);
             if *name == "fmi2FreeInstance" {
-                // void: must free in every state without crashing (in fatal it logs and frees).
-                f.free();
+                // void: frees in every state; where the table forbids it (fatal) it logs the illegal
+                // call and frees anyway, elsewhere it logs no error.
+                let errors: Vec<String> = f
+                    .free()
+                    .into_iter()
+                    .filter(|e| e.status == fmi2Error)
+                    .map(|e| e.message)
+                    .collect();
+                if marks[col] {
+                    assert!(errors.is_empty(), "{name} in {state:?} logged {errors:?}");
+                } else {
+                    assert_eq!(
+                        errors,
+                        [format!(
+                            "fmi2FreeInstance: illegal call in state {}; freeing anyway",
+                            STATE_NAMES[col]
+                        )],
+                        "{name} in {state:?}"
+                    );
+                }
                 cases += 1;
                 continue;
             }
             let status = call(name, &f, snap, &bytes);
             let allowed = marks[col];
             let expected = if allowed {
-                allowed_status(name, state)
+                allowed_status(name)
             } else {
                 fmi2Error
             };

@@ -181,7 +181,8 @@ mod tests {
     /// The module docs' per-DOF error dynamics of the printed law, checked against the code: on a double
     /// integrator eta_ddot = w (perfect nominal model, no d, no switching term) with w from
     /// [`nominal_acceleration`], a finite difference of sigma equals c z1 + e sigma, and z1_dot equals
-    /// −(k1 + k2) z1 + sigma; the closed-form polynomial has positive coefficients (Hurwitz).
+    /// −(k1 + k2) z1 + sigma; and the docs' characteristic polynomial (positive coefficients: Hurwitz) is that
+    /// of the dynamics the code produces.
     #[test]
     fn printed_law_error_dynamics_match_the_derivation() {
         let reference = ReferencePoint {
@@ -223,10 +224,23 @@ mod tests {
                 "{sigma_dot} vs {expected}"
             );
             assert!((z1_dot - (e0.sigma - e0.z1 * (k1 + k2))).amax() < 1e-7);
-            assert!(k1 + k3 + 1.0 / k2 > 0.0 && (k1 + k2) * k3 + k1 / k2 + k2 > 0.0);
-            // Same polynomial from A = [[−(k1 + k2), 1], [c, e]]: −trace and det.
-            assert!((((k1 + k2) - e) - (k1 + k3 + 1.0 / k2)).abs() < 1e-12);
-            assert!(((-(k1 + k2) * e - c) - ((k1 + k2) * k3 + k1 / k2 + k2)).abs() < 1e-12);
+            // The characteristic polynomial s² + a1 s + a0 of the module docs, against the matrix the
+            // code's own error dynamics measure: with (z1, sigma) of DOFs 0 and 1 as two columns,
+            // A = [ż1; σ̇] · [z1; σ]⁻¹ from the finite differences; a1 = −trace A, a0 = det A.
+            let columns = |x: &Vector6, y: &Vector6| nalgebra::Matrix2::new(x[0], x[1], y[0], y[1]);
+            let measured = columns(&z1_dot, &sigma_dot)
+                * columns(&e0.z1, &e0.sigma)
+                    .try_inverse()
+                    .expect("independent DOFs");
+            let (a1, a0) = (k1 + k3 + 1.0 / k2, (k1 + k2) * k3 + k1 / k2 + k2);
+            assert!(
+                (-measured.trace() - a1).abs() < 1e-6,
+                "{measured} vs a1 = {a1}"
+            );
+            assert!(
+                (measured.determinant() - a0).abs() < 1e-6,
+                "{measured} vs a0 = {a0}"
+            );
         }
     }
 }

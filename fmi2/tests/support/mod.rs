@@ -292,10 +292,12 @@ impl Fmu {
             Err(s)
         }
     }
-    /// Frees now (FreeInstance); further use of `c` is a test bug.
-    pub fn free(mut self) {
+    /// Frees now (FreeInstance); further use of `c` is a test bug. Returns what was logged from the
+    /// last `log.take()` to the end of the call.
+    pub fn free(mut self) -> Vec<Entry> {
         unsafe { crate::fmi2FreeInstance(self.c) };
         self.c = ptr::null_mut();
+        self.log.take()
     }
     /// Messages logged so far with status fmi2Error.
     pub fn errors(&self) -> Vec<String> {

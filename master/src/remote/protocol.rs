@@ -527,7 +527,7 @@ mod tests {
             0.0,
             0.01,
             180.0,
-            0.0,
+            0.125,
             ReplyTiming::BeforeStep,
             &[2.0],
             &[0.5, 0.25],
@@ -535,12 +535,37 @@ mod tests {
             &["controller", "eta[1]", "eta[2]", "thruster_cmd[1]"],
         )
         .unwrap();
-        assert_eq!(out.len(), HEADER_LEN + INIT_BLOCK_LEN + 24 + 41);
+        // docs/hil-protocol.md §2 and §4, byte by byte, written out by hand.
+        let mut expected = Vec::new();
+        expected.extend_from_slice(b"HILP");
+        expected.extend_from_slice(&[1, 0]); // version 1
+        expected.extend_from_slice(&[1, 0]); // INIT
+        expected.extend_from_slice(&[1, 0, 0, 0]); // sequence 1
+        expected.extend_from_slice(&[0; 4]); // flags
+        expected.extend_from_slice(&[0; 8]); // time 0.0
+        expected.extend_from_slice(&[0x7B, 0x14, 0xAE, 0x47, 0xE1, 0x7A, 0x84, 0x3F]); // step 0.01
+        expected.extend_from_slice(&[3, 0, 0, 0]); // count = P + I
+        expected.extend_from_slice(&[0; 4]); // reserved
+        expected.extend_from_slice(&[1, 0, 0, 0]); // 40: parameter_count P
+        expected.extend_from_slice(&[2, 0, 0, 0]); // 44: input_count I
+        expected.extend_from_slice(&[1, 0, 0, 0]); // 48: output_count O
+        expected.extend_from_slice(&[1, 0, 0, 0]); // 52: mode 1 = before step (feedthrough)
+        expected.extend_from_slice(&[0, 0, 0, 0, 0, 0x80, 0x66, 0x40]); // 56: stop_time 180.0
+        expected.extend_from_slice(&[0, 0, 0, 0, 0, 0, 0xC0, 0x3F]); // 64: tolerance 0.125
+        expected.extend_from_slice(&[41, 0, 0, 0]); // 72: names_length 11 + 7 + 7 + 16
+        expected.extend_from_slice(&[0; 4]); // 76: reserved
+        expected.extend_from_slice(&[0, 0, 0, 0, 0, 0, 0, 0x40]); // 80: parameter 2.0
+        expected.extend_from_slice(&[0, 0, 0, 0, 0, 0, 0xE0, 0x3F]); // input 0.5
+        expected.extend_from_slice(&[0, 0, 0, 0, 0, 0, 0xD0, 0x3F]); // input 0.25
+        expected.extend_from_slice(b"controller\neta[1]\neta[2]\nthruster_cmd[1]\n");
+        assert_eq!(expected.len(), 80 + 8 * 3 + 41);
+        assert_eq!(out, expected);
         let header = decode_header(&out).unwrap();
         let init = decode_init(&out, header).unwrap();
         assert_eq!(init.parameters, [2.0]);
         assert_eq!(init.inputs, [0.5, 0.25]);
         assert_eq!(init.block.stop_time, 180.0);
+        assert_eq!(init.block.tolerance, 0.125);
         assert_eq!(init.block.timing, ReplyTiming::BeforeStep);
         assert_eq!(
             init.names,
