@@ -2,7 +2,8 @@
 run through the CLI, and its summary.json is recomputed from runs.csv with numpy/scipy — per arm the
 median, quartiles (numpy's default linear quantiles), worst and mean; per comparison the paired mean,
 median, median relative difference, win/loss/tie shares, and the 95 % bootstrap interval of the mean
-against scipy.stats.bootstrap (percentile method). The Latin hypercube is checked on the rows too: one
+against scipy.stats.bootstrap (percentile method, 200,000 resamples) within the Monte Carlo error of our
+4000 resamples, nearer scipy's 95 % bounds than its 90 % ones. The Latin hypercube is checked on the rows too: one
 sample in each of the n equal strata of every uniform factor.
 """
 
@@ -18,6 +19,7 @@ import pytest
 from scipy import stats
 
 SAMPLES = 24
+REFERENCE_RESAMPLES = 200_000
 
 
 @pytest.fixture(scope="module")
@@ -79,6 +81,7 @@ def test_summary_against_numpy_and_scipy(campaign_run):
     assert summary["runs"] == 2 * SAMPLES
     arms = ["BSTSMC", "ABSTSMC"]
     checked = 0
+    standardized = {"ci_low": [], "ci_high": []}
     for metric in summary["metrics"]:
         name = metric["metric"]
         values = {a: np.array([float(r[name]) for r in sorted(rows, key=lambda r: int(r["sample"])) if r["arm"] == a]) for a in arms}
@@ -106,16 +109,32 @@ def test_summary_against_numpy_and_scipy(campaign_run):
             rel = d[nonzero] / values["BSTSMC"][nonzero] * 100
             assert paired["median_relative_percent"] == pytest.approx(np.median(rel), rel=1e-9, abs=1e-12)
         if np.ptp(d) > 0:
-            ci = stats.bootstrap(
-                (d,), np.mean, n_resamples=summary["bootstrap_resamples"], method="percentile",
+            # scipy's percentile bootstrap with 50x the resamples: its own Monte Carlo error is a seventh of ours.
+            reference = stats.bootstrap(
+                (d,), np.mean, n_resamples=REFERENCE_RESAMPLES, method="percentile",
                 confidence_level=0.95, rng=np.random.default_rng(1),
-            ).confidence_interval
-            width = ci.high - ci.low
-            # Two Monte Carlo estimates of the same interval: they agree to a small part of its width.
-            assert abs(paired["ci_low"] - ci.low) < 0.15 * width, (name, paired, ci)
-            assert abs(paired["ci_high"] - ci.high) < 0.15 * width, (name, paired, ci)
+            )
+            means = reference.bootstrap_distribution
+            n = summary["bootstrap_resamples"]
+            assert n == 4000
+            for key, p, ours in [("ci_low", 0.025, paired["ci_low"]), ("ci_high", 0.975, paired["ci_high"])]:
+                # The Monte Carlo standard error of the p quantile of n resampled means: sqrt(p (1 − p) / n)
+                # times the slope of the quantile function (from the reference distribution).
+                slope = (np.quantile(means, p + 0.01) - np.quantile(means, p - 0.01)) / 0.02
+                se = np.sqrt(p * (1 - p) / n) * slope
+                exact = np.quantile(means, p)
+                assert abs(ours - exact) < 4 * se, (name, key, ours, exact, se)
+                standardized[key].append((ours - exact) / se)
+                # And nearer the 95 % bound than the 90 % one.
+                ninety = np.quantile(means, 0.05 if p < 0.5 else 0.95)
+                assert abs(ours - exact) < abs(ours - ninety), (name, key, ours, exact, ninety)
             assert paired["ci_low"] <= paired["mean"] <= paired["ci_high"]
             checked += 1
         else:
             assert paired["ci_low"] == paired["ci_high"] == pytest.approx(d[0])
     assert checked >= 20
+    # Over all metrics the errors are Monte Carlo noise, centred on 0 (independent streams per metric):
+    # their mean is within 4 standard errors of the mean (4 / sqrt(checked)) of zero. A percentile off by
+    # 0.005 (0.03 for 0.025) shifts every lower bound by about 2 se.
+    for key, z in standardized.items():
+        assert abs(np.mean(z)) < 4 / np.sqrt(len(z)), (key, np.mean(z), z)

@@ -187,17 +187,25 @@ fn command_is_pure_and_bad_input_loses_nothing() {
     assert_eq!(c.advance(&a, 0.0), Err(ControlError::InvalidStep(0.0)));
     assert!(c.advance(&a, f64::NAN).is_err());
     assert_eq!(c.state(), before);
-    // And the state moves only in advance: v by −h beta sign(sigma), alpha by h omega1 sqrt(gamma1/2) sign(...).
+    // And the state moves only in advance: v by −h beta sign(sigma); alpha, with the paper's law (mu = 0,
+    // omega1 = 0.01, gamma1 = 0.1), by h omega1 sqrt(gamma1/2) = 0.01 · 0.01 · √0.05 = 2.2360680e-5 per
+    // step of 0.01 s whatever sigma (≠ 0) is.
     c.advance(&a, 0.01).unwrap();
     let after = c.state();
-    let cfg = c.config().adaptation;
+    assert_eq!(
+        c.config().adaptation.mu,
+        Vector6::zeros(),
+        "the paper's law"
+    );
     for i in 0..6 {
         let s = a.errors.sigma[i];
+        assert!(s != 0.0);
         let expected_v = before.v[i] - 0.01 * a.beta[i] * s.signum();
         assert!((after.v[i] - expected_v).abs() < 1e-15);
-        let rate = cfg.omega1[i] * (cfg.gamma1[i] / 2.0).sqrt() * (s.abs() - cfg.mu[i]).signum();
+        let growth = after.alpha[i] - before.alpha[i];
         assert!(
-            (after.alpha[i] - (before.alpha[i] + 0.01 * rate).max(cfg.alpha_min[i])).abs() < 1e-15
+            (growth - 2.2360680e-5).abs() < 1e-12,
+            "DOF {i}: alpha grew {growth}"
         );
     }
 }

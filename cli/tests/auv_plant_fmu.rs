@@ -92,8 +92,13 @@ fn auv_plant_fmu_equals_auv_plant_bit_for_bit() {
             plant.step(&command, 0.05).unwrap();
         }
     }
-    // The run did something: the vehicle moved, thruster 3 saturated (60 > 51.4 N) then lost 75 %.
+    // The run did something: the vehicle moved, and thruster 3, commanded 60 N, gave the T200's 51.4 N
+    // until the fault at 4.975 s, then 0.25 · 60 = 15 N (by hand, f = clamp(e · cmd, min, max)).
     let last = rows.last().unwrap();
     assert!((last[column("plant.eta[1]".into())] - 1.0).abs() > 0.1);
-    assert!(Path::new(&dir.path().join("out/results.csv")).is_file());
+    let thrust3 = column("plant.thrust[3]".into());
+    for row in &rows {
+        let expected = if row[0] < 4.975 { 51.4 } else { 15.0 };
+        assert_eq!(row[thrust3], expected, "thrust[3] at t = {}", row[0]);
+    }
 }

@@ -302,9 +302,11 @@ fn a_silent_slave_fails_registration_after_the_retries() {
         error.contains("no response to STC_register") && error.contains("2 attempts"),
         "{error}"
     );
-    // 2 attempts × 200 ms.
-    assert!(started.elapsed() < Duration::from_secs(5));
+    // 2 attempts × 200 ms: printed, not asserted (a benchmark figure, not a test).
+    eprintln!("registration given up after {:?}", started.elapsed());
     let counters = slave.finish();
+    // Exactly the two STC_register datagrams reached the slave, and nothing after them.
+    assert_eq!(counters.datagrams, 2);
     // The resent register was recognised as a repeat (INVALID_SEQUENCE_ID, not executed twice).
     assert_eq!(counters.sessions, 1);
 }

@@ -316,6 +316,22 @@ fn thin<T: Copy>(points: &[T], n: usize) -> Vec<T> {
     out
 }
 
+/// Fig. 3's 3-D points of a run (the desired path or the vehicle's): (x, h = −z, y), thinned to ≤ 1500.
+fn spiral_points(r: &Trajectories, desired: bool) -> Vec<(f64, f64, f64)> {
+    let (x, y, z) = if desired {
+        (&r.eta_d[0], &r.eta_d[1], &r.eta_d[2])
+    } else {
+        (&r.eta[0], &r.eta[1], &r.eta[2])
+    };
+    let points: Vec<(f64, f64, f64)> = x
+        .iter()
+        .zip(y)
+        .zip(z)
+        .map(|((x, y), z)| (*x, -*z, *y))
+        .collect();
+    thin(&points, 1500)
+}
+
 /// Fig. 3: the 3-D trajectory (depth down the vertical axis) and its top view, desired vs both controllers.
 fn trajectory(path: &Path, b: &Trajectories, a: &Trajectories) -> anyhow::Result<()> {
     let root = BitMapBackend::new(path, (1600, 820)).into_drawing_area();
@@ -389,20 +405,7 @@ fn trajectory(path: &Path, b: &Trajectories, a: &Trajectories) -> anyhow::Result
             .draw_series(std::iter::once(Text::new(label, at, axis_font.clone())))
             .map_err(plot_error(path))?;
     }
-    let series = |r: &Trajectories, desired: bool| -> Vec<(f64, f64, f64)> {
-        let (x, y, z) = if desired {
-            (&r.eta_d[0], &r.eta_d[1], &r.eta_d[2])
-        } else {
-            (&r.eta[0], &r.eta[1], &r.eta[2])
-        };
-        let points: Vec<(f64, f64, f64)> = x
-            .iter()
-            .zip(y)
-            .zip(z)
-            .map(|((x, y), z)| (*x, -*z, *y))
-            .collect();
-        thin(&points, 1500)
-    };
+    let series = spiral_points;
     for (entry, points) in [
         (&BSTSMC_ENTRY, series(b, false)),
         (&ABSTSMC_ENTRY, series(a, false)),
@@ -471,29 +474,18 @@ fn trajectory(path: &Path, b: &Trajectories, a: &Trajectories) -> anyhow::Result
 /// The thrust limits the plant applies (N): (thrust_min, thrust_max).
 pub type ThrustLimits = (f64, f64);
 
-/// Writes fig3_trajectory.png … fig7_thrusters_5_8.png into `dir`; `fault` (1-based, 0 = none) marks
-/// the failed thruster's panel, which shows the command as well as the (zero) force.
-pub fn write_all(
-    dir: &Path,
-    b: &Trajectories,
-    a: &Trajectories,
-    fault: usize,
-    limits: ThrustLimits,
-) -> anyhow::Result<Vec<std::path::PathBuf>> {
-    register_fonts()?;
-    let mut written = Vec::new();
-    let path = dir.join("fig3_trajectory.png");
-    trajectory(&path, b, a)?;
-    written.push(path);
+/// A run's tracking error of `dof` (metrics::tracking_error: angles wrapped), in degrees if asked.
+fn error(run: &Trajectories, dof: usize, degrees: bool) -> Vec<f64> {
+    let e = metrics::tracking_error(dof, &run.eta[dof], &run.eta_d[dof]);
+    if degrees {
+        e.iter().map(|r| r.to_degrees()).collect()
+    } else {
+        e
+    }
+}
 
-    let error = |run: &Trajectories, dof: usize, degrees: bool| -> Vec<f64> {
-        let e = metrics::tracking_error(dof, &run.eta[dof], &run.eta_d[dof]);
-        if degrees {
-            e.iter().map(|r| r.to_degrees()).collect()
-        } else {
-            e
-        }
-    };
+/// Fig. 4's panels: per axis the position (desired, both runs) and the tracking error.
+fn position_panels<'a>(b: &'a Trajectories, a: &Trajectories) -> Vec<Panel<'a>> {
     let skip = TRANSIENT_END;
     let mut position = Vec::new();
     for (i, (name, unit)) in [
@@ -524,17 +516,12 @@ pub fn write_all(
             scale_from: Some(skip),
         });
     }
-    let path = dir.join("fig4_position.png");
-    panel_figure(
-        &path,
-        "Fig. 4  AUV position for the 3-D spiral (left) and its tracking error (right)",
-        &[DESIRED_ENTRY, BSTSMC_ENTRY, ABSTSMC_ENTRY],
-        "grey band: 165–180 s, the window of Tables III–IV",
-        &position,
-        (3, 2),
-    )?;
-    written.push(path);
+    position
+}
 
+/// Fig. 5's panels: per angle the orientation in degrees (desired, both runs) and the wrapped error.
+fn orientation_panels<'a>(b: &'a Trajectories, a: &Trajectories) -> Vec<Panel<'a>> {
+    let skip = TRANSIENT_END;
     let degrees = |v: &[f64]| v.iter().map(|r| r.to_degrees()).collect::<Vec<f64>>();
     let mut orientation = Vec::new();
     for (i, name) in ["phi", "theta", "psi"].iter().enumerate() {
@@ -562,6 +549,89 @@ pub fn write_all(
             scale_from: Some(skip),
         });
     }
+    orientation
+}
+
+/// Fig. 6's or 7's panels: thrusters `first` … `first + 3` (0-based), both runs' forces, and for the
+/// failed thruster (`fault`, 1-based) both runs' commands dashed; the limits as reference lines.
+fn thruster_panels<'a>(
+    b: &'a Trajectories,
+    a: &'a Trajectories,
+    first: usize,
+    fault: usize,
+    limits: ThrustLimits,
+) -> Vec<Panel<'a>> {
+    let skip = TRANSIENT_END;
+    (first..first + 4)
+        .map(|i| {
+            let failed = i + 1 == fault;
+            let peak = [b, a]
+                .iter()
+                .flat_map(|r| r.thrust[i].iter())
+                .fold(0.0f64, |m, f| m.max(f.abs()));
+            let mut lines = three_lines(&b.time, None, b.thrust[i].clone(), a.thrust[i].clone());
+            if failed {
+                // The failed thruster: the commands (dashed) beside the zero force it produced.
+                lines.push(Line {
+                    color: BSTSMC,
+                    style: Stroke::Dashed,
+                    x: &b.time,
+                    y: b.command[i].clone(),
+                });
+                lines.push(Line {
+                    color: ABSTSMC,
+                    style: Stroke::Dashed,
+                    x: &a.time,
+                    y: a.command[i].clone(),
+                });
+            }
+            Panel {
+                title: format!(
+                    "({}) thruster #{}{} — scaled to t ≥ {skip:.0} s; max |f| over 0–180 s {peak:.1} N",
+                    ["a", "b", "c", "d"][i - first],
+                    i + 1,
+                    if failed { " (failed: force 0, command dashed)" } else { "" },
+                ),
+                y_label: format!("f{} (N)", i + 1),
+                lines,
+                limits: vec![
+                    (limits.1, format!("thrust_max {:.1} N", limits.1)),
+                    (limits.0, format!("thrust_min {:.1} N", limits.0)),
+                ],
+                scale_from: Some(skip),
+            }
+        })
+        .collect()
+}
+
+/// Writes fig3_trajectory.png … fig7_thrusters_5_8.png into `dir`; `fault` (1-based, 0 = none) marks
+/// the failed thruster's panel, which shows the command as well as the (zero) force.
+pub fn write_all(
+    dir: &Path,
+    b: &Trajectories,
+    a: &Trajectories,
+    fault: usize,
+    limits: ThrustLimits,
+) -> anyhow::Result<Vec<std::path::PathBuf>> {
+    register_fonts()?;
+    let mut written = Vec::new();
+    let path = dir.join("fig3_trajectory.png");
+    trajectory(&path, b, a)?;
+    written.push(path);
+
+    let position = position_panels(b, a);
+    let path = dir.join("fig4_position.png");
+    panel_figure(
+        &path,
+        "Fig. 4  AUV position for the 3-D spiral (left) and its tracking error (right)",
+        &[DESIRED_ENTRY, BSTSMC_ENTRY, ABSTSMC_ENTRY],
+        "grey band: 165–180 s, the window of Tables III–IV",
+        &position,
+        (3, 2),
+    )?;
+    written.push(path);
+
+    let orientation = orientation_panels(b, a);
     let path = dir.join("fig5_orientation.png");
     panel_figure(
         &path,
@@ -586,46 +656,7 @@ pub fn write_all(
         ),
     ] {
         let mut legend = vec![BSTSMC_ENTRY, ABSTSMC_ENTRY];
-        let panels: Vec<Panel> = (first..first + 4)
-            .map(|i| {
-                let failed = i + 1 == fault;
-                let peak = [b, a]
-                    .iter()
-                    .flat_map(|r| r.thrust[i].iter())
-                    .fold(0.0f64, |m, f| m.max(f.abs()));
-                let mut lines = three_lines(&b.time, None, b.thrust[i].clone(), a.thrust[i].clone());
-                if failed {
-                    // The failed thruster: the commands (dashed) beside the zero force it produced.
-                    lines.push(Line {
-                        color: BSTSMC,
-                        style: Stroke::Dashed,
-                        x: &b.time,
-                        y: b.command[i].clone(),
-                    });
-                    lines.push(Line {
-                        color: ABSTSMC,
-                        style: Stroke::Dashed,
-                        x: &a.time,
-                        y: a.command[i].clone(),
-                    });
-                }
-                Panel {
-                    title: format!(
-                        "({}) thruster #{}{} — scaled to t ≥ {skip:.0} s; max |f| over 0–180 s {peak:.1} N",
-                        ["a", "b", "c", "d"][i - first],
-                        i + 1,
-                        if failed { " (failed: force 0, command dashed)" } else { "" },
-                    ),
-                    y_label: format!("f{} (N)", i + 1),
-                    lines,
-                    limits: vec![
-                        (limits.1, format!("thrust_max {:.1} N", limits.1)),
-                        (limits.0, format!("thrust_min {:.1} N", limits.0)),
-                    ],
-                    scale_from: Some(skip),
-                }
-            })
-            .collect();
+        let panels = thruster_panels(b, a, first, fault, limits);
         if (first + 1..=first + 4).contains(&fault) {
             legend.push(Entry {
                 name: "command (failed thruster)",
@@ -705,6 +736,109 @@ mod tests {
         })
         .unwrap();
         out
+    }
+
+    /// The data handed to the plotter is the run's: fig. 3's points are (x, −z, y) of every sample
+    /// (1201 ≤ 1500: none thinned), fig. 4's and 5's lines the positions, the angles in degrees and the
+    /// errors recomputed here (eta − eta_d; for angles wrapped to [−180°, 180°]), figs. 6–7 each
+    /// thruster's force, the dead thruster 3 (force 0 throughout) with both runs' commands too.
+    #[test]
+    fn figure_series_are_the_runs() {
+        let (b, a) = (
+            short_run(ControllerKind::Bstsmc),
+            short_run(ControllerKind::Abstsmc),
+        );
+        assert_eq!(b.time.len(), 1201);
+        for (run, desired) in [(&b, false), (&b, true), (&a, false)] {
+            let eta = if desired { &run.eta_d } else { &run.eta };
+            let expected: Vec<(f64, f64, f64)> = (0..run.time.len())
+                .map(|k| (eta[0][k], -eta[2][k], eta[1][k]))
+                .collect();
+            assert_eq!(spiral_points(run, desired), expected);
+        }
+        let colours = |p: &Panel| -> Vec<RGBColor> { p.lines.iter().map(|l| l.color).collect() };
+        let close = |got: &[f64], expected: &[f64], tolerance: f64, what: &str| {
+            assert_eq!(got.len(), expected.len(), "{what}");
+            for (k, (g, e)) in got.iter().zip(expected).enumerate() {
+                assert!((g - e).abs() <= tolerance, "{what}[{k}]: {g} vs {e}");
+            }
+        };
+        let wrapped_degrees = |x: &[f64], d: &[f64]| -> Vec<f64> {
+            x.iter()
+                .zip(d)
+                .map(|(x, d)| {
+                    let e = x - d;
+                    (e - std::f64::consts::TAU * (e / std::f64::consts::TAU).round()).to_degrees()
+                })
+                .collect()
+        };
+        let position = position_panels(&b, &a);
+        let orientation = orientation_panels(&b, &a);
+        assert_eq!((position.len(), orientation.len()), (6, 6));
+        for i in 0..3 {
+            let (value, error) = (&position[2 * i], &position[2 * i + 1]);
+            assert_eq!(colours(value), [BSTSMC, ABSTSMC, DESIRED]);
+            assert_eq!(value.lines[0].y, b.eta[i]);
+            assert_eq!(value.lines[1].y, a.eta[i]);
+            assert_eq!(value.lines[2].y, b.eta_d[i]);
+            assert!(value.lines.iter().all(|l| l.x == b.time.as_slice()));
+            assert_eq!(colours(error), [BSTSMC, ABSTSMC]);
+            for (line, run) in error.lines.iter().zip([&b, &a]) {
+                let e: Vec<f64> = run.eta[i]
+                    .iter()
+                    .zip(&run.eta_d[i])
+                    .map(|(x, d)| x - d)
+                    .collect();
+                close(&line.y, &e, 1e-12, &error.title);
+            }
+            let (value, error) = (&orientation[2 * i], &orientation[2 * i + 1]);
+            assert_eq!(colours(value), [BSTSMC, ABSTSMC, DESIRED]);
+            for (line, series) in
+                value
+                    .lines
+                    .iter()
+                    .zip([&b.eta[3 + i], &a.eta[3 + i], &b.eta_d[3 + i]])
+            {
+                let degrees: Vec<f64> = series
+                    .iter()
+                    .map(|r| r * 180.0 / std::f64::consts::PI)
+                    .collect();
+                close(&line.y, &degrees, 1e-9, &value.title);
+            }
+            for (line, run) in error.lines.iter().zip([&b, &a]) {
+                close(
+                    &line.y,
+                    &wrapped_degrees(&run.eta[3 + i], &run.eta_d[3 + i]),
+                    1e-9,
+                    &error.title,
+                );
+            }
+        }
+        assert!(
+            b.thrust[2].iter().chain(&a.thrust[2]).all(|f| *f == 0.0),
+            "thruster 3 is dead"
+        );
+        for first in [0, 4] {
+            let panels = thruster_panels(&b, &a, first, 3, (-39.9, 51.4));
+            assert_eq!(panels.len(), 4);
+            for (i, panel) in (first..first + 4).zip(&panels) {
+                assert_eq!(panel.lines[0].y, b.thrust[i]);
+                assert_eq!(panel.lines[1].y, a.thrust[i]);
+                if i == 2 {
+                    assert_eq!(colours(panel), [BSTSMC, ABSTSMC, BSTSMC, ABSTSMC]);
+                    assert_eq!(panel.lines[2].y, b.command[2]);
+                    assert_eq!(panel.lines[3].y, a.command[2]);
+                    assert!(
+                        panel.lines[2].y.iter().any(|c| *c != 0.0),
+                        "commanded, not produced"
+                    );
+                } else {
+                    assert_eq!(colours(panel), [BSTSMC, ABSTSMC], "{}", panel.title);
+                }
+                let limits: Vec<f64> = panel.limits.iter().map(|(v, _)| *v).collect();
+                assert_eq!(limits, [51.4, -39.9]);
+            }
+        }
     }
 
     /// Every figure rendered from a short run: a PNG of the planned size, not blank (≥ 3 % of its pixels
