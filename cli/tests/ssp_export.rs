@@ -18,19 +18,10 @@ use std::path::{Path, PathBuf};
 
 use common::{first_order_fmu, fmu_master};
 use cosim::scenario::Exchange;
-use python::{pythons, run};
+use python::{pythons, run, xsd_validate};
 
 const FMPY_SSP_SCHEMA: &str =
     "import fmpy, os; print(os.path.join(os.path.dirname(fmpy.__file__), 'ssp', 'schema'))";
-const LXML_VALIDATE: &str = "
-import sys
-from lxml import etree
-schema = etree.XMLSchema(etree.parse(sys.argv[1]))
-doc = etree.fromstring(sys.stdin.buffer.read())
-if not schema.validate(doc):
-    print(schema.error_log)
-    sys.exit(1)
-";
 
 /// The SSP 1.0 schema directory.
 fn schema_dir() -> PathBuf {
@@ -49,25 +40,9 @@ fn schema_dir() -> PathBuf {
     );
 }
 
-/// Validates `xml` against `dir/xsd`: Ok, or the validator's complaint.
+/// Validates `xml` against `xsd` of the schema directory.
 fn xsd_check(xsd: &str, xml: &str) -> Result<(), String> {
-    let xsd = schema_dir().join(xsd);
-    assert!(xsd.is_file(), "{} does not exist", xsd.display());
-    let xsd = xsd.to_str().expect("UTF-8 path");
-    if let Some((ok, out)) = run("xmllint", &["--noout", "--schema", xsd, "-"], Some(xml)) {
-        return if ok { Ok(()) } else { Err(out) };
-    }
-    for python in pythons() {
-        if let Some((true, _)) = run(&python, &["-c", "import lxml.etree"], None) {
-            let (ok, out) = run(&python, &["-c", LXML_VALIDATE, xsd], Some(xml))
-                .expect("the Python ran a moment ago");
-            return if ok { Ok(()) } else { Err(out) };
-        }
-    }
-    panic!(
-        "no XSD validator: install xmllint (apt-get install libxml2-utils) or lxml for one of {:?}",
-        pythons()
-    );
+    xsd_validate(&schema_dir().join(xsd), xml, None)
 }
 
 /// The closed loop of hil_lockstep.rs: plant.y -> controller.u, controller.ku -> plant.u.
@@ -158,6 +133,10 @@ fn an_exported_ssp_is_valid_ssp_1_0_and_reads_back_to_its_scenarios() {
             panic!("{name} violates {xsd}:\n{e}\n{}", text(name));
         }
     }
+    // The check itself can fail: an attribute SSP 1.0 does not define is refused.
+    let bogus = text("SystemStructure.ssd").replacen("<ssd:System ", "<ssd:System bogus=\"1\" ", 1);
+    assert_ne!(bogus, text("SystemStructure.ssd"));
+    assert!(xsd_check("SystemStructureDescription.xsd", &bogus).is_err());
     assert_eq!(
         files["resources/first_order.fmu"],
         std::fs::read(dir.path().join("first_order.fmu")).unwrap()

@@ -9,20 +9,11 @@ mod common;
 
 use std::path::PathBuf;
 
-use common::python::{pythons, run};
+use common::python::{pythons, run, xsd_validate};
 use model_description::*;
 
 const FMPY_SCHEMA: &str =
     "import fmpy, os; print(os.path.join(os.path.dirname(fmpy.__file__), 'schema', 'fmi2'))";
-const LXML_VALIDATE: &str = "
-import sys
-from lxml import etree
-schema = etree.XMLSchema(etree.parse(sys.argv[1]))
-doc = etree.fromstring(sys.stdin.buffer.read())
-if not schema.validate(doc):
-    print(schema.error_log)
-    sys.exit(1)
-";
 
 /// The fmi2 schema directory and the Python that found it (if one did).
 fn schema_dir() -> (PathBuf, Option<String>) {
@@ -44,24 +35,7 @@ fn schema_dir() -> (PathBuf, Option<String>) {
 /// Validates `xml` against the XSD: Ok, or the validator's complaint.
 fn xsd_check(xml: &str) -> Result<(), String> {
     let (dir, python) = schema_dir();
-    let xsd = dir.join("fmi2ModelDescription.xsd");
-    assert!(xsd.is_file(), "{} does not exist", xsd.display());
-    let xsd = xsd.to_str().expect("UTF-8 path");
-    if let Some((ok, out)) = run("xmllint", &["--noout", "--schema", xsd, "-"], Some(xml)) {
-        return if ok { Ok(()) } else { Err(out) };
-    }
-    let candidates: Vec<String> = python.into_iter().chain(pythons()).collect();
-    for python in &candidates {
-        if let Some((true, _)) = run(python, &["-c", "import lxml.etree"], None) {
-            let (ok, out) = run(python, &["-c", LXML_VALIDATE, xsd], Some(xml))
-                .expect("the Python ran a moment ago");
-            return if ok { Ok(()) } else { Err(out) };
-        }
-    }
-    panic!(
-        "no XSD validator: install xmllint (apt-get install libxml2-utils) or lxml for one of {candidates:?} \
-         (pip install lxml; fmpy depends on it)"
-    );
+    xsd_validate(&dir.join("fmi2ModelDescription.xsd"), xml, python)
 }
 
 fn assert_conforms(what: &str, md: &ModelDescription) {

@@ -127,6 +127,24 @@ fn accepted(text: &str) -> Vec<String> {
     imported.scenario.file.connections
 }
 
+/// The SSD of `ssd(units, connections)` is refused at its (one) connection's line.
+fn assert_refused(
+    units: (&str, &str),
+    connections: &str,
+    element: &str,
+    attribute: &str,
+    message: &str,
+) {
+    let text = ssd(units.0, units.1, connections);
+    assert_error(
+        refused(&text),
+        line_of(&text, "<ssd:Connection "),
+        element,
+        attribute,
+        message,
+    );
+}
+
 /// The error's file, line, element, attribute and message, and its one-line display.
 fn assert_error(
     (path, e): (PathBuf, SspError),
@@ -151,27 +169,17 @@ fn assert_error(
 
 #[test]
 fn a_connection_to_the_systems_own_connector_is_refused() {
-    let text = ssd(
-        "",
-        "",
+    assert_refused(
+        ("", ""),
         r#"      <ssd:Connection startConnector="w" endElement="a" endConnector="u"/>"#,
-    );
-    assert_error(
-        refused(&text),
-        line_of(&text, "<ssd:Connection "),
         "<ssd:Connection w -> a.u>",
         "startElement",
         "a connection to the system's own connector: this master runs closed systems (connect the components directly)",
     );
     // The same at the end of a connection.
-    let text = ssd(
-        "",
-        "",
+    assert_refused(
+        ("", ""),
         r#"      <ssd:Connection startElement="a" startConnector="y" endConnector="w"/>"#,
-    );
-    assert_error(
-        refused(&text),
-        line_of(&text, "<ssd:Connection "),
         "<ssd:Connection a.y -> w>",
         "endElement",
         "a connection to the system's own connector: this master runs closed systems (connect the components directly)",
@@ -180,26 +188,16 @@ fn a_connection_to_the_systems_own_connector_is_refused() {
 
 #[test]
 fn an_output_connected_to_an_output_or_an_input_to_an_input_is_refused() {
-    let text = ssd(
-        "",
-        "",
+    assert_refused(
+        ("", ""),
         r#"      <ssd:Connection startElement="a" startConnector="y" endElement="b" endConnector="y"/>"#,
-    );
-    assert_error(
-        refused(&text),
-        line_of(&text, "<ssd:Connection "),
         "<ssd:Connection a.y -> b.y>",
         "startConnector",
         "connects an `output` connector to an `output` one; this master connects an output to an input",
     );
-    let text = ssd(
-        "",
-        "",
+    assert_refused(
+        ("", ""),
         r#"      <ssd:Connection startElement="a" startConnector="u" endElement="b" endConnector="u"/>"#,
-    );
-    assert_error(
-        refused(&text),
-        line_of(&text, "<ssd:Connection "),
         "<ssd:Connection a.u -> b.u>",
         "startConnector",
         "connects an `input` connector to an `input` one; this master connects an output to an input",
@@ -208,45 +206,30 @@ fn an_output_connected_to_an_output_or_an_input_to_an_input_is_refused() {
 
 #[test]
 fn a_transformation_other_than_the_identity_is_refused() {
-    let text = ssd(
-        "",
-        "",
+    assert_refused(
+        ("", ""),
         r#"      <ssd:Connection startElement="a" startConnector="y" endElement="b" endConnector="u">
         <ssc:LinearTransformation factor="2" offset="0.5"/>
       </ssd:Connection>"#,
-    );
-    assert_error(
-        refused(&text),
-        line_of(&text, "<ssd:Connection "),
         "<ssd:Connection a.y -> b.u>",
         "startConnector",
         "a LinearTransformation (factor 2, offset 0.5) on the connection: this master passes values unchanged and does not apply transformations",
     );
     // An offset alone is not the identity either.
-    let text = ssd(
-        "",
-        "",
+    assert_refused(
+        ("", ""),
         r#"      <ssd:Connection startElement="a" startConnector="y" endElement="b" endConnector="u">
         <ssc:LinearTransformation offset="1"/>
       </ssd:Connection>"#,
-    );
-    assert_error(
-        refused(&text),
-        line_of(&text, "<ssd:Connection "),
         "<ssd:Connection a.y -> b.u>",
         "startConnector",
         "a LinearTransformation (factor 1, offset 1) on the connection: this master passes values unchanged and does not apply transformations",
     );
-    let text = ssd(
-        "",
-        "",
+    assert_refused(
+        ("", ""),
         r#"      <ssd:Connection startElement="a" startConnector="y" endElement="b" endConnector="u">
         <ssc:IntegerMappingTransformation><ssc:MapEntry source="1" target="2"/></ssc:IntegerMappingTransformation>
       </ssd:Connection>"#,
-    );
-    assert_error(
-        refused(&text),
-        line_of(&text, "<ssd:Connection "),
         "<ssd:Connection a.y -> b.u>",
         "startConnector",
         "a IntegerMappingTransformation on the connection: this master passes values unchanged and does not apply transformations",
@@ -257,9 +240,8 @@ fn a_transformation_other_than_the_identity_is_refused() {
 fn the_identity_transformation_and_an_input_first_connection_are_accepted() {
     // factor 1, offset 0 (the defaults) passes values unchanged; start = the input, end = the output:
     // SSP 1.0 gives a connection no direction, the data flows from the output.
-    let text = ssd(
-        "",
-        "",
+    assert_refused(
+        ("", ""),
         r#"      <ssd:Connection startElement="b" startConnector="u" endElement="a" endConnector="y">
         <ssc:LinearTransformation factor="1" offset="0"/>
       </ssd:Connection>
@@ -274,23 +256,14 @@ fn connectors_with_different_units_are_refused() {
         "m",
         "km",
         r#"      <ssd:Connection startElement="a" startConnector="y" endElement="b" endConnector="u"/>"#,
-    );
-    assert_error(
-        refused(&text),
-        line_of(&text, "<ssd:Connection "),
         "<ssd:Connection a.y -> b.u>",
         "startConnector",
         "connects unit `m` to unit `km`: this master does not convert units (set suppressUnitConversion=\"true\" if the values are meant as they are)",
     );
     // Written input-first: the units are still named in data-flow order.
-    let text = ssd(
-        "m",
-        "km",
+    assert_refused(
+        ("m", "km"),
         r#"      <ssd:Connection startElement="b" startConnector="u" endElement="a" endConnector="y"/>"#,
-    );
-    assert_error(
-        refused(&text),
-        line_of(&text, "<ssd:Connection "),
         "<ssd:Connection b.u -> a.y>",
         "startConnector",
         "connects unit `m` to unit `km`: this master does not convert units (set suppressUnitConversion=\"true\" if the values are meant as they are)",

@@ -2,6 +2,7 @@
 #![allow(dead_code)]
 
 use std::io::Write;
+use std::path::Path;
 use std::process::{Command, Stdio};
 
 /// Candidates, in order: `PYTHON`, `$VIRTUAL_ENV/bin/python`, `python3`, `python`.
@@ -49,4 +50,37 @@ pub fn python_with(module: &str) -> Option<String> {
             Some((true, _))
         )
     })
+}
+
+const LXML_VALIDATE: &str = "
+import sys
+from lxml import etree
+schema = etree.XMLSchema(etree.parse(sys.argv[1]))
+doc = etree.fromstring(sys.stdin.buffer.read())
+if not schema.validate(doc):
+    print(schema.error_log)
+    sys.exit(1)
+";
+
+/// Validates `xml` against the XSD file `xsd` with `xmllint` or, without it, the lxml of a Python
+/// (`preferred` first, then [`pythons`]): Ok, or the validator's complaint. Panics saying what to
+/// install when there is neither: a schema check that silently passes would be worse than none.
+pub fn xsd_validate(xsd: &Path, xml: &str, preferred: Option<String>) -> Result<(), String> {
+    assert!(xsd.is_file(), "{} does not exist", xsd.display());
+    let xsd = xsd.to_str().expect("UTF-8 path");
+    if let Some((ok, out)) = run("xmllint", &["--noout", "--schema", xsd, "-"], Some(xml)) {
+        return if ok { Ok(()) } else { Err(out) };
+    }
+    let candidates: Vec<String> = preferred.into_iter().chain(pythons()).collect();
+    for python in &candidates {
+        if let Some((true, _)) = run(python, &["-c", "import lxml.etree"], None) {
+            let (ok, out) = run(python, &["-c", LXML_VALIDATE, xsd], Some(xml))
+                .expect("the Python ran a moment ago");
+            return if ok { Ok(()) } else { Err(out) };
+        }
+    }
+    panic!(
+        "no XSD validator: install xmllint (apt-get install libxml2-utils) or lxml for one of {candidates:?} \
+         (pip install lxml; fmpy depends on it)"
+    );
 }
