@@ -240,8 +240,9 @@ fn a_transformation_other_than_the_identity_is_refused() {
 fn the_identity_transformation_and_an_input_first_connection_are_accepted() {
     // factor 1, offset 0 (the defaults) passes values unchanged; start = the input, end = the output:
     // SSP 1.0 gives a connection no direction, the data flows from the output.
-    assert_refused(
-        ("", ""),
+    let text = ssd(
+        "",
+        "",
         r#"      <ssd:Connection startElement="b" startConnector="u" endElement="a" endConnector="y">
         <ssc:LinearTransformation factor="1" offset="0"/>
       </ssd:Connection>
@@ -252,9 +253,8 @@ fn the_identity_transformation_and_an_input_first_connection_are_accepted() {
 
 #[test]
 fn connectors_with_different_units_are_refused() {
-    let text = ssd(
-        "m",
-        "km",
+    assert_refused(
+        ("m", "km"),
         r#"      <ssd:Connection startElement="a" startConnector="y" endElement="b" endConnector="u"/>"#,
         "<ssd:Connection a.y -> b.u>",
         "startConnector",
