@@ -223,6 +223,7 @@ fn an_srt_run_is_paced_and_exchanges_data_every_step() {
     assert!(report.contains("DAT received"), "{report}");
     drop(simulation);
     let counters = served.finish();
+    eprintln!("SRT slave: {counters:?}");
     // The slave stepped on its own clock, about once per 10 ms.
     assert!(
         (80..=110).contains(&counters.steps),

@@ -357,10 +357,11 @@ fn a_paced_run_reports_its_lateness() {
         0.0,
         "the first point defines the clock"
     );
-    // The peer saw the whole run, one datagram per message: INIT, 50 STEP_REQUESTs, TERMINATE.
+    // The peer saw the whole run, one datagram per message: INIT, a STEP_REQUEST at each of the 50
+    // points t = 0 … 0.49 and the evaluation (h = 0) at the stop time (a feedthrough unit), TERMINATE.
     let served = served.finish();
     assert!(
-        served.contains("serve: 52 datagrams, 1 sessions, 50 steps, 0 duplicates"),
+        served.contains("serve: 53 datagrams, 1 sessions, 51 steps, 0 duplicates"),
         "{served}"
     );
 }

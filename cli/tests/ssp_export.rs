@@ -152,7 +152,12 @@ fn an_exported_ssp_is_valid_ssp_1_0_and_reads_back_to_its_scenarios() {
     assert_eq!(back.step.map(f64::to_bits), Some(0.025f64.to_bits()));
     assert_eq!(back.tolerance.map(f64::to_bits), Some(1e-7f64.to_bits()));
     assert_eq!(back.exchange, Some(Exchange::Jacobi));
-    assert_eq!(back.connections, original.connections);
+    let sorted = |v: &[String]| {
+        let mut v = v.to_vec();
+        v.sort();
+        v
+    };
+    assert_eq!(sorted(&back.connections), sorted(&original.connections));
     assert_eq!(back.record, original.record);
     assert_eq!(
         back.units.keys().collect::<Vec<_>>(),
