@@ -93,12 +93,19 @@ fn auv_plant_fmu_equals_auv_plant_bit_for_bit() {
         }
     }
     // The run did something: the vehicle moved, and thruster 3, commanded 60 N, gave the T200's 51.4 N
-    // until the fault at 4.975 s, then 0.25 · 60 = 15 N (by hand, f = clamp(e · cmd, min, max)).
+    // until the fault at 4.975 s, then 0.25 · 60 = 15 N (by hand, f = clamp(e · cmd, min, max)); at t = 0,
+    // before the first step, no force yet.
     let last = rows.last().unwrap();
     assert!((last[column("plant.eta[1]".into())] - 1.0).abs() > 0.1);
     let thrust3 = column("plant.thrust[3]".into());
     for row in &rows {
-        let expected = if row[0] < 4.975 { 51.4 } else { 15.0 };
+        let expected = if row[0] == 0.0 {
+            0.0
+        } else if row[0] < 4.975 {
+            51.4
+        } else {
+            15.0
+        };
         assert_eq!(row[thrust3], expected, "thrust[3] at t = {}", row[0]);
     }
 }
