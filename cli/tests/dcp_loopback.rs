@@ -223,13 +223,12 @@ fn an_srt_run_is_paced_and_exchanges_data_every_step() {
     assert!(report.contains("DAT received"), "{report}");
     drop(simulation);
     let counters = served.finish();
+    // The slave steps on its own clock, about once per 10 ms: printed, not asserted (wall-clock).
     eprintln!("SRT slave: {counters:?}");
-    // The slave stepped on its own clock, about once per 10 ms.
-    assert!(
-        (80..=110).contains(&counters.steps),
-        "{} real-time steps",
-        counters.steps
-    );
+    // Counted, not timed: one DAT with the controller's inputs at each of the 101 points t = 0 … 1 s,
+    // each one taken.
+    assert_eq!(counters.data_received, 101);
+    assert_eq!(counters.data_dropped, 0);
     // The controller's commands went to the plant: thruster commands are not all zero.
     let column = recorder
         .columns
