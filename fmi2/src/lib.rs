@@ -97,6 +97,7 @@
 //!   after `fmi2Instantiate` and leaves the instance in `stepComplete` at the saved time.
 
 mod arrays;
+mod block;
 pub mod entry;
 mod export;
 mod instance;
@@ -115,6 +116,7 @@ pub use model_description;
 pub use model_description::{BaseUnit, Causality, Initial, Variability};
 
 pub use arrays::{check_finite, from_element, from_element_mut, gather, scatter};
+pub use block::{Block, Shape};
 pub use export::EXPORTED_FUNCTIONS;
 pub use instance::TIME_TOLERANCE;
 pub use logging::{Category, Logger};
@@ -124,8 +126,8 @@ pub use model::{
 pub use state_machine::{Function, Phase};
 pub use table::{default_initial, set_forbidden, Slot, Table, MAX_VALUE_REFERENCE};
 pub use variables::{
-    boolean, enumeration, integer, real, real_array, real_matrix, string, BaseType, IntoVariables,
-    Start, ValueReference, Variable, VariableArray,
+    boolean, enumeration, integer, real, real_array, real_block, real_matrix, string, BaseType,
+    IntoVariables, Start, ValueReference, Variable, VariableArray,
 };
 
 /// The modelDescription a model's definition yields (what `model_description()` of an exported

@@ -275,6 +275,48 @@ impl<'a> StateReader<'a> {
     }
 }
 
+/// One direction of a model's payload layout: a model lists its fields once, in order, in a function
+/// generic over `Fields`; run with a [`StateWriter`] it writes each field, run with a [`StateReader`] it
+/// fills each field from the bytes. Serialization and deserialization then cannot disagree on the order.
+pub trait Fields {
+    fn f64(&mut self, x: &mut f64) -> Result<(), String>;
+    fn i32(&mut self, x: &mut i32) -> Result<(), String>;
+    fn bool(&mut self, x: &mut bool) -> Result<(), String>;
+    fn f64s(&mut self, xs: &mut [f64]) -> Result<(), String> {
+        xs.iter_mut().try_for_each(|x| self.f64(x))
+    }
+}
+
+impl Fields for AppendWriter<'_> {
+    fn f64(&mut self, x: &mut f64) -> Result<(), String> {
+        AppendWriter::f64(self, *x);
+        Ok(())
+    }
+    fn i32(&mut self, x: &mut i32) -> Result<(), String> {
+        AppendWriter::i32(self, *x);
+        Ok(())
+    }
+    fn bool(&mut self, x: &mut bool) -> Result<(), String> {
+        AppendWriter::bool(self, *x);
+        Ok(())
+    }
+}
+
+impl Fields for StateReader<'_> {
+    fn f64(&mut self, x: &mut f64) -> Result<(), String> {
+        *x = StateReader::f64(self)?;
+        Ok(())
+    }
+    fn i32(&mut self, x: &mut i32) -> Result<(), String> {
+        *x = StateReader::i32(self)?;
+        Ok(())
+    }
+    fn bool(&mut self, x: &mut bool) -> Result<(), String> {
+        *x = StateReader::bool(self)?;
+        Ok(())
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

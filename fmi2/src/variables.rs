@@ -3,6 +3,7 @@
 //! both the O(1) value-reference index the binary uses and the modelDescription.xml, so the two
 //! can never disagree.
 
+use crate::block::{Block, Shape};
 use model_description::{Causality, Initial, Variability};
 
 /// `valueReference` of a variable.
@@ -319,6 +320,34 @@ pub fn real_matrix(
         }
     }
     VariableArray { variables }
+}
+
+/// The Real variables of `block`: `name`, `name[i]` or `name[i,j]` as its [`Shape`] says, with the
+/// block's value references.
+pub fn real_block(
+    name: &str,
+    block: Block,
+    causality: Causality,
+    variability: Variability,
+) -> VariableArray {
+    let n = block.len as usize;
+    match block.shape {
+        Shape::Scalar => VariableArray {
+            variables: vec![real(name, block.first, causality, variability)],
+        },
+        Shape::Vector => real_array(name, block.first, n, causality, variability),
+        Shape::Matrix { columns } => {
+            let columns = columns as usize;
+            real_matrix(
+                name,
+                block.first,
+                n / columns,
+                columns,
+                causality,
+                variability,
+            )
+        }
+    }
 }
 
 impl VariableArray {

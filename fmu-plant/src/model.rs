@@ -9,7 +9,7 @@
 
 use auv::plant::{Plant, PlantConfig, PlantState};
 use auv::{Vector6, THRUSTERS};
-use fmi2::serialize::{StateReader, StateWriter};
+use fmi2::serialize::{Fields, StateReader, StateWriter};
 use fmi2::{Definition, Environment, Logger, Model, StepError};
 
 use crate::variables::*;
@@ -35,51 +35,84 @@ impl Default for AuvPlant {
     }
 }
 
-/// The Real parameter a value reference names, as a place in the configuration. One match for get and set
-/// (`$($mut)?` chooses `&` or `&mut`), so the two can never map a reference differently.
+/// The Real parameter a value reference names, as a place in the configuration. One dispatch over the
+/// parameter blocks for get, set and the FMU state (`$($mut)?` chooses `&` or `&mut`), so they can never
+/// map a reference differently.
 macro_rules! parameter_slot {
     ($config:expr, $vr:expr $(, $mut:tt)?) => {{
         let c = & $($mut)? $config;
-        let vr = $vr;
-        match vr {
-            MASS => Some(& $($mut)? c.vehicle.mass),
-            WEIGHT => Some(& $($mut)? c.vehicle.weight),
-            BUOYANCY => Some(& $($mut)? c.vehicle.buoyancy),
-            R_G..=205 => Some(& $($mut)? c.vehicle.r_g[(vr - R_G) as usize]),
-            R_B..=208 => Some(& $($mut)? c.vehicle.r_b[(vr - R_B) as usize]),
-            INERTIA..=211 => Some(& $($mut)? c.vehicle.inertia[(vr - INERTIA) as usize]),
-            ADDED_MASS..=217 => Some(& $($mut)? c.vehicle.added_mass[(vr - ADDED_MASS) as usize]),
-            LINEAR_DAMPING..=223 => Some(& $($mut)? c.vehicle.linear_damping[(vr - LINEAR_DAMPING) as usize]),
-            QUADRATIC_DAMPING..=229 => {
-                Some(& $($mut)? c.vehicle.quadratic_damping[(vr - QUADRATIC_DAMPING) as usize])
-            }
-            THRUSTER_POSITION..=253 => {
-                let k = (vr - THRUSTER_POSITION) as usize;
-                Some(& $($mut)? c.vehicle.thrusters[k / 3].position[k % 3])
-            }
-            THRUSTER_DIRECTION..=277 => {
-                let k = (vr - THRUSTER_DIRECTION) as usize;
-                Some(& $($mut)? c.vehicle.thrusters[k / 3].direction[k % 3])
-            }
-            THRUST_MAX => Some(& $($mut)? c.vehicle.thrust_max),
-            THRUST_MIN => Some(& $($mut)? c.vehicle.thrust_min),
-            FAULT_TIME => Some(& $($mut)? c.fault.time),
-            FAULT_EFFECTIVENESS => Some(& $($mut)? c.fault.effectiveness),
-            CURRENT_SPEED => Some(& $($mut)? c.current.speed),
-            CURRENT_DIRECTION => Some(& $($mut)? c.current.direction),
-            DISTURBANCE_BIAS..=290 => Some(& $($mut)? c.disturbance.bias[(vr - DISTURBANCE_BIAS) as usize]),
-            DISTURBANCE_AMPLITUDE..=296 => {
-                Some(& $($mut)? c.disturbance.amplitude[(vr - DISTURBANCE_AMPLITUDE) as usize])
-            }
-            DISTURBANCE_FREQUENCY..=302 => {
-                Some(& $($mut)? c.disturbance.frequency[(vr - DISTURBANCE_FREQUENCY) as usize])
-            }
-            ETA0..=308 => Some(& $($mut)? c.eta0[(vr - ETA0) as usize]),
-            NU0..=314 => Some(& $($mut)? c.nu0[(vr - NU0) as usize]),
-            MAX_STEP => Some(& $($mut)? c.max_step),
-            _ => None,
-        }
+        fmi2::block_match!($vr;
+            MASS => |_| Some(& $($mut)? c.vehicle.mass),
+            WEIGHT => |_| Some(& $($mut)? c.vehicle.weight),
+            BUOYANCY => |_| Some(& $($mut)? c.vehicle.buoyancy),
+            R_G => |i| Some(& $($mut)? c.vehicle.r_g[i]),
+            R_B => |i| Some(& $($mut)? c.vehicle.r_b[i]),
+            INERTIA => |i| Some(& $($mut)? c.vehicle.inertia[i]),
+            ADDED_MASS => |i| Some(& $($mut)? c.vehicle.added_mass[i]),
+            LINEAR_DAMPING => |i| Some(& $($mut)? c.vehicle.linear_damping[i]),
+            QUADRATIC_DAMPING => |i| Some(& $($mut)? c.vehicle.quadratic_damping[i]),
+            THRUSTER_POSITION => |k| Some(& $($mut)? c.vehicle.thrusters[k / 3].position[k % 3]),
+            THRUSTER_DIRECTION => |k| Some(& $($mut)? c.vehicle.thrusters[k / 3].direction[k % 3]),
+            THRUST_MAX => |_| Some(& $($mut)? c.vehicle.thrust_max),
+            THRUST_MIN => |_| Some(& $($mut)? c.vehicle.thrust_min),
+            FAULT_TIME => |_| Some(& $($mut)? c.fault.time),
+            FAULT_EFFECTIVENESS => |_| Some(& $($mut)? c.fault.effectiveness),
+            CURRENT_SPEED => |_| Some(& $($mut)? c.current.speed),
+            CURRENT_DIRECTION => |_| Some(& $($mut)? c.current.direction),
+            DISTURBANCE_BIAS => |i| Some(& $($mut)? c.disturbance.bias[i]),
+            DISTURBANCE_AMPLITUDE => |i| Some(& $($mut)? c.disturbance.amplitude[i]),
+            DISTURBANCE_FREQUENCY => |i| Some(& $($mut)? c.disturbance.frequency[i]),
+            ETA0 => |i| Some(& $($mut)? c.eta0[i]),
+            NU0 => |i| Some(& $($mut)? c.nu0[i]),
+            MAX_STEP => |_| Some(& $($mut)? c.max_step),
+            _ => None
+        )
     }};
+}
+
+/// What an FMU state holds, as plain fields: the parameters, the held inputs and, after
+/// initialization, the plant's state.
+struct StateImage {
+    config: PlantConfig,
+    fault_thruster: i32,
+    start_time: f64,
+    thruster_cmd: [f64; THRUSTERS],
+    plant: Option<PlantState>,
+}
+
+impl StateImage {
+    /// The payload layout, once for both directions (see [`Fields`]): every Real parameter in
+    /// [`REAL_PARAMETERS`] order, `fault_thruster`, the start time, `thruster_cmd`, then whether the
+    /// plant exists and its time, eta, nu, fault activation, thrust and tau.
+    fn fields(&mut self, f: &mut impl Fields) -> Result<(), String> {
+        for vr in REAL_PARAMETERS.iter().flat_map(|b| b.vrs()) {
+            let slot = parameter_slot!(self.config, vr, mut)
+                .ok_or_else(|| format!("no parameter for value reference {vr}"))?;
+            f.f64(slot)?;
+        }
+        f.i32(&mut self.fault_thruster)?;
+        f.f64(&mut self.start_time)?;
+        f.f64s(&mut self.thruster_cmd)?;
+        let mut initialized = self.plant.is_some();
+        f.bool(&mut initialized)?;
+        if initialized {
+            let s = self.plant.get_or_insert(PlantState {
+                time: 0.0,
+                eta: Vector6::zeros(),
+                nu: Vector6::zeros(),
+                fault_active: false,
+                thrust: [0.0; THRUSTERS],
+                tau: Vector6::zeros(),
+            });
+            f.f64(&mut s.time)?;
+            f.f64s(s.eta.as_mut_slice())?;
+            f.f64s(s.nu.as_mut_slice())?;
+            f.bool(&mut s.fault_active)?;
+            f.f64s(&mut s.thrust)?;
+            f.f64s(s.tau.as_mut_slice())?;
+        }
+        Ok(())
+    }
 }
 
 impl AuvPlant {
@@ -103,10 +136,10 @@ impl AuvPlant {
 
     /// The input array holding `vr`, from `vr` to its end (for [`fmi2::scatter`]).
     fn input_block(&mut self, vr: u32) -> Option<&mut [f64]> {
-        match vr {
-            THRUSTER_CMD..=7 => fmi2::from_element_mut(&mut self.thruster_cmd, THRUSTER_CMD, vr),
-            _ => None,
-        }
+        fmi2::block_match!(vr;
+            THRUSTER_CMD => |i| self.thruster_cmd.get_mut(i..),
+            _ => None
+        )
     }
 }
 
@@ -122,36 +155,27 @@ impl Model for AuvPlant {
     }
 
     fn get_real(&self, vr: u32) -> f64 {
-        match vr {
-            THRUSTER_CMD..=7 => self.thruster_cmd[vr as usize],
-            ETA..=105 => self.eta()[(vr - ETA) as usize],
-            NU..=111 => self.nu()[(vr - NU) as usize],
-            THRUST..=119 => self
-                .plant
-                .as_ref()
-                .map_or(0.0, |p| p.thrust()[(vr - THRUST) as usize]),
-            TAU..=125 => self
-                .plant
-                .as_ref()
-                .map_or(0.0, |p| p.tau()[(vr - TAU) as usize]),
+        fmi2::block_match!(vr;
+            THRUSTER_CMD => |i| self.thruster_cmd[i],
+            ETA => |i| self.eta()[i],
+            NU => |i| self.nu()[i],
+            THRUST => |i| self.plant.as_ref().map_or(0.0, |p| p.thrust()[i]),
+            TAU => |i| self.plant.as_ref().map_or(0.0, |p| p.tau()[i]),
             // The layer only passes declared Real references; every other one is a parameter.
-            _ => parameter_slot!(self.config, vr)
-                .copied()
-                .unwrap_or(f64::NAN),
-        }
+            _ => parameter_slot!(self.config, vr).copied().unwrap_or(f64::NAN)
+        )
     }
 
     /// The array variable holding Real `vr`, from `vr` to its end (read by fmi2GetReal as one slice).
     fn real_block(&self, vr: u32) -> Option<&[f64]> {
-        let from = |array, first| fmi2::from_element(array, first, vr);
-        match vr {
-            THRUSTER_CMD..=7 => from(&self.thruster_cmd, THRUSTER_CMD),
-            ETA..=105 => from(self.eta().as_slice(), ETA),
-            NU..=111 => from(self.nu().as_slice(), NU),
-            THRUST..=119 => from(self.plant.as_ref()?.thrust(), THRUST),
-            TAU..=125 => from(self.plant.as_ref()?.tau().as_slice(), TAU),
-            _ => None,
-        }
+        fmi2::block_match!(vr;
+            THRUSTER_CMD => |i| self.thruster_cmd.get(i..),
+            ETA => |i| self.eta().as_slice().get(i..),
+            NU => |i| self.nu().as_slice().get(i..),
+            THRUST => |i| self.plant.as_ref()?.thrust().get(i..),
+            TAU => |i| self.plant.as_ref()?.tau().as_slice().get(i..),
+            _ => None
+        )
     }
 
     /// All values checked first: a non-finite one sets none.
@@ -164,12 +188,13 @@ impl Model for AuvPlant {
         if !value.is_finite() {
             return Err(format!("value {value} is not finite"));
         }
-        match vr {
-            THRUSTER_CMD..=7 => self.thruster_cmd[vr as usize] = value,
-            _ => match parameter_slot!(self.config, vr, mut) {
-                Some(slot) => *slot = value,
-                None => return Err(format!("value reference {vr} is not a settable Real")),
-            },
+        let slot = fmi2::block_match!(vr;
+            THRUSTER_CMD => |i| Some(&mut self.thruster_cmd[i]),
+            _ => parameter_slot!(self.config, vr, mut)
+        );
+        match slot {
+            Some(slot) => *slot = value,
+            None => return Err(format!("value reference {vr} is not a settable Real")),
         }
         Ok(())
     }
@@ -222,51 +247,43 @@ impl Model for AuvPlant {
     }
 
     fn serialize_state(state: &AuvPlant, out: &mut Vec<u8>) {
-        let mut w = StateWriter::append_to(out);
-        for vr in REAL_PARAMETERS.filter(|vr| *vr != FAULT_THRUSTER) {
-            w.f64(state.get_real(vr));
-        }
-        w.i32(state.config.fault.thruster as i32);
-        w.f64(state.start_time);
-        w.f64s(&state.thruster_cmd);
-        w.bool(state.plant.is_some());
-        if let Some(p) = &state.plant {
-            let s = p.state();
-            w.f64(s.time);
-            w.f64s(s.eta.as_slice());
-            w.f64s(s.nu.as_slice());
-            w.bool(s.fault_active);
-            w.f64s(&s.thrust);
-            w.f64s(s.tau.as_slice());
-        }
+        let mut image = StateImage {
+            config: state.config.clone(),
+            fault_thruster: state.config.fault.thruster as i32,
+            start_time: state.start_time,
+            thruster_cmd: state.thruster_cmd,
+            plant: state.plant.as_ref().map(|p| p.state().clone()),
+        };
+        image
+            .fields(&mut StateWriter::append_to(out))
+            .expect("every Real parameter block has a slot (writing cannot fail otherwise)");
     }
 
+    /// Every value passes the checks of fmi2SetReal/fmi2SetInteger and the plant's own, as if it had
+    /// been set through the C API.
     fn deserialize_state(bytes: &[u8]) -> Result<AuvPlant, String> {
         let mut r = StateReader::new(bytes);
+        let mut image = StateImage {
+            config: PlantConfig::default(),
+            fault_thruster: 0,
+            start_time: 0.0,
+            thruster_cmd: [0.0; THRUSTERS],
+            plant: None,
+        };
+        image.fields(&mut r)?;
+        r.finish()?;
         let mut m = AuvPlant::default();
-        for vr in REAL_PARAMETERS.filter(|vr| *vr != FAULT_THRUSTER) {
-            let v = r.f64()?;
+        for vr in REAL_PARAMETERS.iter().flat_map(|b| b.vrs()) {
+            let v = parameter_slot!(image.config, vr)
+                .copied()
+                .unwrap_or(f64::NAN);
             m.set_real(vr, v)
                 .map_err(|e| format!("serialized parameter {vr}: {e}"))?;
         }
-        let fault_thruster = r.i32()?;
-        m.set_integer(FAULT_THRUSTER, fault_thruster)?;
-        m.start_time = r.f64()?;
-        r.f64s(&mut m.thruster_cmd)?;
-        if r.bool()? {
-            let mut s = PlantState {
-                time: r.f64()?,
-                eta: Vector6::zeros(),
-                nu: Vector6::zeros(),
-                fault_active: false,
-                thrust: [0.0; THRUSTERS],
-                tau: Vector6::zeros(),
-            };
-            r.f64s(s.eta.as_mut_slice())?;
-            r.f64s(s.nu.as_mut_slice())?;
-            s.fault_active = r.bool()?;
-            r.f64s(&mut s.thrust)?;
-            r.f64s(s.tau.as_mut_slice())?;
+        m.set_integer(FAULT_THRUSTER, image.fault_thruster)?;
+        m.start_time = image.start_time;
+        m.thruster_cmd = image.thruster_cmd;
+        if let Some(s) = image.plant {
             let mut plant =
                 Plant::new(&m.config, s.time).map_err(|e| format!("serialized parameters: {e}"))?;
             plant
@@ -274,7 +291,6 @@ impl Model for AuvPlant {
                 .map_err(|e| format!("serialized state: {e}"))?;
             m.plant = Some(plant);
         }
-        r.finish()?;
         Ok(m)
     }
 }

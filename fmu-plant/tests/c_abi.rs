@@ -49,16 +49,25 @@ fn scenario() -> PlantConfig {
 
 fn configure(f: &Fmu, c: &PlantConfig) {
     assert_eq!(f.set_int(FAULT_THRUSTER, c.fault.thruster as i32), fmi2OK);
-    assert_eq!(f.set(FAULT_TIME, c.fault.time), fmi2OK);
-    assert_eq!(f.set(FAULT_EFFECTIVENESS, c.fault.effectiveness), fmi2OK);
-    assert_eq!(f.set(CURRENT_SPEED, c.current.speed), fmi2OK);
-    assert_eq!(f.set(CURRENT_DIRECTION, c.current.direction), fmi2OK);
-    f.set_all(DISTURBANCE_BIAS, c.disturbance.bias.as_slice());
-    f.set_all(DISTURBANCE_AMPLITUDE, c.disturbance.amplitude.as_slice());
-    f.set_all(DISTURBANCE_FREQUENCY, c.disturbance.frequency.as_slice());
-    f.set_all(ETA0, c.eta0.as_slice());
-    f.set_all(NU0, c.nu0.as_slice());
-    assert_eq!(f.set(MAX_STEP, c.max_step), fmi2OK);
+    assert_eq!(f.set(FAULT_TIME.first, c.fault.time), fmi2OK);
+    assert_eq!(
+        f.set(FAULT_EFFECTIVENESS.first, c.fault.effectiveness),
+        fmi2OK
+    );
+    assert_eq!(f.set(CURRENT_SPEED.first, c.current.speed), fmi2OK);
+    assert_eq!(f.set(CURRENT_DIRECTION.first, c.current.direction), fmi2OK);
+    f.set_all(DISTURBANCE_BIAS.first, c.disturbance.bias.as_slice());
+    f.set_all(
+        DISTURBANCE_AMPLITUDE.first,
+        c.disturbance.amplitude.as_slice(),
+    );
+    f.set_all(
+        DISTURBANCE_FREQUENCY.first,
+        c.disturbance.frequency.as_slice(),
+    );
+    f.set_all(ETA0.first, c.eta0.as_slice());
+    f.set_all(NU0.first, c.nu0.as_slice());
+    assert_eq!(f.set(MAX_STEP.first, c.max_step), fmi2OK);
 }
 
 /// The command at step k: varying, some beyond the thrust limits (saturation).
@@ -69,11 +78,16 @@ fn command(k: usize) -> [f64; 8] {
 }
 
 fn outputs(f: &Fmu) -> Vec<u64> {
-    [f.get(ETA, 6), f.get(NU, 6), f.get(THRUST, 8), f.get(TAU, 6)]
-        .concat()
-        .iter()
-        .map(|x| x.to_bits())
-        .collect()
+    [
+        f.get(ETA.first, 6),
+        f.get(NU.first, 6),
+        f.get(THRUST.first, 8),
+        f.get(TAU.first, 6),
+    ]
+    .concat()
+    .iter()
+    .map(|x| x.to_bits())
+    .collect()
 }
 
 fn direct_outputs(p: &Plant) -> Vec<u64> {
@@ -96,9 +110,9 @@ fn outputs_equal_direct_plant_calls_bit_for_bit() {
     configure(&f, &config);
     // Initial outputs, already in initialization mode.
     f.enter_initialization();
-    assert_eq!(f.get(ETA, 6), config.eta0.as_slice());
-    assert_eq!(f.get(NU, 6), config.nu0.as_slice());
-    assert_eq!(f.get(THRUST, 8), vec![0.0; 8]);
+    assert_eq!(f.get(ETA.first, 6), config.eta0.as_slice());
+    assert_eq!(f.get(NU.first, 6), config.nu0.as_slice());
+    assert_eq!(f.get(THRUST.first, 8), vec![0.0; 8]);
     assert_eq!(f.exit_initialization(), fmi2OK);
 
     let mut plant = Plant::new(&config, 0.0).unwrap();
@@ -106,7 +120,7 @@ fn outputs_equal_direct_plant_calls_bit_for_bit() {
     let mut t = 0.0;
     for k in 0..200 {
         let cmd = command(k);
-        f.set_all(THRUSTER_CMD, &cmd);
+        f.set_all(THRUSTER_CMD.first, &cmd);
         // Varying communication step sizes (canHandleVariableCommunicationStepSize).
         let h = if k % 3 == 0 { 0.01 } else { 0.005 };
         assert_eq!(f.step(t, h), fmi2OK, "{}", f.last_message());
@@ -115,7 +129,7 @@ fn outputs_equal_direct_plant_calls_bit_for_bit() {
         assert_eq!(outputs(&f), direct_outputs(&plant), "step {k}");
     }
     assert!(plant.state().fault_active, "the run must cross fault_time");
-    assert_eq!(f.get(THRUST, 8)[2], plant.thrust()[2]);
+    assert_eq!(f.get(THRUST.first, 8)[2], plant.thrust()[2]);
 }
 
 /// One fmi2GetReal of references in any order — reversed, across array ends, repeated, mixed with
@@ -127,23 +141,23 @@ fn batch_reads_in_any_order_equal_single_reads() {
     f.initialize();
     let mut t = 0.0;
     for k in 0..10 {
-        f.set_all(THRUSTER_CMD, &command(k));
+        f.set_all(THRUSTER_CMD.first, &command(k));
         assert_eq!(f.step(t, 0.01), fmi2OK);
         t += 0.01;
     }
-    let mut vrs: Vec<u32> = (THRUSTER_CMD..THRUSTER_CMD + 8).rev().collect();
-    vrs.extend(ETA + 3..NU + 6); // eta[4..6] then nu, one run across two arrays
+    let mut vrs: Vec<u32> = (THRUSTER_CMD.first..THRUSTER_CMD.first + 8).rev().collect();
+    vrs.extend(ETA.first + 3..NU.first + 6); // eta[4..6] then nu, one run across two arrays
     vrs.extend([
-        TAU + 5,
-        THRUST,
-        THRUST + 1,
-        THRUST + 1,
-        ETA,
-        MASS,
-        TAU,
-        TAU + 1,
+        TAU.first + 5,
+        THRUST.first,
+        THRUST.first + 1,
+        THRUST.first + 1,
+        ETA.first,
+        MASS.first,
+        TAU.first,
+        TAU.first + 1,
     ]);
-    vrs.extend(THRUST..TAU + 6); // thrust then tau, one run
+    vrs.extend(THRUST.first..TAU.first + 6); // thrust then tau, one run
     let batch = f.get_list(&vrs);
     let single: Vec<f64> = vrs.iter().map(|&vr| f.get(vr, 1)[0]).collect();
     let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
@@ -157,31 +171,31 @@ fn non_finite_input_is_an_error_and_keeps_the_state() {
     f.initialize();
     let mut t = 0.0;
     for k in 0..20 {
-        f.set_all(THRUSTER_CMD, &command(k));
+        f.set_all(THRUSTER_CMD.first, &command(k));
         assert_eq!(f.step(t, 0.01), fmi2OK);
         t += 0.01;
     }
     let before = outputs(&f);
-    let cmd_before = f.get(THRUSTER_CMD, 8);
+    let cmd_before = f.get(THRUSTER_CMD.first, 8);
     for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
         assert_eq!(
-            f.set(THRUSTER_CMD + 4, bad),
+            f.set(THRUSTER_CMD.first + 4, bad),
             fmi2Error,
             "thruster_cmd[5] = {bad}"
         );
         assert!(!f.last_message().is_empty());
         assert_eq!(outputs(&f), before);
         assert_eq!(
-            f.get(THRUSTER_CMD, 8),
+            f.get(THRUSTER_CMD.first, 8),
             cmd_before,
             "the rejected value must not be stored"
         );
         // In a call setting all eight, the valid ones are not applied either.
         let mut all = [1.0; 8];
         all[4] = bad;
-        assert_eq!(f.set_all_status(THRUSTER_CMD, &all), fmi2Error);
+        assert_eq!(f.set_all_status(THRUSTER_CMD.first, &all), fmi2Error);
         assert_eq!(
-            f.get(THRUSTER_CMD, 8),
+            f.get(THRUSTER_CMD.first, 8),
             cmd_before,
             "nothing of the call is set"
         );
@@ -201,7 +215,7 @@ fn non_finite_input_is_an_error_and_keeps_the_state() {
 fn non_finite_state_is_an_error_and_keeps_the_last_good_state() {
     let f = new_fmu();
     // u = 1e160: the quadratic damping overflows in the first step.
-    assert_eq!(f.set(NU0, 1e160), fmi2OK);
+    assert_eq!(f.set(NU0.first, 1e160), fmi2OK);
     f.initialize();
     let before = outputs(&f);
     assert_eq!(f.step(0.0, 0.01), fmi2Error);
@@ -220,7 +234,7 @@ fn non_finite_state_is_an_error_and_keeps_the_last_good_state() {
 #[test]
 fn invalid_parameters_are_reported_at_initialization() {
     let f = new_fmu();
-    assert_eq!(f.set(MAX_STEP, 0.0), fmi2OK);
+    assert_eq!(f.set(MAX_STEP.first, 0.0), fmi2OK);
     f.enter_initialization();
     assert_eq!(f.exit_initialization(), fmi2Error);
     assert!(
@@ -229,7 +243,11 @@ fn invalid_parameters_are_reported_at_initialization() {
         f.last_message()
     );
     let g = new_fmu();
-    assert_eq!(g.set(FAULT_EFFECTIVENESS, 2.0), fmi2Error, "above max = 1");
+    assert_eq!(
+        g.set(FAULT_EFFECTIVENESS.first, 2.0),
+        fmi2Error,
+        "above max = 1"
+    );
 }
 
 /// FMU state get/set and serialize/deserialize continue bit for bit, also in a fresh instance that was
@@ -242,7 +260,7 @@ fn fmu_state_round_trips_bit_for_bit() {
     f.initialize();
     let mut t = 0.0;
     for k in 0..30 {
-        f.set_all(THRUSTER_CMD, &command(k));
+        f.set_all(THRUSTER_CMD.first, &command(k));
         assert_eq!(f.step(t, 0.01), fmi2OK);
         t += 0.01;
     }
@@ -253,7 +271,7 @@ fn fmu_state_round_trips_bit_for_bit() {
             .map(|k| {
                 // Inputs from the saved state first (k == 30 keeps the held command), then new ones.
                 if k > 30 {
-                    f.set_all(THRUSTER_CMD, &command(k));
+                    f.set_all(THRUSTER_CMD.first, &command(k));
                 }
                 assert_eq!(f.step(t, 0.01), fmi2OK);
                 t += 0.01;
@@ -270,7 +288,7 @@ fn fmu_state_round_trips_bit_for_bit() {
     let restored = g.deserialize(&bytes);
     assert_eq!(g.set_state(restored), fmi2OK);
     assert_eq!(
-        g.get(CURRENT_SPEED, 1),
+        g.get(CURRENT_SPEED.first, 1),
         vec![config.current.speed],
         "parameters travel with the state"
     );
@@ -298,13 +316,13 @@ fn instances_run_independently_on_threads() {
                 let mut t = 0.0;
                 for k in 0..100 {
                     let cmd = command(k + n);
-                    f.set_all(THRUSTER_CMD, &cmd);
+                    f.set_all(THRUSTER_CMD.first, &cmd);
                     assert_eq!(f.step(t, 0.01), fmi2OK);
                     plant.step(&cmd, 0.01).unwrap();
                     t += 0.01;
                 }
                 assert_eq!(outputs(&f), direct_outputs(&plant), "instance {n}");
-                f.get(ETA, 1)[0]
+                f.get(ETA.first, 1)[0]
             })
         })
         .collect();
@@ -406,7 +424,7 @@ fn every_vehicle_parameter_set_by_name_reaches_the_plant() {
     let mut t = 0.0;
     for k in 0..100 {
         let cmd = command(k);
-        f.set_all(THRUSTER_CMD, &cmd);
+        f.set_all(THRUSTER_CMD.first, &cmd);
         assert_eq!(f.step(t, 0.01), fmi2OK);
         plant.step(&cmd, 0.01).unwrap();
         t += 0.01;
@@ -448,12 +466,12 @@ fn start_values_read_back_through_get_real() {
         "every input and Real parameter has a start value"
     );
     let p = auv::params::VehicleParams::default();
-    assert_eq!(f.get(MASS, 1)[0], p.mass);
+    assert_eq!(f.get(MASS.first, 1)[0], p.mass);
     assert_eq!(
-        f.get(THRUSTER_POSITION + 3 * 4 + 1, 1)[0],
+        f.get(THRUSTER_POSITION.first + 3 * 4 + 1, 1)[0],
         p.thrusters[4].position[1]
     );
-    assert_eq!(f.get(ETA, 6), vec![0.0; 6]);
+    assert_eq!(f.get(ETA.first, 6), vec![0.0; 6]);
 }
 
 /// fmi2Reset returns to the freshly instantiated state: default parameters again, and a new run equals a
@@ -465,7 +483,7 @@ fn reset_restarts_from_the_defaults() {
     f.initialize();
     let mut t = 0.0;
     for k in 0..50 {
-        f.set_all(THRUSTER_CMD, &command(k));
+        f.set_all(THRUSTER_CMD.first, &command(k));
         assert_eq!(f.step(t, 0.01), fmi2OK);
         t += 0.01;
     }
@@ -477,11 +495,11 @@ fn reset_restarts_from_the_defaults() {
     let mut t = 0.0;
     for k in 0..50 {
         for x in [&f, &g] {
-            x.set_all(THRUSTER_CMD, &command(k));
+            x.set_all(THRUSTER_CMD.first, &command(k));
             assert_eq!(x.step(t, 0.01), fmi2OK);
         }
         t += 0.01;
         assert_eq!(outputs(&f), outputs(&g), "step {k}");
     }
-    assert_eq!(f.get(CURRENT_SPEED, 1), vec![0.0]);
+    assert_eq!(f.get(CURRENT_SPEED.first, 1), vec![0.0]);
 }

@@ -25,31 +25,36 @@ fn command(k: usize) -> [f64; 8] {
 }
 
 fn outputs(f: &Fmu) -> Vec<u64> {
-    [f.get(ETA, 6), f.get(NU, 6), f.get(THRUST, 8), f.get(TAU, 6)]
-        .concat()
-        .iter()
-        .map(|x| x.to_bits())
-        .collect()
+    [
+        f.get(ETA.first, 6),
+        f.get(NU.first, 6),
+        f.get(THRUST.first, 8),
+        f.get(TAU.first, 6),
+    ]
+    .concat()
+    .iter()
+    .map(|x| x.to_bits())
+    .collect()
 }
 
 /// Parameters off their defaults in every kind of block (scalar, vector, matrix, Integer), then 25 steps
 /// across the fault time; returns the instance and its time.
 pub fn run() -> (Fmu, f64) {
     let f = new_fmu();
-    assert_eq!(f.set(MASS, 11.9), fmi2OK);
-    assert_eq!(f.set(R_G + 2, 0.03), fmi2OK);
-    assert_eq!(f.set(THRUSTER_POSITION + 4, -0.21), fmi2OK);
+    assert_eq!(f.set(MASS.first, 11.9), fmi2OK);
+    assert_eq!(f.set(R_G.first + 2, 0.03), fmi2OK);
+    assert_eq!(f.set(THRUSTER_POSITION.first + 4, -0.21), fmi2OK);
     assert_eq!(f.set_int(FAULT_THRUSTER, 3), fmi2OK);
-    assert_eq!(f.set(FAULT_TIME, 0.1), fmi2OK);
-    assert_eq!(f.set(FAULT_EFFECTIVENESS, 0.25), fmi2OK);
-    assert_eq!(f.set(CURRENT_SPEED, 0.2), fmi2OK);
-    f.set_all(DISTURBANCE_BIAS, &BIAS);
-    f.set_all(ETA0, &ETA0S);
-    assert_eq!(f.set(MAX_STEP, 0.005), fmi2OK);
+    assert_eq!(f.set(FAULT_TIME.first, 0.1), fmi2OK);
+    assert_eq!(f.set(FAULT_EFFECTIVENESS.first, 0.25), fmi2OK);
+    assert_eq!(f.set(CURRENT_SPEED.first, 0.2), fmi2OK);
+    f.set_all(DISTURBANCE_BIAS.first, &BIAS);
+    f.set_all(ETA0.first, &ETA0S);
+    assert_eq!(f.set(MAX_STEP.first, 0.005), fmi2OK);
     f.initialize();
     let mut t = 0.0;
     for k in 0..25 {
-        f.set_all(THRUSTER_CMD, &command(k));
+        f.set_all(THRUSTER_CMD.first, &command(k));
         assert_eq!(f.step(t, 0.01), fmi2OK);
         t += 0.01;
     }
@@ -63,18 +68,18 @@ fn a_state_main_wrote_restores_and_continues_bit_for_bit() {
     let state = g.deserialize(MAIN_STATE);
     assert_eq!(g.set_state(state), fmi2OK, "{}", g.last_message());
     // The parameters as `run` set them, and the held input of its last step.
-    assert_eq!(g.get(MASS, 1), [11.9]);
-    assert_eq!(g.get(R_G + 2, 1), [0.03]);
-    assert_eq!(g.get(THRUSTER_POSITION + 4, 1), [-0.21]);
-    assert_eq!(g.get(FAULT_TIME, 1), [0.1]);
-    assert_eq!(g.get(DISTURBANCE_BIAS, 6), BIAS);
-    assert_eq!(g.get(ETA0, 6), ETA0S);
-    assert_eq!(g.get(MAX_STEP, 1), [0.005]);
-    assert_eq!(g.get(THRUSTER_CMD, 8), command(24));
+    assert_eq!(g.get(MASS.first, 1), [11.9]);
+    assert_eq!(g.get(R_G.first + 2, 1), [0.03]);
+    assert_eq!(g.get(THRUSTER_POSITION.first + 4, 1), [-0.21]);
+    assert_eq!(g.get(FAULT_TIME.first, 1), [0.1]);
+    assert_eq!(g.get(DISTURBANCE_BIAS.first, 6), BIAS);
+    assert_eq!(g.get(ETA0.first, 6), ETA0S);
+    assert_eq!(g.get(MAX_STEP.first, 1), [0.005]);
+    assert_eq!(g.get(THRUSTER_CMD.first, 8), command(24));
     assert_eq!(outputs(&g), outputs(&live));
     for k in 25..60 {
         for f in [&live, &g] {
-            f.set_all(THRUSTER_CMD, &command(k));
+            f.set_all(THRUSTER_CMD.first, &command(k));
             assert_eq!(f.step(t, 0.01), fmi2OK);
         }
         t += 0.01;
@@ -86,5 +91,8 @@ fn a_state_main_wrote_restores_and_continues_bit_for_bit() {
 fn this_build_writes_the_state_main_wrote() {
     let (live, _) = run();
     let state = live.get_state();
-    assert!(live.serialize(state) == MAIN_STATE, "serialized layout differs from main's");
+    assert!(
+        live.serialize(state) == MAIN_STATE,
+        "serialized layout differs from main's"
+    );
 }
