@@ -6,7 +6,7 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use fmi2::testing::Instance;
-use fmu_plant::variables::{ETA.first, THRUSTER_CMD.first};
+use fmu_plant::variables::{ETA, THRUSTER_CMD};
 
 const STEPS: usize = 18_000;
 
@@ -36,7 +36,13 @@ fn steps(c: &mut Criterion) {
                     // thruster_cmd[1..8] held (a slow forward-and-down motion); read eta and nu (ETA.first..ETA+12).
                     let inputs = [5.0, 5.0, -5.0, -5.0, 2.0, 2.0, 2.0, 2.0];
                     let start = std::time::Instant::now();
-                    let out = f.run_steps((THRUSTER_CMD.first, &inputs), (ETA.first, 12), 0.0, 0.01, STEPS);
+                    let out = f.run_steps(
+                        (THRUSTER_CMD.first, &inputs),
+                        (ETA.first, 12),
+                        0.0,
+                        0.01,
+                        STEPS,
+                    );
                     total += start.elapsed();
                     std::hint::black_box(out);
                 }
