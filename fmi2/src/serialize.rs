@@ -276,7 +276,7 @@ impl<'a> StateReader<'a> {
 }
 
 /// One direction of a model's payload layout: a model lists its fields once, in order, in a function
-/// generic over `Fields`; run with a [`StateWriter`] it writes each field, run with a [`StateReader`] it
+/// generic over `Fields`; run with a [`StateWriter::append_to`] writer it writes each field, run with a [`StateReader`] it
 /// fills each field from the bytes. Serialization and deserialization then cannot disagree on the order.
 pub trait Fields {
     fn f64(&mut self, x: &mut f64) -> Result<(), String>;

@@ -33,10 +33,16 @@ fn steps(c: &mut Criterion) {
                         assert_eq!(f.debug_logging(true, &["logCalls"]), fmi2::types::fmi2OK);
                     }
                     f.initialize();
-                    // eta then nu (ETA..ETA+12): the vehicle at rest 0.1 m off the spiral's start.
+                    // eta then nu (ETA.first..ETA.first+12): the vehicle at rest 0.1 m off the spiral's start.
                     let inputs = [0.1, 0.0, 0.3, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
                     let start = std::time::Instant::now();
-                    let out = f.run_steps((ETA, &inputs), (THRUSTER_CMD, 8), 0.0, 0.01, STEPS);
+                    let out = f.run_steps(
+                        (ETA.first, &inputs),
+                        (THRUSTER_CMD.first, 8),
+                        0.0,
+                        0.01,
+                        STEPS,
+                    );
                     total += start.elapsed();
                     std::hint::black_box(out);
                 }

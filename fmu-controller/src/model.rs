@@ -17,7 +17,7 @@ use auv::control::{
 };
 use auv::reference::{Hold, Spiral, SpiralMapping, Trajectory};
 use auv::Vector6;
-use fmi2::serialize::{StateReader, StateWriter};
+use fmi2::serialize::{Fields, StateReader, StateWriter};
 use fmi2::{Definition, Environment, Logger, Model, StepError};
 
 use crate::variables::*;
@@ -69,55 +69,100 @@ impl Default for AuvController {
     }
 }
 
-/// The Real parameter a value reference names, as a place in the model. One match for get and set
-/// (`$($mut)?` chooses `&` or `&mut`), so the two can never map a reference differently.
+/// The Real parameter a value reference names, as a place in the model. One dispatch over the
+/// parameter blocks for get, set and the FMU state (`$($mut)?` chooses `&` or `&mut`), so they can never
+/// map a reference differently.
 macro_rules! parameter_slot {
     ($model:expr, $vr:expr $(, $mut:tt)?) => {{
         let m = & $($mut)? $model;
-        let vr = $vr;
-        let i = |first: u32| (vr - first) as usize;
-        match vr {
-            K1..=207 => Some(& $($mut)? m.config.gains.k1[i(K1)]),
-            K2..=213 => Some(& $($mut)? m.config.gains.k2[i(K2)]),
-            K3..=219 => Some(& $($mut)? m.config.gains.k3[i(K3)]),
-            ALPHA0..=225 => Some(& $($mut)? m.config.alpha0[i(ALPHA0)]),
-            BETA0..=231 => Some(& $($mut)? m.beta0[i(BETA0)]),
-            EPSILON..=237 => Some(& $($mut)? m.config.adaptation.epsilon[i(EPSILON)]),
-            LAMBDA..=243 => Some(& $($mut)? m.config.adaptation.lambda[i(LAMBDA)]),
-            GAMMA1..=249 => Some(& $($mut)? m.config.adaptation.gamma1[i(GAMMA1)]),
-            OMEGA1..=255 => Some(& $($mut)? m.config.adaptation.omega1[i(OMEGA1)]),
-            MU..=261 => Some(& $($mut)? m.config.adaptation.mu[i(MU)]),
-            ALPHA_MIN..=267 => Some(& $($mut)? m.config.adaptation.alpha_min[i(ALPHA_MIN)]),
-            U_D => Some(& $($mut)? m.spiral.u_d),
-            W_D => Some(& $($mut)? m.spiral.w_d),
-            R_D => Some(& $($mut)? m.spiral.r_d),
-            ETA_D0..=276 => Some(& $($mut)? m.spiral.eta0[i(ETA_D0)]),
-            MASS => Some(& $($mut)? m.config.nominal.mass),
-            WEIGHT => Some(& $($mut)? m.config.nominal.weight),
-            BUOYANCY => Some(& $($mut)? m.config.nominal.buoyancy),
-            R_G..=305 => Some(& $($mut)? m.config.nominal.r_g[i(R_G)]),
-            R_B..=308 => Some(& $($mut)? m.config.nominal.r_b[i(R_B)]),
-            INERTIA..=311 => Some(& $($mut)? m.config.nominal.inertia[i(INERTIA)]),
-            ADDED_MASS..=317 => Some(& $($mut)? m.config.nominal.added_mass[i(ADDED_MASS)]),
-            LINEAR_DAMPING..=323 => Some(& $($mut)? m.config.nominal.linear_damping[i(LINEAR_DAMPING)]),
-            QUADRATIC_DAMPING..=329 => {
-                Some(& $($mut)? m.config.nominal.quadratic_damping[i(QUADRATIC_DAMPING)])
-            }
-            THRUSTER_POSITION..=353 => {
-                let k = i(THRUSTER_POSITION);
-                Some(& $($mut)? m.config.nominal.thrusters[k / 3].position[k % 3])
-            }
-            THRUSTER_DIRECTION..=377 => {
-                let k = i(THRUSTER_DIRECTION);
-                Some(& $($mut)? m.config.nominal.thrusters[k / 3].direction[k % 3])
-            }
-            THRUST_MAX => Some(& $($mut)? m.config.nominal.thrust_max),
-            THRUST_MIN => Some(& $($mut)? m.config.nominal.thrust_min),
-            CURRENT_SPEED => Some(& $($mut)? m.config.current.speed),
-            CURRENT_DIRECTION => Some(& $($mut)? m.config.current.direction),
-            _ => None,
-        }
+        fmi2::block_match!($vr;
+            K1 => |i| Some(& $($mut)? m.config.gains.k1[i]),
+            K2 => |i| Some(& $($mut)? m.config.gains.k2[i]),
+            K3 => |i| Some(& $($mut)? m.config.gains.k3[i]),
+            ALPHA0 => |i| Some(& $($mut)? m.config.alpha0[i]),
+            BETA0 => |i| Some(& $($mut)? m.beta0[i]),
+            EPSILON => |i| Some(& $($mut)? m.config.adaptation.epsilon[i]),
+            LAMBDA => |i| Some(& $($mut)? m.config.adaptation.lambda[i]),
+            GAMMA1 => |i| Some(& $($mut)? m.config.adaptation.gamma1[i]),
+            OMEGA1 => |i| Some(& $($mut)? m.config.adaptation.omega1[i]),
+            MU => |i| Some(& $($mut)? m.config.adaptation.mu[i]),
+            ALPHA_MIN => |i| Some(& $($mut)? m.config.adaptation.alpha_min[i]),
+            U_D => |_| Some(& $($mut)? m.spiral.u_d),
+            W_D => |_| Some(& $($mut)? m.spiral.w_d),
+            R_D => |_| Some(& $($mut)? m.spiral.r_d),
+            ETA_D0 => |i| Some(& $($mut)? m.spiral.eta0[i]),
+            MASS => |_| Some(& $($mut)? m.config.nominal.mass),
+            WEIGHT => |_| Some(& $($mut)? m.config.nominal.weight),
+            BUOYANCY => |_| Some(& $($mut)? m.config.nominal.buoyancy),
+            R_G => |i| Some(& $($mut)? m.config.nominal.r_g[i]),
+            R_B => |i| Some(& $($mut)? m.config.nominal.r_b[i]),
+            INERTIA => |i| Some(& $($mut)? m.config.nominal.inertia[i]),
+            ADDED_MASS => |i| Some(& $($mut)? m.config.nominal.added_mass[i]),
+            LINEAR_DAMPING => |i| Some(& $($mut)? m.config.nominal.linear_damping[i]),
+            QUADRATIC_DAMPING => |i| Some(& $($mut)? m.config.nominal.quadratic_damping[i]),
+            THRUSTER_POSITION => |k| Some(& $($mut)? m.config.nominal.thrusters[k / 3].position[k % 3]),
+            THRUSTER_DIRECTION => |k| Some(& $($mut)? m.config.nominal.thrusters[k / 3].direction[k % 3]),
+            THRUST_MAX => |_| Some(& $($mut)? m.config.nominal.thrust_max),
+            THRUST_MIN => |_| Some(& $($mut)? m.config.nominal.thrust_min),
+            CURRENT_SPEED => |_| Some(& $($mut)? m.config.current.speed),
+            CURRENT_DIRECTION => |_| Some(& $($mut)? m.config.current.direction),
+            _ => None
+        )
     }};
+}
+
+/// The output block `vr` falls in, as a slice of `c` from `vr` on.
+fn output_from(c: &Command, vr: u32) -> Option<&[f64]> {
+    fmi2::block_match!(vr;
+        THRUSTER_CMD => |i| c.thruster_cmd.get(i..),
+        ETA_D => |i| c.eta_d.as_slice().get(i..),
+        TAU_CMD => |i| c.tau_cmd.as_slice().get(i..),
+        SIGMA => |i| c.errors.sigma.as_slice().get(i..),
+        ALPHA => |i| c.alpha.as_slice().get(i..),
+        BETA => |i| c.beta.as_slice().get(i..),
+        _ => None
+    )
+}
+
+/// What an FMU state holds, as plain fields: the parameter blocks (in `model`, whose other fields
+/// this does not touch), the enumerations, the inputs, the time and, after initialization, the law's
+/// state.
+struct StateImage {
+    model: AuvController,
+    controller: i32,
+    trajectory: i32,
+    spiral_mapping: i32,
+    law: Option<ControllerState>,
+}
+
+impl StateImage {
+    /// The payload layout, once for both directions (see [`Fields`]): every Real parameter in
+    /// [`REAL_PARAMETERS`] order, the three enumerations, eta, nu, the time, then whether the controller
+    /// exists and its super-twisting integrator v and alpha.
+    fn fields(&mut self, f: &mut impl Fields) -> Result<(), String> {
+        for vr in real_parameters() {
+            let slot = parameter_slot!(self.model, vr, mut)
+                .ok_or_else(|| format!("no parameter for value reference {vr}"))?;
+            f.f64(slot)?;
+        }
+        f.i32(&mut self.controller)?;
+        f.i32(&mut self.trajectory)?;
+        f.i32(&mut self.spiral_mapping)?;
+        f.f64s(self.model.eta.as_mut_slice())?;
+        f.f64s(self.model.nu.as_mut_slice())?;
+        f.f64(&mut self.model.time)?;
+        let mut initialized = self.law.is_some();
+        f.bool(&mut initialized)?;
+        if initialized {
+            let s = self.law.get_or_insert(ControllerState {
+                v: Vector6::zeros(),
+                alpha: Vector6::zeros(),
+            });
+            f.f64s(s.v.as_mut_slice())?;
+            f.f64s(s.alpha.as_mut_slice())?;
+        }
+        Ok(())
+    }
 }
 
 impl AuvController {
@@ -175,11 +220,11 @@ impl AuvController {
 
     /// The input array holding `vr`, from `vr` to its end (for [`fmi2::scatter`]).
     fn input_block(&mut self, vr: u32) -> Option<&mut [f64]> {
-        match vr {
-            ETA..=5 => fmi2::from_element_mut(self.eta.as_mut_slice(), ETA, vr),
-            NU..=11 => fmi2::from_element_mut(self.nu.as_mut_slice(), NU, vr),
-            _ => None,
-        }
+        fmi2::block_match!(vr;
+            ETA => |i| self.eta.as_mut_slice().get_mut(i..),
+            NU => |i| self.nu.as_mut_slice().get_mut(i..),
+            _ => None
+        )
     }
 
     fn invalidate(&mut self) {
@@ -199,48 +244,32 @@ impl Model for AuvController {
     }
 
     fn get_real(&self, vr: u32) -> f64 {
-        match vr {
-            ETA..=5 => self.eta[vr as usize],
-            NU..=11 => self.nu[(vr - NU) as usize],
-            THRUSTER_CMD..=LAST_OUTPUT => {
-                let Some(c) = self.outputs() else {
-                    return f64::NAN;
-                };
-                let k = |first: u32| (vr - first) as usize;
-                match vr {
-                    THRUSTER_CMD..=107 => c.thruster_cmd[k(THRUSTER_CMD)],
-                    ETA_D..=113 => c.eta_d[k(ETA_D)],
-                    TAU_CMD..=119 => c.tau_cmd[k(TAU_CMD)],
-                    SIGMA..=125 => c.errors.sigma[k(SIGMA)],
-                    ALPHA..=131 => c.alpha[k(ALPHA)],
-                    _ => c.beta[k(BETA)],
-                }
+        fmi2::block_match!(vr;
+            ETA => |i| self.eta[i],
+            NU => |i| self.nu[i],
+            _ => if (THRUSTER_CMD.first..=LAST_OUTPUT).contains(&vr) {
+                self.outputs()
+                    .and_then(|c| output_from(c, vr))
+                    .map_or(f64::NAN, |values| values[0])
+            } else {
+                // The layer only passes declared Real references; every other one is a parameter.
+                parameter_slot!(*self, vr).copied().unwrap_or(f64::NAN)
             }
-            // The layer only passes declared Real references; every other one is a parameter.
-            _ => parameter_slot!(*self, vr).copied().unwrap_or(f64::NAN),
-        }
+        )
     }
 
     /// The array variable holding Real `vr`, from `vr` to its end (read by fmi2GetReal as one slice); `None` for
     /// the outputs while they read NaN.
     fn real_block(&self, vr: u32) -> Option<&[f64]> {
-        let from = |array, first| fmi2::from_element(array, first, vr);
-        match vr {
-            ETA..=5 => from(self.eta.as_slice(), ETA),
-            NU..=11 => from(self.nu.as_slice(), NU),
-            THRUSTER_CMD..=LAST_OUTPUT => {
-                let c = self.outputs()?;
-                match vr {
-                    THRUSTER_CMD..=107 => from(&c.thruster_cmd, THRUSTER_CMD),
-                    ETA_D..=113 => from(c.eta_d.as_slice(), ETA_D),
-                    TAU_CMD..=119 => from(c.tau_cmd.as_slice(), TAU_CMD),
-                    SIGMA..=125 => from(c.errors.sigma.as_slice(), SIGMA),
-                    ALPHA..=131 => from(c.alpha.as_slice(), ALPHA),
-                    _ => from(c.beta.as_slice(), BETA),
-                }
+        fmi2::block_match!(vr;
+            ETA => |i| self.eta.as_slice().get(i..),
+            NU => |i| self.nu.as_slice().get(i..),
+            _ => if (THRUSTER_CMD.first..=LAST_OUTPUT).contains(&vr) {
+                output_from(self.outputs()?, vr)
+            } else {
+                None
             }
-            _ => None,
-        }
+        )
     }
 
     /// All values checked first: a non-finite one sets none. The outputs are recomputed once per call.
@@ -254,13 +283,14 @@ impl Model for AuvController {
         if !value.is_finite() {
             return Err(format!("value {value} is not finite; nothing was changed"));
         }
-        match vr {
-            ETA..=5 => self.eta[vr as usize] = value,
-            NU..=11 => self.nu[(vr - NU) as usize] = value,
-            _ => match parameter_slot!(*self, vr, mut) {
-                Some(slot) => *slot = value,
-                None => return Err(format!("value reference {vr} is not a settable Real")),
-            },
+        let slot = fmi2::block_match!(vr;
+            ETA => |i| Some(&mut self.eta[i]),
+            NU => |i| Some(&mut self.nu[i]),
+            _ => parameter_slot!(*self, vr, mut)
+        );
+        match slot {
+            Some(slot) => *slot = value,
+            None => return Err(format!("value reference {vr} is not a settable Real")),
         }
         self.invalidate();
         Ok(())
@@ -358,52 +388,50 @@ impl Model for AuvController {
     }
 
     fn serialize_state(state: &AuvController, out: &mut Vec<u8>) {
-        let mut w = StateWriter::append_to(out);
-        for vr in real_parameters() {
-            w.f64(state.get_real(vr));
-        }
-        w.i32(state.get_integer(CONTROLLER).unwrap_or(BSTSMC));
-        w.i32(state.trajectory);
-        w.i32(state.get_integer(SPIRAL_MAPPING).unwrap_or(REFLECT_Z));
-        w.f64s(state.eta.as_slice());
-        w.f64s(state.nu.as_slice());
-        w.f64(state.time);
-        w.bool(state.controller.is_some());
-        if let Some(c) = &state.controller {
-            let s = c.state();
-            w.f64s(s.v.as_slice());
-            w.f64s(s.alpha.as_slice());
-        }
+        let mut image = StateImage {
+            model: state.clone(),
+            controller: state.get_integer(CONTROLLER).unwrap_or(BSTSMC),
+            trajectory: state.trajectory,
+            spiral_mapping: state.get_integer(SPIRAL_MAPPING).unwrap_or(REFLECT_Z),
+            law: state.controller.as_ref().map(Controller::state),
+        };
+        image
+            .fields(&mut StateWriter::append_to(out))
+            .expect("every Real parameter block has a slot (writing cannot fail otherwise)");
     }
 
+    /// Every value passes the checks of fmi2SetReal/fmi2SetInteger and the controller's own, as if it
+    /// had been set through the C API.
     fn deserialize_state(bytes: &[u8]) -> Result<AuvController, String> {
         let mut r = StateReader::new(bytes);
+        let mut image = StateImage {
+            model: AuvController::default(),
+            controller: BSTSMC,
+            trajectory: SPIRAL,
+            spiral_mapping: REFLECT_Z,
+            law: None,
+        };
+        image.fields(&mut r)?;
+        r.finish()?;
         let mut m = AuvController::default();
         for vr in real_parameters() {
-            let v = r.f64()?;
+            let v = image.model.get_real(vr);
             m.set_real(vr, v)
                 .map_err(|e| format!("serialized parameter {vr}: {e}"))?;
         }
-        m.set_integer(CONTROLLER, r.i32()?)?;
-        m.set_integer(TRAJECTORY, r.i32()?)?;
-        m.set_integer(SPIRAL_MAPPING, r.i32()?)?;
-        r.f64s(m.eta.as_mut_slice())?;
-        r.f64s(m.nu.as_mut_slice())?;
-        m.time = r.f64()?;
-        if r.bool()? {
-            let mut s = ControllerState {
-                v: Vector6::zeros(),
-                alpha: Vector6::zeros(),
-            };
-            r.f64s(s.v.as_mut_slice())?;
-            r.f64s(s.alpha.as_mut_slice())?;
+        m.set_integer(CONTROLLER, image.controller)?;
+        m.set_integer(TRAJECTORY, image.trajectory)?;
+        m.set_integer(SPIRAL_MAPPING, image.spiral_mapping)?;
+        m.eta = image.model.eta;
+        m.nu = image.model.nu;
+        m.time = image.model.time;
+        if let Some(s) = image.law {
             let mut c =
                 Controller::new(m.config()).map_err(|e| format!("serialized parameters: {e}"))?;
             c.set_state(s)
                 .map_err(|e| format!("serialized state: {e}"))?;
             m.controller = Some(c);
         }
-        r.finish()?;
         m.invalidate();
         Ok(m)
     }

@@ -6,75 +6,116 @@ use std::f64::consts::PI;
 
 use auv::control::ControllerConfig;
 use auv::reference::Spiral;
+use auv::THRUSTERS;
 use fmi2::{
-    enumeration, enumeration_type, real, real_array, real_matrix, unit, unit_with_display,
-    BaseUnit, Causality::*, Definition, Variability::*, Variable, VariableArray,
+    enumeration, enumeration_type, real_block, unit, unit_with_display, BaseUnit, Block,
+    Causality::*, Definition, Variability::*, VariableArray,
 };
 
+/// Six degrees of freedom: the length of every generalised quantity and per-DOF gain.
+const DOF_COUNT: u32 = 6;
+/// Eight thrusters.
+const THRUSTER_COUNT: u32 = THRUSTERS as u32;
+
 /// `eta[1..6]` (inputs).
-pub const ETA: u32 = 0;
+pub const ETA: Block = Block::vector(0, DOF_COUNT);
 /// `nu[1..6]` (inputs).
-pub const NU: u32 = 6;
+pub const NU: Block = Block::vector(6, DOF_COUNT);
 /// `thruster_cmd[1..8]` (outputs).
-pub const THRUSTER_CMD: u32 = 100;
+pub const THRUSTER_CMD: Block = Block::vector(100, THRUSTER_COUNT);
 /// `eta_d[1..6]` (outputs).
-pub const ETA_D: u32 = 108;
+pub const ETA_D: Block = Block::vector(108, DOF_COUNT);
 /// `tau_cmd[1..6]` (outputs).
-pub const TAU_CMD: u32 = 114;
+pub const TAU_CMD: Block = Block::vector(114, DOF_COUNT);
 /// `sigma[1..6]` (outputs).
-pub const SIGMA: u32 = 120;
+pub const SIGMA: Block = Block::vector(120, DOF_COUNT);
 /// `alpha[1..6]` (outputs).
-pub const ALPHA: u32 = 126;
+pub const ALPHA: Block = Block::vector(126, DOF_COUNT);
 /// `beta[1..6]` (outputs).
-pub const BETA: u32 = 132;
+pub const BETA: Block = Block::vector(132, DOF_COUNT);
 /// Last output value reference.
-pub const LAST_OUTPUT: u32 = BETA + 5;
+pub const LAST_OUTPUT: u32 = BETA.last();
 
 /// Enumeration parameters.
 pub const CONTROLLER: u32 = 200;
 pub const TRAJECTORY: u32 = 201;
 /// Per-DOF controller parameters (6 each).
-pub const K1: u32 = 202;
-pub const K2: u32 = 208;
-pub const K3: u32 = 214;
-pub const ALPHA0: u32 = 220;
-pub const BETA0: u32 = 226;
-pub const EPSILON: u32 = 232;
-pub const LAMBDA: u32 = 238;
-pub const GAMMA1: u32 = 244;
-pub const OMEGA1: u32 = 250;
-pub const MU: u32 = 256;
-pub const ALPHA_MIN: u32 = 262;
+pub const K1: Block = Block::vector(202, DOF_COUNT);
+pub const K2: Block = Block::vector(208, DOF_COUNT);
+pub const K3: Block = Block::vector(214, DOF_COUNT);
+pub const ALPHA0: Block = Block::vector(220, DOF_COUNT);
+pub const BETA0: Block = Block::vector(226, DOF_COUNT);
+pub const EPSILON: Block = Block::vector(232, DOF_COUNT);
+pub const LAMBDA: Block = Block::vector(238, DOF_COUNT);
+pub const GAMMA1: Block = Block::vector(244, DOF_COUNT);
+pub const OMEGA1: Block = Block::vector(250, DOF_COUNT);
+pub const MU: Block = Block::vector(256, DOF_COUNT);
+pub const ALPHA_MIN: Block = Block::vector(262, DOF_COUNT);
 /// Trajectory parameters.
-pub const U_D: u32 = 268;
-pub const W_D: u32 = 269;
-pub const R_D: u32 = 270;
-pub const ETA_D0: u32 = 271;
+pub const U_D: Block = Block::scalar(268);
+pub const W_D: Block = Block::scalar(269);
+pub const R_D: Block = Block::scalar(270);
+pub const ETA_D0: Block = Block::vector(271, DOF_COUNT);
 /// `spiral_mapping` (enumeration): how the paper's z-up spiral is placed in NED.
 pub const SPIRAL_MAPPING: u32 = 277;
 /// The nominal vehicle model, under the plant's parameter names.
-pub const MASS: u32 = 300;
-pub const WEIGHT: u32 = 301;
-pub const BUOYANCY: u32 = 302;
-pub const R_G: u32 = 303;
-pub const R_B: u32 = 306;
-pub const INERTIA: u32 = 309;
-pub const ADDED_MASS: u32 = 312;
-pub const LINEAR_DAMPING: u32 = 318;
-pub const QUADRATIC_DAMPING: u32 = 324;
-/// `thruster_position[i,j]`: `THRUSTER_POSITION + 3 (i − 1) + (j − 1)`.
-pub const THRUSTER_POSITION: u32 = 330;
-/// `thruster_direction[i,j]`: `THRUSTER_DIRECTION + 3 (i − 1) + (j − 1)`.
-pub const THRUSTER_DIRECTION: u32 = 354;
-pub const THRUST_MAX: u32 = 378;
-pub const THRUST_MIN: u32 = 379;
+pub const MASS: Block = Block::scalar(300);
+pub const WEIGHT: Block = Block::scalar(301);
+pub const BUOYANCY: Block = Block::scalar(302);
+pub const R_G: Block = Block::vector(303, 3);
+pub const R_B: Block = Block::vector(306, 3);
+pub const INERTIA: Block = Block::vector(309, 3);
+pub const ADDED_MASS: Block = Block::vector(312, DOF_COUNT);
+pub const LINEAR_DAMPING: Block = Block::vector(318, DOF_COUNT);
+pub const QUADRATIC_DAMPING: Block = Block::vector(324, DOF_COUNT);
+/// `thruster_position[i,j]`: `THRUSTER_POSITION.first + 3 (i − 1) + (j − 1)`.
+pub const THRUSTER_POSITION: Block = Block::matrix(330, THRUSTER_COUNT, 3);
+/// `thruster_direction[i,j]`: `THRUSTER_DIRECTION.first + 3 (i − 1) + (j − 1)`.
+pub const THRUSTER_DIRECTION: Block = Block::matrix(354, THRUSTER_COUNT, 3);
+pub const THRUST_MAX: Block = Block::scalar(378);
+pub const THRUST_MIN: Block = Block::scalar(379);
 /// The current the controller is told (0 = unknown, the default).
-pub const CURRENT_SPEED: u32 = 380;
-pub const CURRENT_DIRECTION: u32 = 381;
+pub const CURRENT_SPEED: Block = Block::scalar(380);
+pub const CURRENT_DIRECTION: Block = Block::scalar(381);
 
-/// Every Real parameter's value reference, in modelDescription order (for FMU-state serialization).
+/// Every Real parameter block, in modelDescription (value-reference) order: the order of the FMU-state
+/// payload.
+pub const REAL_PARAMETERS: [Block; 30] = [
+    K1,
+    K2,
+    K3,
+    ALPHA0,
+    BETA0,
+    EPSILON,
+    LAMBDA,
+    GAMMA1,
+    OMEGA1,
+    MU,
+    ALPHA_MIN,
+    U_D,
+    W_D,
+    R_D,
+    ETA_D0,
+    MASS,
+    WEIGHT,
+    BUOYANCY,
+    R_G,
+    R_B,
+    INERTIA,
+    ADDED_MASS,
+    LINEAR_DAMPING,
+    QUADRATIC_DAMPING,
+    THRUSTER_POSITION,
+    THRUSTER_DIRECTION,
+    THRUST_MAX,
+    THRUST_MIN,
+    CURRENT_SPEED,
+    CURRENT_DIRECTION,
+];
+
+/// Every Real parameter's value reference, in modelDescription order.
 pub fn real_parameters() -> impl Iterator<Item = u32> {
-    (K1..=ETA_D0 + 5).chain(MASS..=CURRENT_DIRECTION)
+    REAL_PARAMETERS.into_iter().flat_map(Block::vrs)
 }
 
 /// `controller` enumeration items.
@@ -130,16 +171,16 @@ fn base(kg: i32, m: i32, s: i32, rad: i32) -> BaseUnit {
 }
 
 /// A fixed Real parameter with unit, start value and description.
-fn param(name: &str, vr: u32, start: f64, unit: &str, description: &str) -> Variable {
-    real(name, vr, Parameter, Fixed)
-        .start(start)
+fn param(name: &str, block: Block, start: f64, unit: &str, description: &str) -> VariableArray {
+    real_block(name, block, Parameter, Fixed)
+        .start_all(start)
         .unit(unit)
         .description(description)
 }
 
 /// A per-DOF fixed parameter array with start values.
-fn gains(name: &str, vr: u32, starts: &[f64], what: &str) -> VariableArray {
-    real_array(name, vr, 6, Parameter, Fixed)
+fn gains(name: &str, block: Block, starts: &[f64], what: &str) -> VariableArray {
+    real_block(name, block, Parameter, Fixed)
         .starts(starts)
         .describe_each(dof_names(what))
 }
@@ -147,9 +188,9 @@ fn gains(name: &str, vr: u32, starts: &[f64], what: &str) -> VariableArray {
 /// What the reference eta_d(t) is computed from: the trajectory, its parameters and how the spiral is
 /// placed in NED.
 fn reference_knowns() -> Vec<u32> {
-    [TRAJECTORY, SPIRAL_MAPPING, U_D, W_D, R_D]
+    [TRAJECTORY, SPIRAL_MAPPING, U_D.first, W_D.first, R_D.first]
         .into_iter()
-        .chain(ETA_D0..ETA_D0 + 6)
+        .chain(ETA_D0.vrs())
         .collect()
 }
 
@@ -159,49 +200,39 @@ fn reference_knowns() -> Vec<u32> {
 /// p + sin(phi) tan(theta) q + cos(phi) tan(theta) r; theta_dot = cos(phi) q − sin(phi) r; psi_dot =
 /// (sin(phi) q + cos(phi) r) / cos(theta). `i` is 1-based.
 fn sigma_knowns(i: usize) -> Vec<u32> {
-    let (phi, theta, psi) = (ETA + 3, ETA + 4, ETA + 5);
-    let (p, q, r) = (NU + 3, NU + 4, NU + 5);
+    let (phi, theta, psi) = (ETA.vr(3), ETA.vr(4), ETA.vr(5));
+    let (u, v, w) = (NU.vr(0), NU.vr(1), NU.vr(2));
+    let (p, q, r) = (NU.vr(3), NU.vr(4), NU.vr(5));
     let eta_dot: Vec<u32> = match i {
-        1 | 2 => vec![phi, theta, psi, NU, NU + 1, NU + 2],
-        3 => vec![phi, theta, NU, NU + 1, NU + 2],
+        1 | 2 => vec![phi, theta, psi, u, v, w],
+        3 => vec![phi, theta, u, v, w],
         4 => vec![phi, theta, p, q, r],
         5 => vec![phi, q, r],
         _ => vec![phi, theta, q, r],
     };
-    let k = i as u32 - 1;
-    [ETA + k, K1 + k, K2 + k]
+    let k = i - 1;
+    [ETA.vr(k), K1.vr(k), K2.vr(k)]
         .into_iter()
         .chain(eta_dot)
         .chain(reference_knowns())
         .collect()
 }
 
-/// The interface (design.md §4).
+/// The interface (design.md §4)./// The interface (design.md §4): the header, then the variables in value-reference order.
 pub fn definition() -> Definition {
-    let c = ControllerConfig::default();
-    let spiral = Spiral::default();
-    let p = &c.nominal;
+    let parts: [fn(Definition) -> Definition; 5] = [
+        inputs,
+        outputs,
+        law_parameters,
+        trajectory_parameters,
+        nominal_model,
+    ];
+    parts.into_iter().fold(header(), |d, part| part(d))
+}
+
+/// Identity, the enumeration types, units and the default experiment.
+fn header() -> Definition {
     let deg = 180.0 / PI;
-    let positions: Vec<f64> = p
-        .thrusters
-        .iter()
-        .flat_map(|t| t.position.iter().copied())
-        .collect();
-    let directions: Vec<f64> = p
-        .thrusters
-        .iter()
-        .flat_map(|t| t.direction.iter().copied())
-        .collect();
-    let inputs: Vec<u32> = (ETA..NU + 6).collect();
-    // At initialization (ModelStructure/InitialUnknowns): the command (thruster_cmd, tau_cmd) uses both
-    // inputs and every parameter of the law, the reference, the nominal model and the allocation.
-    let command_knowns: Vec<u32> = inputs
-        .iter()
-        .copied()
-        .chain([CONTROLLER, TRAJECTORY, SPIRAL_MAPPING])
-        .chain(real_parameters())
-        .collect();
-    let a = &c.adaptation;
     Definition::new("AuvController")
         .model_name("AuvController")
         .description(
@@ -253,29 +284,47 @@ pub fn definition() -> Definition {
         .unit(unit("N.s2/m2", base(1, -1, 0, 0)))
         .unit(unit("N.m.s2/rad2", base(1, 2, 0, -2)))
         .default_experiment(0.0, 180.0, 0.01)
-        .variable(per_dof(
-            real_array("eta", ETA, 6, Input, Continuous)
-                .start_all(0.0)
-                .describe_each(dof_names("measured position/attitude in NED")),
-            "m",
-            "rad",
-        ))
-        .variable(per_dof(
-            real_array("nu", NU, 6, Input, Continuous)
-                .start_all(0.0)
-                .describe_each(dof_names("measured body-frame velocity")),
-            "m/s",
-            "rad/s",
-        ))
+}
+
+/// The measured eta and nu.
+fn inputs(d: Definition) -> Definition {
+    d.variable(per_dof(
+        real_block("eta", ETA, Input, Continuous)
+            .start_all(0.0)
+            .describe_each(dof_names("measured position/attitude in NED")),
+        "m",
+        "rad",
+    ))
+    .variable(per_dof(
+        real_block("nu", NU, Input, Continuous)
+            .start_all(0.0)
+            .describe_each(dof_names("measured body-frame velocity")),
+        "m/s",
+        "rad/s",
+    ))
+}
+
+/// The command (thruster_cmd, tau_cmd) and the law's internals, sampled with direct feedthrough.
+fn outputs(d: Definition) -> Definition {
+    let inputs: Vec<u32> = ETA.vrs().chain(NU.vrs()).collect();
+    // At initialization (ModelStructure/InitialUnknowns): the command (thruster_cmd, tau_cmd) uses both
+    // inputs and every parameter of the law, the reference, the nominal model and the allocation.
+    let command_knowns: Vec<u32> = inputs
+        .iter()
+        .copied()
+        .chain([CONTROLLER, TRAJECTORY, SPIRAL_MAPPING])
+        .chain(real_parameters())
+        .collect();
+    d
         .variable(
-            real_array("thruster_cmd", THRUSTER_CMD, 8, Output, Continuous)
+            real_block("thruster_cmd", THRUSTER_CMD, Output, Continuous)
                 .unit("N")
                 .depends_on(&inputs)
                 .initial_depends_on(&command_knowns)
                 .describe_each(|i| format!("thrust command of thruster {i}: B+ tau_cmd limited to [thrust_min, thrust_max]")),
         )
         .variable(per_dof(
-            real_array("eta_d", ETA_D, 6, Output, Continuous)
+            real_block("eta_d", ETA_D, Output, Continuous)
                 .depends_on(&[])
                 .initial_depends_on(&reference_knowns())
                 .describe_each(dof_names("desired pose eta_d(t) (psi continuous, not wrapped)")),
@@ -283,7 +332,7 @@ pub fn definition() -> Definition {
             "rad",
         ))
         .variable(per_dof(
-            real_array("tau_cmd", TAU_CMD, 6, Output, Continuous)
+            real_block("tau_cmd", TAU_CMD, Output, Continuous)
                 .depends_on(&inputs)
                 .initial_depends_on(&command_knowns)
                 .describe_each(dof_names("requested generalised force u = u_nc + u_sc (eq. 4), before allocation")),
@@ -291,7 +340,7 @@ pub fn definition() -> Definition {
             "N.m",
         ))
         .variable(per_dof(
-            real_array("sigma", SIGMA, 6, Output, Continuous)
+            real_block("sigma", SIGMA, Output, Continuous)
                 .depends_on(&inputs)
                 .initial_depends_on_each(sigma_knowns)
                 .describe_each(dof_names("sliding variable sigma = K2 z1 + z2 (eq. 10)")),
@@ -299,23 +348,30 @@ pub fn definition() -> Definition {
             "rad/s",
         ))
         .variable(
-            real_array("alpha", ALPHA, 6, Output, Continuous)
+            real_block("alpha", ALPHA, Output, Continuous)
                 .depends_on(&[])
-                .initial_depends_on_each(|i| vec![ALPHA0 + i as u32 - 1])
+                .initial_depends_on_each(|i| vec![ALPHA0.vr(i - 1)])
                 .describe_each(dof_names("super-twisting gain alpha in force (alpha0, or adapted), units sigma^(1/2)/s")),
         )
         .variable(per_dof(
-            real_array("beta", BETA, 6, Output, Continuous)
+            real_block("beta", BETA, Output, Continuous)
                 .depends_on(&[])
                 // beta0, or eq. (17)'s 2 eps alpha0 + lambda + 4 eps^2 where beta0 is 0.
                 .initial_depends_on_each(|i| {
-                    let k = i as u32 - 1;
-                    vec![BETA0 + k, ALPHA0 + k, EPSILON + k, LAMBDA + k]
+                    let k = i - 1;
+                    vec![BETA0.vr(k), ALPHA0.vr(k), EPSILON.vr(k), LAMBDA.vr(k)]
                 })
                 .describe_each(dof_names("super-twisting integrator gain beta in force")),
             "m/s3",
             "rad/s3",
         ))
+}
+
+/// Which law, which trajectory, and the per-DOF gains of eqs. (7)-(17).
+fn law_parameters(d: Definition) -> Definition {
+    let c = ControllerConfig::default();
+    let a = &c.adaptation;
+    d
         .variable(
             enumeration("controller", CONTROLLER, "ControllerType", Parameter, Fixed)
                 .start(BSTSMC)
@@ -361,11 +417,17 @@ pub fn definition() -> Definition {
             "rad/s",
         ))
         .variable(gains("alpha_min", ALPHA_MIN, a.alpha_min.as_slice(), "ABSTSMC with mu > 0: alpha never goes below alpha_min (> 0); unused with mu = 0"))
+}
+
+/// The spiral of Section IV (and the pose to hold).
+fn trajectory_parameters(d: Definition) -> Definition {
+    let spiral = Spiral::default();
+    d
         .variable(param("U_d", U_D, spiral.u_d, "m", "spiral radius U_d (Section IV)"))
         .variable(param("w_d", W_D, spiral.w_d, "m/s", "spiral vertical speed w_d, positive = descending (NED)"))
         .variable(param("r_d", R_D, spiral.r_d, "rad/s", "spiral yaw rate r_d").display_unit("deg/s"))
         .variable(per_dof(
-            real_array("eta_d0", ETA_D0, 6, Parameter, Fixed)
+            real_block("eta_d0", ETA_D0, Parameter, Fixed)
                 .starts(spiral.eta0.as_slice())
                 .describe_each(dof_names("eta_d at t = 0 (spiral) or the pose to hold")),
             "m",
@@ -376,30 +438,47 @@ pub fn definition() -> Definition {
                 .start(REFLECT_Z)
                 .description("1 = reflect_z (default: the paper's x_d, y_d, psi_d as printed), 2 = rotate_x (a proper rotation z-up -> NED)"),
         )
+}
+
+/// The nominal vehicle model and the current the controller is told.
+fn nominal_model(d: Definition) -> Definition {
+    let c = ControllerConfig::default();
+    let p = &c.nominal;
+    let positions: Vec<f64> = p
+        .thrusters
+        .iter()
+        .flat_map(|t| t.position.iter().copied())
+        .collect();
+    let directions: Vec<f64> = p
+        .thrusters
+        .iter()
+        .flat_map(|t| t.direction.iter().copied())
+        .collect();
+    d
         .variable(param("mass", MASS, p.mass, "kg", "nominal model: dry mass m").min(0.0))
         .variable(param("weight", WEIGHT, p.weight, "N", "nominal model: weight W = m g").min(0.0))
         .variable(param("buoyancy", BUOYANCY, p.buoyancy, "N", "nominal model: buoyancy B").min(0.0))
         .variable(
-            real_array("r_g", R_G, 3, Parameter, Fixed)
+            real_block("r_g", R_G, Parameter, Fixed)
                 .starts(p.r_g.as_slice())
                 .unit("m")
                 .describe_each(|i| format!("nominal model: centre of gravity r_g relative to CO, body axis {i}")),
         )
         .variable(
-            real_array("r_b", R_B, 3, Parameter, Fixed)
+            real_block("r_b", R_B, Parameter, Fixed)
                 .starts(p.r_b.as_slice())
                 .unit("m")
                 .describe_each(|i| format!("nominal model: centre of buoyancy r_b relative to CO, body axis {i}")),
         )
         .variable(
-            real_array("inertia", INERTIA, 3, Parameter, Fixed)
+            real_block("inertia", INERTIA, Parameter, Fixed)
                 .starts(p.inertia.as_slice())
                 .unit("kg.m2")
                 .min(0.0)
                 .describe_each(|i| format!("nominal model: diagonal element {i} of the inertia about the centre of gravity")),
         )
         .variable(per_dof(
-            real_array("added_mass", ADDED_MASS, 6, Parameter, Fixed)
+            real_block("added_mass", ADDED_MASS, Parameter, Fixed)
                 .starts(p.added_mass.as_slice())
                 .min(0.0)
                 .describe_each(dof_names("nominal model: added mass, positive magnitude")),
@@ -407,7 +486,7 @@ pub fn definition() -> Definition {
             "kg.m2",
         ))
         .variable(per_dof(
-            real_array("linear_damping", LINEAR_DAMPING, 6, Parameter, Fixed)
+            real_block("linear_damping", LINEAR_DAMPING, Parameter, Fixed)
                 .starts(p.linear_damping.as_slice())
                 .min(0.0)
                 .describe_each(dof_names("nominal model: linear damping, positive magnitude")),
@@ -415,7 +494,7 @@ pub fn definition() -> Definition {
             "N.m.s/rad",
         ))
         .variable(per_dof(
-            real_array("quadratic_damping", QUADRATIC_DAMPING, 6, Parameter, Fixed)
+            real_block("quadratic_damping", QUADRATIC_DAMPING, Parameter, Fixed)
                 .starts(p.quadratic_damping.as_slice())
                 .min(0.0)
                 .describe_each(dof_names("nominal model: quadratic damping, positive magnitude")),
@@ -423,7 +502,7 @@ pub fn definition() -> Definition {
             "N.m.s2/rad2",
         ))
         .variable(
-            real_matrix("thruster_position", THRUSTER_POSITION, 8, 3, Parameter, Fixed)
+            real_block("thruster_position", THRUSTER_POSITION, Parameter, Fixed)
                 .starts(&positions)
                 .unit("m")
                 .describe_each(|k| {
@@ -431,7 +510,7 @@ pub fn definition() -> Definition {
                 }),
         )
         .variable(
-            real_matrix("thruster_direction", THRUSTER_DIRECTION, 8, 3, Parameter, Fixed)
+            real_block("thruster_direction", THRUSTER_DIRECTION, Parameter, Fixed)
                 .starts(&directions)
                 .describe_each(|k| {
                     format!("nominal model: unit thrust direction of thruster {}, body axis {}", (k - 1) / 3 + 1, (k - 1) % 3 + 1)

@@ -49,17 +49,17 @@ fn controller_config() -> ControllerConfig {
 /// The same configuration through the FMU's parameters.
 fn configure(f: &Fmu, c: &ControllerConfig) {
     assert_eq!(f.set_int(CONTROLLER, ABSTSMC), fmi2OK);
-    f.set_all(K1, c.gains.k1.as_slice());
-    f.set_all(K3, c.gains.k3.as_slice());
-    f.set_all(MU, c.adaptation.mu.as_slice());
-    f.set_all(ALPHA_MIN, c.adaptation.alpha_min.as_slice());
-    f.set_all(OMEGA1, c.adaptation.omega1.as_slice());
-    assert_eq!(f.set(MASS, c.nominal.mass), fmi2OK);
+    f.set_all(K1.first, c.gains.k1.as_slice());
+    f.set_all(K3.first, c.gains.k3.as_slice());
+    f.set_all(MU.first, c.adaptation.mu.as_slice());
+    f.set_all(ALPHA_MIN.first, c.adaptation.alpha_min.as_slice());
+    f.set_all(OMEGA1.first, c.adaptation.omega1.as_slice());
+    assert_eq!(f.set(MASS.first, c.nominal.mass), fmi2OK);
     let Trajectory::Spiral(s) = c.trajectory else {
         unreachable!()
     };
-    assert_eq!(f.set(U_D, s.u_d), fmi2OK);
-    assert_eq!(f.set(R_D, s.r_d), fmi2OK);
+    assert_eq!(f.set(U_D.first, s.u_d), fmi2OK);
+    assert_eq!(f.set(R_D.first, s.r_d), fmi2OK);
 }
 
 fn plant_config() -> PlantConfig {
@@ -88,7 +88,10 @@ fn bits(v: &[f64]) -> Vec<u64> {
 
 /// thruster_cmd, eta_d, tau_cmd, sigma, alpha, beta read through fmi2GetReal.
 fn outputs(f: &Fmu) -> Vec<u64> {
-    bits(&f.get(THRUSTER_CMD, (LAST_OUTPUT - THRUSTER_CMD + 1) as usize))
+    bits(&f.get(
+        THRUSTER_CMD.first,
+        (LAST_OUTPUT - THRUSTER_CMD.first + 1) as usize,
+    ))
 }
 
 fn direct_outputs(c: &Controller, t: f64, eta: &Vector6, nu: &Vector6) -> Vec<u64> {
@@ -120,8 +123,8 @@ fn outputs_equal_direct_controller_calls_bit_for_bit() {
     let mut t = 0.0;
     for k in 0..600 {
         let (eta, nu) = (*plant.eta(), *plant.nu());
-        f.set_all(ETA, eta.as_slice());
-        f.set_all(NU, nu.as_slice());
+        f.set_all(ETA.first, eta.as_slice());
+        f.set_all(NU.first, nu.as_slice());
         assert_eq!(
             outputs(&f),
             direct_outputs(&direct, t, &eta, &nu),
@@ -135,7 +138,7 @@ fn outputs_equal_direct_controller_calls_bit_for_bit() {
         t = plant.time();
     }
     // The run exercised the adaptation: alpha moved away from alpha0.
-    let alpha = f.get(ALPHA, 6);
+    let alpha = f.get(ALPHA.first, 6);
     assert!(alpha
         .iter()
         .zip(ControllerConfig::default().alpha0.iter())
@@ -149,25 +152,30 @@ fn outputs_equal_direct_controller_calls_bit_for_bit() {
 fn outputs_follow_the_inputs_before_any_step() {
     let f = new_fmu();
     f.initialize();
-    let at_rest = f.get(THRUSTER_CMD, 38);
+    let at_rest = f.get(THRUSTER_CMD.first, 38);
     let direct = Controller::new(ControllerConfig::default()).unwrap();
     assert_eq!(
         bits(&at_rest),
         direct_outputs(&direct, 0.0, &Vector6::zeros(), &Vector6::zeros())
     );
     let eta = Vector6::new(0.3, -0.1, 0.5, 0.05, 0.02, 0.3);
-    f.set_all(ETA, eta.as_slice());
-    let moved = f.get(THRUSTER_CMD, 38);
+    f.set_all(ETA.first, eta.as_slice());
+    let moved = f.get(THRUSTER_CMD.first, 38);
     assert_eq!(
         bits(&moved),
         direct_outputs(&direct, 0.0, &eta, &Vector6::zeros())
     );
     let nu = Vector6::new(0.1, 0.2, 0.0, 0.0, 0.0, 0.1);
-    f.set_all(NU, nu.as_slice());
-    let moved_again = f.get(THRUSTER_CMD, 38);
+    f.set_all(NU.first, nu.as_slice());
+    let moved_again = f.get(THRUSTER_CMD.first, 38);
     assert_eq!(bits(&moved_again), direct_outputs(&direct, 0.0, &eta, &nu));
-    let span = |v: &[f64], first: u32, n: usize| v[(first - THRUSTER_CMD) as usize..][..n].to_vec();
-    for (first, n) in [(THRUSTER_CMD, 8), (TAU_CMD, 6), (SIGMA, 6)] {
+    let span =
+        |v: &[f64], first: u32, n: usize| v[(first - THRUSTER_CMD.first) as usize..][..n].to_vec();
+    for (first, n) in [
+        (THRUSTER_CMD.first, 8),
+        (TAU_CMD.first, 6),
+        (SIGMA.first, 6),
+    ] {
         assert_ne!(
             span(&at_rest, first, n),
             span(&moved, first, n),
@@ -179,7 +187,7 @@ fn outputs_follow_the_inputs_before_any_step() {
             "output {first} ignores nu"
         );
     }
-    for (first, n) in [(ETA_D, 6), (ALPHA, 6), (BETA, 6)] {
+    for (first, n) in [(ETA_D.first, 6), (ALPHA.first, 6), (BETA.first, 6)] {
         assert_eq!(
             span(&at_rest, first, n),
             span(&moved_again, first, n),
@@ -187,7 +195,7 @@ fn outputs_follow_the_inputs_before_any_step() {
         );
     }
     // Getting does not advance anything: the same values again.
-    assert_eq!(f.get(THRUSTER_CMD, 38), moved_again);
+    assert_eq!(f.get(THRUSTER_CMD.first, 38), moved_again);
 }
 
 /// A NaN or infinite input is rejected with fmi2Error and a message; inputs, outputs and the internal state
@@ -201,8 +209,8 @@ fn non_finite_input_is_an_error_and_keeps_the_state() {
     let nu = Vector6::new(0.2, 0.1, 0.0, 0.0, 0.0, 0.05);
     let mut t = 0.0;
     for _ in 0..20 {
-        f.set_all(ETA, eta.as_slice());
-        f.set_all(NU, nu.as_slice());
+        f.set_all(ETA.first, eta.as_slice());
+        f.set_all(NU.first, nu.as_slice());
         assert_eq!(f.step(t, 0.01), fmi2OK);
         let cmd = direct.command(t, &eta, &nu).unwrap();
         direct.advance(&cmd, 0.01).unwrap();
@@ -210,19 +218,23 @@ fn non_finite_input_is_an_error_and_keeps_the_state() {
     }
     let before = outputs(&f);
     for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
-        for vr in [ETA + 3, NU + 1] {
+        for vr in [ETA.first + 3, NU.first + 1] {
             assert_eq!(f.set(vr, bad), fmi2Error, "vr {vr} = {bad}");
             assert!(!f.last_message().is_empty());
             assert_eq!(outputs(&f), before);
-            assert_eq!(f.get(ETA, 6), eta.as_slice());
-            assert_eq!(f.get(NU, 6), nu.as_slice());
+            assert_eq!(f.get(ETA.first, 6), eta.as_slice());
+            assert_eq!(f.get(NU.first, 6), nu.as_slice());
         }
         // One call with all twelve inputs, the bad one last: none is applied.
         let mut values = [0.5; 12];
         values[11] = bad;
-        assert_eq!(f.set_all_status(ETA, &values), fmi2Error);
+        assert_eq!(f.set_all_status(ETA.first, &values), fmi2Error);
         assert_eq!(outputs(&f), before);
-        assert_eq!(f.get(ETA, 6), eta.as_slice(), "nothing of the call is set");
+        assert_eq!(
+            f.get(ETA.first, 6),
+            eta.as_slice(),
+            "nothing of the call is set"
+        );
     }
     assert_eq!(before, direct_outputs(&direct, t, &eta, &nu));
     assert_eq!(f.step(t, 0.01), fmi2OK);
@@ -240,34 +252,41 @@ fn batch_reads_in_any_order_equal_single_reads() {
     f.initialize();
     let eta = [0.1, 0.2, 0.1, 0.0, 0.01, 0.05];
     let nu = [0.2, 0.1, 0.0, 0.0, 0.0, 0.05];
-    f.set_all(ETA, &[eta, nu].concat()); // eta then nu: one call of twelve
-    let mut vrs: Vec<u32> = (THRUSTER_CMD..THRUSTER_CMD + 8).rev().collect();
-    vrs.extend(ETA + 4..NU + 2);
-    vrs.extend(THRUSTER_CMD + 6..LAST_OUTPUT + 1); // every output array, one run
-    vrs.extend([BETA, ALPHA + 5, SIGMA, SIGMA, K1, ETA_D + 2]);
+    f.set_all(ETA.first, &[eta, nu].concat()); // eta then nu: one call of twelve
+    let mut vrs: Vec<u32> = (THRUSTER_CMD.first..THRUSTER_CMD.first + 8).rev().collect();
+    vrs.extend(ETA.first + 4..NU.first + 2);
+    vrs.extend(THRUSTER_CMD.first + 6..LAST_OUTPUT + 1); // every output array, one run
+    vrs.extend([
+        BETA.first,
+        ALPHA.first + 5,
+        SIGMA.first,
+        SIGMA.first,
+        K1.first,
+        ETA_D.first + 2,
+    ]);
     let batch = f.get_list(&vrs);
     let single: Vec<f64> = vrs.iter().map(|&vr| f.get(vr, 1)[0]).collect();
     let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
     assert_eq!(bits(&batch), bits(&single));
     assert!(single.iter().all(|x| x.is_finite()));
     // A new input through the batch path changes the command.
-    let before = f.get(THRUSTER_CMD, 8);
-    f.set_all(ETA, &[0.5, 0.2, 0.1, 0.0, 0.01, 0.05]);
-    assert_ne!(f.get(THRUSTER_CMD, 8), before);
+    let before = f.get(THRUSTER_CMD.first, 8);
+    f.set_all(ETA.first, &[0.5, 0.2, 0.1, 0.0, 0.01, 0.05]);
+    assert_ne!(f.get(THRUSTER_CMD.first, 8), before);
 }
 
 #[test]
 fn invalid_parameters_are_reported_at_initialization() {
     let f = new_fmu();
-    assert_eq!(f.set(K2 + 3, 0.0), fmi2OK);
+    assert_eq!(f.set(K2.first + 3, 0.0), fmi2OK);
     f.enter_initialization();
     // During initialization the outputs of an invalid parameter set are NaN, not a guess.
-    assert!(f.get(THRUSTER_CMD, 8).iter().all(|x| x.is_nan()));
+    assert!(f.get(THRUSTER_CMD.first, 8).iter().all(|x| x.is_nan()));
     assert_eq!(f.exit_initialization(), fmi2Error);
     assert!(f.last_message().contains("K2[4]"), "{}", f.last_message());
 
     let g = new_fmu();
-    assert_eq!(g.set(MASS, -1.0), fmi2Error, "below min = 0");
+    assert_eq!(g.set(MASS.first, -1.0), fmi2Error, "below min = 0");
     assert_eq!(
         g.set_int(CONTROLLER, 3),
         fmi2Error,
@@ -275,7 +294,7 @@ fn invalid_parameters_are_reported_at_initialization() {
     );
     let h = new_fmu();
     assert_eq!(h.set_int(CONTROLLER, ABSTSMC), fmi2OK);
-    assert_eq!(h.set_all_status(ALPHA0, &[0.01; 6]), fmi2OK);
+    assert_eq!(h.set_all_status(ALPHA0.first, &[0.01; 6]), fmi2OK);
     h.enter_initialization();
     assert_eq!(h.exit_initialization(), fmi2Error);
     assert!(h.last_message().contains("alpha0"), "{}", h.last_message());
@@ -299,8 +318,8 @@ fn fmu_state_round_trips_bit_for_bit() {
     let mut t = 0.0;
     for k in 0..40 {
         let (eta, nu) = input(k);
-        f.set_all(ETA, eta.as_slice());
-        f.set_all(NU, nu.as_slice());
+        f.set_all(ETA.first, eta.as_slice());
+        f.set_all(NU.first, nu.as_slice());
         assert_eq!(f.step(t, 0.01), fmi2OK);
         t += 0.01;
     }
@@ -311,8 +330,8 @@ fn fmu_state_round_trips_bit_for_bit() {
             .map(|k| {
                 if k > 40 {
                     let (eta, nu) = input(k);
-                    f.set_all(ETA, eta.as_slice());
-                    f.set_all(NU, nu.as_slice());
+                    f.set_all(ETA.first, eta.as_slice());
+                    f.set_all(NU.first, nu.as_slice());
                 }
                 let out = outputs(f);
                 assert_eq!(f.step(t, 0.01), fmi2OK);
@@ -330,7 +349,7 @@ fn fmu_state_round_trips_bit_for_bit() {
     let restored = g.deserialize(&bytes);
     assert_eq!(g.set_state(restored), fmi2OK);
     assert_eq!(
-        g.get(MASS, 1),
+        g.get(MASS.first, 1),
         vec![config.nominal.mass],
         "parameters travel with the state"
     );
@@ -349,7 +368,7 @@ fn gains_below_the_finite_time_bound_of_eq_24_are_warned_at_initialisation() {
 
     let f = new_fmu();
     assert_eq!(f.set_int(CONTROLLER, ABSTSMC), fmi2OK);
-    f.set_all(MU, &[0.01; 6]);
+    f.set_all(MU.first, &[0.01; 6]);
     f.enter_initialization();
     assert_eq!(f.exit_initialization(), fmi2Warning);
     let message = f.last_message();
@@ -358,7 +377,7 @@ fn gains_below_the_finite_time_bound_of_eq_24_are_warned_at_initialisation() {
     assert_eq!(f.step(0.0, 0.01), fmi2OK, "{}", f.last_message());
 
     let f = new_fmu();
-    assert_eq!(f.set(ALPHA0 + 2, 0.12), fmi2OK);
+    assert_eq!(f.set(ALPHA0.first + 2, 0.12), fmi2OK);
     f.enter_initialization();
     assert_eq!(f.exit_initialization(), fmi2Warning);
     assert!(
@@ -373,12 +392,12 @@ fn gains_below_the_finite_time_bound_of_eq_24_are_warned_at_initialisation() {
 #[test]
 fn bstsmc_beta0_follows_eq_17_unless_set() {
     let f = new_fmu();
-    f.set_all(ALPHA0, &[2.0; 6]);
-    f.set_all(EPSILON, &[0.05; 6]);
-    f.set_all(LAMBDA, &[0.3; 6]);
-    assert_eq!(f.set(BETA0 + 4, 0.7), fmi2OK);
+    f.set_all(ALPHA0.first, &[2.0; 6]);
+    f.set_all(EPSILON.first, &[0.05; 6]);
+    f.set_all(LAMBDA.first, &[0.3; 6]);
+    assert_eq!(f.set(BETA0.first + 4, 0.7), fmi2OK);
     f.initialize();
-    let beta = f.get(BETA, 6);
+    let beta = f.get(BETA.first, 6);
     for (i, b) in beta.iter().enumerate() {
         let want = if i == 4 { 0.7 } else { 0.51 };
         assert!((b - want).abs() < 1e-15, "beta[{}] = {b}", i + 1);

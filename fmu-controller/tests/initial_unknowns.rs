@@ -58,16 +58,16 @@ fn operating_point() -> Vec<(u32, f64)> {
     let offset = [0.02, -0.015, 0.01, 0.02, -0.025, 0.03];
     let nu = [0.15, 0.04, 0.02, 0.03, -0.02, 0.05];
     let mut point: Vec<(u32, f64)> = (0..6)
-        .map(|i| (ETA + i, start(ETA_D0 + i) + offset[i as usize]))
+        .map(|i| (ETA.first + i, start(ETA_D0.first + i) + offset[i as usize]))
         .collect();
-    point.extend((0..6).map(|i| (NU + i, nu[i as usize])));
+    point.extend((0..6).map(|i| (NU.first + i, nu[i as usize])));
     point.extend([
-        (R_G, 0.005),
-        (R_G + 1, -0.004),
-        (R_B, 0.003),
-        (R_B + 1, -0.002),
-        (THRUST_MAX, 500.0),
-        (THRUST_MIN, -500.0),
+        (R_G.first, 0.005),
+        (R_G.first + 1, -0.004),
+        (R_B.first, 0.003),
+        (R_B.first + 1, -0.002),
+        (THRUST_MAX.first, 500.0),
+        (THRUST_MIN.first, -500.0),
     ]);
     point
 }

@@ -252,7 +252,7 @@ impl Model for AuvPlant {
             fault_thruster: state.config.fault.thruster as i32,
             start_time: state.start_time,
             thruster_cmd: state.thruster_cmd,
-            plant: state.plant.as_ref().map(|p| p.state().clone()),
+            plant: state.plant.as_ref().map(|p| *p.state()),
         };
         image
             .fields(&mut StateWriter::append_to(out))
