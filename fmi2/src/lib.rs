@@ -123,8 +123,9 @@ pub use logging::{Category, Logger};
 pub use model::{
     enumeration_type, unit, unit_with_display, Definition, Environment, Model, StepError,
 };
+pub use model_description::default_initial;
 pub use state_machine::{Function, Phase};
-pub use table::{default_initial, set_forbidden, Slot, Table, MAX_VALUE_REFERENCE};
+pub use table::{set_forbidden, Slot, Table, MAX_VALUE_REFERENCE};
 pub use variables::{
     boolean, enumeration, integer, real, real_array, real_block, real_matrix, string, BaseType,
     IntoVariables, Start, ValueReference, Variable, VariableArray,

@@ -6,6 +6,9 @@ use std::collections::{HashMap, HashSet};
 use std::ffi::CString;
 
 use model_description::{
+    combination_allowed, combination_reason, default_initial, initial_rule, is_c_identifier,
+};
+use model_description::{
     Causality, CoSimulation, EnumerationAttributes, Initial, IntegerAttributes, LogCategory,
     ModelDescription, ModelStructure, RealAttributes, ScalarVariable, SimpleTypeKind, Unknown,
     Variability, VariableKind, VariableNamingConvention,
@@ -217,44 +220,9 @@ pub fn set_forbidden(slot: &Slot, phase: Phase) -> Option<String> {
         Phase::StepComplete if slot.variability == Variability::Tunable => None,
         Phase::StepComplete => Some(format!(
             "it is a {} parameter: only tunable parameters can be set after initialization",
-            variability_name(slot.variability)
+            slot.variability
         )),
         other => Some(format!("no variable can be set in state {other}")),
-    }
-}
-
-fn variability_name(v: Variability) -> &'static str {
-    match v {
-        Variability::Constant => "constant",
-        Variability::Fixed => "fixed",
-        Variability::Tunable => "tunable",
-        Variability::Discrete => "discrete",
-        Variability::Continuous => "continuous",
-    }
-}
-
-fn causality_name(c: Causality) -> &'static str {
-    match c {
-        Causality::Parameter => "parameter",
-        Causality::CalculatedParameter => "calculatedParameter",
-        Causality::Input => "input",
-        Causality::Output => "output",
-        Causality::Local => "local",
-        Causality::Independent => "independent",
-    }
-}
-
-/// The standard's default `initial` for a causality/variability pair (FMI 2.0 §2.2.7, table of
-/// `initial` defaults); `None` where the attribute is not allowed (inputs, independent).
-pub fn default_initial(causality: Causality, variability: Variability) -> Option<Initial> {
-    use Causality as C;
-    use Variability as V;
-    match (causality, variability) {
-        (C::Parameter, _) => Some(Initial::Exact),
-        (C::CalculatedParameter, _) => Some(Initial::Calculated),
-        (C::Input, _) | (C::Independent, _) => None,
-        (C::Output | C::Local, V::Constant) => Some(Initial::Exact),
-        (C::Output | C::Local, _) => Some(Initial::Calculated),
     }
 }
 
@@ -263,23 +231,9 @@ fn effective_initial(v: &Variable) -> Option<Initial> {
         .or_else(|| default_initial(v.causality, v.variability))
 }
 
-fn valid_combination(c: Causality, v: Variability) -> bool {
-    use Causality as C;
-    use Variability as V;
-    match v {
-        V::Constant => matches!(c, C::Output | C::Local),
-        V::Fixed | V::Tunable => matches!(c, C::Parameter | C::CalculatedParameter | C::Local),
-        V::Discrete => matches!(c, C::Input | C::Output | C::Local),
-        V::Continuous => matches!(c, C::Input | C::Output | C::Local | C::Independent),
-    }
-}
-
-fn is_c_identifier(s: &str) -> bool {
-    let mut chars = s.chars();
-    matches!(chars.next(), Some(c) if c.is_ascii_alphabetic() || c == '_')
-        && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
-}
-
+/// The FMI 2.0 rules a definition must obey before it becomes a table (the standard's rules
+/// themselves are [`model_description::rules`]'s): the model, then each variable, then the references
+/// between variables. The first violation is the error.
 fn validate(d: &Definition) -> Result<(), String> {
     if !is_c_identifier(&d.model_identifier) {
         return Err(format!(
@@ -287,16 +241,7 @@ fn validate(d: &Definition) -> Result<(), String> {
             d.model_identifier
         ));
     }
-    let units: HashMap<&str, &model_description::Unit> =
-        d.units.iter().map(|u| (u.name.as_str(), u)).collect();
-    if units.len() != d.units.len() {
-        return Err("two <Unit>s share a name".into());
-    }
-    let types: HashMap<&str, &SimpleTypeKind> =
-        d.types.iter().map(|t| (t.name.as_str(), &t.kind)).collect();
-    if types.len() != d.types.len() {
-        return Err("two <SimpleType>s share a name".into());
-    }
+    let check = Check::new(d)?;
     let mut names = HashSet::new();
     let mut vrs = HashMap::new();
     for v in &d.variables {
@@ -304,33 +249,47 @@ fn validate(d: &Definition) -> Result<(), String> {
             "variable '{}' (valueReference {})",
             v.name, v.value_reference
         );
-        if v.name.is_empty() {
-            return Err(format!("{at}: empty name"));
+        identity(v, &at, &mut names, &mut vrs)?;
+        kind(v, &at)?;
+        check.units(v, &at)?;
+        check.declared_type(v, &at)?;
+        check.initial_and_start(v, &at)?;
+        bounds(v, &at)?;
+        structure_flags(v, &at)?;
+    }
+    for v in &d.variables {
+        dependencies(v, &vrs)?;
+        initial_dependencies(v, &vrs)?;
+    }
+    Ok(())
+}
+
+/// The unit and type definitions a variable may refer to, by name.
+struct Check<'a> {
+    units: HashMap<&'a str, &'a model_description::Unit>,
+    types: HashMap<&'a str, &'a SimpleTypeKind>,
+}
+
+impl<'a> Check<'a> {
+    /// §2.2.2, §2.2.3: unit and type names are unique.
+    fn new(d: &'a Definition) -> Result<Check<'a>, String> {
+        let units: HashMap<&str, &model_description::Unit> =
+            d.units.iter().map(|u| (u.name.as_str(), u)).collect();
+        if units.len() != d.units.len() {
+            return Err("two <Unit>s share a name".into());
         }
-        if !names.insert(v.name.as_str()) {
-            return Err(format!("{at}: the name is declared twice"));
+        let types: HashMap<&str, &SimpleTypeKind> =
+            d.types.iter().map(|t| (t.name.as_str(), &t.kind)).collect();
+        if types.len() != d.types.len() {
+            return Err("two <SimpleType>s share a name".into());
         }
-        if v.value_reference > MAX_VALUE_REFERENCE {
-            return Err(format!("{at}: value reference above {MAX_VALUE_REFERENCE}"));
-        }
-        if let Some(other) = vrs.insert(v.value_reference, v) {
-            return Err(format!(
-                "{at}: value reference already used by '{}'",
-                other.name
-            ));
-        }
-        if !valid_combination(v.causality, v.variability) {
-            return Err(format!(
-                "{at}: causality {} with variability {} is not allowed by FMI 2.0",
-                causality_name(v.causality),
-                variability_name(v.variability)
-            ));
-        }
-        if v.base_type != BaseType::Real && v.variability == Variability::Continuous {
-            return Err(format!("{at}: only Real variables can be continuous"));
-        }
+        Ok(Check { units, types })
+    }
+
+    /// §2.2.7: `unit` names a `<Unit>`, `displayUnit` one of its display units; both are Real attributes.
+    fn units(&self, v: &Variable, at: &str) -> Result<(), String> {
         if let Some(unit) = &v.unit {
-            let Some(u) = units.get(unit.as_str()) else {
+            let Some(u) = self.units.get(unit.as_str()) else {
                 return Err(format!(
                     "{at}: unit '{unit}' is not in the unit definitions"
                 ));
@@ -348,13 +307,18 @@ fn validate(d: &Definition) -> Result<(), String> {
         if (v.unit.is_some() || v.nominal.is_some()) && v.base_type != BaseType::Real {
             return Err(format!("{at}: unit and nominal are Real attributes"));
         }
+        Ok(())
+    }
+
+    /// §2.2.3: a declared type exists and has the variable's base type; an enumeration needs one.
+    fn declared_type(&self, v: &Variable, at: &str) -> Result<(), String> {
         match (&v.declared_type, v.base_type) {
             (None, BaseType::Enumeration) => {
-                return Err(format!("{at}: an enumeration needs a declared type"))
+                Err(format!("{at}: an enumeration needs a declared type"))
             }
-            (None, _) => {}
+            (None, _) => Ok(()),
             (Some(t), base) => {
-                let Some(kind) = types.get(t.as_str()) else {
+                let Some(kind) = self.types.get(t.as_str()) else {
                     return Err(format!(
                         "{at}: declared type '{t}' is not in the type definitions"
                     ));
@@ -367,21 +331,38 @@ fn validate(d: &Definition) -> Result<(), String> {
                         | (SimpleTypeKind::String, BaseType::String)
                         | (SimpleTypeKind::Enumeration { .. }, BaseType::Enumeration)
                 );
-                if !matches {
-                    return Err(format!(
+                if matches {
+                    Ok(())
+                } else {
+                    Err(format!(
                         "{at}: declared type '{t}' is not of base type {}",
                         base
-                    ));
+                    ))
                 }
             }
         }
-        let initial = effective_initial(v);
-        if v.initial.is_some() && default_initial(v.causality, v.variability).is_none() {
-            return Err(format!(
-                "{at}: initial is not allowed for causality {}",
-                causality_name(v.causality)
-            ));
+    }
+
+    /// §2.2.7: `initial` only where the combination has one, and one of the values it allows; a start
+    /// value exactly where inputs and initial exact/approx need one, of the variable's type, within
+    /// [min, max] and, for an enumeration, one of its items.
+    fn initial_and_start(&self, v: &Variable, at: &str) -> Result<(), String> {
+        let rule = initial_rule(v.causality, v.variability);
+        if let Some(initial) = v.initial {
+            if rule.is_some_and(|r| r.default.is_none()) {
+                return Err(format!(
+                    "{at}: initial is not allowed for causality {}",
+                    v.causality
+                ));
+            }
+            if rule.is_some_and(|r| !r.allowed.contains(&initial)) {
+                return Err(format!(
+                    "{at}: initial {} is not allowed for causality {} with variability {}",
+                    initial, v.causality, v.variability
+                ));
+            }
         }
+        let initial = effective_initial(v);
         let needs_start = matches!(v.causality, Causality::Input)
             || matches!(initial, Some(Initial::Exact) | Some(Initial::Approx));
         match (&v.start, needs_start) {
@@ -397,104 +378,170 @@ fn validate(d: &Definition) -> Result<(), String> {
             }
             _ => {}
         }
-        if let Some(start) = &v.start {
-            let ok = matches!(
-                (start, v.base_type),
-                (Start::Real(_), BaseType::Real)
-                    | (Start::Integer(_), BaseType::Integer | BaseType::Enumeration)
-                    | (Start::Boolean(_), BaseType::Boolean)
-                    | (Start::String(_), BaseType::String)
-            );
-            if !ok {
+        match &v.start {
+            Some(start) => self.start(v, start, at),
+            None => Ok(()),
+        }
+    }
+
+    fn start(&self, v: &Variable, start: &Start, at: &str) -> Result<(), String> {
+        let ok = matches!(
+            (start, v.base_type),
+            (Start::Real(_), BaseType::Real)
+                | (Start::Integer(_), BaseType::Integer | BaseType::Enumeration)
+                | (Start::Boolean(_), BaseType::Boolean)
+                | (Start::String(_), BaseType::String)
+        );
+        if !ok {
+            return Err(format!(
+                "{at}: start value {start} does not match base type {}",
+                v.base_type
+            ));
+        }
+        let numeric = match start {
+            Start::Real(x) => Some(*x),
+            Start::Integer(i) => Some(f64::from(*i)),
+            _ => None,
+        };
+        if let Some(x) = numeric {
+            if x.is_nan() || v.min.is_some_and(|m| x < m) || v.max.is_some_and(|m| x > m) {
                 return Err(format!(
-                    "{at}: start value {start} does not match base type {}",
-                    v.base_type
+                    "{at}: start value {x} outside [{}, {}]",
+                    v.min.map_or("-inf".into(), |m| m.to_string()),
+                    v.max.map_or("inf".into(), |m| m.to_string())
                 ));
             }
-            let numeric = match start {
-                Start::Real(x) => Some(*x),
-                Start::Integer(i) => Some(f64::from(*i)),
-                _ => None,
-            };
-            if let Some(x) = numeric {
-                if x.is_nan() || v.min.is_some_and(|m| x < m) || v.max.is_some_and(|m| x > m) {
+        }
+        if let (Start::Integer(i), BaseType::Enumeration) = (start, v.base_type) {
+            if let Some(SimpleTypeKind::Enumeration { items, .. }) = v
+                .declared_type
+                .as_deref()
+                .and_then(|t| self.types.get(t))
+                .copied()
+            {
+                if !items.iter().any(|it| it.value == *i) {
                     return Err(format!(
-                        "{at}: start value {x} outside [{}, {}]",
-                        v.min.map_or("-inf".into(), |m| m.to_string()),
-                        v.max.map_or("inf".into(), |m| m.to_string())
+                        "{at}: start value {i} is not an item of its enumeration"
                     ));
                 }
             }
-            if let (Start::Integer(i), BaseType::Enumeration) = (start, v.base_type) {
-                if let Some(SimpleTypeKind::Enumeration { items, .. }) = v
-                    .declared_type
-                    .as_deref()
-                    .and_then(|t| types.get(t))
-                    .copied()
-                {
-                    if !items.iter().any(|it| it.value == *i) {
-                        return Err(format!(
-                            "{at}: start value {i} is not an item of its enumeration"
-                        ));
-                    }
-                }
-            }
         }
-        if (v.min.is_some() || v.max.is_some())
-            && matches!(v.base_type, BaseType::Boolean | BaseType::String)
-        {
-            return Err(format!("{at}: min/max are not allowed for {}", v.base_type));
-        }
-        if let (Some(lo), Some(hi)) = (v.min, v.max) {
-            if lo > hi {
-                return Err(format!("{at}: min {lo} > max {hi}"));
-            }
-        }
-        if v.depends_on.is_some() && v.causality != Causality::Output {
-            return Err(format!("{at}: depends_on is only meaningful for outputs"));
-        }
-        if v.initial_depends_on.is_some() && !is_initial_unknown(v) {
-            return Err(format!(
-                "{at}: initial_depends_on is only meaningful for initial unknowns (outputs with initial approx or calculated, calculated parameters)"
-            ));
+        Ok(())
+    }
+}
+
+/// A non-empty, unique name and a unique value reference within the table's bound.
+fn identity<'a>(
+    v: &'a Variable,
+    at: &str,
+    names: &mut HashSet<&'a str>,
+    vrs: &mut HashMap<ValueReference, &'a Variable>,
+) -> Result<(), String> {
+    if v.name.is_empty() {
+        return Err(format!("{at}: empty name"));
+    }
+    if !names.insert(v.name.as_str()) {
+        return Err(format!("{at}: the name is declared twice"));
+    }
+    if v.value_reference > MAX_VALUE_REFERENCE {
+        return Err(format!("{at}: value reference above {MAX_VALUE_REFERENCE}"));
+    }
+    if let Some(other) = vrs.insert(v.value_reference, v) {
+        return Err(format!(
+            "{at}: value reference already used by '{}'",
+            other.name
+        ));
+    }
+    Ok(())
+}
+
+/// §2.2.7: the causality × variability combination exists, and only Reals are continuous.
+fn kind(v: &Variable, at: &str) -> Result<(), String> {
+    if !combination_allowed(v.causality, v.variability) {
+        return Err(format!(
+            "{at}: causality {} with variability {} is not allowed by FMI 2.0 ({})",
+            v.causality,
+            v.variability,
+            combination_reason(v.causality, v.variability)
+        ));
+    }
+    if v.base_type != BaseType::Real && v.variability == Variability::Continuous {
+        return Err(format!("{at}: only Real variables can be continuous"));
+    }
+    Ok(())
+}
+
+/// min and max only for numbers, and min <= max.
+fn bounds(v: &Variable, at: &str) -> Result<(), String> {
+    if (v.min.is_some() || v.max.is_some())
+        && matches!(v.base_type, BaseType::Boolean | BaseType::String)
+    {
+        return Err(format!("{at}: min/max are not allowed for {}", v.base_type));
+    }
+    if let (Some(lo), Some(hi)) = (v.min, v.max) {
+        if lo > hi {
+            return Err(format!("{at}: min {lo} > max {hi}"));
         }
     }
-    for v in &d.variables {
-        for dep in v.depends_on.iter().flatten() {
-            match vrs.get(dep) {
-                Some(input) if input.causality == Causality::Input => {}
-                Some(other) => {
-                    return Err(format!(
-                        "output '{}' depends on '{}', which is not an input",
-                        v.name, other.name
-                    ))
-                }
-                None => {
-                    return Err(format!(
-                        "output '{}' depends on unknown value reference {dep}",
-                        v.name
-                    ))
-                }
+    Ok(())
+}
+
+/// §2.2.8: dependencies are declared only where ModelStructure lists the variable.
+fn structure_flags(v: &Variable, at: &str) -> Result<(), String> {
+    if v.depends_on.is_some() && v.causality != Causality::Output {
+        return Err(format!("{at}: depends_on is only meaningful for outputs"));
+    }
+    if v.initial_depends_on.is_some() && !is_initial_unknown(v) {
+        return Err(format!(
+            "{at}: initial_depends_on is only meaningful for initial unknowns (outputs with initial approx or calculated, calculated parameters)"
+        ));
+    }
+    Ok(())
+}
+
+/// §2.2.8: an output depends on inputs only.
+fn dependencies(v: &Variable, vrs: &HashMap<ValueReference, &Variable>) -> Result<(), String> {
+    for dep in v.depends_on.iter().flatten() {
+        match vrs.get(dep) {
+            Some(input) if input.causality == Causality::Input => {}
+            Some(other) => {
+                return Err(format!(
+                    "output '{}' depends on '{}', which is not an input",
+                    v.name, other.name
+                ))
+            }
+            None => {
+                return Err(format!(
+                    "output '{}' depends on unknown value reference {dep}",
+                    v.name
+                ))
             }
         }
-        // §2.2.8: the knowns of initialization are inputs and variables with initial exact.
-        for dep in v.initial_depends_on.iter().flatten() {
-            match vrs.get(dep) {
-                Some(known)
-                    if known.causality == Causality::Input
-                        || effective_initial(known) == Some(Initial::Exact) => {}
-                Some(other) => {
-                    return Err(format!(
-                        "initial unknown '{}' depends on '{}', which is neither an input nor initial exact",
-                        v.name, other.name
-                    ))
-                }
-                None => {
-                    return Err(format!(
-                        "initial unknown '{}' depends on unknown value reference {dep}",
-                        v.name
-                    ))
-                }
+    }
+    Ok(())
+}
+
+/// §2.2.8: the knowns of initialization are inputs and variables with initial exact.
+fn initial_dependencies(
+    v: &Variable,
+    vrs: &HashMap<ValueReference, &Variable>,
+) -> Result<(), String> {
+    for dep in v.initial_depends_on.iter().flatten() {
+        match vrs.get(dep) {
+            Some(known)
+                if known.causality == Causality::Input
+                    || effective_initial(known) == Some(Initial::Exact) => {}
+            Some(other) => {
+                return Err(format!(
+                "initial unknown '{}' depends on '{}', which is neither an input nor initial exact",
+                v.name, other.name
+            ))
+            }
+            None => {
+                return Err(format!(
+                    "initial unknown '{}' depends on unknown value reference {dep}",
+                    v.name
+                ))
             }
         }
     }

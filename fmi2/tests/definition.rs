@@ -96,6 +96,43 @@ fn invalid_definitions_are_rejected_with_the_variable_named() {
     assert!(e.contains("C identifier"), "{e}");
 }
 
+/// The layer applies the standard's own tables (model-description's rules): the footnote's reason
+/// for a forbidden combination, and the `initial` values §2.2.7 allows per combination (a parameter
+/// is exact only, an output may not be given `initial` if it is an input).
+#[test]
+fn the_rules_are_those_of_section_2_2_7() {
+    let base = || Definition::new("M");
+    let e = err(base().variable(real("p", 1, Parameter, Continuous).start(1.0)));
+    assert!(e.contains("a parameter must be fixed or tunable"), "{e}");
+    let e = err(base().variable(
+        real("p", 1, Parameter, Fixed)
+            .start(1.0)
+            .initial(Initial::Approx),
+    ));
+    assert!(
+        e.contains("'p'") && e.contains("initial approx is not allowed"),
+        "{e}"
+    );
+    let e = err(base().variable(
+        real("u", 1, Input, Continuous)
+            .start(1.0)
+            .initial(Initial::Exact),
+    ));
+    assert!(
+        e.contains("initial is not allowed for causality input"),
+        "{e}"
+    );
+    // Case C: an output may be exact (with a start value).
+    assert!(Table::build(
+        base().variable(
+            real("y", 1, Output, Continuous)
+                .start(1.0)
+                .initial(Initial::Exact)
+        )
+    )
+    .is_ok());
+}
+
 /// The GUID a table hashes from its definition (what fmi2Instantiate checks) equals
 /// `interface_guid` of the modelDescription made from it (what the packager writes), for every kind
 /// of variable the hash treats differently: own and declared-type units (Real only), enumerations

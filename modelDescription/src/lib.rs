@@ -56,7 +56,10 @@ pub use guid::{guid_of, interface_guid, InterfaceVariable};
 pub use lookup::BaseType;
 pub use naming::is_structured_name;
 pub use reader::ParseError;
-pub use rules::{combination_allowed, initial_rule, InitialRule};
+pub use rules::{
+    combination_allowed, combination_reason, default_initial, initial_rule, is_c_identifier,
+    InitialRule,
+};
 pub use validate::{Rule, Violation};
 pub use writer::format_real;
 

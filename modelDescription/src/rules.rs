@@ -1,5 +1,7 @@
-//! The two tables of FMI 2.0 §2.2.7 (Definition of Model Variables): which causality × variability
-//! combinations exist, and for each the allowed values of `initial` and its default.
+//! The FMI 2.0 rules both sides of the interface apply: the two tables of §2.2.7 (Definition of Model
+//! Variables: which causality × variability combinations exist, and for each the allowed values of
+//! `initial` and its default) and the C-identifier rule of `modelIdentifier` (§2.2.1, §3.3, §4.3.1).
+//! The reader's validation and the `fmi2` export layer's table both use this one copy.
 use crate::{Causality, Initial, Variability};
 
 /// The `initial` column of FMI 2.0 §2.2.7's second table for one causality × variability cell.
@@ -61,8 +63,24 @@ pub fn combination_allowed(causality: Causality, variability: Variability) -> bo
     initial_rule(causality, variability).is_some()
 }
 
+/// The standard's default `initial` for a combination (FMI 2.0 §2.2.7's second table); `None` where
+/// the attribute must be absent (inputs, the independent variable) or the combination is forbidden.
+pub fn default_initial(causality: Causality, variability: Variability) -> Option<Initial> {
+    initial_rule(causality, variability).and_then(|rule| rule.default)
+}
+
+/// Whether `s` is a C identifier (`[A-Za-z_][A-Za-z0-9_]*`): `modelIdentifier` is the prefix of the
+/// C functions and the name of the shared library.
+pub fn is_c_identifier(s: &str) -> bool {
+    let mut chars = s.chars();
+    chars
+        .next()
+        .is_some_and(|c| c == '_' || c.is_ascii_alphabetic())
+        && chars.all(|c| c == '_' || c.is_ascii_alphanumeric())
+}
+
 /// Why the standard forbids a combination (its footnotes (a)–(e) to the first table), for messages.
-pub(crate) fn combination_reason(causality: Causality, variability: Variability) -> &'static str {
+pub fn combination_reason(causality: Causality, variability: Variability) -> &'static str {
     use Causality as Ca;
     use Variability as V;
     match (causality, variability) {

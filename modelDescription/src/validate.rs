@@ -17,7 +17,7 @@ use std::fmt;
 
 use crate::lookup::BaseType;
 use crate::naming::is_structured_name;
-use crate::rules::{combination_reason, initial_rule};
+use crate::rules::{combination_reason, initial_rule, is_c_identifier};
 use crate::{
     Causality, DependencyKind, Initial, ModelDescription, ScalarVariable, SimpleTypeKind, Unknown,
     VariableKind, VariableNamingConvention,
@@ -246,14 +246,6 @@ fn is_xsd_date_time(s: &str) -> bool {
         _ => false,
     };
     zone_ok && fraction_ok && clock_ok
-}
-
-fn is_c_identifier(s: &str) -> bool {
-    let mut chars = s.chars();
-    chars
-        .next()
-        .is_some_and(|c| c == '_' || c.is_ascii_alphabetic())
-        && chars.all(|c| c == '_' || c.is_ascii_alphanumeric())
 }
 
 impl<'a> Checker<'a> {
