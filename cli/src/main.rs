@@ -66,6 +66,10 @@ enum Command {
         /// With --realtime: busy-wait this many µs before each communication point instead of sleeping.
         #[arg(long, default_value_t = 100, requires = "realtime")]
         spin_us: u64,
+        /// Print every FMI call to the FMU units, with its arguments and returned status, on standard
+        /// error (as fmusim's --log-fmi-calls and fmpy's fmiCallLogger do).
+        #[arg(long)]
+        log_fmi_calls: bool,
     },
     /// Convert a scenario (TOML) into an SSP 1.0 archive: SystemStructure.ssd, the FMUs and the
     /// scenario's values as resources/<scenario stem>.ssv (bound by default).
@@ -174,6 +178,7 @@ fn run(
     overrides: Overrides,
     realtime: Option<std::time::Duration>,
     parameter_set: Option<String>,
+    log_fmi_calls: bool,
 ) -> anyhow::Result<()> {
     // An imported SSP's unpacked archive must outlive the run (the scenario points into it).
     let mut _imported = None;
@@ -206,7 +211,8 @@ fn run(
     // deadline path); it writes the same bytes (recorder::background).
     let mut recorder = BackgroundRecorder::new(CsvRecorder::new(file))
         .context("starting the CSV writer thread")?;
-    let mut simulation = Simulation::new(loaded)?;
+    let call_log = log_fmi_calls.then(cosim::fmu::CallLog::stderr);
+    let mut simulation = Simulation::with_call_log(loaded, call_log)?;
     if let Some(spin) = realtime {
         simulation.set_realtime(spin);
     } else {
@@ -442,6 +448,7 @@ fn main() -> ExitCode {
             step,
             realtime,
             spin_us,
+            log_fmi_calls,
         } => run(
             &scenario,
             out,
@@ -452,6 +459,7 @@ fn main() -> ExitCode {
             },
             realtime.then(|| std::time::Duration::from_micros(spin_us)),
             parameter_set,
+            log_fmi_calls,
         ),
         Command::ExportSsp {
             scenario,

@@ -156,3 +156,100 @@ fn warnings_go_on_and_discard_or_panic_stop_the_run() {
         "the FMU's panic message reaches the user: {stderr}"
     );
 }
+
+/// `run --log-fmi-calls`: every call the master makes, in order, with its arguments and status, the
+/// values of fmi2GetReal as the FMU returned them (the same numbers results.csv records); nothing of it
+/// without the flag.
+#[test]
+fn log_fmi_calls_prints_every_call_with_arguments_and_status() {
+    use integrator_model::{ANGLE, GAIN};
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::copy(integrator(), dir.path().join("Integrator.fmu")).unwrap();
+    std::fs::write(
+        dir.path().join("s.toml"),
+        r#"
+stop_time = 0.2
+step = 0.1
+record = ["int.angle"]
+[units.int]
+fmu = "Integrator.fmu"
+parameters = { gain = 2.0, angle0 = 0.5 }
+start = { rate = 0.25 }
+"#,
+    )
+    .unwrap();
+    let run = |extra: &[&str]| {
+        let args = [&["run", "s.toml", "--out", "out"][..], extra].concat();
+        let output = common::fmu_master(&args, dir.path());
+        assert!(
+            output.status.success(),
+            "{}",
+            String::from_utf8_lossy(&output.stderr)
+        );
+        String::from_utf8(output.stderr).unwrap()
+    };
+    let quiet = run(&[]);
+    assert!(!quiet.contains("fmi2DoStep("), "{quiet}");
+
+    let log = run(&["--log-fmi-calls"]);
+    let calls: Vec<&str> = log
+        .lines()
+        .filter(|l| l.starts_with("[int] fmi2"))
+        .collect();
+    let position = |prefix: &str| {
+        calls
+            .iter()
+            .position(|l| l.starts_with(prefix))
+            .unwrap_or_else(|| panic!("no {prefix} in\n{log}"))
+    };
+    let order = [
+        "[int] fmi2Instantiate(instanceName=\"int\", fmuType=fmi2CoSimulation, fmuGUID=\"{",
+        "[int] fmi2SetupExperiment(",
+        "[int] fmi2EnterInitializationMode() -> fmi2OK",
+        "[int] fmi2ExitInitializationMode() -> fmi2OK",
+        "[int] fmi2DoStep(currentCommunicationPoint=0, communicationStepSize=0.1, noSetFMUStatePriorToCurrentPoint=fmi2True) -> fmi2OK",
+        "[int] fmi2DoStep(currentCommunicationPoint=0.1, communicationStepSize=0.1, noSetFMUStatePriorToCurrentPoint=fmi2True) -> fmi2OK",
+        "[int] fmi2Terminate() -> fmi2OK",
+        "[int] fmi2FreeInstance()",
+    ];
+    let positions: Vec<usize> = order.iter().map(|p| position(p)).collect();
+    assert!(
+        positions.windows(2).all(|w| w[0] < w[1]),
+        "{positions:?} in\n{log}"
+    );
+    assert_eq!(
+        calls.iter().filter(|l| l.contains("fmi2DoStep(")).count(),
+        2
+    );
+    // The parameters set before initialization, value reference beside value.
+    let pairs = |line: &str| -> Vec<(u32, f64)> {
+        let list = |key: &str| -> Vec<String> {
+            let from = line.find(key).unwrap() + key.len();
+            let to = from + line[from..].find(']').unwrap();
+            line[from..to].split(", ").map(str::to_owned).collect()
+        };
+        let vrs = list("vr=[");
+        let values = list("value=[");
+        vrs.iter()
+            .zip(&values)
+            .map(|(r, v)| (r.parse().unwrap(), v.parse().unwrap()))
+            .collect()
+    };
+    let set: Vec<(u32, f64)> = calls[..positions[2]]
+        .iter()
+        .filter(|l| l.starts_with("[int] fmi2SetReal(") && l.ends_with("-> fmi2OK"))
+        .flat_map(|l| pairs(l))
+        .collect();
+    assert!(set.contains(&(GAIN, 2.0)), "{set:?}");
+    assert!(set.contains(&(integrator_model::ANGLE0, 0.5)), "{set:?}");
+    // angle(0.1) = 0.5 − 2 · 0.25 · 0.1 = 0.45, read after the first step.
+    let read_after_first_step = &calls[positions[4]..positions[5]];
+    assert!(
+        read_after_first_step
+            .iter()
+            .any(|l| l.starts_with("[int] fmi2GetReal(")
+                && l.contains(&format!("vr=[{ANGLE}"))
+                && l.contains("value=[0.45")),
+        "{read_after_first_step:?}"
+    );
+}

@@ -16,7 +16,7 @@ use std::path::{Path, PathBuf};
 
 use model_description::ModelDescription;
 
-use crate::fmu::{CallError, Fmu, FmuError, Instance};
+use crate::fmu::{CallError, CallLog, Fmu, FmuError, Instance};
 use crate::recorder::Recorder;
 use crate::remote::pacing::{Pacer, PacingReport};
 use crate::remote::{DcpSpec, DcpUnit, RemoteError, RemoteSpec, RemoteUnit};
@@ -226,6 +226,15 @@ pub struct Summary {
 impl Simulation {
     /// Instantiates every unit, applies parameters and start values, plans the propagation.
     pub fn new(loaded: Loaded) -> Result<Simulation, SimulationError> {
+        Self::with_call_log(loaded, None)
+    }
+
+    /// [`Simulation::new`], every FMI call of its FMU units written to `call_log` (`fmu-master run
+    /// --log-fmi-calls`).
+    pub fn with_call_log(
+        loaded: Loaded,
+        call_log: Option<CallLog>,
+    ) -> Result<Simulation, SimulationError> {
         let Loaded {
             scenario,
             units: loaded_units,
@@ -239,7 +248,7 @@ impl Simulation {
         let mut units = Vec::with_capacity(loaded_units.len());
         for (plan, loaded) in resolved.units.iter().zip(&loaded_units) {
             units.push(match loaded {
-                LoadedUnit::Fmu(fmu) => instantiate(&scenario.path, fmu, plan)?,
+                LoadedUnit::Fmu(fmu) => instantiate(&scenario.path, fmu, plan, call_log.clone())?,
                 LoadedUnit::Remote(spec) => {
                     Unit::Remote(RemoteUnit::connect(spec.clone(), resolved.step)?)
                 }
@@ -277,7 +286,7 @@ impl Simulation {
             .units
             .iter()
             .zip(fmus)
-            .map(|(plan, fmu)| instantiate(scenario, fmu, plan))
+            .map(|(plan, fmu)| instantiate(scenario, fmu, plan, None))
             .collect::<Result<Vec<_>, _>>()?;
         Self::assemble(schedule, resolved, units)
     }
@@ -698,9 +707,14 @@ fn plan_for_fmus(
 }
 
 /// fmi2Instantiate one unit of a scenario, with its debug-logging categories.
-fn instantiate(scenario: &Path, fmu: &Fmu, plan: &UnitPlan) -> Result<Unit, SimulationError> {
+fn instantiate(
+    scenario: &Path,
+    fmu: &Fmu,
+    plan: &UnitPlan,
+    call_log: Option<CallLog>,
+) -> Result<Unit, SimulationError> {
     let mut instance = fmu
-        .instantiate(&plan.instance, plan.logging)
+        .instantiate_logged(&plan.instance, plan.logging, call_log)
         .map_err(|source| SimulationError::Fmu {
             scenario: scenario.to_owned(),
             unit: plan.name.clone(),

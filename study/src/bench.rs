@@ -4,19 +4,29 @@
 //! Timed: initialisation and stepping of one 180 s run (FMU unpacking and dlopen are not: they happen
 //! once per process, not per run). The FMI path records nothing, like the direct loop, so the ratio is
 //! the cost of the FMI layer alone; a third line shows the FMI path recording the scenario's columns to
-//! memory, as `paper` does.
+//! memory, as `paper` does; a fourth the FMI path with the call log on (`run --log-fmi-calls`), every
+//! line formatted and dropped: what the log costs when it is on (off, it is one `Option` test per call).
 
 use std::path::Path;
 use std::time::{Duration, Instant};
 
 use crate::direct::DirectLoop;
+use cosim::fmu::CallLog;
 use cosim::recorder::{MemoryRecorder, NoRecorder, Recorder};
 use cosim::scenario::{Overrides, Scenario};
 use cosim::simulation::{self, Simulation};
 
 fn time_fmi(scenario: &Scenario, recorder: &mut dyn Recorder) -> anyhow::Result<(Duration, usize)> {
+    time_fmi_logged(scenario, recorder, None)
+}
+
+fn time_fmi_logged(
+    scenario: &Scenario,
+    recorder: &mut dyn Recorder,
+    call_log: Option<CallLog>,
+) -> anyhow::Result<(Duration, usize)> {
     let loaded = simulation::load_scenario(scenario.clone(), Overrides::default())?;
-    let simulation = Simulation::new(loaded)?;
+    let simulation = Simulation::with_call_log(loaded, call_log)?;
     timed_fmi_run(simulation, recorder)
 }
 
@@ -59,6 +69,7 @@ pub fn run(scenarios: &Path, runs: usize) -> anyhow::Result<()> {
         let mut quiet = scenario.clone();
         quiet.file.record.clear();
         let (mut fmi, mut direct, mut recording) = (Duration::MAX, Duration::MAX, Duration::MAX);
+        let mut logged = Duration::MAX;
         let mut steps = 0;
         for _ in 0..runs {
             let (d, n) = time_direct(&scenario)?;
@@ -69,6 +80,11 @@ pub fn run(scenarios: &Path, runs: usize) -> anyhow::Result<()> {
             let mut memory = MemoryRecorder::with_capacity(steps + 1);
             let (r, _) = time_fmi(&scenario, &mut memory)?;
             recording = recording.min(r);
+            let discard = CallLog::new(|line| {
+                std::hint::black_box(line);
+            });
+            let (l, _) = time_fmi_logged(&quiet, &mut NoRecorder, Some(discard))?;
+            logged = logged.min(l);
         }
         let rate = |d: Duration| steps as f64 / d.as_secs_f64();
         println!("{file}:");
@@ -76,6 +92,7 @@ pub fn run(scenarios: &Path, runs: usize) -> anyhow::Result<()> {
             ("direct auv", direct),
             ("FMI", fmi),
             ("FMI + recording", recording),
+            ("FMI + call log", logged),
         ] {
             println!(
                 "  {:<18} {:>10} {:>12.2} {:>14.0} {:>9.3}×",
@@ -89,6 +106,10 @@ pub fn run(scenarios: &Path, runs: usize) -> anyhow::Result<()> {
         println!(
             "  FMI overhead over direct calls: {:+.1} % (fastest of {runs} runs each)",
             (fmi.as_secs_f64() / direct.as_secs_f64() - 1.0) * 100.0
+        );
+        println!(
+            "  call log on (every line formatted, then dropped): {:.3}× the FMI path",
+            logged.as_secs_f64() / fmi.as_secs_f64()
         );
     }
     Ok(())

@@ -4,8 +4,14 @@
 //! time and the FMU's last logged message, and the run goes on; fmi2Discard, fmi2Error and fmi2Fatal
 //! become a [`CallError`] carrying the unit, the function, the time and that message. After
 //! fmi2Fatal no further function is called (FMI 2.0 §2.1.3), not even fmi2FreeInstance.
+//!
+//! Every call goes through one private function ([`Instance::call`]): the fatal check, the call, the
+//! optional [`CallLog`] line and the status check, in that order. The log (`fmu-master run
+//! --log-fmi-calls`, like fmpy's `fmiCallLogger` and fmusim's `--log-fmi-calls`) prints each call
+//! with its arguments and returned status; off, it costs one test of an `Option` per call.
 
 use std::ffi::{c_char, CStr, CString};
+use std::fmt::{Debug, Write as _};
 use std::sync::Arc;
 
 use super::callbacks::{callback_functions, InstanceEnvironment};
@@ -24,6 +30,44 @@ pub struct CallError {
     pub message: Option<String>,
 }
 
+/// Where the call log goes: one line per FMI call, `[unit] fmi2DoStep(currentCommunicationPoint=0,
+/// communicationStepSize=0.01, noSetFMUStatePriorToCurrentPoint=fmi2True) -> fmi2OK`, values of
+/// fmi2Get* as the FMU returned them.
+#[derive(Clone)]
+pub struct CallLog(Arc<dyn Fn(&str) + Send + Sync>);
+
+impl CallLog {
+    /// Every line to `sink`.
+    pub fn new(sink: impl Fn(&str) + Send + Sync + 'static) -> CallLog {
+        CallLog(Arc::new(sink))
+    }
+
+    /// Every line to standard error, where the FMU's own log messages go (so the two interleave in
+    /// the order they happened).
+    pub fn stderr() -> CallLog {
+        CallLog::new(|line| eprintln!("{line}"))
+    }
+}
+
+impl Debug for CallLog {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("CallLog")
+    }
+}
+
+/// `[a, b, c]` of a call's array argument.
+fn list<T: Debug>(values: &[T]) -> String {
+    format!("{values:?}")
+}
+
+fn boolean(b: bool) -> &'static str {
+    if b {
+        "fmi2True"
+    } else {
+        "fmi2False"
+    }
+}
+
 /// A live instance; `fmi2FreeInstance` on drop (unless it returned fmi2Fatal), then the library may be
 /// closed (it is shared through an `Arc`).
 pub struct Instance {
@@ -33,6 +77,7 @@ pub struct Instance {
     /// The simulation time the instance is at (the start time, then advanced by every doStep).
     time: f64,
     fatal: bool,
+    call_log: Option<CallLog>,
     // Field order matters for drop: the FMU may use the callbacks until fmi2FreeInstance (in Drop::drop,
     // which runs before any field is dropped).
     _callbacks: Box<fmi2CallbackFunctions>,
@@ -46,7 +91,7 @@ unsafe impl Send for Instance {}
 
 impl Instance {
     /// `fmi2Instantiate(name, fmi2CoSimulation, guid, resource_location, callbacks, visible=false,
-    /// loggingOn)`.
+    /// loggingOn)`; with a `call_log`, this and every later call of the instance is logged.
     pub(super) fn new(
         binary: Arc<Binary>,
         fmu_path: &std::path::Path,
@@ -54,6 +99,7 @@ impl Instance {
         guid: &str,
         resource_location: &str,
         logging_on: bool,
+        call_log: Option<CallLog>,
     ) -> Result<Self, FmuError> {
         let c_string = |value: &str, what: &str| {
             CString::new(value).map_err(|_| FmuError::Instantiate {
@@ -68,9 +114,10 @@ impl Instance {
         let environment = InstanceEnvironment::new(name, logging_on);
         let callbacks = callback_functions(&environment);
         let functions = binary.library.functions;
-        // SAFETY: all strings are NUL-terminated and live across the call (the standard says the FMU
-        // copies them); `callbacks` and `environment` are boxed and kept in the Instance, so they outlive
-        // the component.
+        // SAFETY: `instantiate` was resolved from this library (kept alive by `binary`); the three
+        // CStrings are NUL-terminated and outlive the call (the FMU copies them, FMI 2.0 §2.1.5);
+        // `callbacks` and `environment` are boxed and moved into the Instance below, so their
+        // addresses stay valid for the component's whole life.
         let component = unsafe {
             (functions.instantiate)(
                 c_name.as_ptr(),
@@ -82,6 +129,14 @@ impl Instance {
                 if logging_on { FMI2_TRUE } else { FMI2_FALSE },
             )
         };
+        if let Some(log) = &call_log {
+            (log.0)(&format!(
+                "[{name}] fmi2Instantiate(instanceName={name:?}, fmuType=fmi2CoSimulation, fmuGUID={guid:?}, \
+                 fmuResourceLocation={resource_location:?}, functions=<callbacks>, visible=fmi2False, \
+                 loggingOn={}) -> {component:?}",
+                boolean(logging_on)
+            ));
+        }
         if component.is_null() {
             return Err(FmuError::Instantiate {
                 fmu: fmu_path.to_owned(),
@@ -97,6 +152,7 @@ impl Instance {
             name: name.to_owned(),
             time: 0.0,
             fatal: false,
+            call_log,
             _callbacks: callbacks,
             environment,
             _binary: binary,
@@ -165,24 +221,68 @@ impl Instance {
         Ok(())
     }
 
+    /// The one path of every FMI call after fmi2Instantiate: refused after fmi2Fatal, then `f` with the
+    /// live component, then (with a call log) one line of `function(arguments) -> status`, `arguments`
+    /// formatted after the call so that out-parameters show what the FMU wrote, then [`Self::check`].
+    #[inline(always)]
+    fn call(
+        &mut self,
+        function: &'static str,
+        f: impl FnOnce(fmi2Component) -> fmi2StatusRaw,
+        arguments: impl FnOnce() -> String,
+    ) -> Result<(), CallError> {
+        self.refuse_after_fatal(function)?;
+        let raw = f(self.component);
+        if self.call_log.is_some() {
+            self.log_call(function, raw, arguments());
+        }
+        self.check(function, raw)
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn log_call(&self, function: &str, raw: fmi2StatusRaw, arguments: String) {
+        if let Some(log) = &self.call_log {
+            let mut line = String::with_capacity(48 + arguments.len());
+            let _ = write!(
+                line,
+                "[{}] {function}({arguments}) -> {}",
+                self.name,
+                Status::name_of_raw(raw)
+            );
+            (log.0)(&line);
+        }
+    }
+
     /// `fmi2SetDebugLogging(loggingOn, categories)`.
     pub fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> Result<(), CallError> {
-        self.refuse_after_fatal("fmi2SetDebugLogging")?;
         let owned: Vec<CString> = categories
             .iter()
             .map(|c| CString::new(*c).unwrap_or_else(|_| CString::from(c"?")))
             .collect();
         let pointers: Vec<fmi2String> = owned.iter().map(|c| c.as_ptr()).collect();
-        // SAFETY: component is live; `pointers` holds `pointers.len()` valid strings for the call.
-        let raw = unsafe {
-            (self.functions.set_debug_logging)(
-                self.component,
-                if on { FMI2_TRUE } else { FMI2_FALSE },
-                pointers.len(),
-                pointers.as_ptr(),
-            )
-        };
-        self.check("fmi2SetDebugLogging", raw)
+        let f = self.functions.set_debug_logging;
+        self.call(
+            "fmi2SetDebugLogging",
+            // SAFETY: `call` passes the live component (not freed, no fmi2Fatal); `pointers` holds
+            // `pointers.len()` pointers to the NUL-terminated strings of `owned`, which outlives the call.
+            |c| unsafe {
+                f(
+                    c,
+                    if on { FMI2_TRUE } else { FMI2_FALSE },
+                    pointers.len(),
+                    pointers.as_ptr(),
+                )
+            },
+            || {
+                format!(
+                    "loggingOn={}, nCategories={}, categories={}",
+                    boolean(on),
+                    categories.len(),
+                    list(categories)
+                )
+            },
+        )
     }
 
     /// `fmi2SetupExperiment(tolerance?, start, stop?)`.
@@ -192,20 +292,33 @@ impl Instance {
         start: f64,
         stop: Option<f64>,
     ) -> Result<(), CallError> {
-        self.refuse_after_fatal("fmi2SetupExperiment")?;
-        self.time = start;
-        // SAFETY: component is live; plain values.
-        let raw = unsafe {
-            (self.functions.setup_experiment)(
-                self.component,
-                tolerance.is_some() as fmi2Boolean,
-                tolerance.unwrap_or(0.0),
-                start,
-                stop.is_some() as fmi2Boolean,
-                stop.unwrap_or(0.0),
-            )
-        };
-        self.check("fmi2SetupExperiment", raw)
+        let f = self.functions.setup_experiment;
+        if !self.fatal {
+            self.time = start;
+        }
+        self.call(
+            "fmi2SetupExperiment",
+            // SAFETY: `call` passes the live component; every other argument is a plain value.
+            |c| unsafe {
+                f(
+                    c,
+                    tolerance.is_some() as fmi2Boolean,
+                    tolerance.unwrap_or(0.0),
+                    start,
+                    stop.is_some() as fmi2Boolean,
+                    stop.unwrap_or(0.0),
+                )
+            },
+            || {
+                format!(
+                    "toleranceDefined={}, tolerance={}, startTime={start}, stopTimeDefined={}, stopTime={}",
+                    boolean(tolerance.is_some()),
+                    tolerance.unwrap_or(0.0),
+                    boolean(stop.is_some()),
+                    stop.unwrap_or(0.0)
+                )
+            },
+        )
     }
 
     fn call_component(
@@ -213,10 +326,9 @@ impl Instance {
         function: &'static str,
         f: fmi2ComponentFnTYPE,
     ) -> Result<(), CallError> {
-        self.refuse_after_fatal(function)?;
-        // SAFETY: component is live; the function takes only the component.
-        let raw = unsafe { f(self.component) };
-        self.check(function, raw)
+        // SAFETY: `call` passes the live component; `f` is this library's `function`, which takes only
+        // the component.
+        self.call(function, |c| unsafe { f(c) }, String::new)
     }
 
     pub fn enter_initialization_mode(&mut self) -> Result<(), CallError> {
@@ -249,12 +361,15 @@ impl Instance {
         values: &mut [f64],
     ) -> Result<(), CallError> {
         debug_assert_eq!(vrs.len(), values.len());
-        self.refuse_after_fatal("fmi2GetReal")?;
-        // SAFETY: component is live; both arrays have vrs.len() elements.
-        let raw = unsafe {
-            (self.functions.get_real)(self.component, vrs.as_ptr(), vrs.len(), values.as_mut_ptr())
-        };
-        self.check("fmi2GetReal", raw)
+        let n = vrs.len().min(values.len());
+        let (f, out) = (self.functions.get_real, values.as_mut_ptr());
+        self.call(
+            "fmi2GetReal",
+            // SAFETY: `call` passes the live component; `vrs` and `out` (= `values`) hold at least `n`
+            // elements, and `values` is not otherwise borrowed until the call returns.
+            |c| unsafe { f(c, vrs.as_ptr(), n, out) },
+            || format!("vr={}, nvr={n}, value={}", list(vrs), list(&values[..n])),
+        )
     }
 
     /// `fmi2SetReal` of `vrs` from `values` (same length).
@@ -265,12 +380,14 @@ impl Instance {
         values: &[f64],
     ) -> Result<(), CallError> {
         debug_assert_eq!(vrs.len(), values.len());
-        self.refuse_after_fatal("fmi2SetReal")?;
-        // SAFETY: component is live; both arrays have vrs.len() elements.
-        let raw = unsafe {
-            (self.functions.set_real)(self.component, vrs.as_ptr(), vrs.len(), values.as_ptr())
-        };
-        self.check("fmi2SetReal", raw)
+        let n = vrs.len().min(values.len());
+        let f = self.functions.set_real;
+        self.call(
+            "fmi2SetReal",
+            // SAFETY: `call` passes the live component; `vrs` and `values` hold at least `n` elements.
+            |c| unsafe { f(c, vrs.as_ptr(), n, values.as_ptr()) },
+            || format!("vr={}, nvr={n}, value={}", list(vrs), list(&values[..n])),
+        )
     }
 
     /// `fmi2GetInteger` (also enumerations).
@@ -280,17 +397,15 @@ impl Instance {
         values: &mut [i32],
     ) -> Result<(), CallError> {
         debug_assert_eq!(vrs.len(), values.len());
-        self.refuse_after_fatal("fmi2GetInteger")?;
-        // SAFETY: component is live; both arrays have vrs.len() elements.
-        let raw = unsafe {
-            (self.functions.get_integer)(
-                self.component,
-                vrs.as_ptr(),
-                vrs.len(),
-                values.as_mut_ptr(),
-            )
-        };
-        self.check("fmi2GetInteger", raw)
+        let n = vrs.len().min(values.len());
+        let (f, out) = (self.functions.get_integer, values.as_mut_ptr());
+        self.call(
+            "fmi2GetInteger",
+            // SAFETY: `call` passes the live component; `vrs` and `out` (= `values`) hold at least `n`
+            // elements, and `values` is not otherwise borrowed until the call returns.
+            |c| unsafe { f(c, vrs.as_ptr(), n, out) },
+            || format!("vr={}, nvr={n}, value={}", list(vrs), list(&values[..n])),
+        )
     }
 
     /// `fmi2SetInteger` (also enumerations).
@@ -300,12 +415,14 @@ impl Instance {
         values: &[i32],
     ) -> Result<(), CallError> {
         debug_assert_eq!(vrs.len(), values.len());
-        self.refuse_after_fatal("fmi2SetInteger")?;
-        // SAFETY: component is live; both arrays have vrs.len() elements.
-        let raw = unsafe {
-            (self.functions.set_integer)(self.component, vrs.as_ptr(), vrs.len(), values.as_ptr())
-        };
-        self.check("fmi2SetInteger", raw)
+        let n = vrs.len().min(values.len());
+        let f = self.functions.set_integer;
+        self.call(
+            "fmi2SetInteger",
+            // SAFETY: `call` passes the live component; `vrs` and `values` hold at least `n` elements.
+            |c| unsafe { f(c, vrs.as_ptr(), n, values.as_ptr()) },
+            || format!("vr={}, nvr={n}, value={}", list(vrs), list(&values[..n])),
+        )
     }
 
     /// `fmi2GetBoolean`: fmi2Boolean is a C int, any non-zero value is true.
@@ -315,17 +432,15 @@ impl Instance {
         values: &mut [fmi2Boolean],
     ) -> Result<(), CallError> {
         debug_assert_eq!(vrs.len(), values.len());
-        self.refuse_after_fatal("fmi2GetBoolean")?;
-        // SAFETY: component is live; both arrays have vrs.len() elements.
-        let raw = unsafe {
-            (self.functions.get_boolean)(
-                self.component,
-                vrs.as_ptr(),
-                vrs.len(),
-                values.as_mut_ptr(),
-            )
-        };
-        self.check("fmi2GetBoolean", raw)
+        let n = vrs.len().min(values.len());
+        let (f, out) = (self.functions.get_boolean, values.as_mut_ptr());
+        self.call(
+            "fmi2GetBoolean",
+            // SAFETY: `call` passes the live component; `vrs` and `out` (= `values`) hold at least `n`
+            // elements, and `values` is not otherwise borrowed until the call returns.
+            |c| unsafe { f(c, vrs.as_ptr(), n, out) },
+            || format!("vr={}, nvr={n}, value={}", list(vrs), list(&values[..n])),
+        )
     }
 
     /// `fmi2SetBoolean`.
@@ -335,12 +450,14 @@ impl Instance {
         values: &[fmi2Boolean],
     ) -> Result<(), CallError> {
         debug_assert_eq!(vrs.len(), values.len());
-        self.refuse_after_fatal("fmi2SetBoolean")?;
-        // SAFETY: component is live; both arrays have vrs.len() elements.
-        let raw = unsafe {
-            (self.functions.set_boolean)(self.component, vrs.as_ptr(), vrs.len(), values.as_ptr())
-        };
-        self.check("fmi2SetBoolean", raw)
+        let n = vrs.len().min(values.len());
+        let f = self.functions.set_boolean;
+        self.call(
+            "fmi2SetBoolean",
+            // SAFETY: `call` passes the live component; `vrs` and `values` hold at least `n` elements.
+            |c| unsafe { f(c, vrs.as_ptr(), n, values.as_ptr()) },
+            || format!("vr={}, nvr={n}, value={}", list(vrs), list(&values[..n])),
+        )
     }
 
     /// `fmi2SetString` (strings are copied by the FMU during the call).
@@ -362,50 +479,70 @@ impl Instance {
             })?);
         }
         let pointers: Vec<fmi2String> = owned.iter().map(|c| c.as_ptr()).collect();
-        // SAFETY: component is live; `pointers` holds vrs.len() valid strings for the call.
-        let raw = unsafe {
-            (self.functions.set_string)(self.component, vrs.as_ptr(), vrs.len(), pointers.as_ptr())
-        };
-        self.check("fmi2SetString", raw)
+        let n = vrs.len().min(pointers.len());
+        let f = self.functions.set_string;
+        self.call(
+            "fmi2SetString",
+            // SAFETY: `call` passes the live component; `vrs` and `pointers` hold at least `n`
+            // elements, each pointer to a NUL-terminated string of `owned`, alive until after the call.
+            |c| unsafe { f(c, vrs.as_ptr(), n, pointers.as_ptr()) },
+            || format!("vr={}, nvr={n}, value={}", list(vrs), list(&values[..n])),
+        )
     }
 
     /// `fmi2GetString`: copied out at once (the FMU's pointers are valid only until its next call).
     pub fn get_string(&mut self, vrs: &[fmi2ValueReference]) -> Result<Vec<String>, CallError> {
-        self.refuse_after_fatal("fmi2GetString")?;
         let mut pointers: Vec<fmi2String> = vec![std::ptr::null(); vrs.len()];
-        // SAFETY: component is live; both arrays have vrs.len() elements.
-        let raw = unsafe {
-            (self.functions.get_string)(
-                self.component,
-                vrs.as_ptr(),
-                vrs.len(),
-                pointers.as_mut_ptr(),
-            )
+        let (f, out) = (self.functions.get_string, pointers.as_mut_ptr());
+        let copy = |pointers: &[fmi2String]| -> Vec<String> {
+            pointers
+                .iter()
+                .map(|&p| {
+                    if p.is_null() {
+                        String::new()
+                    } else {
+                        // SAFETY: a non-null pointer the FMU returned from fmi2GetString, which points
+                        // to a NUL-terminated string valid until the FMU's next call (none yet).
+                        unsafe { CStr::from_ptr(p as *const c_char) }
+                            .to_string_lossy()
+                            .into_owned()
+                    }
+                })
+                .collect()
         };
-        self.check("fmi2GetString", raw)?;
-        Ok(pointers
-            .iter()
-            .map(|&p| {
-                if p.is_null() {
-                    String::new()
-                } else {
-                    // SAFETY: the FMU returned NUL-terminated strings valid until its next call.
-                    unsafe { CStr::from_ptr(p as *const c_char) }
-                        .to_string_lossy()
-                        .into_owned()
-                }
-            })
-            .collect())
+        self.call(
+            "fmi2GetString",
+            // SAFETY: `call` passes the live component; `vrs` and `out` (= `pointers`) hold vrs.len()
+            // elements, and `pointers` is not otherwise borrowed until the call returns.
+            |c| unsafe { f(c, vrs.as_ptr(), vrs.len(), out) },
+            || {
+                format!(
+                    "vr={}, nvr={}, value={}",
+                    list(vrs),
+                    vrs.len(),
+                    list(&copy(&pointers))
+                )
+            },
+        )?;
+        Ok(copy(&pointers))
     }
 
     /// `fmi2DoStep(t, h, noSetFMUStatePriorToCurrentPoint = true)`; on success the instance's time is
     /// `t + h`.
     #[inline(always)]
     pub fn do_step(&mut self, t: f64, h: f64) -> Result<(), CallError> {
-        self.refuse_after_fatal("fmi2DoStep")?;
-        // SAFETY: component is live; plain values.
-        let raw = unsafe { (self.functions.do_step)(self.component, t, h, FMI2_TRUE) };
-        self.check("fmi2DoStep", raw)?;
+        let f = self.functions.do_step;
+        self.call(
+            "fmi2DoStep",
+            // SAFETY: `call` passes the live component; every other argument is a plain value.
+            |c| unsafe { f(c, t, h, FMI2_TRUE) },
+            || {
+                format!(
+                    "currentCommunicationPoint={t}, communicationStepSize={h}, \
+                     noSetFMUStatePriorToCurrentPoint=fmi2True"
+                )
+            },
+        )?;
         self.time = t + h;
         Ok(())
     }
@@ -414,9 +551,13 @@ impl Instance {
 impl Drop for Instance {
     fn drop(&mut self) {
         if !self.fatal {
-            // SAFETY: component is live and freed exactly once; the callbacks and environment it may use
-            // during the call are still alive (fields are dropped after this).
+            // SAFETY: the component came from fmi2Instantiate, did not return fmi2Fatal and is freed
+            // here exactly once; the callbacks and environment it may use during the call are still
+            // alive (fields are dropped after this body).
             unsafe { (self.functions.free_instance)(self.component) };
+            if let Some(log) = &self.call_log {
+                (log.0)(&format!("[{}] fmi2FreeInstance()", self.name));
+            }
         }
     }
 }

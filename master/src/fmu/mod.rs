@@ -18,7 +18,7 @@ use std::sync::Arc;
 use model_description::ModelDescription;
 
 pub use archive::Limits;
-pub use instance::{CallError, Instance};
+pub use instance::{CallError, CallLog, Instance};
 
 /// Why an FMU could not be loaded or instantiated.
 #[derive(Debug, thiserror::Error)]
@@ -140,6 +140,17 @@ impl Fmu {
     /// Instantiates a co-simulation slave called `name`. `logging_on` is passed to the FMU and makes
     /// the master print its OK-status messages too.
     pub fn instantiate(&self, name: &str, logging_on: bool) -> Result<Instance, FmuError> {
+        self.instantiate_logged(name, logging_on, None)
+    }
+
+    /// [`Fmu::instantiate`] with every FMI call of the instance (fmi2Instantiate included) written to
+    /// `call_log`.
+    pub fn instantiate_logged(
+        &self,
+        name: &str,
+        logging_on: bool,
+        call_log: Option<CallLog>,
+    ) -> Result<Instance, FmuError> {
         Instance::new(
             Arc::clone(&self.binary),
             &self.path,
@@ -147,6 +158,7 @@ impl Fmu {
             &self.model_description.guid,
             &self.resource_location(),
             logging_on,
+            call_log,
         )
     }
 }
