@@ -13,12 +13,14 @@ use crate::thrusters::configuration_matrix;
 use crate::{Matrix6, Vector6, THRUSTERS};
 
 /// Skew-symmetric cross-product matrix S(v): S(v) w = v × w.
+#[doc(alias = "Smtrx")]
 pub fn skew(v: &Vector3<f64>) -> Matrix3<f64> {
     Matrix3::new(0.0, -v[2], v[1], v[2], 0.0, -v[0], -v[1], v[0], 0.0)
 }
 
 /// Rigid-body inertia about CO with the full r_g terms (Fossen 2021, eq. 3.44):
 /// M_RB = [[m I, −m S(r_g)], [m S(r_g), I_g − m S(r_g)²]].
+#[doc(alias = "M_RB")]
 pub fn m_rb(p: &VehicleParams) -> Matrix6 {
     let m = p.mass;
     let s = skew(&p.r_g);
@@ -35,6 +37,7 @@ pub fn m_rb(p: &VehicleParams) -> Matrix6 {
 
 /// Hydrodynamic added mass M_A = diag(−X_udot, …, −N_rdot) (a box-shaped vehicle with three planes of
 /// symmetry: no off-diagonal terms identified by Wu).
+#[doc(alias = "M_A")]
 pub fn m_a(p: &VehicleParams) -> Matrix6 {
     Matrix6::from_diagonal(&p.added_mass)
 }
@@ -42,6 +45,7 @@ pub fn m_a(p: &VehicleParams) -> Matrix6 {
 /// Coriolis–centripetal matrix of a 6×6 inertia matrix (Fossen 2021, Theorem 3.2; MSS `m2c`):
 /// C(nu) = [[0, −S(M11 nu1 + M12 nu2)], [−S(M11 nu1 + M12 nu2), −S(M21 nu1 + M22 nu2)]],
 /// nu1 = [u, v, w], nu2 = [p, q, r]. Like `m2c`, M is symmetrised first, so C is skew-symmetric for any nu.
+#[doc(alias = "m2c")]
 pub fn coriolis_from_mass(m: &Matrix6, nu: &Vector6) -> Matrix6 {
     let (a, b) = coriolis_momenta(m, nu);
     let sa = skew(&a);
@@ -80,12 +84,14 @@ fn coriolis_momenta(m: &Matrix6, nu: &Vector6) -> (Vector3<f64>, Vector3<f64>) {
 }
 
 /// Rigid-body Coriolis–centripetal matrix C_RB(nu), from M_RB by Theorem 3.2.
+#[doc(alias = "C_RB")]
 pub fn c_rb(p: &VehicleParams, nu: &Vector6) -> Matrix6 {
     coriolis_from_mass(&m_rb(p), nu)
 }
 
 /// Hydrodynamic Coriolis–centripetal matrix C_A(nu_r), from M_A by Theorem 3.2 (with the Munk moment; no
 /// slender-body simplification).
+#[doc(alias = "C_A")]
 pub fn c_a(p: &VehicleParams, nu_r: &Vector6) -> Matrix6 {
     coriolis_from_mass(&m_a(p), nu_r)
 }
@@ -102,6 +108,7 @@ pub fn damping_coefficients(p: &VehicleParams, nu_r: &Vector6) -> Vector6 {
 
 /// Restoring forces g(eta) (Fossen's `gvect`, W ≠ B, r_g ≠ r_b): minus the generalised force of weight
 /// W at r_g and buoyancy B at r_b, both vertical in NED.
+#[doc(alias = "gvect")]
 pub fn restoring_forces(p: &VehicleParams, eta: &Vector6) -> Vector6 {
     restoring_from_rotation(p, &crate::kinematics::rotation(eta[3], eta[4], eta[5]))
 }
@@ -176,13 +183,16 @@ impl Vehicle {
         let nu_c = current_in_body(rotation, current_ned);
         let nu_c_dot = current_rate_in_body(nu, &nu_c);
         let nu_r = nu - nu_c;
-        // M_RB is symmetric by construction and M_A diagonal: C(nu) nu straight from the momenta.
+        // The terms of eq. (1), M nu_dot = tau + M_A nu_c_dot − C_RB(nu) nu − C_A(nu_r) nu_r
+        // − D(nu_r) nu_r − g(eta), named as in Fossen's code. M_RB is symmetric by construction and M_A
+        // diagonal: C(nu) nu straight from the momenta (m2c without the matrix).
         let added = &self.params.added_mass;
-        let rhs = tau + added.component_mul(&nu_c_dot)
-            - coriolis_from_momentum(nu, &(self.m_rb * nu))
-            - coriolis_from_momentum(&nu_r, &added.component_mul(&nu_r))
-            - damping_coefficients(&self.params, &nu_r).component_mul(&nu_r)
-            - restoring_from_rotation(&self.params, rotation);
+        let m_a_nu_c_dot = added.component_mul(&nu_c_dot);
+        let c_rb_nu = coriolis_from_momentum(nu, &(self.m_rb * nu));
+        let c_a_nu_r = coriolis_from_momentum(&nu_r, &added.component_mul(&nu_r));
+        let d_nu_r = damping_coefficients(&self.params, &nu_r).component_mul(&nu_r);
+        let g_eta = restoring_from_rotation(&self.params, rotation);
+        let rhs = tau + m_a_nu_c_dot - c_rb_nu - c_a_nu_r - d_nu_r - g_eta;
         self.mass_matrix_inverse * rhs
     }
 }

@@ -7,6 +7,7 @@ use crate::dynamics::skew;
 use crate::{Matrix6, Vector6};
 
 /// Rotation matrix R_b^n(Θ_nb) = R_z(psi) R_y(theta) R_x(phi): body-frame vectors to NED.
+#[doc(alias = "Rzyx")]
 pub fn rotation(phi: f64, theta: f64, psi: f64) -> Matrix3<f64> {
     let (sphi, cphi) = phi.sin_cos();
     let (sth, cth) = theta.sin_cos();
@@ -25,6 +26,7 @@ pub fn rotation(phi: f64, theta: f64, psi: f64) -> Matrix3<f64> {
 }
 
 /// Angular-velocity transformation T(Θ_nb): Θ_dot = T omega, with omega = [p, q, r] in the body frame.
+#[doc(alias = "Tzyx")]
 pub fn attitude_transform(phi: f64, theta: f64) -> Matrix3<f64> {
     let (sphi, cphi) = phi.sin_cos();
     let (sth, cth) = theta.sin_cos();
@@ -60,6 +62,7 @@ pub fn attitude_transform_inverse(phi: f64, theta: f64) -> Matrix3<f64> {
 }
 
 /// J(eta) = diag(R_b^n, T), eq. (2).
+#[doc(alias = "eulerang")]
 pub fn j_matrix(eta: &Vector6) -> Matrix6 {
     let mut j = Matrix6::zeros();
     j.fixed_view_mut::<3, 3>(0, 0)

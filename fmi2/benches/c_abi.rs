@@ -24,11 +24,9 @@ unsafe extern "C" fn quiet(
     _: fmi2String,
     message: *const c_char,
 ) {
-    // SAFETY: NUL-terminated for the duration of the call.
-    eprintln!(
-        "{}",
-        unsafe { std::ffi::CStr::from_ptr(message) }.to_string_lossy()
-    );
+    // SAFETY: the layer calls its logger with a NUL-terminated message valid for the call.
+    let text = unsafe { std::ffi::CStr::from_ptr(message) }.to_string_lossy();
+    eprintln!("{text}");
 }
 
 fn instance() -> fmi2Component {

@@ -254,7 +254,8 @@ pub unsafe fn set_debug_logging<M: Model>(
     n: usize,
     categories: *const fmi2String,
 ) -> fmi2Status {
-    // SAFETY: module contract.
+    // SAFETY: the importer's side of the contract for fmi2SetDebugLogging: `c` is NULL or a live
+    // instance of this FMU; `categories` is NULL or valid for `n` elements.
     unsafe {
         call::<M>(
             c,
@@ -331,9 +332,12 @@ unsafe fn instantiate_checked<M: Model>(
     }
     // SAFETY: non-NULL and valid by contract; copied because the importer may free it.
     let callbacks = unsafe { *functions };
-    // SAFETY: NUL-terminated by contract.
     let text = |p: fmi2String| {
-        (!p.is_null()).then(|| unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned())
+        (!p.is_null()).then(|| {
+            // SAFETY: `p` is non-null, and fmi2Instantiate's string arguments are NUL-terminated by
+            // the importer's contract.
+            unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
+        })
     };
     let name = text(instance_name);
     let name_c = CString::new(name.clone().unwrap_or_default()).unwrap_or_default();
@@ -396,7 +400,8 @@ unsafe fn instantiate_checked<M: Model>(
 }
 
 pub unsafe fn free_instance<M: Model>(c: fmi2Component) {
-    // SAFETY: module contract.
+    // SAFETY: the importer's side of the contract for fmi2FreeInstance: `c` is NULL or a live
+    // instance of this FMU, not used again after this call.
     let Some(inst) = (unsafe { instance::<M>(c) }) else {
         return;
     };
@@ -428,7 +433,8 @@ pub unsafe fn setup_experiment<M: Model>(
     stop_time_defined: fmi2Boolean,
     stop_time: fmi2Real,
 ) -> fmi2Status {
-    // SAFETY: module contract.
+    // SAFETY: the importer's side of the contract for fmi2SetupExperiment: `c` is NULL or a live
+    // instance of this FMU.
     unsafe {
         call::<M>(
             c,
@@ -448,7 +454,8 @@ pub unsafe fn setup_experiment<M: Model>(
 }
 
 pub unsafe fn enter_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Status {
-    // SAFETY: module contract.
+    // SAFETY: the importer's side of the contract for fmi2EnterInitializationMode: `c` is NULL or a
+    // live instance of this FMU.
     unsafe {
         call::<M>(c, Function::EnterInitializationMode, String::new, |i| {
             i.enter_initialization()
@@ -457,7 +464,8 @@ pub unsafe fn enter_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Statu
 }
 
 pub unsafe fn exit_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Status {
-    // SAFETY: module contract.
+    // SAFETY: the importer's side of the contract for fmi2ExitInitializationMode: `c` is NULL or a
+    // live instance of this FMU.
     unsafe {
         call::<M>(c, Function::ExitInitializationMode, String::new, |i| {
             i.exit_initialization()
@@ -466,12 +474,14 @@ pub unsafe fn exit_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Status
 }
 
 pub unsafe fn terminate<M: Model>(c: fmi2Component) -> fmi2Status {
-    // SAFETY: module contract.
+    // SAFETY: the importer's side of the contract for fmi2Terminate: `c` is NULL or a live instance
+    // of this FMU.
     unsafe { call::<M>(c, Function::Terminate, String::new, |i| i.terminate()) }
 }
 
 pub unsafe fn reset<M: Model>(c: fmi2Component) -> fmi2Status {
-    // SAFETY: module contract.
+    // SAFETY: the importer's side of the contract for fmi2Reset: `c` is NULL or a live instance of
+    // this FMU.
     unsafe { call::<M>(c, Function::Reset, String::new, |i| i.reset()) }
 }
 
@@ -490,7 +500,8 @@ unsafe fn get_values<M: Model, T>(
     value: *mut T,
     read: impl FnOnce(&M, &[fmi2ValueReference], &mut [T]) -> Result<(), (usize, String)>,
 ) -> fmi2Status {
-    // SAFETY: module contract.
+    // SAFETY: the importer's side of the contract for the fmi2Get* functions: `c` is NULL or a live instance
+    // of this FMU; `vr` is NULL or valid for `nvr` elements; `value` is NULL or valid to write.
     unsafe {
         call::<M>(
             c,
@@ -544,7 +555,8 @@ unsafe fn set_values<M: Model, T: Copy>(
     number: impl Fn(T) -> Option<f64>,
     write: impl FnOnce(&mut M, &[fmi2ValueReference], &[T]) -> Result<(), (usize, String)>,
 ) -> fmi2Status {
-    // SAFETY: module contract.
+    // SAFETY: the importer's side of the contract for the fmi2Set* functions: `c` is NULL or a live instance
+    // of this FMU; `vr` is NULL or valid for `nvr` elements; `value` is NULL or valid to read.
     unsafe {
         call::<M>(
             c,
@@ -605,7 +617,9 @@ pub unsafe fn get_real<M: Model>(
     nvr: usize,
     value: *mut fmi2Real,
 ) -> fmi2Status {
-    // SAFETY: module contract.
+    // SAFETY: the importer's side of the contract for fmi2GetReal: `c` is NULL or a live instance
+    // of this FMU; `vr` is NULL or valid for `nvr` elements; `value` is NULL or valid for `nvr`
+    // elements.
     unsafe {
         get_values::<M, _>(
             c,
@@ -628,7 +642,9 @@ pub unsafe fn get_integer<M: Model>(
     nvr: usize,
     value: *mut fmi2Integer,
 ) -> fmi2Status {
-    // SAFETY: module contract.
+    // SAFETY: the importer's side of the contract for fmi2GetInteger: `c` is NULL or a live
+    // instance of this FMU; `vr` is NULL or valid for `nvr` elements; `value` is NULL or valid for
+    // `nvr` elements.
     unsafe {
         get_values::<M, _>(
             c,
@@ -648,7 +664,9 @@ pub unsafe fn get_boolean<M: Model>(
     nvr: usize,
     value: *mut fmi2Boolean,
 ) -> fmi2Status {
-    // SAFETY: module contract.
+    // SAFETY: the importer's side of the contract for fmi2GetBoolean: `c` is NULL or a live
+    // instance of this FMU; `vr` is NULL or valid for `nvr` elements; `value` is NULL or valid for
+    // `nvr` elements.
     unsafe {
         get_values::<M, _>(
             c,
@@ -676,7 +694,9 @@ pub unsafe fn get_string<M: Model>(
     nvr: usize,
     value: *mut fmi2String,
 ) -> fmi2Status {
-    // SAFETY: module contract.
+    // SAFETY: the importer's side of the contract for fmi2GetString: `c` is NULL or a live instance
+    // of this FMU; `vr` is NULL or valid for `nvr` elements; `value` is NULL or valid for `nvr`
+    // elements.
     unsafe {
         call::<M>(
             c,
@@ -713,7 +733,9 @@ pub unsafe fn set_real<M: Model>(
     nvr: usize,
     value: *const fmi2Real,
 ) -> fmi2Status {
-    // SAFETY: module contract.
+    // SAFETY: the importer's side of the contract for fmi2SetReal: `c` is NULL or a live instance
+    // of this FMU; `vr` is NULL or valid for `nvr` elements; `value` is NULL or valid for `nvr`
+    // elements.
     unsafe {
         set_values::<M, _>(
             c,
@@ -734,7 +756,9 @@ pub unsafe fn set_integer<M: Model>(
     nvr: usize,
     value: *const fmi2Integer,
 ) -> fmi2Status {
-    // SAFETY: module contract.
+    // SAFETY: the importer's side of the contract for fmi2SetInteger: `c` is NULL or a live
+    // instance of this FMU; `vr` is NULL or valid for `nvr` elements; `value` is NULL or valid for
+    // `nvr` elements.
     unsafe {
         set_values::<M, _>(
             c,
@@ -755,7 +779,9 @@ pub unsafe fn set_boolean<M: Model>(
     nvr: usize,
     value: *const fmi2Boolean,
 ) -> fmi2Status {
-    // SAFETY: module contract.
+    // SAFETY: the importer's side of the contract for fmi2SetBoolean: `c` is NULL or a live
+    // instance of this FMU; `vr` is NULL or valid for `nvr` elements; `value` is NULL or valid for
+    // `nvr` elements.
     unsafe {
         set_values::<M, _>(
             c,
@@ -776,7 +802,9 @@ pub unsafe fn set_string<M: Model>(
     nvr: usize,
     value: *const fmi2String,
 ) -> fmi2Status {
-    // SAFETY: module contract.
+    // SAFETY: the importer's side of the contract for fmi2SetString: `c` is NULL or a live instance
+    // of this FMU; `vr` is NULL or valid for `nvr` elements; `value` is NULL or valid for `nvr`
+    // elements.
     unsafe {
         call::<M>(
             c,
@@ -853,7 +881,9 @@ unsafe fn store_state<M: Model>(
 }
 
 pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
-    // SAFETY: module contract.
+    // SAFETY: the importer's side of the contract for fmi2GetFMUstate: `c` is NULL or a live
+    // instance of this FMU; `state` is NULL or a state pointer (looked up among this instance's
+    // before use).
     unsafe {
         call::<M>(c, Function::GetFMUstate, String::new, |inst| {
             let snapshot = inst.take_snapshot();
@@ -863,7 +893,9 @@ pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate
 }
 
 pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
-    // SAFETY: module contract.
+    // SAFETY: the importer's side of the contract for fmi2SetFMUstate: `c` is NULL or a live
+    // instance of this FMU; `state` is NULL or a state pointer (looked up among this instance's
+    // before use).
     unsafe {
         call::<M>(
             c,
@@ -879,7 +911,9 @@ pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate) -> 
 }
 
 pub unsafe fn free_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
-    // SAFETY: module contract.
+    // SAFETY: the importer's side of the contract for fmi2FreeFMUstate: `c` is NULL or a live
+    // instance of this FMU; `state` is NULL or a state pointer (looked up among this instance's
+    // before use).
     unsafe {
         call::<M>(c, Function::FreeFMUstate, String::new, |inst| {
             if state.is_null() {
@@ -906,7 +940,9 @@ pub unsafe fn serialized_fmu_state_size<M: Model>(
     state: fmi2FMUstate,
     size: *mut usize,
 ) -> fmi2Status {
-    // SAFETY: module contract.
+    // SAFETY: the importer's side of the contract for fmi2SerializedFMUstateSize: `c` is NULL or a
+    // live instance of this FMU; `state` is NULL or a state pointer (looked up among this
+    // instance's before use); `size` is NULL or valid to write.
     unsafe {
         call::<M>(c, Function::SerializedFMUstateSize, String::new, |inst| {
             if size.is_null() {
@@ -925,7 +961,9 @@ pub unsafe fn serialize_fmu_state<M: Model>(
     bytes: *mut fmi2Byte,
     size: usize,
 ) -> fmi2Status {
-    // SAFETY: module contract.
+    // SAFETY: the importer's side of the contract for fmi2SerializeFMUstate: `c` is NULL or a live
+    // instance of this FMU; `state` is NULL or a state pointer (looked up among this instance's
+    // before use); `bytes` is NULL or valid for `size` elements.
     unsafe {
         call::<M>(
             c,
@@ -954,7 +992,9 @@ pub unsafe fn de_serialize_fmu_state<M: Model>(
     size: usize,
     state: *mut fmi2FMUstate,
 ) -> fmi2Status {
-    // SAFETY: module contract.
+    // SAFETY: the importer's side of the contract for fmi2DeSerializeFMUstate: `c` is NULL or a
+    // live instance of this FMU; `bytes` is NULL or valid for `size` elements; `state` is NULL or a
+    // state pointer (looked up among this instance's before use).
     unsafe {
         call::<M>(
             c,
@@ -973,7 +1013,8 @@ pub unsafe fn de_serialize_fmu_state<M: Model>(
 
 #[allow(clippy::too_many_arguments)]
 pub unsafe fn get_directional_derivative<M: Model>(c: fmi2Component) -> fmi2Status {
-    // SAFETY: module contract.
+    // SAFETY: the importer's side of the contract for fmi2GetDirectionalDerivative: `c` is NULL or
+    // a live instance of this FMU.
     unsafe {
         call::<M>(c, Function::GetDirectionalDerivative, String::new, |_| {
             Err(Failure::rejected(
@@ -984,7 +1025,8 @@ pub unsafe fn get_directional_derivative<M: Model>(c: fmi2Component) -> fmi2Stat
 }
 
 pub unsafe fn set_real_input_derivatives<M: Model>(c: fmi2Component) -> fmi2Status {
-    // SAFETY: module contract.
+    // SAFETY: the importer's side of the contract for fmi2SetRealInputDerivatives: `c` is NULL or a
+    // live instance of this FMU.
     unsafe {
         call::<M>(c, Function::SetRealInputDerivatives, String::new, |_| {
             Err(Failure::rejected("not supported: this FMU holds inputs constant over a step (canInterpolateInputs=\"false\")"))
@@ -993,7 +1035,8 @@ pub unsafe fn set_real_input_derivatives<M: Model>(c: fmi2Component) -> fmi2Stat
 }
 
 pub unsafe fn get_real_output_derivatives<M: Model>(c: fmi2Component) -> fmi2Status {
-    // SAFETY: module contract.
+    // SAFETY: the importer's side of the contract for fmi2GetRealOutputDerivatives: `c` is NULL or
+    // a live instance of this FMU.
     unsafe {
         call::<M>(c, Function::GetRealOutputDerivatives, String::new, |_| {
             Err(Failure::rejected(
@@ -1011,7 +1054,8 @@ pub unsafe fn do_step<M: Model>(
     h: fmi2Real,
     no_set_prior: fmi2Boolean,
 ) -> fmi2Status {
-    // SAFETY: module contract.
+    // SAFETY: the importer's side of the contract for fmi2DoStep: `c` is NULL or a live instance of
+    // this FMU.
     unsafe {
         call::<M>(
             c,
@@ -1058,7 +1102,8 @@ unsafe fn status_query<M: Model, T>(
     value: *mut T,
     answer: impl FnOnce(&Instance<M>, fmi2StatusKind) -> Option<T>,
 ) -> fmi2Status {
-    // SAFETY: module contract.
+    // SAFETY: the importer's side of the contract for fmi2StatusQuery: `c` is NULL or a live
+    // instance of this FMU; `value` is NULL or valid to write.
     unsafe {
         call::<M>(
             c,
@@ -1086,7 +1131,8 @@ pub unsafe fn get_status<M: Model>(
     s: fmi2StatusKind,
     value: *mut fmi2Status,
 ) -> fmi2Status {
-    // SAFETY: module contract.
+    // SAFETY: the importer's side of the contract for fmi2GetStatus: `c` is NULL or a live instance
+    // of this FMU; `value` is NULL or valid to write.
     unsafe { status_query::<M, _>(c, Function::GetStatus, s, value, |_, _| None) }
 }
 
@@ -1095,7 +1141,8 @@ pub unsafe fn get_real_status<M: Model>(
     s: fmi2StatusKind,
     value: *mut fmi2Real,
 ) -> fmi2Status {
-    // SAFETY: module contract.
+    // SAFETY: the importer's side of the contract for fmi2GetRealStatus: `c` is NULL or a live
+    // instance of this FMU; `value` is NULL or valid to write.
     unsafe {
         status_query::<M, _>(c, Function::GetRealStatus, s, value, |inst, s| {
             (s == fmi2LastSuccessfulTime).then_some(inst.last_successful_time)
@@ -1108,7 +1155,8 @@ pub unsafe fn get_integer_status<M: Model>(
     s: fmi2StatusKind,
     value: *mut fmi2Integer,
 ) -> fmi2Status {
-    // SAFETY: module contract.
+    // SAFETY: the importer's side of the contract for fmi2GetIntegerStatus: `c` is NULL or a live
+    // instance of this FMU; `value` is NULL or valid to write.
     unsafe { status_query::<M, _>(c, Function::GetIntegerStatus, s, value, |_, _| None) }
 }
 
@@ -1130,6 +1178,7 @@ pub unsafe fn get_string_status<M: Model>(
     s: fmi2StatusKind,
     value: *mut fmi2String,
 ) -> fmi2Status {
-    // SAFETY: module contract.
+    // SAFETY: the importer's side of the contract for fmi2GetStringStatus: `c` is NULL or a live
+    // instance of this FMU; `value` is NULL or valid to write.
     unsafe { status_query::<M, _>(c, Function::GetStringStatus, s, value, |_, _| None) }
 }

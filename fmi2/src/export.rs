@@ -55,7 +55,9 @@ macro_rules! __export_fmi2_functions {
                 nCategories: usize,
                 categories: *const fmi2String,
             ) -> fmi2Status {
-                // SAFETY: forwarded under the FMI calling contract (see fmi2::entry).
+                // SAFETY: the arguments go on unchanged, so `entry` may rely on the importer's contract for
+                // fmi2SetDebugLogging (`c` NULL or an instance this FMU returned; `categories` is
+                // NULL or valid for `nCategories` elements).
                 unsafe { entry::set_debug_logging::<M>(c, loggingOn, nCategories, categories) }
             }
             #[unsafe(no_mangle)]
@@ -68,7 +70,11 @@ macro_rules! __export_fmi2_functions {
                 visible: fmi2Boolean,
                 loggingOn: fmi2Boolean,
             ) -> fmi2Component {
-                // SAFETY: forwarded under the FMI calling contract (see fmi2::entry).
+                // SAFETY: the arguments go on unchanged, so `entry` may rely on the importer's contract for
+                // fmi2Instantiate (`c` NULL or an instance this FMU returned; `instanceName` is
+                // NULL or NUL-terminated; `fmuGUID` is NULL or NUL-terminated;
+                // `fmuResourceLocation` is NULL or NUL-terminated; `functions` is NULL or points to
+                // the importer's callbacks).
                 unsafe {
                     entry::instantiate::<M>(
                         instanceName,
@@ -83,7 +89,8 @@ macro_rules! __export_fmi2_functions {
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
-                // SAFETY: forwarded under the FMI calling contract (see fmi2::entry).
+                // SAFETY: the arguments go on unchanged, so `entry` may rely on the importer's contract for
+                // fmi2FreeInstance (`c` NULL or an instance this FMU returned).
                 unsafe { entry::free_instance::<M>(c) }
             }
             #[unsafe(no_mangle)]
@@ -95,7 +102,8 @@ macro_rules! __export_fmi2_functions {
                 stopTimeDefined: fmi2Boolean,
                 stopTime: fmi2Real,
             ) -> fmi2Status {
-                // SAFETY: forwarded under the FMI calling contract (see fmi2::entry).
+                // SAFETY: the arguments go on unchanged, so `entry` may rely on the importer's contract for
+                // fmi2SetupExperiment (`c` NULL or an instance this FMU returned).
                 unsafe {
                     entry::setup_experiment::<M>(
                         c,
@@ -109,22 +117,26 @@ macro_rules! __export_fmi2_functions {
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status {
-                // SAFETY: forwarded under the FMI calling contract (see fmi2::entry).
+                // SAFETY: the arguments go on unchanged, so `entry` may rely on the importer's contract for
+                // fmi2EnterInitializationMode (`c` NULL or an instance this FMU returned).
                 unsafe { entry::enter_initialization_mode::<M>(c) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status {
-                // SAFETY: forwarded under the FMI calling contract (see fmi2::entry).
+                // SAFETY: the arguments go on unchanged, so `entry` may rely on the importer's contract for
+                // fmi2ExitInitializationMode (`c` NULL or an instance this FMU returned).
                 unsafe { entry::exit_initialization_mode::<M>(c) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2Terminate(c: fmi2Component) -> fmi2Status {
-                // SAFETY: forwarded under the FMI calling contract (see fmi2::entry).
+                // SAFETY: the arguments go on unchanged, so `entry` may rely on the importer's contract for
+                // fmi2Terminate (`c` NULL or an instance this FMU returned).
                 unsafe { entry::terminate::<M>(c) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
-                // SAFETY: forwarded under the FMI calling contract (see fmi2::entry).
+                // SAFETY: the arguments go on unchanged, so `entry` may rely on the importer's contract for fmi2Reset
+                // (`c` NULL or an instance this FMU returned).
                 unsafe { entry::reset::<M>(c) }
             }
             #[unsafe(no_mangle)]
@@ -134,7 +146,9 @@ macro_rules! __export_fmi2_functions {
                 nvr: usize,
                 value: *mut fmi2Real,
             ) -> fmi2Status {
-                // SAFETY: forwarded under the FMI calling contract (see fmi2::entry).
+                // SAFETY: the arguments go on unchanged, so `entry` may rely on the importer's contract for fmi2GetReal
+                // (`c` NULL or an instance this FMU returned; `vr` is NULL or valid for `nvr`
+                // elements; `value` is NULL or valid for `nvr` elements).
                 unsafe { entry::get_real::<M>(c, vr, nvr, value) }
             }
             #[unsafe(no_mangle)]
@@ -144,7 +158,9 @@ macro_rules! __export_fmi2_functions {
                 nvr: usize,
                 value: *mut fmi2Integer,
             ) -> fmi2Status {
-                // SAFETY: forwarded under the FMI calling contract (see fmi2::entry).
+                // SAFETY: the arguments go on unchanged, so `entry` may rely on the importer's contract for
+                // fmi2GetInteger (`c` NULL or an instance this FMU returned; `vr` is NULL or valid
+                // for `nvr` elements; `value` is NULL or valid for `nvr` elements).
                 unsafe { entry::get_integer::<M>(c, vr, nvr, value) }
             }
             #[unsafe(no_mangle)]
@@ -154,7 +170,9 @@ macro_rules! __export_fmi2_functions {
                 nvr: usize,
                 value: *mut fmi2Boolean,
             ) -> fmi2Status {
-                // SAFETY: forwarded under the FMI calling contract (see fmi2::entry).
+                // SAFETY: the arguments go on unchanged, so `entry` may rely on the importer's contract for
+                // fmi2GetBoolean (`c` NULL or an instance this FMU returned; `vr` is NULL or valid
+                // for `nvr` elements; `value` is NULL or valid for `nvr` elements).
                 unsafe { entry::get_boolean::<M>(c, vr, nvr, value) }
             }
             #[unsafe(no_mangle)]
@@ -164,7 +182,9 @@ macro_rules! __export_fmi2_functions {
                 nvr: usize,
                 value: *mut fmi2String,
             ) -> fmi2Status {
-                // SAFETY: forwarded under the FMI calling contract (see fmi2::entry).
+                // SAFETY: the arguments go on unchanged, so `entry` may rely on the importer's contract for
+                // fmi2GetString (`c` NULL or an instance this FMU returned; `vr` is NULL or valid
+                // for `nvr` elements; `value` is NULL or valid for `nvr` elements).
                 unsafe { entry::get_string::<M>(c, vr, nvr, value) }
             }
             #[unsafe(no_mangle)]
@@ -174,7 +194,9 @@ macro_rules! __export_fmi2_functions {
                 nvr: usize,
                 value: *const fmi2Real,
             ) -> fmi2Status {
-                // SAFETY: forwarded under the FMI calling contract (see fmi2::entry).
+                // SAFETY: the arguments go on unchanged, so `entry` may rely on the importer's contract for fmi2SetReal
+                // (`c` NULL or an instance this FMU returned; `vr` is NULL or valid for `nvr`
+                // elements; `value` is NULL or valid for `nvr` elements).
                 unsafe { entry::set_real::<M>(c, vr, nvr, value) }
             }
             #[unsafe(no_mangle)]
@@ -184,7 +206,9 @@ macro_rules! __export_fmi2_functions {
                 nvr: usize,
                 value: *const fmi2Integer,
             ) -> fmi2Status {
-                // SAFETY: forwarded under the FMI calling contract (see fmi2::entry).
+                // SAFETY: the arguments go on unchanged, so `entry` may rely on the importer's contract for
+                // fmi2SetInteger (`c` NULL or an instance this FMU returned; `vr` is NULL or valid
+                // for `nvr` elements; `value` is NULL or valid for `nvr` elements).
                 unsafe { entry::set_integer::<M>(c, vr, nvr, value) }
             }
             #[unsafe(no_mangle)]
@@ -194,7 +218,9 @@ macro_rules! __export_fmi2_functions {
                 nvr: usize,
                 value: *const fmi2Boolean,
             ) -> fmi2Status {
-                // SAFETY: forwarded under the FMI calling contract (see fmi2::entry).
+                // SAFETY: the arguments go on unchanged, so `entry` may rely on the importer's contract for
+                // fmi2SetBoolean (`c` NULL or an instance this FMU returned; `vr` is NULL or valid
+                // for `nvr` elements; `value` is NULL or valid for `nvr` elements).
                 unsafe { entry::set_boolean::<M>(c, vr, nvr, value) }
             }
             #[unsafe(no_mangle)]
@@ -204,7 +230,9 @@ macro_rules! __export_fmi2_functions {
                 nvr: usize,
                 value: *const fmi2String,
             ) -> fmi2Status {
-                // SAFETY: forwarded under the FMI calling contract (see fmi2::entry).
+                // SAFETY: the arguments go on unchanged, so `entry` may rely on the importer's contract for
+                // fmi2SetString (`c` NULL or an instance this FMU returned; `vr` is NULL or valid
+                // for `nvr` elements; `value` is NULL or valid for `nvr` elements).
                 unsafe { entry::set_string::<M>(c, vr, nvr, value) }
             }
             #[unsafe(no_mangle)]
@@ -212,7 +240,9 @@ macro_rules! __export_fmi2_functions {
                 c: fmi2Component,
                 FMUstate: *mut fmi2FMUstate,
             ) -> fmi2Status {
-                // SAFETY: forwarded under the FMI calling contract (see fmi2::entry).
+                // SAFETY: the arguments go on unchanged, so `entry` may rely on the importer's contract for
+                // fmi2GetFMUstate (`c` NULL or an instance this FMU returned; `FMUstate` is NULL or
+                // a state pointer (looked up among this instance's before use)).
                 unsafe { entry::get_fmu_state::<M>(c, FMUstate) }
             }
             #[unsafe(no_mangle)]
@@ -220,7 +250,9 @@ macro_rules! __export_fmi2_functions {
                 c: fmi2Component,
                 FMUstate: fmi2FMUstate,
             ) -> fmi2Status {
-                // SAFETY: forwarded under the FMI calling contract (see fmi2::entry).
+                // SAFETY: the arguments go on unchanged, so `entry` may rely on the importer's contract for
+                // fmi2SetFMUstate (`c` NULL or an instance this FMU returned; `FMUstate` is NULL or
+                // a state pointer (looked up among this instance's before use)).
                 unsafe { entry::set_fmu_state::<M>(c, FMUstate) }
             }
             #[unsafe(no_mangle)]
@@ -228,7 +260,9 @@ macro_rules! __export_fmi2_functions {
                 c: fmi2Component,
                 FMUstate: *mut fmi2FMUstate,
             ) -> fmi2Status {
-                // SAFETY: forwarded under the FMI calling contract (see fmi2::entry).
+                // SAFETY: the arguments go on unchanged, so `entry` may rely on the importer's contract for
+                // fmi2FreeFMUstate (`c` NULL or an instance this FMU returned; `FMUstate` is NULL
+                // or a state pointer (looked up among this instance's before use)).
                 unsafe { entry::free_fmu_state::<M>(c, FMUstate) }
             }
             #[unsafe(no_mangle)]
@@ -237,7 +271,10 @@ macro_rules! __export_fmi2_functions {
                 FMUstate: fmi2FMUstate,
                 size: *mut usize,
             ) -> fmi2Status {
-                // SAFETY: forwarded under the FMI calling contract (see fmi2::entry).
+                // SAFETY: the arguments go on unchanged, so `entry` may rely on the importer's contract for
+                // fmi2SerializedFMUstateSize (`c` NULL or an instance this FMU returned; `FMUstate`
+                // is NULL or a state pointer (looked up among this instance's before use); `size`
+                // is NULL or valid to write).
                 unsafe { entry::serialized_fmu_state_size::<M>(c, FMUstate, size) }
             }
             #[unsafe(no_mangle)]
@@ -247,7 +284,10 @@ macro_rules! __export_fmi2_functions {
                 serializedState: *mut fmi2Byte,
                 size: usize,
             ) -> fmi2Status {
-                // SAFETY: forwarded under the FMI calling contract (see fmi2::entry).
+                // SAFETY: the arguments go on unchanged, so `entry` may rely on the importer's contract for
+                // fmi2SerializeFMUstate (`c` NULL or an instance this FMU returned; `FMUstate` is
+                // NULL or a state pointer (looked up among this instance's before use);
+                // `serializedState` is NULL or valid for `size` elements).
                 unsafe { entry::serialize_fmu_state::<M>(c, FMUstate, serializedState, size) }
             }
             #[unsafe(no_mangle)]
@@ -257,7 +297,10 @@ macro_rules! __export_fmi2_functions {
                 size: usize,
                 FMUstate: *mut fmi2FMUstate,
             ) -> fmi2Status {
-                // SAFETY: forwarded under the FMI calling contract (see fmi2::entry).
+                // SAFETY: the arguments go on unchanged, so `entry` may rely on the importer's contract for
+                // fmi2DeSerializeFMUstate (`c` NULL or an instance this FMU returned;
+                // `serializedState` is NULL or valid for `size` elements; `FMUstate` is NULL or a
+                // state pointer (looked up among this instance's before use)).
                 unsafe { entry::de_serialize_fmu_state::<M>(c, serializedState, size, FMUstate) }
             }
             #[unsafe(no_mangle)]
@@ -270,7 +313,10 @@ macro_rules! __export_fmi2_functions {
                 _dvKnown: *const fmi2Real,
                 _dvUnknown: *mut fmi2Real,
             ) -> fmi2Status {
-                // SAFETY: forwarded under the FMI calling contract (see fmi2::entry).
+                // SAFETY: the arguments go on unchanged, so `entry` may rely on the importer's contract for
+                // fmi2GetDirectionalDerivative (`c` NULL or an instance this FMU returned;
+                // `_vUnknown_ref` is NULL or valid to read; `_vKnown_ref` is NULL or valid to read;
+                // `_dvKnown` is NULL or valid to read; `_dvUnknown` is NULL or valid to write).
                 unsafe { entry::get_directional_derivative::<M>(c) }
             }
             #[unsafe(no_mangle)]
@@ -281,7 +327,10 @@ macro_rules! __export_fmi2_functions {
                 _order: *const fmi2Integer,
                 _value: *const fmi2Real,
             ) -> fmi2Status {
-                // SAFETY: forwarded under the FMI calling contract (see fmi2::entry).
+                // SAFETY: the arguments go on unchanged, so `entry` may rely on the importer's contract for
+                // fmi2SetRealInputDerivatives (`c` NULL or an instance this FMU returned; `_vr` is
+                // NULL or valid to read; `_order` is NULL or valid to read; `_value` is NULL or
+                // valid to read).
                 unsafe { entry::set_real_input_derivatives::<M>(c) }
             }
             #[unsafe(no_mangle)]
@@ -292,7 +341,10 @@ macro_rules! __export_fmi2_functions {
                 _order: *const fmi2Integer,
                 _value: *mut fmi2Real,
             ) -> fmi2Status {
-                // SAFETY: forwarded under the FMI calling contract (see fmi2::entry).
+                // SAFETY: the arguments go on unchanged, so `entry` may rely on the importer's contract for
+                // fmi2GetRealOutputDerivatives (`c` NULL or an instance this FMU returned; `_vr` is
+                // NULL or valid to read; `_order` is NULL or valid to read; `_value` is NULL or
+                // valid to write).
                 unsafe { entry::get_real_output_derivatives::<M>(c) }
             }
             #[unsafe(no_mangle)]
@@ -302,7 +354,8 @@ macro_rules! __export_fmi2_functions {
                 communicationStepSize: fmi2Real,
                 noSetFMUStatePriorToCurrentPoint: fmi2Boolean,
             ) -> fmi2Status {
-                // SAFETY: forwarded under the FMI calling contract (see fmi2::entry).
+                // SAFETY: the arguments go on unchanged, so `entry` may rely on the importer's contract for fmi2DoStep
+                // (`c` NULL or an instance this FMU returned).
                 unsafe {
                     entry::do_step::<M>(
                         c,
@@ -314,7 +367,8 @@ macro_rules! __export_fmi2_functions {
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2CancelStep(c: fmi2Component) -> fmi2Status {
-                // SAFETY: forwarded under the FMI calling contract (see fmi2::entry).
+                // SAFETY: the arguments go on unchanged, so `entry` may rely on the importer's contract for
+                // fmi2CancelStep (`c` NULL or an instance this FMU returned).
                 unsafe { entry::cancel_step::<M>(c) }
             }
             #[unsafe(no_mangle)]
@@ -323,7 +377,9 @@ macro_rules! __export_fmi2_functions {
                 s: fmi2StatusKind,
                 value: *mut fmi2Status,
             ) -> fmi2Status {
-                // SAFETY: forwarded under the FMI calling contract (see fmi2::entry).
+                // SAFETY: the arguments go on unchanged, so `entry` may rely on the importer's contract for
+                // fmi2GetStatus (`c` NULL or an instance this FMU returned; `value` is NULL or
+                // valid to write).
                 unsafe { entry::get_status::<M>(c, s, value) }
             }
             #[unsafe(no_mangle)]
@@ -332,7 +388,9 @@ macro_rules! __export_fmi2_functions {
                 s: fmi2StatusKind,
                 value: *mut fmi2Real,
             ) -> fmi2Status {
-                // SAFETY: forwarded under the FMI calling contract (see fmi2::entry).
+                // SAFETY: the arguments go on unchanged, so `entry` may rely on the importer's contract for
+                // fmi2GetRealStatus (`c` NULL or an instance this FMU returned; `value` is NULL or
+                // valid to write).
                 unsafe { entry::get_real_status::<M>(c, s, value) }
             }
             #[unsafe(no_mangle)]
@@ -341,7 +399,9 @@ macro_rules! __export_fmi2_functions {
                 s: fmi2StatusKind,
                 value: *mut fmi2Integer,
             ) -> fmi2Status {
-                // SAFETY: forwarded under the FMI calling contract (see fmi2::entry).
+                // SAFETY: the arguments go on unchanged, so `entry` may rely on the importer's contract for
+                // fmi2GetIntegerStatus (`c` NULL or an instance this FMU returned; `value` is NULL
+                // or valid to write).
                 unsafe { entry::get_integer_status::<M>(c, s, value) }
             }
             #[unsafe(no_mangle)]
@@ -350,7 +410,9 @@ macro_rules! __export_fmi2_functions {
                 s: fmi2StatusKind,
                 value: *mut fmi2Boolean,
             ) -> fmi2Status {
-                // SAFETY: forwarded under the FMI calling contract (see fmi2::entry).
+                // SAFETY: the arguments go on unchanged, so `entry` may rely on the importer's contract for
+                // fmi2GetBooleanStatus (`c` NULL or an instance this FMU returned; `value` is NULL
+                // or valid to write).
                 unsafe { entry::get_boolean_status::<M>(c, s, value) }
             }
             #[unsafe(no_mangle)]
@@ -359,7 +421,9 @@ macro_rules! __export_fmi2_functions {
                 s: fmi2StatusKind,
                 value: *mut fmi2String,
             ) -> fmi2Status {
-                // SAFETY: forwarded under the FMI calling contract (see fmi2::entry).
+                // SAFETY: the arguments go on unchanged, so `entry` may rely on the importer's contract for
+                // fmi2GetStringStatus (`c` NULL or an instance this FMU returned; `value` is NULL
+                // or valid to write).
                 unsafe { entry::get_string_status::<M>(c, s, value) }
             }
 

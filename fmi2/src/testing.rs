@@ -228,7 +228,8 @@ impl Instance {
     /// fmi2GetReal of `vrs` in one call, which must succeed.
     pub fn get_list(&self, vrs: &[u32]) -> Vec<f64> {
         let mut out = vec![f64::NAN; vrs.len()];
-        // SAFETY: live instance, arrays of equal length.
+        // SAFETY: `self.c` is the live instance `new` created (freed only on drop); `vrs` and `out`
+        // both hold vrs.len() elements.
         let status =
             unsafe { (self.api.get_real)(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) };
         assert_eq!(status, fmi2OK, "{}", self.last_message());

@@ -116,6 +116,8 @@ pub struct Fmu {
     _callbacks: Box<fmi2CallbackFunctions>,
 }
 
+// SAFETY: the layer's instances hold no thread-bound state (no global mutable state, design.md §3),
+// and every method takes `&self` of one owner: the tests never call one instance from two threads at once.
 unsafe impl Send for Fmu {}
 
 impl Fmu {
@@ -155,25 +157,32 @@ impl Fmu {
     }
 
     pub fn setup(&self, start: f64) -> fmi2Status {
+        // SAFETY: `self.c` is the component `try_new` got (the layer refuses any other); the rest are plain values.
         unsafe { crate::fmi2SetupExperiment(self.c, fmi2True, 1e-6, start, fmi2False, 0.0) }
     }
     pub fn enter(&self) -> fmi2Status {
+        // SAFETY: `self.c` is the component `try_new` got (the layer refuses any other); the function takes nothing else.
         unsafe { crate::fmi2EnterInitializationMode(self.c) }
     }
     pub fn exit(&self) -> fmi2Status {
+        // SAFETY: `self.c` is the component `try_new` got (the layer refuses any other); the function takes nothing else.
         unsafe { crate::fmi2ExitInitializationMode(self.c) }
     }
     pub fn step(&self, t: f64, h: f64) -> fmi2Status {
+        // SAFETY: `self.c` is the component `try_new` got (the layer refuses any other); the rest are plain values.
         unsafe { crate::fmi2DoStep(self.c, t, h, fmi2True) }
     }
     pub fn terminate(&self) -> fmi2Status {
+        // SAFETY: `self.c` is the component `try_new` got (the layer refuses any other); the function takes nothing else.
         unsafe { crate::fmi2Terminate(self.c) }
     }
     pub fn reset(&self) -> fmi2Status {
+        // SAFETY: `self.c` is the component `try_new` got (the layer refuses any other); the function takes nothing else.
         unsafe { crate::fmi2Reset(self.c) }
     }
     pub fn get_real(&self, vr: u32) -> Result<f64, fmi2Status> {
         let mut v = f64::NAN;
+        // SAFETY: `self.c` is the component `try_new` got (the layer refuses any other); `vr` and `v` are locals of one element each, nvr = 1.
         let s = unsafe { crate::fmi2GetReal(self.c, &vr, 1, &mut v) };
         if s == fmi2OK {
             Ok(v)
@@ -185,10 +194,12 @@ impl Fmu {
         self.get_real(vr).expect("fmi2GetReal failed")
     }
     pub fn set_real(&self, vr: u32, v: f64) -> fmi2Status {
+        // SAFETY: `self.c` is the component `try_new` got (the layer refuses any other); `vr` and `v` are one element each, nvr = 1.
         unsafe { crate::fmi2SetReal(self.c, &vr, 1, &v) }
     }
     pub fn get_integer(&self, vr: u32) -> Result<i32, fmi2Status> {
         let mut v = 0;
+        // SAFETY: `self.c` is the component `try_new` got (the layer refuses any other); `vr` and `v` are locals of one element each, nvr = 1.
         let s = unsafe { crate::fmi2GetInteger(self.c, &vr, 1, &mut v) };
         if s == fmi2OK {
             Ok(v)
@@ -197,14 +208,17 @@ impl Fmu {
         }
     }
     pub fn set_integer(&self, vr: u32, v: i32) -> fmi2Status {
+        // SAFETY: `self.c` is the component `try_new` got (the layer refuses any other); `vr` and `v` are one element each, nvr = 1.
         unsafe { crate::fmi2SetInteger(self.c, &vr, 1, &v) }
     }
     pub fn set_boolean(&self, vr: u32, v: bool) -> fmi2Status {
         let b = v as fmi2Boolean;
+        // SAFETY: `self.c` is the component `try_new` got (the layer refuses any other); `vr` and `b` are one element each, nvr = 1.
         unsafe { crate::fmi2SetBoolean(self.c, &vr, 1, &b) }
     }
     pub fn get_boolean(&self, vr: u32) -> Result<bool, fmi2Status> {
         let mut b = 7;
+        // SAFETY: `self.c` is the component `try_new` got (the layer refuses any other); `vr` and `b` are locals of one element each, nvr = 1.
         let s = unsafe { crate::fmi2GetBoolean(self.c, &vr, 1, &mut b) };
         if s == fmi2OK {
             Ok(b != 0)
@@ -214,8 +228,11 @@ impl Fmu {
     }
     pub fn get_string(&self, vr: u32) -> Result<String, fmi2Status> {
         let mut p: fmi2String = ptr::null();
+        // SAFETY: `self.c` is the component `try_new` got (the layer refuses any other); `vr` and `p` are locals of one element each, nvr = 1.
         let s = unsafe { crate::fmi2GetString(self.c, &vr, 1, &mut p) };
         if s == fmi2OK {
+            // SAFETY: fmi2GetString returned fmi2OK, so `p` points to a NUL-terminated string the FMU keeps
+            // until its next call on this instance (none before this copy).
             Ok(unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned())
         } else {
             Err(s)
@@ -224,6 +241,7 @@ impl Fmu {
     pub fn set_string(&self, vr: u32, v: &str) -> fmi2Status {
         let c = CString::new(v).unwrap();
         let p = c.as_ptr();
+        // SAFETY: `self.c` is the component `try_new` got (the layer refuses any other); `p` points to the NUL-terminated `c`, alive across the call, nvr = 1.
         unsafe { crate::fmi2SetString(self.c, &vr, 1, &p) }
     }
     pub fn debug_logging(&self, on: bool, categories: &[&str]) -> fmi2Status {
@@ -237,10 +255,12 @@ impl Fmu {
         } else {
             ps.as_ptr()
         };
+        // SAFETY: `self.c` is the component `try_new` got (the layer refuses any other); `p` is null with 0 categories or holds `ps.len()` pointers into `cs`, alive across the call.
         unsafe { crate::fmi2SetDebugLogging(self.c, on as fmi2Boolean, ps.len(), p) }
     }
     pub fn get_state(&self) -> Result<fmi2FMUstate, fmi2Status> {
         let mut s: fmi2FMUstate = ptr::null_mut();
+        // SAFETY: `self.c` is the component `try_new` got (the layer refuses any other); `s` is a local the FMU writes the new state to.
         let st = unsafe { crate::fmi2GetFMUstate(self.c, &mut s) };
         if st == fmi2OK {
             Ok(s)
@@ -249,18 +269,22 @@ impl Fmu {
         }
     }
     pub fn set_state(&self, s: fmi2FMUstate) -> fmi2Status {
+        // SAFETY: `self.c` is the component `try_new` got (the layer refuses any other); the layer looks `s` up among the states it handed out before touching it.
         unsafe { crate::fmi2SetFMUstate(self.c, s) }
     }
     pub fn free_state(&self, s: &mut fmi2FMUstate) -> fmi2Status {
+        // SAFETY: `self.c` is the component `try_new` got (the layer refuses any other); `s` is the caller's state variable, which the FMU reads and sets to null.
         unsafe { crate::fmi2FreeFMUstate(self.c, s) }
     }
     pub fn serialize(&self, s: fmi2FMUstate) -> Result<Vec<u8>, fmi2Status> {
         let mut n = 0usize;
+        // SAFETY: `self.c` is the component `try_new` got (the layer refuses any other); `s` is looked up by the layer, `n` is a local it writes the size to.
         let st = unsafe { crate::fmi2SerializedFMUstateSize(self.c, s, &mut n) };
         if st != fmi2OK {
             return Err(st);
         }
         let mut buf = vec![0u8; n];
+        // SAFETY: `self.c` is the component `try_new` got (the layer refuses any other); `buf` holds the `n` bytes fmi2SerializedFMUstateSize asked for.
         let st = unsafe { crate::fmi2SerializeFMUstate(self.c, s, buf.as_mut_ptr().cast(), n) };
         if st == fmi2OK {
             Ok(buf)
@@ -270,6 +294,7 @@ impl Fmu {
     }
     pub fn deserialize(&self, bytes: &[u8]) -> Result<fmi2FMUstate, fmi2Status> {
         let mut s: fmi2FMUstate = ptr::null_mut();
+        // SAFETY: `self.c` is the component `try_new` got (the layer refuses any other); `bytes` is valid for `bytes.len()` bytes (fmi2Byte is a byte), `s` a local the FMU writes to.
         let st = unsafe {
             crate::fmi2DeSerializeFMUstate(self.c, bytes.as_ptr().cast(), bytes.len(), &mut s)
         };
@@ -281,10 +306,12 @@ impl Fmu {
     }
     pub fn status(&self, kind: fmi2StatusKind) -> fmi2Status {
         let mut v = fmi2OK;
+        // SAFETY: `self.c` is the component `try_new` got (the layer refuses any other); `v` is a local the FMU writes the status to.
         unsafe { crate::fmi2GetStatus(self.c, kind, &mut v) }
     }
     pub fn last_successful_time(&self) -> Result<f64, fmi2Status> {
         let mut v = f64::NAN;
+        // SAFETY: `self.c` is the component `try_new` got (the layer refuses any other); `v` is a local the FMU writes the time to.
         let s = unsafe { crate::fmi2GetRealStatus(self.c, fmi2LastSuccessfulTime, &mut v) };
         if s == fmi2OK {
             Ok(v)
@@ -294,6 +321,8 @@ impl Fmu {
     }
     /// Frees now (FreeInstance); further use of `c` is a test bug.
     pub fn free(mut self) {
+        // SAFETY: `self.c` is the component `try_new` got, freed here once: it is nulled right after,
+        // so Drop (which skips a null component) does not free it again.
         unsafe { crate::fmi2FreeInstance(self.c) };
         self.c = ptr::null_mut();
     }
@@ -313,6 +342,8 @@ impl Fmu {
 impl Drop for Fmu {
     fn drop(&mut self) {
         if !self.c.is_null() {
+            // SAFETY: `self.c` is the non-null component `try_new` got and `free` did not take (it consumes
+            // `self` before Drop could run), so it is freed exactly once; the callbacks in `self` are still alive.
             unsafe { crate::fmi2FreeInstance(self.c) };
         }
     }
