@@ -242,14 +242,14 @@ start = { rate = 0.25 }
         .collect();
     assert!(set.contains(&(GAIN, 2.0)), "{set:?}");
     assert!(set.contains(&(integrator_model::ANGLE0, 0.5)), "{set:?}");
-    // angle(0.1) = 0.5 − 2 · 0.25 · 0.1 = 0.45, read after the first step.
+    // angle(0.1) = 0.5 + 2 · 0.25 · 0.1 = 0.55 (direction forward), read after the first step.
     let read_after_first_step = &calls[positions[4]..positions[5]];
     assert!(
         read_after_first_step
             .iter()
             .any(|l| l.starts_with("[int] fmi2GetReal(")
                 && l.contains(&format!("vr=[{ANGLE}"))
-                && l.contains("value=[0.45")),
+                && l.contains("value=[0.55")),
         "{read_after_first_step:?}"
     );
 }
