@@ -56,8 +56,21 @@ fn benches(c: &mut Criterion) {
     c.bench_function("derivative, nominal (no current, no disturbance)", |b| {
         b.iter(|| nominal.derivative(black_box(0.3), black_box(&x), black_box(&tau)))
     });
+    // The model's trigonometry (libm: the same bits on every platform) beside the platform's C library
+    // (glibc here) it replaced, in one run: the price of bit-identical results.
     c.bench_function(
-        "trigonometry alone (3 sin_cos, the floor of one derivative)",
+        "trigonometry alone (3 sin_cos, the floor of one derivative), libm",
+        |b| {
+            b.iter(|| {
+                let e = black_box(&x);
+                let (a, b2, c2) = (libm::sincos(e[3]), libm::sincos(e[4]), libm::sincos(e[5]));
+                a.0 + a.1 + b2.0 + b2.1 + c2.0 + c2.1
+            })
+        },
+    );
+    #[allow(clippy::disallowed_methods)] // the platform's libm, measured for comparison only
+    c.bench_function(
+        "trigonometry alone (3 sin_cos), the platform's libm (std)",
         |b| {
             b.iter(|| {
                 let e = black_box(&x);

@@ -42,7 +42,7 @@ fn main() {
                 plant.step(&command.thruster_cmd, 0.01).unwrap();
                 controller.advance(&command, 0.01).unwrap();
             } else {
-                let c = (k as f64 * 0.01).sin() * 10.0;
+                let c = libm::sin(k as f64 * 0.01) * 10.0;
                 plant
                     .step(&[c, c, -c, -c, 1.0, -1.0, 1.0, -1.0], 0.01)
                     .unwrap();

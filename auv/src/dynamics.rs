@@ -188,6 +188,7 @@ impl Vehicle {
 }
 
 #[cfg(test)]
+#[allow(clippy::disallowed_methods)] // std's libm: an independent implementation to compare against
 mod tests {
     use super::*;
     use crate::kinematics::rotation;

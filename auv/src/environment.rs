@@ -39,7 +39,7 @@ impl Current {
 
     /// v_c^n, the current's velocity in NED (m/s).
     pub fn velocity_ned(&self) -> Vector3<f64> {
-        let (s, c) = self.direction.sin_cos();
+        let (s, c) = libm::sincos(self.direction);
         Vector3::new(self.speed * c, self.speed * s, 0.0)
     }
 }
@@ -113,7 +113,7 @@ impl Disturbance {
             let f = self.frequency[j];
             let sine = match last {
                 Some((frequency, sine)) if frequency == f => sine,
-                _ => (std::f64::consts::TAU * f * t).sin(),
+                _ => libm::sin(std::f64::consts::TAU * f * t),
             };
             last = Some((f, sine));
             out[j] += self.amplitude[j] * sine;
@@ -185,8 +185,8 @@ mod tests {
         for t in [0.0, 0.37, 12.5, 179.99] {
             let f = d.force(t);
             for j in 0..6 {
-                let hand =
-                    d.bias[j] + d.amplitude[j] * (std::f64::consts::TAU * d.frequency[j] * t).sin();
+                let hand = d.bias[j]
+                    + d.amplitude[j] * libm::sin(std::f64::consts::TAU * d.frequency[j] * t);
                 assert_eq!(f[j], hand, "DOF {j} at t = {t}");
             }
         }

@@ -8,9 +8,9 @@ use crate::{Matrix6, Vector6};
 
 /// Rotation matrix R_b^n(Θ_nb) = R_z(psi) R_y(theta) R_x(phi): body-frame vectors to NED.
 pub fn rotation(phi: f64, theta: f64, psi: f64) -> Matrix3<f64> {
-    let (sphi, cphi) = phi.sin_cos();
-    let (sth, cth) = theta.sin_cos();
-    let (spsi, cpsi) = psi.sin_cos();
+    let (sphi, cphi) = libm::sincos(phi);
+    let (sth, cth) = libm::sincos(theta);
+    let (spsi, cpsi) = libm::sincos(psi);
     Matrix3::new(
         cpsi * cth,
         -spsi * cphi + cpsi * sth * sphi,
@@ -26,8 +26,8 @@ pub fn rotation(phi: f64, theta: f64, psi: f64) -> Matrix3<f64> {
 
 /// Angular-velocity transformation T(Θ_nb): Θ_dot = T omega, with omega = [p, q, r] in the body frame.
 pub fn attitude_transform(phi: f64, theta: f64) -> Matrix3<f64> {
-    let (sphi, cphi) = phi.sin_cos();
-    let (sth, cth) = theta.sin_cos();
+    let (sphi, cphi) = libm::sincos(phi);
+    let (sth, cth) = libm::sincos(theta);
     let tth = sth / cth;
     Matrix3::new(
         1.0,
@@ -44,8 +44,8 @@ pub fn attitude_transform(phi: f64, theta: f64) -> Matrix3<f64> {
 
 /// Inverse of [`attitude_transform`], analytic (finite also at theta = ±pi/2, where T itself is not).
 pub fn attitude_transform_inverse(phi: f64, theta: f64) -> Matrix3<f64> {
-    let (sphi, cphi) = phi.sin_cos();
-    let (sth, cth) = theta.sin_cos();
+    let (sphi, cphi) = libm::sincos(phi);
+    let (sth, cth) = libm::sincos(theta);
     Matrix3::new(
         1.0,
         0.0,
@@ -81,8 +81,8 @@ pub fn j_inverse(eta: &Vector6) -> Matrix6 {
 
 /// eta_dot = J(eta) nu from an already computed R_b^n, without forming the 6×6 J.
 pub fn eta_dot(rotation: &Matrix3<f64>, phi: f64, theta: f64, nu: &Vector6) -> Vector6 {
-    let (sphi, cphi) = phi.sin_cos();
-    let (sth, cth) = theta.sin_cos();
+    let (sphi, cphi) = libm::sincos(phi);
+    let (sth, cth) = libm::sincos(theta);
     euler_rates(rotation, sphi, cphi, sth, cth, nu)
 }
 
@@ -111,9 +111,9 @@ fn euler_rates(
 /// R_b^n(eta) and eta_dot = J(eta) nu from one evaluation of the trigonometric functions, without forming
 /// the 6×6 J (the plant's derivative uses this).
 pub fn rotation_and_eta_dot(eta: &Vector6, nu: &Vector6) -> (Matrix3<f64>, Vector6) {
-    let (sphi, cphi) = eta[3].sin_cos();
-    let (sth, cth) = eta[4].sin_cos();
-    let (spsi, cpsi) = eta[5].sin_cos();
+    let (sphi, cphi) = libm::sincos(eta[3]);
+    let (sth, cth) = libm::sincos(eta[4]);
+    let (spsi, cpsi) = libm::sincos(eta[5]);
     let r = Matrix3::new(
         cpsi * cth,
         -spsi * cphi + cpsi * sth * sphi,
@@ -147,8 +147,8 @@ pub fn j_matrix_dot(eta: &Vector6, nu: &Vector6) -> Matrix6 {
     let r_dot = rotation(phi, theta, psi) * skew(&omega);
     let attitude_rate = attitude_transform(phi, theta) * omega;
     let (phi_dot, theta_dot) = (attitude_rate[0], attitude_rate[1]);
-    let (sphi, cphi) = phi.sin_cos();
-    let (sth, cth) = theta.sin_cos();
+    let (sphi, cphi) = libm::sincos(phi);
+    let (sth, cth) = libm::sincos(theta);
     let tth = sth / cth;
     let sec2 = 1.0 / (cth * cth);
     #[rustfmt::skip]

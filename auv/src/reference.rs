@@ -80,7 +80,7 @@ impl Reference for Spiral {
             SpiralMapping::RotateX => -self.r_d,
         };
         let psi = e0[5] + r * t;
-        let (s, c) = psi.sin_cos();
+        let (s, c) = libm::sincos(psi);
         let u = self.u_d;
         ReferencePoint {
             eta: Vector6::new(
@@ -166,6 +166,7 @@ impl Reference for Trajectory {
 }
 
 #[cfg(test)]
+#[allow(clippy::disallowed_methods)] // std's libm: an independent implementation to compare against
 mod tests {
     use super::*;
 

@@ -201,6 +201,7 @@ impl Adaptation {
 }
 
 #[cfg(test)]
+#[allow(clippy::disallowed_methods)] // std's libm: an independent implementation to compare against
 mod tests {
     use super::*;
 

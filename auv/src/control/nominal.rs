@@ -50,9 +50,9 @@ pub struct KinematicState {
 
 impl KinematicState {
     pub fn new(eta: &Vector6, nu: &Vector6) -> Self {
-        let (sphi, cphi) = eta[3].sin_cos();
-        let (sth, cth) = eta[4].sin_cos();
-        let (spsi, cpsi) = eta[5].sin_cos();
+        let (sphi, cphi) = libm::sincos(eta[3]);
+        let (sth, cth) = libm::sincos(eta[4]);
+        let (spsi, cpsi) = libm::sincos(eta[5]);
         // R_b^n = R_z(psi) R_y(theta) R_x(phi) and T⁻¹ (Fossen 2021, eqs. 2.18, 2.29), as in `kinematics`.
         #[rustfmt::skip]
         let r = Matrix3::new(

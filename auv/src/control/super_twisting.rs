@@ -28,6 +28,7 @@ pub fn integrator_rate(beta: &Vector6, sigma: &Vector6) -> Vector6 {
 }
 
 #[cfg(test)]
+#[allow(clippy::disallowed_methods)] // std's libm: an independent implementation to compare against
 mod tests {
     use super::*;
 

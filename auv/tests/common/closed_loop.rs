@@ -15,16 +15,16 @@ pub fn spiral(t: f64) -> (Vector6, Vector6) {
     let (u_d, w_d, r_d, z0) = (4.0, 0.06, 0.2, 0.2);
     let psi = r_d * t;
     let eta_d = Vector6::new(
-        u_d * (1.0 - psi.cos()),
-        u_d * psi.sin(),
+        u_d * (1.0 - libm::cos(psi)),
+        u_d * libm::sin(psi),
         z0 + w_d * t,
         0.0,
         0.0,
         psi,
     );
     let eta_d_dot = Vector6::new(
-        u_d * r_d * psi.sin(),
-        u_d * r_d * psi.cos(),
+        u_d * r_d * libm::sin(psi),
+        u_d * r_d * libm::cos(psi),
         w_d,
         0.0,
         0.0,
