@@ -1,8 +1,8 @@
-//! The FMU's shared library: `binaries/linux64/<modelIdentifier>.so`, opened with `dlopen` and every
-//! FMI 2.0 co-simulation function resolved up front into [`Fmi2Functions`] (a missing one is an error
-//! that names it, before anything is instantiated).
+//! The FMU's shared library (`binaries/<platform>/<modelIdentifier>.<so|dll|dylib>`), opened through
+//! `libloading` (dlopen or LoadLibrary) and every FMI 2.0 co-simulation function resolved up front into
+//! [`Fmi2Functions`] (a missing one is an error that names it, before anything is instantiated).
 
-use std::ffi::{c_void, CStr, CString};
+use std::ffi::CStr;
 use std::path::{Path, PathBuf};
 
 use super::ffi::*;
@@ -47,65 +47,51 @@ pub struct Fmi2Functions {
     pub get_string_status: fmi2GetStringStatusTYPE,
 }
 
-/// An open shared library with its resolved functions; `dlclose`d on drop.
+/// An open shared library with its resolved functions; closed (`dlclose`/`FreeLibrary`) on drop.
 pub struct Library {
-    handle: *mut c_void,
+    // Kept for its Drop: the function pointers below point into it.
+    _library: libloading::Library,
     path: PathBuf,
     pub functions: Fmi2Functions,
 }
 
-// SAFETY: the handle is only used by dlclose in Drop; the function pointers are plain code addresses.
-// FMI 2.0 allows calling an FMU's functions from several threads for different instances.
-unsafe impl Send for Library {}
-// SAFETY: as above; nothing in `Library` is mutated after construction.
-unsafe impl Sync for Library {}
-
-/// The last `dlerror()` text, or a fallback.
-fn dlerror_text() -> String {
-    // SAFETY: dlerror returns NULL or a NUL-terminated string owned by libc, valid until the next dl* call
-    // on this thread; it is copied at once.
-    unsafe {
-        let message = libc::dlerror();
-        if message.is_null() {
-            "unknown dlopen error".to_owned()
-        } else {
-            CStr::from_ptr(message).to_string_lossy().into_owned()
-        }
+/// The platform's loader, with the flags an FMU needs.
+///
+/// POSIX: `RTLD_NOW` makes unresolved symbols of the library fail here, not in the middle of a run;
+/// `RTLD_LOCAL` keeps two FMUs that export the same `fmi2*` names apart. Windows:
+/// `LOAD_WITH_ALTERED_SEARCH_PATH` resolves the DLL's own dependencies from its directory first
+/// (FMI 2.0 §2.3 lets an FMU ship DLLs beside its binary), not from the master's.
+fn load(path: &Path) -> Result<libloading::Library, libloading::Error> {
+    #[cfg(unix)]
+    {
+        use libloading::os::unix::{Library, RTLD_LOCAL, RTLD_NOW};
+        // SAFETY: loading runs the library's initialisers, which is the point of loading an FMU; the
+        // archive was checked (paths, sizes) before its binary is opened.
+        unsafe { Library::open(Some(path), RTLD_NOW | RTLD_LOCAL) }.map(Into::into)
+    }
+    #[cfg(windows)]
+    {
+        use libloading::os::windows::{Library, LOAD_WITH_ALTERED_SEARCH_PATH};
+        // SAFETY: as above (DllMain runs); the path is absolute, which LOAD_WITH_ALTERED_SEARCH_PATH
+        // requires.
+        unsafe { Library::load_with_flags(path, LOAD_WITH_ALTERED_SEARCH_PATH) }.map(Into::into)
     }
 }
 
 impl Library {
-    /// `dlopen(path, RTLD_NOW | RTLD_LOCAL)` and resolve every fmi2 function.
-    ///
-    /// RTLD_NOW makes unresolved symbols of the library fail here, not in the middle of a run; RTLD_LOCAL
-    /// keeps two FMUs that export the same `fmi2*` names apart.
+    /// Opens `path` with the platform's loader and resolves every fmi2 function.
     pub fn open(path: &Path) -> Result<Self, FmuError> {
-        let c_path =
-            CString::new(path.as_os_str().as_encoded_bytes()).map_err(|_| FmuError::Library {
-                path: path.to_owned(),
-                message: "path contains a NUL byte".into(),
-            })?;
-        // SAFETY: c_path is a valid NUL-terminated string; dlopen runs the library's initialisers, which is
-        // the point of loading an FMU.
-        let handle = unsafe { libc::dlopen(c_path.as_ptr(), libc::RTLD_NOW | libc::RTLD_LOCAL) };
-        if handle.is_null() {
-            return Err(FmuError::Library {
-                path: path.to_owned(),
-                message: dlerror_text(),
-            });
-        }
-        match resolve_all(handle, path) {
-            Ok(functions) => Ok(Library {
-                handle,
-                path: path.to_owned(),
-                functions,
-            }),
-            Err(error) => {
-                // SAFETY: handle came from the successful dlopen above and is not used after this.
-                unsafe { libc::dlclose(handle) };
-                Err(error)
-            }
-        }
+        let library = load(path).map_err(|e| FmuError::Library {
+            path: path.to_owned(),
+            message: e.to_string(),
+        })?;
+        // On an error the library is dropped (closed) here, before anything of it was used.
+        let functions = resolve_all(&library, path)?;
+        Ok(Library {
+            _library: library,
+            path: path.to_owned(),
+            functions,
+        })
     }
 
     /// The library file this was loaded from.
@@ -128,47 +114,32 @@ impl Library {
     }
 }
 
-impl Drop for Library {
-    fn drop(&mut self) {
-        // SAFETY: handle came from a successful dlopen and is closed exactly once; every instance holds an
-        // Arc<Library>, so no instance outlives this.
-        unsafe {
-            libc::dlclose(self.handle);
-        }
-    }
-}
-
-fn symbol(
-    handle: *mut c_void,
-    library: &Path,
+/// The function `name` of `library` as a plain function pointer of type `T`.
+///
+/// # Safety
+/// `T` must be the function pointer type of `name`'s C signature.
+unsafe fn symbol<T: Copy>(
+    library: &libloading::Library,
+    path: &Path,
     name: &'static str,
-) -> Result<*mut c_void, FmuError> {
-    let c_name = CString::new(name).expect("symbol names have no NUL");
-    // SAFETY: handle is a live dlopen handle; c_name is NUL-terminated. dlerror is cleared first so a
-    // NULL result can be told apart from a symbol whose value is NULL.
-    unsafe {
-        libc::dlerror();
-        let address = libc::dlsym(handle, c_name.as_ptr());
-        if address.is_null() {
-            let detail = dlerror_text();
-            return Err(FmuError::MissingSymbol {
-                library: library.to_owned(),
-                symbol: name,
-                detail,
-            });
-        }
-        Ok(address)
-    }
+) -> Result<T, FmuError> {
+    // SAFETY: the caller guarantees T is the symbol's type; the pointer is copied out of the Symbol and
+    // used only while `Library` holds the library open (every instance holds an Arc of it).
+    unsafe { library.get::<T>(name.as_bytes()) }
+        .map(|symbol| *symbol)
+        .map_err(|e| FmuError::MissingSymbol {
+            library: path.to_owned(),
+            symbol: name,
+            detail: e.to_string(),
+        })
 }
 
-fn resolve_all(handle: *mut c_void, library: &Path) -> Result<Fmi2Functions, FmuError> {
+fn resolve_all(library: &libloading::Library, path: &Path) -> Result<Fmi2Functions, FmuError> {
     macro_rules! resolve {
         ($name:literal, $type:ty) => {{
-            let address = symbol(handle, library, $name)?;
             // SAFETY: the FMI 2.0 standard fixes the C signature of every `fmi2*` symbol; the function
-            // pointer types of ffi.rs transcribe fmi2FunctionTypes.h. A non-null data pointer is
-            // converted to a function pointer of the same size (POSIX guarantees this for dlsym).
-            unsafe { std::mem::transmute::<*mut c_void, $type>(address) }
+            // pointer types of ffi.rs transcribe fmi2FunctionTypes.h.
+            unsafe { symbol::<$type>(library, path, $name)? }
         }};
     }
     Ok(Fmi2Functions {

@@ -1,5 +1,6 @@
 //! Loading an FMI 2.0 co-simulation FMU: unpack ([`archive`]), read `modelDescription.xml`, open
-//! `binaries/linux64/<modelIdentifier>.so` ([`library`]) and instantiate ([`instance`]).
+//! `binaries/<platform>/<modelIdentifier>.<so|dll|dylib>` for the platform this master runs on
+//! ([`PLATFORMS`], [`library`]) and instantiate ([`instance`]).
 //!
 //! Everything an FMU brings is checked before it is used: a bad archive, a model description that is
 //! not FMI 2.0 co-simulation, a missing library or a missing `fmi2*` function each give an error that
@@ -63,8 +64,56 @@ pub struct Fmu {
     binary: Arc<Binary>,
 }
 
-/// The platform folder of `binaries/` this master loads from.
-pub const PLATFORM: &str = "linux64";
+/// The folders of `binaries/` this master loads from, in the order tried: FMI 2.0's names for the
+/// platform it runs on (§2.3: win64, linux64, darwin64). FMI 2.0 names no ARM Linux folder: fmpy and
+/// FMIL load `linux64` there too, which an FMU with an x86_64 `linux64` cannot serve, so this project's
+/// FMUs put their aarch64 binary under FMI 3.0's name `aarch64-linux`, tried first; `linux64` after it
+/// loads an FMU built for ARM only. A darwin64 dylib is universal (x86_64 and arm64), as fmpy, FMIL and
+/// OMSimulator load `darwin64` on both.
+pub const PLATFORMS: &[&str] = if cfg!(windows) {
+    &["win64"]
+} else if cfg!(target_os = "macos") {
+    &["darwin64"]
+} else if cfg!(all(target_os = "linux", target_arch = "aarch64")) {
+    &["aarch64-linux", "linux64"]
+} else {
+    &["linux64"]
+};
+
+/// The file extension of an FMU's library on this platform (FMI 2.0 §2.3): `dll`, `dylib` or `so`.
+pub const LIBRARY_EXTENSION: &str = std::env::consts::DLL_EXTENSION;
+
+/// `binaries/<platform>/<identifier>.<extension>` in `root` for the first of [`PLATFORMS`] that has
+/// it, or the message that says what `binaries/` holds instead.
+fn library_path(root: &Path, identifier: &str) -> Result<PathBuf, String> {
+    let file = format!("{identifier}.{LIBRARY_EXTENSION}");
+    let binaries = root.join("binaries");
+    if let Some(found) = PLATFORMS
+        .iter()
+        .map(|platform| binaries.join(platform).join(&file))
+        .find(|path| path.is_file())
+    {
+        return Ok(found);
+    }
+    let mut held = std::fs::read_dir(&binaries)
+        .map(|entries| {
+            entries
+                .filter_map(|e| e.ok())
+                .map(|e| e.file_name().to_string_lossy().into_owned())
+                .collect::<Vec<_>>()
+        })
+        .unwrap_or_default();
+    held.sort();
+    let wanted: Vec<String> = PLATFORMS
+        .iter()
+        .map(|platform| format!("binaries/{platform}/{file}"))
+        .collect();
+    Err(format!(
+        "has no {} (the CoSimulation modelIdentifier, for this platform); binaries/ holds [{}]",
+        wanted.join(" or "),
+        held.join(", ")
+    ))
+}
 
 impl Fmu {
     /// Loads `path` with the default archive [`Limits`].
@@ -80,29 +129,13 @@ impl Fmu {
             .co_simulation
             .as_ref()
             .expect("checked by read_model_description");
-        let library_path = unpacked
-            .root()
-            .join("binaries")
-            .join(PLATFORM)
-            .join(format!("{}.so", co_simulation.model_identifier));
-        if !library_path.is_file() {
-            let platforms = std::fs::read_dir(unpacked.root().join("binaries"))
-                .map(|entries| {
-                    entries
-                        .filter_map(|e| e.ok())
-                        .map(|e| e.file_name().to_string_lossy().into_owned())
-                        .collect::<Vec<_>>()
-                })
-                .unwrap_or_default();
-            return Err(FmuError::Archive {
-                fmu: path.to_owned(),
-                message: format!(
-                    "has no binaries/{PLATFORM}/{}.so (the CoSimulation modelIdentifier); binaries/ holds [{}]",
-                    co_simulation.model_identifier,
-                    platforms.join(", ")
-                ),
-            });
-        }
+        let library_path =
+            library_path(unpacked.root(), &co_simulation.model_identifier).map_err(|message| {
+                FmuError::Archive {
+                    fmu: path.to_owned(),
+                    message,
+                }
+            })?;
         let library = library::Library::open(&library_path)?;
         let version = library.version();
         if version != "2.0" {
@@ -199,10 +232,38 @@ fn read_model_description(fmu: &Path, root: &Path) -> Result<ModelDescription, F
 }
 
 /// A `file://` URI for an absolute path, percent-encoding everything but RFC 3986 unreserved characters
-/// and `/`.
+/// and `/`. On Windows (RFC 8089 Appendix E) `C:\dir` becomes `file:///C:/dir` and the share
+/// `\\server\share\dir` `file://server/share/dir`.
 pub fn file_uri(path: &Path) -> String {
+    encode_file_uri(path.as_os_str().as_encoded_bytes(), cfg!(windows))
+}
+
+/// [`file_uri`] of a path in Windows (`windows`) or POSIX syntax, apart from the platform so that both
+/// are tested on every host.
+fn encode_file_uri(path: &[u8], windows: bool) -> String {
+    let mut path = path.to_vec();
     let mut uri = String::from("file://");
-    for &byte in path.as_os_str().as_encoded_bytes() {
+    if windows {
+        // Verbatim paths (canonicalize returns them): \\?\C:\x and \\?\UNC\server\share.
+        if let Some(rest) = path.strip_prefix(br"\\?\UNC\") {
+            path = [br"\\".as_slice(), rest].concat();
+        } else if let Some(rest) = path.strip_prefix(br"\\?\") {
+            path = rest.to_vec();
+        }
+        for b in path.iter_mut().filter(|b| **b == b'\\') {
+            *b = b'/';
+        }
+        if let Some(share) = path.strip_prefix(b"//") {
+            // The server is the URI's authority: file://server/share/dir.
+            path = share.to_vec();
+        } else if path.len() >= 2 && path[0].is_ascii_alphabetic() && path[1] == b':' {
+            uri.push('/');
+            uri.push(path[0] as char);
+            uri.push(':');
+            path.drain(..2);
+        }
+    }
+    for &byte in &path {
         match byte {
             b'A'..=b'Z' | b'a'..=b'z' | b'0'..=b'9' | b'-' | b'.' | b'_' | b'~' | b'/' => {
                 uri.push(byte as char)
@@ -224,5 +285,48 @@ mod tests {
             "file:///tmp/a%20b/r%C3%A9sum%C3%A9"
         );
         assert_eq!(file_uri(Path::new("/x/y_z-1.2~")), "file:///x/y_z-1.2~");
+        assert_eq!(encode_file_uri(b"/a:b", false), "file:///a%3Ab");
+    }
+
+    /// RFC 8089 Appendix E.2 and E.3: the forms an FMU on Windows receives (and fmi2::resource reads).
+    #[test]
+    fn windows_paths_become_drive_and_unc_uris() {
+        let uri = |p: &str| encode_file_uri(p.as_bytes(), true);
+        assert_eq!(
+            uri(r"C:\Users\A B\Temp\fmu\resources"),
+            "file:///C:/Users/A%20B/Temp/fmu/resources"
+        );
+        assert_eq!(uri(r"\\?\D:\x"), "file:///D:/x");
+        assert_eq!(uri(r"\\server\share\r x"), "file://server/share/r%20x");
+        assert_eq!(uri(r"\\?\UNC\server\share\r"), "file://server/share/r");
+    }
+
+    /// The platform folders: FMI 2.0's name for this host first.
+    #[test]
+    fn library_is_looked_up_in_this_platforms_folder() {
+        let dir = tempfile::tempdir().unwrap();
+        let error = library_path(dir.path(), "M").unwrap_err();
+        assert!(
+            error.contains(&format!("binaries/{}/M.{LIBRARY_EXTENSION}", PLATFORMS[0])),
+            "{error}"
+        );
+        for other in ["win64", "darwin64", "linux64", "aarch64-linux"] {
+            std::fs::create_dir_all(dir.path().join("binaries").join(other)).unwrap();
+        }
+        std::fs::write(dir.path().join("binaries/win64/M.dll"), b"").unwrap();
+        std::fs::write(dir.path().join("binaries/darwin64/M.dylib"), b"").unwrap();
+        std::fs::write(dir.path().join("binaries/linux64/M.so"), b"").unwrap();
+        std::fs::write(dir.path().join("binaries/aarch64-linux/M.so"), b"").unwrap();
+        let found = library_path(dir.path(), "M").unwrap();
+        let expected = if cfg!(windows) {
+            "binaries/win64/M.dll"
+        } else if cfg!(target_os = "macos") {
+            "binaries/darwin64/M.dylib"
+        } else if cfg!(target_arch = "aarch64") {
+            "binaries/aarch64-linux/M.so"
+        } else {
+            "binaries/linux64/M.so"
+        };
+        assert_eq!(found, dir.path().join(expected));
     }
 }
