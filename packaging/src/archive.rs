@@ -1,5 +1,5 @@
-//! Writing the `.fmu` (a ZIP archive, deflate): `modelDescription.xml`,
-//! `binaries/linux64/<modelIdentifier>.so` and `documentation/index.html`.
+//! Writing the `.fmu` (a ZIP archive, deflate): `modelDescription.xml`, one
+//! `binaries/<platform>/<modelIdentifier>.<so|dll|dylib>` per platform and `documentation/index.html`.
 
 use std::fs::File;
 use std::io::Write;
@@ -10,14 +10,14 @@ use model_description::ModelDescription;
 use zip::write::SimpleFileOptions;
 use zip::CompressionMethod;
 
-/// The platform folder of `binaries/` for this build (FMI 2.0 §2.3).
-pub const PLATFORM: &str = "linux64";
+use crate::platform::Platform;
 
-/// Writes the archive to `path` (replacing it); fixed timestamps make it reproducible.
+/// Writes the archive to `path` (replacing it) with one binary per platform; fixed timestamps make it
+/// reproducible. The modelDescription (and so the GUID) is the same whatever the platforms.
 pub fn write_fmu(
     path: &Path,
     md: &ModelDescription,
-    binary: &[u8],
+    binaries: &[(Platform, Vec<u8>)],
     documentation: &str,
 ) -> Result<()> {
     let identifier = &md
@@ -35,19 +35,24 @@ pub fn write_fmu(
         .compression_method(CompressionMethod::Deflated)
         .last_modified_time(zip::DateTime::default());
     let xml = md.to_xml();
-    let entries: [(String, &[u8], u32); 3] = [
-        ("modelDescription.xml".into(), xml.as_bytes(), 0o644),
-        (
-            format!("binaries/{PLATFORM}/{identifier}.so"),
+    let mut entries: Vec<(String, &[u8], u32)> =
+        vec![("modelDescription.xml".into(), xml.as_bytes(), 0o644)];
+    for (platform, binary) in binaries {
+        entries.push((
+            format!(
+                "binaries/{}/{identifier}.{}",
+                platform.directory(),
+                platform.extension()
+            ),
             binary,
             0o755,
-        ),
-        (
-            "documentation/index.html".into(),
-            documentation.as_bytes(),
-            0o644,
-        ),
-    ];
+        ));
+    }
+    entries.push((
+        "documentation/index.html".into(),
+        documentation.as_bytes(),
+        0o644,
+    ));
     for (name, bytes, mode) in entries {
         zip.start_file(name.as_str(), options.unix_permissions(mode))
             .with_context(|| format!("adding {name}"))?;

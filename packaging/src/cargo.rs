@@ -1,9 +1,12 @@
-//! Building an FMU crate's cdylib with cargo, as a subprocess, in the profile of this build.
+//! Building an FMU crate's cdylib with cargo, as a subprocess: for the host in the profile of this
+//! build, or cross-built for a [`Platform`] along its route.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 
 use anyhow::{bail, Context, Result};
+
+use crate::platform::{Platform, Toolchain};
 
 /// Which cargo target of a package is the FMU binary.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -119,44 +122,164 @@ impl Workspace {
         if !out.status.success() {
             bail!("cargo build -p {package} failed ({})", out.status);
         }
-        let mut found = None;
-        for line in out.stdout.split(|b| *b == b'\n').filter(|l| !l.is_empty()) {
-            let Ok(msg) = serde_json::from_slice::<serde_json::Value>(line) else {
-                continue;
+        cdylib_artifact(&out.stdout, package, target)
+    }
+
+    /// Cross-builds `package`'s cdylib `target` (always the release profile: these binaries ship) for
+    /// `platform` along its [`Route`](crate::platform::Route) and returns the file to put under
+    /// `binaries/<platform>/<identifier>.<extension>`: for darwin64 the universal dylib `llvm-lipo`
+    /// joined, with the install name `@rpath/<identifier>.dylib` (relocatable: the loader finds it
+    /// wherever the importer unpacked it).
+    pub fn cross_build_cdylib(
+        &self,
+        package: &str,
+        target: &CargoTarget,
+        platform: Platform,
+        identifier: &str,
+        toolchain: &Toolchain,
+    ) -> Result<PathBuf> {
+        let route = platform.route();
+        let dir = self.target_dir.join("cross");
+        let mut built = Vec::new();
+        for &(triple, macos_version) in route.targets {
+            let mut cmd = if route.zig {
+                let bin = toolchain
+                    .zig_bin
+                    .as_ref()
+                    .context("cargo-zigbuild not found")?;
+                let mut c = Command::new(bin.join("cargo-zigbuild"));
+                // cargo-zigbuild runs zig as `python3 -m ziglang` from the same environment.
+                let path = std::env::var_os("PATH").unwrap_or_default();
+                let mut paths = vec![bin.clone()];
+                paths.extend(std::env::split_paths(&path));
+                c.env("PATH", std::env::join_paths(paths)?);
+                c
+            } else if route.debian_rust {
+                Command::new(&toolchain.debian_cargo)
+            } else {
+                cargo()
             };
-            if msg["reason"] != "compiler-artifact" {
-                continue;
+            cmd.arg("rustc");
+            if route.debian_rust {
+                cmd.env("CARGO", &toolchain.debian_cargo)
+                    .env("RUSTC", &toolchain.debian_rustc)
+                    .env_remove("RUSTUP_TOOLCHAIN")
+                    .env_remove("RUSTDOC")
+                    // -Zbuild-std: std for a target rustup cannot fetch, from rust-web-src.
+                    .env("RUSTC_BOOTSTRAP", "1")
+                    .arg("-Zbuild-std=std,panic_abort");
             }
-            let crate_types = msg["target"]["crate_types"]
-                .as_array()
-                .cloned()
-                .unwrap_or_default();
-            let wanted_target = match target {
-                CargoTarget::Lib => msg["package_id"]
-                    .as_str()
-                    .is_some_and(|id| package_matches(id, package)),
-                CargoTarget::Example(name) => {
-                    msg["target"]["name"] == name.as_str()
-                        && msg["package_id"]
-                            .as_str()
-                            .is_some_and(|id| package_matches(id, package))
-                }
+            if let Some((linker, _)) = route.linker {
+                let var = format!(
+                    "CARGO_TARGET_{}_LINKER",
+                    triple.to_uppercase().replace(['-', '.'], "_")
+                );
+                cmd.env(var, linker);
+            }
+            if let Some(version) = macos_version {
+                cmd.env("MACOSX_DEPLOYMENT_TARGET", version);
+            }
+            cmd.current_dir(&self.root)
+                .env("CARGO_TARGET_DIR", &dir)
+                .args([
+                    "--message-format=json-render-diagnostics",
+                    "--release",
+                    "--target",
+                    triple,
+                    "-p",
+                    package,
+                ])
+                .stderr(Stdio::inherit());
+            match target {
+                CargoTarget::Lib => cmd.arg("--lib"),
+                CargoTarget::Example(name) => cmd.args(["--example", name]),
             };
-            if !wanted_target || !crate_types.iter().any(|k| k == "cdylib") {
-                continue;
+            if platform == Platform::Darwin64 {
+                cmd.args([
+                    "--",
+                    "-C",
+                    &format!("link-arg=-Wl,-install_name,@rpath/{identifier}.dylib"),
+                ]);
             }
-            for f in msg["filenames"].as_array().into_iter().flatten() {
-                if let Some(f) = f.as_str().filter(|f| f.ends_with(".so")) {
-                    found = Some(PathBuf::from(f));
-                }
+            let out = cmd.output().with_context(|| {
+                format!("running the {} build of {package}", platform.directory())
+            })?;
+            if !out.status.success() {
+                bail!(
+                    "the {} build of {package} ({triple}) failed ({})",
+                    platform.directory(),
+                    out.status
+                );
+            }
+            built.push(cdylib_artifact(&out.stdout, package, target)?);
+        }
+        if !route.lipo {
+            return built.pop().context("no target built");
+        }
+        let lipo = toolchain.lipo.as_ref().context("llvm-lipo not found")?;
+        let universal = dir
+            .join("universal")
+            .join(format!("{identifier}.{}", platform.extension()));
+        std::fs::create_dir_all(universal.parent().expect("has a parent"))?;
+        let status = Command::new(lipo)
+            .arg("-create")
+            .args(&built)
+            .arg("-output")
+            .arg(&universal)
+            .status()
+            .with_context(|| format!("running {}", lipo.display()))?;
+        if !status.success() {
+            bail!("{} -create failed ({status})", lipo.display());
+        }
+        Ok(universal)
+    }
+}
+
+/// The shared library (`.so`, `.dll`, `.dylib`) cargo built for `package`'s cdylib `target`, read from
+/// cargo's own artifact messages (no guessing of file names; a Windows build also lists the import
+/// library `.dll.a`, which is not it).
+fn cdylib_artifact(stdout: &[u8], package: &str, target: &CargoTarget) -> Result<PathBuf> {
+    let mut found = None;
+    for line in stdout.split(|b| *b == b'\n').filter(|l| !l.is_empty()) {
+        let Ok(msg) = serde_json::from_slice::<serde_json::Value>(line) else {
+            continue;
+        };
+        if msg["reason"] != "compiler-artifact" {
+            continue;
+        }
+        let crate_types = msg["target"]["crate_types"]
+            .as_array()
+            .cloned()
+            .unwrap_or_default();
+        let wanted_target = match target {
+            CargoTarget::Lib => msg["package_id"]
+                .as_str()
+                .is_some_and(|id| package_matches(id, package)),
+            CargoTarget::Example(name) => {
+                msg["target"]["name"] == name.as_str()
+                    && msg["package_id"]
+                        .as_str()
+                        .is_some_and(|id| package_matches(id, package))
+            }
+        };
+        if !wanted_target || !crate_types.iter().any(|k| k == "cdylib") {
+            continue;
+        }
+        for f in msg["filenames"].as_array().into_iter().flatten() {
+            let is_library = f.as_str().map(Path::new).is_some_and(|p| {
+                p.extension()
+                    .is_some_and(|e| e == "so" || e == "dll" || e == "dylib")
+            });
+            if is_library {
+                found = f.as_str().map(PathBuf::from);
             }
         }
-        found.with_context(|| {
-            format!(
-                "cargo built no cdylib (.so) for {package} {target:?}; is crate-type cdylib set?"
-            )
-        })
     }
+    found.with_context(|| {
+        format!(
+            "cargo built no cdylib (.so, .dll, .dylib) for {package} {target:?}; is crate-type cdylib set?"
+        )
+    })
 }
 
 /// Whether a cargo package id (`path+file:///…/fmu-plant#0.1.0` or the older

@@ -26,6 +26,7 @@ pub mod archive;
 pub mod cargo;
 pub mod documentation;
 pub mod header;
+pub mod platform;
 pub mod symbols;
 
 use std::path::PathBuf;
@@ -34,24 +35,38 @@ use anyhow::{bail, Context, Result};
 use model_description::ModelDescription;
 
 pub use cargo::{CargoTarget, Profile, Workspace};
+pub use platform::{Platform, Toolchain};
 
 /// Where an FMU's binary comes from.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct FmuSource {
-    /// `modelIdentifier`: the archive is `<id>.fmu`, the binary `binaries/linux64/<id>.so`.
+    /// `modelIdentifier`: the archive is `<id>.fmu`, the binaries `binaries/<platform>/<id>.<ext>`.
     pub model_identifier: String,
     /// The cargo package that exports the FMU (`fmi2::export_fmu!`).
     pub package: String,
     pub target: CargoTarget,
 }
 
-/// Builds `source`, checks its exports and writes `target/fmu/<modelIdentifier>.fmu` with `md`
-/// (which must be the package's own `model_description()`). Returns the archive's path.
+/// Builds `source` for the host, checks its exports and writes `target/fmu/<modelIdentifier>.fmu` with
+/// `md` (which must be the package's own `model_description()`). Returns the archive's path.
 pub fn package(
     ws: &Workspace,
     source: &FmuSource,
     md: &ModelDescription,
     profile: Profile,
+) -> Result<PathBuf> {
+    package_for(ws, source, md, profile, &[])
+}
+
+/// As [`package`], with a binary for each of `platforms`, cross-built in the release profile (empty:
+/// the host's binary, built with this cargo in `profile`). Every toolchain is checked before anything
+/// is built: a missing one is an error that names what to install, never a platform left out.
+pub fn package_for(
+    ws: &Workspace,
+    source: &FmuSource,
+    md: &ModelDescription,
+    profile: Profile,
+    platforms: &[Platform],
 ) -> Result<PathBuf> {
     let identifier = md
         .co_simulation
@@ -71,12 +86,54 @@ pub fn package(
             all.join("; ")
         );
     }
-    let so = ws.build_cdylib(&source.package, &source.target, profile)?;
-    symbols::check_exports(&so)?;
-    let binary = std::fs::read(&so).with_context(|| format!("reading {}", so.display()))?;
+    let mut binaries = Vec::new();
+    if platforms.is_empty() {
+        let platform = Platform::host().context("this host is none of the FMU platforms")?;
+        let so = ws.build_cdylib(&source.package, &source.target, profile)?;
+        binaries.push((platform, so));
+    } else {
+        let toolchain = Toolchain::locate(&ws.root, platform::find_on_path);
+        for &platform in platforms {
+            toolchain.check(platform, platform::find_on_path)?;
+        }
+        for &platform in platforms {
+            let built = ws.cross_build_cdylib(
+                &source.package,
+                &source.target,
+                platform,
+                &source.model_identifier,
+                &toolchain,
+            )?;
+            binaries.push((platform, built));
+        }
+    }
+    let mut contents = Vec::new();
+    for (platform, file) in binaries {
+        symbols::check_exports(&file)?;
+        if platform == Platform::Linux64 && !platforms.is_empty() {
+            // The point of the linux64 cross build: it loads on every maintained Linux.
+            if let Some((major, minor)) = symbols::required_glibc(&file)? {
+                if (major, minor) > (2, 17) {
+                    bail!("{} needs GLIBC_{major}.{minor}, above 2.17", file.display());
+                }
+            }
+        }
+        if platform == Platform::Darwin64 && !platforms.is_empty() {
+            let want = format!("@rpath/{}.dylib", source.model_identifier);
+            let names = symbols::install_names(&file)?;
+            if names.iter().any(|n| *n != want) {
+                bail!(
+                    "{}: install names {names:?}, expected {want}",
+                    file.display()
+                );
+            }
+        }
+        let bytes = std::fs::read(&file).with_context(|| format!("reading {}", file.display()))?;
+        contents.push((platform, bytes));
+    }
     let path = ws
         .fmu_dir()
         .join(format!("{}.fmu", source.model_identifier));
-    archive::write_fmu(&path, md, &binary, &documentation::index_html(md))?;
+    archive::write_fmu(&path, md, &contents, &documentation::index_html(md))?;
     Ok(path)
 }

@@ -1,11 +1,15 @@
 //! `cargo run --release -p packaging`: writes `target/fmu/AuvPlant.fmu`, `target/fmu/AuvController.fmu`
 //! and `target/include/auv_fmu_fmi2.h`, then `target/ssp/AuvClosedLoop.ssp`: the paper's closed loop
 //! (scenarios/paper-bstsmc.toml, with paper-abstsmc.toml as a second parameter set) as SSP 1.0.
+//!
+//! `-- --platforms all` (or a list such as `win64,linux64`) puts a binary for each platform into
+//! both FMUs (and so the .ssp): see the README's Platforms section for the toolchains.
 
 use std::process::ExitCode;
 
+use anyhow::bail;
 use anyhow::Result;
-use packaging::{header, package, CargoTarget, FmuSource, Profile, Workspace};
+use packaging::{header, package_for, CargoTarget, FmuSource, Platform, Profile, Workspace};
 
 /// The FMUs of this project: (source, its modelDescription from the FMU crate itself).
 fn fmus() -> Vec<(FmuSource, model_description::ModelDescription)> {
@@ -26,19 +30,42 @@ fn fmus() -> Vec<(FmuSource, model_description::ModelDescription)> {
     ]
 }
 
+/// `--platforms LIST` (or `--platforms=LIST`); none: the host's binary only.
+fn platforms(args: &[String]) -> Result<Vec<Platform>> {
+    match args {
+        [] => Ok(Vec::new()),
+        [flag, list] if flag == "--platforms" => Platform::parse_list(list),
+        [flag] if flag.starts_with("--platforms=") => {
+            Platform::parse_list(&flag["--platforms=".len()..])
+        }
+        _ => bail!("usage: cargo run --release -p packaging [-- --platforms all|win64,linux64,darwin64,aarch64-linux]"),
+    }
+}
+
 fn run() -> Result<()> {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let platforms = platforms(&args)?;
     let ws = Workspace::locate()?;
     let profile = Profile::current();
     let h = header::write(&ws.include_dir())?;
     println!("wrote {}", h.display());
     let list = fmus();
     for (source, md) in &list {
-        let path = package(&ws, source, md, profile)?;
+        let path = package_for(&ws, source, md, profile, &platforms)?;
+        let held: Vec<&str> = if platforms.is_empty() {
+            Platform::host()
+                .into_iter()
+                .map(Platform::directory)
+                .collect()
+        } else {
+            platforms.iter().map(|p| p.directory()).collect()
+        };
         println!(
-            "wrote {} ({}, GUID {})",
+            "wrote {} ({}, GUID {}, binaries/{{{}}})",
             path.display(),
             source.package,
-            md.guid
+            md.guid,
+            held.join(",")
         );
     }
     let scenarios = ws.root.join("scenarios");

@@ -1,44 +1,149 @@
-//! The dynamic symbols a shared library exports (`nm -D --defined-only`), and the check that an
-//! FMU binary exports exactly the FMI 2.0 co-simulation API.
+//! What an FMU binary exports and needs, read from the file itself (ELF, PE or Mach-O, also a
+//! universal Mach-O, with the `object` crate: no host tool that knows only the host's format), and the
+//! check that it exports exactly the FMI 2.0 co-simulation API.
 
 use std::collections::BTreeSet;
 use std::path::Path;
-use std::process::Command;
 
 use anyhow::{bail, Context, Result};
+use object::read::macho::{FatArch, MachOFatFile32, MachOFatFile64};
+use object::{Architecture, FileKind, Object, ObjectSymbol};
 
-/// Names of the defined dynamic symbols of `so`.
-pub fn exported_symbols(so: &Path) -> Result<BTreeSet<String>> {
-    let out = Command::new("nm")
-        .args(["-D", "--defined-only", "--format=posix"])
-        .arg(so)
-        .output()
-        .context("running nm (binutils) to list the exported symbols")?;
-    if !out.status.success() {
-        bail!(
-            "nm -D {} failed: {}",
-            so.display(),
-            String::from_utf8_lossy(&out.stderr)
-        );
-    }
-    Ok(String::from_utf8_lossy(&out.stdout)
-        .lines()
-        .filter_map(|l| l.split_whitespace().next())
-        .map(|name| name.split('@').next().unwrap_or(name).to_owned())
-        .collect())
+/// One architecture's image in a binary: a universal Mach-O holds several.
+fn images(data: &[u8]) -> Result<Vec<&[u8]>> {
+    Ok(match FileKind::parse(data)? {
+        FileKind::MachOFat32 => MachOFatFile32::parse(data)?
+            .arches()
+            .iter()
+            .map(|arch| arch.data(data))
+            .collect::<Result<_, _>>()?,
+        FileKind::MachOFat64 => MachOFatFile64::parse(data)?
+            .arches()
+            .iter()
+            .map(|arch| arch.data(data))
+            .collect::<Result<_, _>>()?,
+        _ => vec![data],
+    })
 }
 
-/// Errors unless `so` exports exactly [`fmi2::EXPORTED_FUNCTIONS`]; returns their number.
-pub fn check_exports(so: &Path) -> Result<usize> {
-    let have = exported_symbols(so)?;
+/// The architectures of the images in `binary` (two for a universal x86_64 + arm64 dylib).
+pub fn architectures(binary: &Path) -> Result<Vec<Architecture>> {
+    let data = read(binary)?;
+    images(&data)?
+        .into_iter()
+        .map(|image| Ok(object::File::parse(image)?.architecture()))
+        .collect()
+}
+
+fn read(binary: &Path) -> Result<Vec<u8>> {
+    std::fs::read(binary).with_context(|| format!("reading {}", binary.display()))
+}
+
+/// The names `binary` exports, per image (Mach-O's leading underscore removed): the ELF dynamic symbol
+/// table, the PE export table, the Mach-O export trie.
+pub fn exported_symbols(binary: &Path) -> Result<Vec<BTreeSet<String>>> {
+    let data = read(binary)?;
+    let parse = |image: &[u8]| -> Result<BTreeSet<String>> {
+        let file = object::File::parse(image)
+            .with_context(|| format!("{} is no ELF, PE or Mach-O file", binary.display()))?;
+        let macho = matches!(file.format(), object::BinaryFormat::MachO);
+        let mut names = BTreeSet::new();
+        if matches!(file.format(), object::BinaryFormat::Elf) {
+            // The dynamic symbols that are defined here and visible outside (exports() of an ELF file
+            // also lists them; this form keeps the symbol versions out of the names).
+            for symbol in file.dynamic_symbols() {
+                if symbol.is_definition() && symbol.is_global() {
+                    names.insert(symbol.name()?.to_owned());
+                }
+            }
+        } else {
+            for export in file.exports()? {
+                let export = export?;
+                if let object::read::NameOrOrdinal::Name(name) = export.name() {
+                    let name = String::from_utf8_lossy(name);
+                    let name = if macho {
+                        name.strip_prefix('_').unwrap_or(&name).to_owned()
+                    } else {
+                        name.into_owned()
+                    };
+                    names.insert(name);
+                }
+            }
+        }
+        Ok(names)
+    };
+    images(&data)?.into_iter().map(parse).collect()
+}
+
+/// Errors unless every image of `binary` exports exactly [`fmi2::EXPORTED_FUNCTIONS`]; returns their
+/// number.
+pub fn check_exports(binary: &Path) -> Result<usize> {
     let want: BTreeSet<String> = fmi2::EXPORTED_FUNCTIONS
         .iter()
         .map(|s| s.to_string())
         .collect();
-    let missing: Vec<_> = want.difference(&have).collect();
-    let extra: Vec<_> = have.difference(&want).collect();
-    if !missing.is_empty() || !extra.is_empty() {
-        bail!("{} must export exactly the FMI 2.0 co-simulation functions: missing {missing:?}, extra {extra:?}", so.display());
+    for have in exported_symbols(binary)? {
+        let missing: Vec<_> = want.difference(&have).collect();
+        let extra: Vec<_> = have.difference(&want).collect();
+        if !missing.is_empty() || !extra.is_empty() {
+            bail!("{} must export exactly the FMI 2.0 co-simulation functions: missing {missing:?}, extra {extra:?}", binary.display());
+        }
     }
-    Ok(have.len())
+    Ok(want.len())
+}
+
+/// The highest `GLIBC_x.y` symbol version an ELF binary needs (`None` for one that needs none, or for
+/// another format): the glibc it loads on is at least this.
+pub fn required_glibc(binary: &Path) -> Result<Option<(u32, u32)>> {
+    let data = read(binary)?;
+    let elf = match object::File::parse(&*data)? {
+        object::File::Elf64(elf) => elf,
+        _ => return Ok(None),
+    };
+    let endian = elf.endian();
+    let mut highest = None;
+    if let Some((mut needs, link)) = elf.elf_section_table().gnu_verneed(endian, &*data)? {
+        let strings = elf.elf_section_table().strings(endian, &*data, link)?;
+        while let Some((_, mut versions)) = needs.next()? {
+            while let Some(version) = versions.next()? {
+                let name = version.name(endian, strings)?;
+                if let Some(number) = std::str::from_utf8(name)
+                    .ok()
+                    .and_then(|n| n.strip_prefix("GLIBC_"))
+                {
+                    let mut parts = number.split('.').map(|p| p.parse::<u32>().unwrap_or(0));
+                    let v = (parts.next().unwrap_or(0), parts.next().unwrap_or(0));
+                    highest = highest.max(Some(v));
+                }
+            }
+        }
+    }
+    Ok(highest)
+}
+
+/// The install name (`LC_ID_DYLIB`) of each image of a Mach-O dylib: the path a program linked against
+/// it records. `@rpath/<file>` is relocatable; the build path the linker writes by default is not.
+pub fn install_names(binary: &Path) -> Result<Vec<String>> {
+    let data = read(binary)?;
+    let mut names = Vec::new();
+    for image in images(&data)? {
+        let name = match object::File::parse(image)? {
+            object::File::MachO64(file) => {
+                let endian = file.endian();
+                let mut commands = file.macho_load_commands()?;
+                let mut found = None;
+                while let Some(command) = commands.next()? {
+                    if let object::read::macho::LoadCommandVariant::IdDylib(dylib) =
+                        command.variant()?
+                    {
+                        found = Some(command.string(endian, dylib.dylib.name)?);
+                    }
+                }
+                found.with_context(|| format!("{} has no LC_ID_DYLIB", binary.display()))?
+            }
+            _ => bail!("{} is no 64-bit Mach-O dylib", binary.display()),
+        };
+        names.push(String::from_utf8_lossy(name).into_owned());
+    }
+    Ok(names)
 }

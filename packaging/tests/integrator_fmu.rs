@@ -94,7 +94,9 @@ fn binary_exports_exactly_the_fmi2_cs_api() {
         .read_to_end(&mut bytes)
         .unwrap();
     std::fs::write(&so, bytes).unwrap();
-    let names = symbols::exported_symbols(&so).unwrap();
+    let images = symbols::exported_symbols(&so).unwrap();
+    assert_eq!(images.len(), 1, "an ELF file is one image");
+    let names = &images[0];
     assert_eq!(names.len(), 34, "{names:?}");
     assert!(names.iter().all(|n| n.starts_with("fmi2")));
     assert_eq!(symbols::check_exports(&so).unwrap(), 34);
