@@ -1,0 +1,61 @@
+#!/usr/bin/env bash
+# CI stage (issue 20): both FMUs (and the .ssp) with binaries for win64, linux64 (glibc <= 2.17),
+# darwin64 (universal) and aarch64-linux; then the paper's closed loop run by a linux64 fmu-master, a
+# win64 fmu-master under Wine and an aarch64 fmu-master under qemu-user, each with its platform's FMU
+# binaries: the three results.csv must be byte-identical. Prints its own time. Exits non-zero on failure.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+root=$(pwd)
+t0=$(date +%s)
+stamp() { echo "[platforms] $* ($(( $(date +%s) - t0 )) s)"; }
+
+packaging/install-cross.sh
+export PATH="$root/.venv/bin:$PATH"
+stamp "toolchains installed"
+
+# The FMUs for every platform (packaging checks the exports of every image, linux64's glibc <= 2.17 and
+# darwin64's @rpath install names; a missing toolchain is an error).
+nice -n 10 cargo run --release --quiet -p packaging -- --platforms all
+for fmu in target/fmu/AuvPlant.fmu target/fmu/AuvController.fmu; do
+    id=$(basename "$fmu" .fmu)
+    listing=$(unzip -Z1 "$fmu" | grep '^binaries/' | sort | tr '\n' ' ')
+    want="binaries/aarch64-linux/$id.so binaries/darwin64/$id.dylib binaries/linux64/$id.so binaries/win64/$id.dll "
+    [ "$listing" = "$want" ] || { echo "error: $fmu holds [$listing], expected [$want]" >&2; exit 1; }
+    unzip -Z1 target/ssp/AuvClosedLoop.ssp | grep -qx "resources/$id.fmu" \
+        || { echo "error: the .ssp does not carry $id.fmu" >&2; exit 1; }
+done
+stamp "FMUs for win64, linux64, darwin64, aarch64-linux"
+
+# fmu-master for win64 and aarch64: Debian's Rust, std built from source.
+cross() { # target linker
+    local var="CARGO_TARGET_$(echo "$1" | tr 'a-z.-' 'A-Z__')_LINKER"
+    env -u RUSTUP_TOOLCHAIN RUSTC=/usr/bin/rustc RUSTC_BOOTSTRAP=1 CARGO_TARGET_DIR="$root/target/cross" \
+        "$var=$2" "CC_$(echo "$1" | tr '.-' '__')=$2" \
+        nice -n 10 /usr/bin/cargo build --quiet --release -Zbuild-std=std,panic_abort --target "$1" -p fmu-master
+}
+cross x86_64-win7-windows-gnu x86_64-w64-mingw32-gcc
+stamp "fmu-master for win64"
+cross aarch64-unknown-linux-gnu aarch64-linux-gnu-gcc
+stamp "fmu-master for aarch64"
+nice -n 10 cargo build --release --quiet -p fmu-master
+
+# The paper loop (ABSTSMC) with each platform's binaries.
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+mkdir -p "$work/scenarios"
+cp target/fmu/AuvPlant.fmu target/fmu/AuvController.fmu "$work/"
+sed 's#"../target/fmu/#"../#' scenarios/paper-abstsmc.toml > "$work/scenarios/paper-abstsmc.toml"
+scenario="$work/scenarios/paper-abstsmc.toml"
+target/release/fmu-master run "$scenario" --out "$work/linux64" >/dev/null
+stamp "linux64 loop"
+export WINEPREFIX="$root/target/cross/wine" WINEDEBUG=-all
+(cd "$work" && wine "$root/target/cross/x86_64-win7-windows-gnu/release/fmu-master.exe" run scenarios/paper-abstsmc.toml --out win64 >/dev/null)
+stamp "win64 loop (Wine $(wine --version))"
+qemu-aarch64 -L /usr/aarch64-linux-gnu target/cross/aarch64-unknown-linux-gnu/release/fmu-master run "$scenario" --out "$work/aarch64" >/dev/null
+stamp "aarch64 loop ($(qemu-aarch64 --version | head -1))"
+for p in win64 aarch64; do
+    cmp "$work/linux64/results.csv" "$work/$p/results.csv" \
+        || { echo "error: results.csv from $p differs from linux64's" >&2; exit 1; }
+done
+echo "results.csv byte-identical from linux64, win64 (Wine) and aarch64 (qemu): $(sha256sum < "$work/linux64/results.csv" | cut -c1-16), $(wc -l < "$work/linux64/results.csv") lines"
+stamp "stage-platforms done"
