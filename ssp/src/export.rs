@@ -5,6 +5,9 @@
 //! bound by default. Times go into DefaultExperiment; the step into OMSimulator's annotation (SSP 1.0
 //! has no step size) and, with the tolerance, the exchange order and the recorded variables, into
 //! this master's own annotation, so that `fmu-master run` of the .ssp repeats the scenario exactly.
+//! The layout is the one OMSimulator 3.0 loads without a warning (see [`crate::oms`]): both
+//! annotations in the system's list, OMSimulator's first; its result settings in DefaultExperiment;
+//! the recorded variables also as its signal filter.
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -14,7 +17,8 @@ use cosim::simulation::{self, Loaded, LoadedUnit};
 use model_description::{Causality, VariableKind};
 
 use crate::archive::{pack, Entry, DEFAULT_SSD};
-use crate::import::{COSIM_ANNOTATION, NS_COSIM, NS_OMS, OMS_ANNOTATION};
+use crate::import::{COSIM_ANNOTATION, NS_COSIM};
+use crate::oms;
 use crate::ssd::{
     Annotation, Component, Connection, Connector, ConnectorKind, ConnectorType, DefaultExperiment,
     ParameterBinding, System, SystemElement, SystemStructureDescription, FMU_TYPE,
@@ -234,13 +238,7 @@ pub fn export(runs: Vec<Run>, out: &Path) -> Result<(), ExportError> {
     for record in &first.scenario.file.record {
         run = run.child(Element::new("cosim:Record").attr("variable", record.clone()));
     }
-    let mut fixed_step = Element::new("oms:FixedStepMaster")
-        .attr("description", "oms-ma")
-        .attr("stepSize", crate::format_double(resolved.step));
-    fixed_step.ns = NS_OMS.into();
-    let mut oms = Element::new("oms:Annotations")
-        .child(Element::new("oms:SimulationInformation").child(fixed_step));
-    oms.ns = NS_OMS.into();
+    let result_file = format!("{name}_res.csv");
     let ssd = SystemStructureDescription {
         name,
         version: "1.0".into(),
@@ -269,23 +267,60 @@ pub fn export(runs: Vec<Run>, out: &Path) -> Result<(), ExportError> {
                     line: 0,
                 })
                 .collect(),
-            annotations: vec![Annotation {
-                annotation_type: OMS_ANNOTATION.into(),
-                content: vec![oms],
-            }],
+            // OMSimulator reads only the first annotation of a list as its own: it goes first.
+            annotations: vec![
+                oms::system_annotation(resolved.step, resolved.tolerance),
+                Annotation {
+                    annotation_type: COSIM_ANNOTATION.into(),
+                    content: vec![run],
+                },
+            ],
             line: 0,
         },
         default_experiment: Some(DefaultExperiment {
             start_time: Some(resolved.start_time),
             stop_time: Some(resolved.stop_time),
-            annotations: Vec::new(),
+            annotations: vec![oms::experiment_annotation(&result_file)],
         }),
-        annotations: vec![Annotation {
-            annotation_type: COSIM_ANNOTATION.into(),
-            content: vec![run],
-        }],
+        // Nothing but System, Units, Enumerations and DefaultExperiment under the root (OMSimulator).
+        annotations: Vec::new(),
     };
-    let mut all = vec![Entry::Bytes(DEFAULT_SSD.into(), ssd.to_xml().into_bytes())];
+    let signals: Vec<oms::Signal> = resolved
+        .record
+        .iter()
+        .map(|port| {
+            let variable =
+                &first.units[port.unit].model_description().model_variables[port.variable];
+            oms::Signal {
+                name: format!(
+                    "{}.{}.{}.{}",
+                    ssd.name, ssd.system.name, resolved.units[port.unit].name, variable.name
+                ),
+                signal_type: match variable.kind {
+                    VariableKind::Real(_) => "Real",
+                    VariableKind::Integer(_) => "Integer",
+                    VariableKind::Enumeration(_) => "Enumeration",
+                    VariableKind::Boolean { .. } => "Bool",
+                    VariableKind::String { .. } => "String",
+                },
+                kind: match variable.causality {
+                    Causality::Parameter => "parameter",
+                    Causality::CalculatedParameter => "calculatedParameter",
+                    Causality::Input => "input",
+                    Causality::Output => "output",
+                    Causality::Local => "local",
+                    Causality::Independent => "independent",
+                },
+            }
+        })
+        .collect();
+    let mut all = vec![
+        Entry::Bytes(DEFAULT_SSD.into(), ssd.to_xml().into_bytes()),
+        Entry::Bytes(
+            oms::SIGNAL_FILTER.into(),
+            oms::signal_filter(&signals).into_bytes(),
+        ),
+    ];
     for (source, set) in &sets {
         all.push(Entry::Bytes(source.clone(), set.to_xml().into_bytes()));
     }

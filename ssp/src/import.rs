@@ -29,14 +29,14 @@ use crate::ssv::{ParameterSet, ParameterValue};
 use crate::SspError;
 
 /// The annotation type under which fmu-master keeps what SSP 1.0 has no place for (the step, the
-/// tolerance, the exchange order, the recorded variables).
+/// tolerance, the exchange order, the recorded variables). Written in the system's `ssd:Annotations`,
+/// after OMSimulator's (which rejects any element but System, Units, Enumerations and DefaultExperiment
+/// directly under the root); read there, in DefaultExperiment's, and at the root, where archives
+/// written by earlier versions have it (valid SSP 1.0, so those archives keep running unchanged).
 pub const COSIM_ANNOTATION: &str = "org.auv-fmu.cosim";
 /// Its XML namespace.
 pub const NS_COSIM: &str = "urn:auv-fmu:cosim";
-/// OMSimulator's annotation type (its FixedStepMaster carries the step size).
-pub const OMS_ANNOTATION: &str = "org.openmodelica";
-pub const NS_OMS: &str =
-    "https://raw.githubusercontent.com/OpenModelica/OMSimulator/master/schema/oms.xsd";
+pub use crate::oms::{NS_OMS, OMS_ANNOTATION};
 
 /// Choices made when importing.
 #[derive(Debug, Clone, Default)]
@@ -314,7 +314,7 @@ impl Importer<'_> {
                     }
                 }
             } else if annotation.annotation_type == OMS_ANNOTATION && file.step.is_none() {
-                file.step = oms_step(&annotation.content);
+                file.step = crate::oms::fixed_step(&annotation.content);
             }
         }
         if !recorded {
@@ -769,21 +769,6 @@ impl Importer<'_> {
         }
         Ok(())
     }
-}
-
-/// The step size of OMSimulator's `oms:FixedStepMaster` in an `org.openmodelica` annotation.
-fn oms_step(content: &[crate::xml::Element]) -> Option<f64> {
-    for element in content {
-        if element.ns == NS_OMS && element.name == "FixedStepMaster" {
-            if let Some(step) = element.get("stepSize").and_then(crate::parse_double) {
-                return Some(step);
-            }
-        }
-        if let Some(step) = oms_step(&element.children) {
-            return Some(step);
-        }
-    }
-    None
 }
 
 /// Reads modelDescription.xml out of an FMU without unpacking it, and says clearly when the FMU is

@@ -16,6 +16,7 @@
 pub mod archive;
 pub mod export;
 pub mod import;
+pub mod oms;
 pub mod ssd;
 pub mod ssm;
 pub mod ssv;
