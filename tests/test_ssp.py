@@ -95,6 +95,157 @@ def test_paper_ssp_layout_and_xsd(paper_ssp):
 
 
 # ---------------------------------------------------------------------------------------------------------------
+# the layout OMSimulator 3.0 loads (CI cannot run OMSimulator: these are the rules its importer applies, read from
+# its v3.0.0 source, commit 10a23e54)
+
+NS_SSC = "http://ssp-standard.org/SSP1/SystemStructureCommon"
+NS_SSD = NS["ssd"]
+NS_OMS = "https://raw.githubusercontent.com/OpenModelica/OMSimulator/master/schema/oms.xsd"
+
+
+def qualified(element) -> str:
+    """The name as pugixml (OMSimulator's XML reader) compares it: prefix and local name, as written."""
+    local = etree.QName(element).localname
+    return f"{element.prefix}:{local}" if element.prefix else local
+
+
+def elements(parent) -> list:
+    return [child for child in parent if isinstance(child.tag, str)]  # no comments or processing instructions
+
+
+def first_child(parent, name: str):
+    """pugixml's xml_node::child(name): the first child element with that qualified name, or None."""
+    return next((child for child in elements(parent) if qualified(child) == name), None)
+
+
+def oms_simulation_information(annotations, where: str):
+    """The oms:SimulationInformation OMSimulator reads from an ssd:Annotations list, checked as it checks it
+    (System::importFromSnapshot, Model::getSystemType, Model::importFromSnapshot's DefaultExperiment branch): the
+    *first* ssc:Annotation child is the only one it looks at (a list without one logs the "Wrong/deprecated
+    content" warning); of type org.openmodelica, it must hold oms:Annotations (else the same warning)."""
+    assert annotations is not None, f"{where}: no ssd:Annotations (OMSimulator warns: Wrong/deprecated content)"
+    annotation = first_child(annotations, "ssc:Annotation")
+    assert annotation is not None, f"{where}: the first annotation must be an ssc:Annotation"
+    assert annotation.get("type") == "org.openmodelica", \
+        f"{where}: OMSimulator reads only the first annotation; it is {annotation.get('type')}"
+    oms = first_child(annotation, "oms:Annotations")
+    assert oms is not None, f"{where}: org.openmodelica without oms:Annotations (deprecated form, warned)"
+    information = first_child(oms, "oms:SimulationInformation")
+    assert information is not None, f"{where}: no oms:SimulationInformation"
+    return information
+
+
+def check_omsimulator_layout(ssd: bytes, archive_names: set[str], read) -> dict:
+    """The SSD against OMSimulator 3.0's importer; returns what it would read (step, result file, signal filter)."""
+    root = etree.fromstring(ssd)
+    # Scope::importModel: a version other than "1.0" (or the old draft) is warned about, and every
+    # oms:SimulationInformation branch below is taken only for sspVersion == "1.0".
+    assert root.get("version") == "1.0"
+    # pugixml matches qualified names, so the prefixes are part of the contract.
+    assert root.nsmap.get("ssd") == NS_SSD and root.nsmap.get("ssc") == NS_SSC and root.nsmap.get("oms") == NS_OMS, \
+        root.nsmap
+    # Model::importFromSnapshot: any other child of the root is "wrong xml schema detected" (a load error).
+    children = [qualified(c) for c in elements(root)]
+    assert set(children) <= {"ssd:System", "ssd:Units", "ssd:Enumerations", "ssd:DefaultExperiment"}, children
+    assert children.count("ssd:System") == 1
+    system = first_child(root, "ssd:System")
+    # Model::getSystemTypeHelper: a weakly coupled system needs a FixedStepMaster with a non-empty description;
+    # SystemWC::importFromSSD_SimulationInformation takes its stepSize (and tolerances) with pugixml's as_double.
+    information = oms_simulation_information(first_child(system, "ssd:Annotations"), "ssd:System")
+    master = first_child(information, "oms:FixedStepMaster")
+    assert master is not None and master.get("description") == "oms-ma", etree.tostring(information)
+    step = float(master.get("stepSize"))
+    # System::importFromSnapshot: ssd:Elements may hold only ssd:Component and ssd:System; an FMU component's type
+    # is empty or application/x-fmu-sharedlibrary.
+    for element in elements(first_child(system, "ssd:Elements")):
+        assert qualified(element) in {"ssd:Component", "ssd:System"}, qualified(element)
+        assert element.get("type") in (None, "", "application/x-fmu-sharedlibrary")
+        # Connector::NewConnector: only Real, Integer, Boolean and Enumeration connectors load.
+        for connector in elements(first_child(element, "ssd:Connectors")):
+            types = [qualified(t) for t in elements(connector) if t.prefix == "ssc"]
+            assert types and types[0] in {"ssc:Real", "ssc:Integer", "ssc:Boolean", "ssc:Enumeration"}, \
+                (connector.get("name"), types)
+    # Model::importFromSnapshot, DefaultExperiment: without the annotation OMSimulator warns; with it, it reads
+    # resultFile, loggingInterval, bufferSize and signalFilter (Model::importSignalFilter logs an error for a
+    # filter file it cannot find, and reads oms:Variable/@name from it).
+    experiment = first_child(root, "ssd:DefaultExperiment")
+    assert experiment is not None
+    information = oms_simulation_information(first_child(experiment, "ssd:Annotations"), "ssd:DefaultExperiment")
+    for attribute in ("resultFile", "loggingInterval", "bufferSize", "signalFilter"):
+        assert information.get(attribute) is not None, f"oms:SimulationInformation lacks {attribute}"
+    # Model::initialize: only .csv and .mat result files.
+    assert information.get("resultFile")[-4:] in (".csv", ".mat"), information.get("resultFile")
+    assert float(information.get("loggingInterval")) >= 0 and int(information.get("bufferSize")) >= 1
+    signal_filter = information.get("signalFilter")
+    assert signal_filter in archive_names, f"signal filter {signal_filter} is not in the archive"
+    filter_root = etree.fromstring(read(signal_filter))
+    assert qualified(filter_root) == "oms:SignalFilter" and filter_root.get("version") == "1.0"
+    variables = [v.get("name") for v in elements(filter_root) if qualified(v) == "oms:Variable"]
+    return {"step": step, "result_file": information.get("resultFile"), "signals": variables,
+            "model": root.get("name"), "system": system.get("name")}
+
+
+def test_paper_ssd_follows_omsimulator_import_rules(paper_ssp, master_bin, tmp_path):
+    with zipfile.ZipFile(paper_ssp) as z:
+        seen = check_omsimulator_layout(z.read("SystemStructure.ssd"), set(z.namelist()), z.read)
+    assert (seen["model"], seen["system"], seen["step"]) == ("AuvClosedLoop", "root", 0.01)
+    assert seen["result_file"] == "AuvClosedLoop_res.csv"
+    # The signal filter lists exactly the variables fmu-master records, under OMSimulator's names.
+    proc = run_master(master_bin, ["run", str(paper_ssp), "--stop-time", "0.02", "--out", str(tmp_path)])
+    assert proc.returncode == 0, proc.stderr
+    header, _ = read_results(tmp_path / "results.csv")
+    assert seen["signals"] == [f"AuvClosedLoop.root.{name}" for name in header[1:]]
+    assert len(seen["signals"]) == 64
+
+
+def test_exported_ssd_follows_omsimulator_import_rules(scenario_paths, master_bin, tmp_path):
+    ssp = tmp_path / "Exported.ssp"
+    proc = run_master(master_bin, ["export-ssp", str(scenario_paths["bstsmc"]), str(ssp)])
+    assert proc.returncode == 0, proc.stderr
+    with zipfile.ZipFile(ssp) as z:
+        seen = check_omsimulator_layout(z.read("SystemStructure.ssd"), set(z.namelist()), z.read)
+    assert seen["model"] == "Exported" and seen["result_file"] == "Exported_res.csv"
+
+
+def earlier_layout(ssd: bytes) -> bytes:
+    """The SSD as export-ssp wrote it before the OMSimulator fix: org.auv-fmu.cosim directly under the root, no
+    annotation in DefaultExperiment."""
+    root = etree.fromstring(ssd)
+    system = root.find("ssd:System", NS)
+    system_annotations = system.find("ssd:Annotations", NS)
+    cosim = [a for a in system_annotations if a.get("type") == "org.auv-fmu.cosim"]
+    assert len(cosim) == 1
+    system_annotations.remove(cosim[0])
+    experiment = root.find("ssd:DefaultExperiment", NS)
+    for child in list(experiment):
+        experiment.remove(child)
+    moved = etree.SubElement(root, f"{{{NS_SSD}}}Annotations")
+    moved.append(cosim[0])
+    return etree.tostring(root, xml_declaration=True, encoding="UTF-8")
+
+
+def test_archive_in_the_earlier_layout_runs_the_same(paper_ssp, scenario_paths, master_bin, tmp_path):
+    """Archives written before the fix (the cosim annotation at the root) keep running, byte for byte as the
+    moved annotation and as the TOML scenario do."""
+    old = tmp_path / "Old.ssp"
+    with zipfile.ZipFile(paper_ssp) as src, zipfile.ZipFile(old, "w", zipfile.ZIP_DEFLATED) as dst:
+        for item in src.infolist():
+            data = src.read(item)
+            if item.filename == "SystemStructure.ssd":
+                data = earlier_layout(data)
+                validate(data, "SystemStructureDescription.xsd")
+            if item.filename != "resources/signalFilter.xml":
+                dst.writestr(item, data)
+    outputs = {}
+    for name, source in (("new", paper_ssp), ("old", old), ("toml", scenario_paths["bstsmc"])):
+        proc = run_master(master_bin, ["run", str(source), "--stop-time", "20", "--out", str(tmp_path / name)])
+        assert proc.returncode == 0, proc.stderr
+        outputs[name] = (tmp_path / name / "results.csv").read_bytes()
+    assert outputs["new"] == outputs["toml"] and outputs["old"] == outputs["toml"]
+    assert outputs["new"].count(b"\n") == 2002  # header + t_0..t_2000: the annotation's step and records applied
+
+
+# ---------------------------------------------------------------------------------------------------------------
 # fmpy.ssp against fmu-master --exchange jacobi
 
 
