@@ -8,7 +8,8 @@ use std::sync::Mutex;
 
 use crate::types::*;
 
-/// The entry points [`Instance`] calls, by the standard's function types.
+/// Every co-simulation entry point, by the standard's function types ([`Instance`] calls some, the
+/// tests and the C-ABI fuzz target call the rest).
 #[derive(Clone, Copy)]
 pub struct Api {
     pub instantiate: fmi2InstantiateTYPE,
@@ -26,6 +27,23 @@ pub struct Api {
     pub serialized_fmu_state_size: fmi2SerializedFMUstateSizeTYPE,
     pub serialize_fmu_state: fmi2SerializeFMUstateTYPE,
     pub de_serialize_fmu_state: fmi2DeSerializeFMUstateTYPE,
+    pub terminate: fmi2TerminateTYPE,
+    pub reset: fmi2ResetTYPE,
+    pub get_integer: fmi2GetIntegerTYPE,
+    pub get_boolean: fmi2GetBooleanTYPE,
+    pub get_string: fmi2GetStringTYPE,
+    pub set_boolean: fmi2SetBooleanTYPE,
+    pub set_string: fmi2SetStringTYPE,
+    pub free_fmu_state: fmi2FreeFMUstateTYPE,
+    pub get_directional_derivative: fmi2GetDirectionalDerivativeTYPE,
+    pub set_real_input_derivatives: fmi2SetRealInputDerivativesTYPE,
+    pub get_real_output_derivatives: fmi2GetRealOutputDerivativesTYPE,
+    pub cancel_step: fmi2CancelStepTYPE,
+    pub get_status: fmi2GetStatusTYPE,
+    pub get_real_status: fmi2GetRealStatusTYPE,
+    pub get_integer_status: fmi2GetIntegerStatusTYPE,
+    pub get_boolean_status: fmi2GetBooleanStatusTYPE,
+    pub get_string_status: fmi2GetStringStatusTYPE,
 }
 
 /// The [`Api`] of an FMU crate (the crate's name, which has invoked [`crate::export_fmu!`]).
@@ -48,6 +66,23 @@ macro_rules! api {
             serialized_fmu_state_size: $fmu::fmi2SerializedFMUstateSize,
             serialize_fmu_state: $fmu::fmi2SerializeFMUstate,
             de_serialize_fmu_state: $fmu::fmi2DeSerializeFMUstate,
+            terminate: $fmu::fmi2Terminate,
+            reset: $fmu::fmi2Reset,
+            get_integer: $fmu::fmi2GetInteger,
+            get_boolean: $fmu::fmi2GetBoolean,
+            get_string: $fmu::fmi2GetString,
+            set_boolean: $fmu::fmi2SetBoolean,
+            set_string: $fmu::fmi2SetString,
+            free_fmu_state: $fmu::fmi2FreeFMUstate,
+            get_directional_derivative: $fmu::fmi2GetDirectionalDerivative,
+            set_real_input_derivatives: $fmu::fmi2SetRealInputDerivatives,
+            get_real_output_derivatives: $fmu::fmi2GetRealOutputDerivatives,
+            cancel_step: $fmu::fmi2CancelStep,
+            get_status: $fmu::fmi2GetStatus,
+            get_real_status: $fmu::fmi2GetRealStatus,
+            get_integer_status: $fmu::fmi2GetIntegerStatus,
+            get_boolean_status: $fmu::fmi2GetBooleanStatus,
+            get_string_status: $fmu::fmi2GetStringStatus,
         }
     };
 }
@@ -119,6 +154,18 @@ impl Instance {
         logging_on: bool,
         discard: bool,
     ) -> Instance {
+        Self::try_with_logging(api, name, guid, logging_on, discard)
+            .expect("fmi2Instantiate failed")
+    }
+
+    /// [`Instance::with_logging`], or `None` when fmi2Instantiate returns NULL (a foreign GUID, say).
+    pub fn try_with_logging(
+        api: Api,
+        name: &str,
+        guid: &str,
+        logging_on: bool,
+        discard: bool,
+    ) -> Option<Instance> {
         let log = Box::new(Log {
             messages: Mutex::new(Vec::new()),
             discard,
@@ -158,13 +205,12 @@ impl Instance {
                 if logging_on { fmi2True } else { fmi2False },
             )
         };
-        assert!(!c.is_null(), "fmi2Instantiate failed");
-        Instance {
+        (!c.is_null()).then_some(Instance {
             api,
             c,
             log,
             _callbacks: callbacks,
-        }
+        })
     }
 
     /// The messages logged so far (none if the logger discards them).

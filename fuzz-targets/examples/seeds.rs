@@ -1,0 +1,329 @@
+//! Writes the fuzzers' starting inputs into `fuzz/seeds/<target>/` (not committed: `cargo fuzz cmin`
+//! minimises what the campaign grows from them into `fuzz/corpus/`): the project's own files (scenarios,
+//! campaigns, model descriptions, the packaged .fmu and .ssp when `target/` has them), and well-formed
+//! protocol messages of every kind.
+//!
+//! `cargo run -p fuzz-targets --example seeds`
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use cosim::remote::protocol::{self, MessageType, ReplyTiming};
+use dcp::pdu::{NetworkInformation, Pdu, PduType};
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
+}
+
+fn put(target: &str, name: &str, bytes: &[u8]) {
+    let dir = root().join("fuzz/seeds").join(target);
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join(name), bytes).unwrap();
+}
+
+fn zip(entries: &[(&str, &[u8])]) -> Vec<u8> {
+    let mut out = std::io::Cursor::new(Vec::new());
+    {
+        let mut w = zip::ZipWriter::new(&mut out);
+        for (name, bytes) in entries {
+            if name.ends_with('/') {
+                w.add_directory(*name, zip::write::SimpleFileOptions::default())
+                    .unwrap();
+            } else {
+                w.start_file(*name, zip::write::SimpleFileOptions::default())
+                    .unwrap();
+                w.write_all(bytes).unwrap();
+            }
+        }
+        w.finish().unwrap();
+    }
+    out.into_inner()
+}
+
+fn main() {
+    let models = [
+        ("AuvPlant", fmu_plant::model_description()),
+        ("AuvController", fmu_controller::model_description()),
+    ];
+    let first_order = std::fs::read(root().join("cli/tests/fixtures/first_order.xml")).unwrap();
+    put("model_description", "first_order.xml", &first_order);
+    for (name, md) in &models {
+        let xml = md.to_xml();
+        put("model_description", &format!("{name}.xml"), xml.as_bytes());
+        let so = format!("binaries/linux64/{name}.so");
+        put(
+            "fmu_archive",
+            &format!("{name}.fmu"),
+            &zip(&[
+                ("modelDescription.xml", xml.as_bytes()),
+                ("binaries/", b""),
+                (&so, b"\x7fELF not really"),
+                ("resources/readme.txt", b"resources"),
+            ]),
+        );
+        put(
+            "fmu_archive",
+            &format!("{name}-escape.fmu"),
+            &zip(&[("../evil", b"x")]),
+        );
+        put(
+            "fmu_archive",
+            &format!("{name}-absolute.fmu"),
+            &zip(&[
+                ("/tmp/evil", b"x"),
+                ("modelDescription.xml", xml.as_bytes()),
+            ]),
+        );
+    }
+    put(
+        "fmu_archive",
+        "twice.fmu",
+        &zip(&[("a", b"1"), ("a", b"2")]),
+    );
+    put(
+        "fmu_archive",
+        "bomb.fmu",
+        &zip(&[("big", &vec![0u8; 2 << 20])]),
+    );
+
+    // The packaged FMUs' model descriptions and the exported SSP, when packaging has run.
+    let ssp = root().join("target/ssp/AuvClosedLoop.ssp");
+    if let Ok(bytes) = std::fs::read(&ssp) {
+        let mut archive = zip::ZipArchive::new(std::io::Cursor::new(&bytes)).unwrap();
+        let mut small = Vec::new();
+        for i in 0..archive.len() {
+            let mut entry = archive.by_index(i).unwrap();
+            let name = entry.name().unwrap().into_owned();
+            let mut content = Vec::new();
+            std::io::Read::read_to_end(&mut entry, &mut content).unwrap();
+            let leaf = name.rsplit('/').next().unwrap().to_owned();
+            let target = match Path::new(&leaf).extension().and_then(|e| e.to_str()) {
+                Some("ssd") => Some("ssd"),
+                Some("ssv") => Some("ssv"),
+                Some("ssm") => Some("ssm"),
+                _ => None,
+            };
+            if let Some(t) = target {
+                put(t, &leaf, &content);
+                if t == "ssd" {
+                    put("ssp_import", &leaf, &content);
+                }
+                small.push((name, content));
+            } else {
+                small.push((name, b"stand-in for an FMU".to_vec()));
+            }
+        }
+        let entries: Vec<(&str, &[u8])> = small
+            .iter()
+            .map(|(n, c)| (n.as_str(), c.as_slice()))
+            .collect();
+        put("ssp_archive", "AuvClosedLoop.ssp", &zip(&entries));
+    } else {
+        eprintln!(
+            "no {} (run packaging first): SSP seeds are the readers' tests'",
+            ssp.display()
+        );
+    }
+    put(
+        "ssp_archive",
+        "no-ssd.ssp",
+        &zip(&[("resources/x.ssv", b"<x/>")]),
+    );
+
+    // Scenarios and campaigns of the repository.
+    for dir in ["scenarios", "scenarios/campaigns"] {
+        for entry in std::fs::read_dir(root().join(dir)).unwrap() {
+            let path = entry.unwrap().path();
+            if path.extension().is_some_and(|e| e == "toml") {
+                let name = path.file_name().unwrap().to_string_lossy().into_owned();
+                let target = if dir == "scenarios" {
+                    "scenario_file"
+                } else {
+                    "campaign_file"
+                };
+                put(target, &name, &std::fs::read(&path).unwrap());
+            }
+        }
+    }
+
+    // DCP: one PDU of every kind the decoder knows, the slave's description, a session.
+    let ipv4 = NetworkInformation::UdpIpv4 {
+        port: 40_001,
+        ip: std::net::Ipv4Addr::LOCALHOST,
+    };
+    let pdus = [
+        Pdu::StcRegister {
+            seq: 0,
+            receiver: 1,
+            state_id: 0,
+            slave_uuid: fuzz_targets::dcp_engine::UUID,
+            op_mode: 0,
+            major_version: 1,
+            minor_version: 0,
+        },
+        Pdu::Stc {
+            kind: PduType::StcPrepare,
+            seq: 1,
+            receiver: 1,
+            state_id: 1,
+        },
+        Pdu::StcRun {
+            seq: 2,
+            receiver: 1,
+            state_id: 4,
+            time: 0,
+        },
+        Pdu::StcDoStep {
+            seq: 3,
+            receiver: 1,
+            state_id: 10,
+            steps: 1,
+        },
+        Pdu::Short {
+            kind: PduType::CfgClear,
+            seq: 4,
+            receiver: 1,
+        },
+        Pdu::InfLog {
+            seq: 5,
+            receiver: 1,
+            log_category: 0,
+            log_max_num: 1,
+        },
+        Pdu::CfgTimeRes {
+            seq: 6,
+            receiver: 1,
+            numerator: 1,
+            denominator: 100,
+        },
+        Pdu::CfgSteps {
+            seq: 7,
+            receiver: 1,
+            steps: 1,
+            data_id: 1,
+        },
+        Pdu::CfgInput {
+            seq: 8,
+            receiver: 1,
+            data_id: 1,
+            pos: 0,
+            target_vr: 1,
+            source_data_type: 11,
+        },
+        Pdu::CfgOutput {
+            seq: 9,
+            receiver: 1,
+            data_id: 2,
+            pos: 0,
+            source_vr: 3,
+        },
+        Pdu::CfgNetworkInformation {
+            kind: PduType::CfgSourceNetworkInformation,
+            seq: 10,
+            receiver: 1,
+            id: 1,
+            network: ipv4,
+        },
+        Pdu::CfgParameter {
+            seq: 11,
+            receiver: 1,
+            parameter_vr: 5,
+            source_data_type: 11,
+            payload: 1.5f64.to_le_bytes().to_vec(),
+        },
+        Pdu::CfgScope {
+            seq: 12,
+            receiver: 1,
+            data_id: 1,
+            scope: 0,
+        },
+        Pdu::RspNack {
+            seq: 1,
+            sender: 1,
+            exp_seq_id: 2,
+            error_code: 3,
+        },
+        Pdu::RspLogAck {
+            seq: 1,
+            sender: 1,
+            log_entries: vec![1, 2, 3],
+        },
+        Pdu::NtfLog {
+            sender: 1,
+            time: 5,
+            log_template_id: 1,
+            log_arg_val: vec![9],
+        },
+        Pdu::Dat {
+            kind: PduType::DatInputOutput,
+            seq: 1,
+            id: 1,
+            payload: 0.25f64.to_le_bytes().to_vec(),
+        },
+    ];
+    for (i, pdu) in pdus.iter().enumerate() {
+        put(
+            "dcp_pdu",
+            &format!("{i:02}-{}", pdu.kind().name()),
+            &pdu.to_bytes(),
+        );
+    }
+    put(
+        "dcp_slave_engine",
+        "session",
+        &fuzz_targets::dcp_engine::session_seed(),
+    );
+    for (name, md) in &models {
+        let description = cosim::remote::dcp_slave::describe(md, None);
+        put(
+            "dcp_slave_description",
+            &format!("{name}.dcpx"),
+            description.to_xml().as_bytes(),
+        );
+    }
+
+    // HILP: a message of every kind.
+    let mut out = Vec::new();
+    for (i, kind) in [
+        MessageType::StepRequest,
+        MessageType::StepReply,
+        MessageType::InitAck,
+        MessageType::Terminate,
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        protocol::encode(&mut out, kind, i as u32, 0.5, 0.01, &[1.0, -2.0, f64::NAN]);
+        put("hilp_packet", &format!("{}", kind.name()), &out);
+    }
+    protocol::encode_error(&mut out, 3, 1.0, "no session: send INIT first");
+    put("hilp_packet", "ERROR", &out);
+    protocol::encode_init(
+        &mut out,
+        1,
+        0.0,
+        0.01,
+        10.0,
+        0.0,
+        ReplyTiming::AfterStep,
+        &[1.0],
+        &[0.0, 0.0],
+        1,
+        &["k", "u1", "u2", "y"],
+    )
+    .unwrap();
+    put("hilp_packet", "INIT", &out);
+
+    // The C ABI: a short life (instantiate, set up, initialise, step, state round trip, free).
+    for f in ["c_abi_plant", "c_abi_controller"] {
+        put(
+            f,
+            "life",
+            &[
+                0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 2, 5, 0, 0, 5, 0, 1, 16, 1, 19, 2, 0, 17, 2, 0,
+            ],
+        );
+        put(f, "foreign-guid", &[6]);
+        put(f, "bad-instantiate", &[7, 0x3f]);
+    }
+}

@@ -1,0 +1,42 @@
+//! The bodies of the fuzz targets. Each is a thin entry into the real code path — the reader, decoder,
+//! unpacker, protocol engine or C ABI the project uses on untrusted input — and asserts the rule that
+//! path promises (a named error, a status, an invariant of the state machine), so that a violated rule
+//! is a crash the fuzzer reports. The cargo-fuzz crate (`fuzz/`, nightly features, not a workspace
+//! member) calls them from libFuzzer; `tests/replay.rs` replays every committed corpus and regression
+//! input through the same functions on stable, as a plain `cargo test`.
+
+pub mod archive;
+pub mod bytes;
+pub mod c_abi;
+pub mod dcp_engine;
+pub mod decoders;
+pub mod replay;
+pub mod scenario;
+pub mod ssp_files;
+
+pub use archive::{fmu_archive, ssp_archive};
+pub use c_abi::c_abi;
+pub use dcp_engine::dcp_slave_engine;
+pub use decoders::{dcp_pdu, dcp_slave_description, hilp_packet, model_description};
+pub use scenario::{campaign_file, scenario_file, Models};
+pub use ssp_files::{ssd, ssm, ssp_import, ssv};
+
+/// The model descriptions of the project's two FMUs, by FMU file name, made once (for the targets
+/// that resolve scenarios). A macro, so that the caller links the FMU crates and this crate does not.
+#[macro_export]
+macro_rules! auv_models {
+    () => {{
+        static MODELS: std::sync::OnceLock<Vec<(&'static str, $crate::ModelDescription)>> =
+            std::sync::OnceLock::new();
+        MODELS
+            .get_or_init(|| {
+                vec![
+                    ("AuvPlant.fmu", fmu_plant::model_description()),
+                    ("AuvController.fmu", fmu_controller::model_description()),
+                ]
+            })
+            .as_slice()
+    }};
+}
+
+pub use model_description::ModelDescription;
