@@ -424,7 +424,7 @@ fn times_and_file_syntax() {
 
 #[test]
 fn unknown_log_categories() {
-    assert_error("", "[units.f.x]\n", "", "unknown field `x`");
+    assert_error("", "[units.f.x]\n", "units.f", "unknown field `x`");
     let error = check(
         "stop_time = 1.0\nstep = 0.1\n[units.f]\nfmu = \"fo.fmu\"\nlog_categories = [\"logAll\"]\n",
     )

@@ -74,6 +74,8 @@ impl From<UnitError> for SimulationError {
 }
 
 /// A unit as loaded: an FMU, or the declared interface of a unit of another kind.
+// One per unit, made once per run: the size does not matter.
+#[allow(clippy::large_enum_variant)]
 pub enum LoadedUnit {
     Fmu(Fmu),
     Declared(Box<dyn DeclaredUnit>),

@@ -75,6 +75,8 @@ pub trait ExternalUnit: Send {
     fn as_any(&self) -> &dyn std::any::Any;
 }
 
+// The FMU variant stays inline: it is the hot path of the simulation loop (no indirection per call).
+#[allow(clippy::large_enum_variant)]
 pub enum Unit {
     Fmu(Instance),
     /// A unit of another kind ([`crate::kind`]).

@@ -217,9 +217,10 @@ impl Scenario {
         let has_fmu = !unit.fmu.as_os_str().is_empty();
         let kinds = usize::from(has_fmu) + unit.kinds.len();
         if kinds > 1 {
+            let tables: Vec<String> = unit.kinds.keys().map(|k| format!("`{k}`")).collect();
             return Err(self.error(
                 format!("units.{name}"),
-                "give either `fmu = \"…\"` (an FMU) or one table [units.NAME.KIND] of another unit kind (a remote unit), not both",
+                format!("unknown field {} next to the others: give either `fmu = \"…\"` (an FMU) or one table [units.NAME.KIND] of another unit kind (a remote unit), not both", tables.join(", ")),
             ));
         }
         if kinds == 0 {
