@@ -287,6 +287,17 @@ mod tests {
         assert_eq!(pacer.report().max, lateness);
     }
 
+    /// Any overrun is a miss, however small: work of one period plus 1 µs.
+    #[test]
+    fn an_overrun_of_one_microsecond_is_a_miss() {
+        let clock = FakeClock::at(Duration::ZERO, Duration::ZERO);
+        let mut pacer = Pacer::with_clock(2, Duration::from_micros(100), &clock);
+        pacer.wait(0.0);
+        clock.advance(Duration::from_nanos(7_812_500) + US);
+        assert_eq!(pacer.wait(PERIOD), US.as_secs_f64());
+        assert_eq!(pacer.report().misses, 1);
+    }
+
     /// W_0 pairs the wall clock with the first point's simulation time, whatever it is: a run that
     /// starts at t = 1.5 s releases t = 1.5 + 2·2^-7 s two periods after its first point.
     #[test]
