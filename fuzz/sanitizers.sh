@@ -18,19 +18,19 @@ case "${1:-}" in
 asan)
     export RUSTFLAGS="-Zsanitizer=address -Cforce-frame-pointers=yes"
     export CARGO_TARGET_DIR="$WORK/asan-target"
-    nice -n 10 cargo test -j2 --release --target $TARGET -p fmi2 -p fmu-plant -p fmu-controller --tests
+    nice -n 10 cargo test -j2 --target $TARGET -p fmi2 -p fmu-plant -p fmu-controller --tests
     # Both FMUs with their cdylibs built under ASan, loaded by cosim's dlopen layer in an ASan test.
-    nice -n 10 cargo build -j2 --release --target $TARGET -p fmu-plant -p fmu-controller --lib
+    nice -n 10 cargo build -j2 --target $TARGET -p fmu-plant -p fmu-controller --lib
     rm -rf "$WORK/fmu" && mkdir -p "$WORK/fmu"
     for name in AuvPlant AuvController; do
         lib=$(echo "$name" | sed 's/Auv/fmu_/; s/Plant/plant/; s/Controller/controller/')
         cp target/fmu/$name.fmu "$WORK/fmu/$name.fmu"
         mkdir -p "$WORK/stage/binaries/linux64"
-        cp "$CARGO_TARGET_DIR/$TARGET/release/lib$lib.so" "$WORK/stage/binaries/linux64/$name.so"
+        cp "$CARGO_TARGET_DIR/$TARGET/debug/lib$lib.so" "$WORK/stage/binaries/linux64/$name.so"
         (cd "$WORK/stage" && zip -q "$WORK/fmu/$name.fmu" binaries/linux64/$name.so)
         rm -rf "$WORK/stage"
     done
-    FUZZ_FMU_DIR="$WORK/fmu" nice -n 10 cargo test -j2 --release --target $TARGET -p fuzz-targets \
+    FUZZ_FMU_DIR="$WORK/fmu" nice -n 10 cargo test -j2 --target $TARGET -p fuzz-targets \
         --test c_abi_loaded --test c_abi_plant --test c_abi_controller -- --nocapture
     ;;
 ubsan)

@@ -104,6 +104,9 @@ pub enum PlantError {
     NonFiniteInput { thruster: usize, value: f64 },
     /// The communication step size is not a finite positive number.
     InvalidStepSize(f64),
+    /// The step would take more than [`MAX_SUBSTEPS`] RK4 substeps of `max_step` (a step of 1e300 s,
+    /// or a max_step of 1e-300 s): refused instead of computing for ever.
+    TooManySubsteps { h: f64, max_step: f64 },
     /// The integration produced a non-finite state (e.g. theta reached ±pi/2, where T(eta) is singular).
     NonFiniteState { time: f64 },
 }
@@ -116,6 +119,11 @@ impl fmt::Display for PlantError {
                 write!(f, "thruster_cmd[{thruster}] = {value} is not finite; the step was not taken")
             }
             Self::InvalidStepSize(h) => write!(f, "communication step size {h} must be finite and > 0"),
+            Self::TooManySubsteps { h, max_step } => write!(
+                f,
+                "a communication step of {h} s takes more than {MAX_SUBSTEPS} substeps of max_step = {max_step} s; \
+                 the step was not taken"
+            ),
             Self::NonFiniteState { time } => write!(
                 f,
                 "the state became non-finite in the step from t = {time} s (theta near ±90°, where the Euler \
@@ -167,6 +175,9 @@ pub fn rk4_step<const N: usize>(
 /// discretisation must not depend on that. 1e-9, like the FMU layer's `TIME_TOLERANCE`: far above
 /// round-off after 10^4 steps (≈ 1e-12), far below any step size a master means to differ.
 pub const SUBSTEP_TOLERANCE: f64 = 1e-9;
+
+/// The most RK4 substeps one communication step may take (10 000 s at the default max_step).
+pub const MAX_SUBSTEPS: usize = 1_000_000;
 
 /// Number of equal substeps no longer than `max_step` (within [`SUBSTEP_TOLERANCE`]) covering `length`.
 /// A length that is a multiple of `max_step` up to round-off (0.01 / 0.005, 0.010000000000005116 / 0.01)
@@ -319,6 +330,12 @@ impl Plant {
         }
         if !(h.is_finite() && h > 0.0) {
             return Err(PlantError::InvalidStepSize(h));
+        }
+        if substep_count(h, self.max_step) > MAX_SUBSTEPS {
+            return Err(PlantError::TooManySubsteps {
+                h,
+                max_step: self.max_step,
+            });
         }
         let t0 = self.state.time;
         let t1 = t0 + h;

@@ -50,3 +50,31 @@ fn default_max_step_converges_on_the_paper_scenario() {
     println!("max_step {DEFAULT_MAX_STEP} s vs /10 over 180 s: {dp:e} m, {da:e} rad (tolerance 1e-6 each)");
     assert!(dp < 1e-6 && da < 1e-6);
 }
+
+/// Found by the C-ABI fuzz target (fuzz/regressions/c_abi_plant/dostep-1e300-hangs): a step of 1e300 s,
+/// or a max_step of 1e-300 s, asked for ~1e302 substeps and never returned. Refused now, before
+/// anything changes; the largest step still taken is MAX_SUBSTEPS substeps long.
+#[test]
+fn a_step_of_too_many_substeps_is_refused_and_changes_nothing() {
+    use auv::plant::{Plant, PlantError, MAX_SUBSTEPS};
+    let cmd = [0.0; auv::THRUSTERS];
+    for (max_step, h) in [(DEFAULT_MAX_STEP, 1e300), (1e-300, 0.01)] {
+        let config = PlantConfig {
+            max_step,
+            ..Default::default()
+        };
+        let mut plant = Plant::new(&config, 0.0).unwrap();
+        let before = *plant.state();
+        let e = plant.step(&cmd, h).unwrap_err();
+        assert!(matches!(e, PlantError::TooManySubsteps { .. }), "{e}");
+        assert!(e.to_string().contains("substeps of max_step"), "{e}");
+        assert_eq!(plant.state(), &before);
+    }
+    // MAX_SUBSTEPS substeps exactly is still a step.
+    let config = PlantConfig {
+        max_step: 1e-6,
+        ..Default::default()
+    };
+    let mut plant = Plant::new(&config, 0.0).unwrap();
+    plant.step(&cmd, 1e-6 * MAX_SUBSTEPS as f64).unwrap();
+}

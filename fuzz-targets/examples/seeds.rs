@@ -56,7 +56,6 @@ fn main() {
             &format!("{name}.fmu"),
             &zip(&[
                 ("modelDescription.xml", xml.as_bytes()),
-                ("binaries/", b""),
                 (&so, b"\x7fELF not really"),
                 ("resources/readme.txt", b"resources"),
             ]),
@@ -75,11 +74,6 @@ fn main() {
             ]),
         );
     }
-    put(
-        "fmu_archive",
-        "twice.fmu",
-        &zip(&[("a", b"1"), ("a", b"2")]),
-    );
     put(
         "fmu_archive",
         "bomb.fmu",
@@ -294,7 +288,7 @@ fn main() {
     .enumerate()
     {
         protocol::encode(&mut out, kind, i as u32, 0.5, 0.01, &[1.0, -2.0, f64::NAN]);
-        put("hilp_packet", &format!("{}", kind.name()), &out);
+        put("hilp_packet", kind.name(), &out);
     }
     protocol::encode_error(&mut out, 3, 1.0, "no session: send INIT first");
     put("hilp_packet", "ERROR", &out);

@@ -70,7 +70,7 @@ fn vrs(input: &mut Bytes, own: &[u32], all: &References) -> Vec<u32> {
 
 /// NULL or the array (the standard allows NULL only with a size of 0; the layer must refuse the rest).
 fn maybe_null<T>(input: &mut Bytes, v: &[T]) -> *const T {
-    if input.u8() % 16 == 0 {
+    if input.u8().is_multiple_of(16) {
         ptr::null()
     } else {
         v.as_ptr()
@@ -78,7 +78,7 @@ fn maybe_null<T>(input: &mut Bytes, v: &[T]) -> *const T {
 }
 
 fn maybe_null_mut<T>(input: &mut Bytes, v: &mut [T]) -> *mut T {
-    if input.u8() % 16 == 0 {
+    if input.u8().is_multiple_of(16) {
         ptr::null_mut()
     } else {
         v.as_mut_ptr()
@@ -152,7 +152,7 @@ pub fn c_abi(api: Api, md: &ModelDescription, data: &[u8]) {
                     }
                 }
                 5 | 6 => {
-                    let t = if input.u8() % 4 == 0 {
+                    let t = if input.u8().is_multiple_of(4) {
                         input.f64()
                     } else {
                         time
@@ -247,9 +247,9 @@ pub fn c_abi(api: Api, md: &ModelDescription, data: &[u8]) {
                 16 => {
                     // Into a new state, over a live one (the standard's update), or a NULL out pointer.
                     let reuse = input.u8();
-                    if reuse % 16 == 0 {
+                    if reuse.is_multiple_of(16) {
                         check((api.get_fmu_state)(c, ptr::null_mut()), "GetFMUstate(NULL)");
-                    } else if reuse % 4 == 0 && !states.is_empty() {
+                    } else if reuse.is_multiple_of(4) && !states.is_empty() {
                         let i = input.u8() as usize % states.len();
                         let mut s = states[i];
                         if check((api.get_fmu_state)(c, &mut s), "fmi2GetFMUstate") == fmi2OK {
@@ -268,7 +268,7 @@ pub fn c_abi(api: Api, md: &ModelDescription, data: &[u8]) {
                     check((api.set_fmu_state)(c, s), "fmi2SetFMUstate");
                 }
                 18 => {
-                    if input.u8() % 8 == 0 {
+                    if input.u8().is_multiple_of(8) {
                         check(
                             (api.free_fmu_state)(c, ptr::null_mut()),
                             "FreeFMUstate(NULL)",
@@ -308,7 +308,7 @@ pub fn c_abi(api: Api, md: &ModelDescription, data: &[u8]) {
                 }
                 20 => {
                     // A blob the FMU wrote, cut, grown or with bytes flipped; or raw input bytes.
-                    let mut blob = if !blobs.is_empty() && input.u8() % 4 != 0 {
+                    let mut blob = if !blobs.is_empty() && !input.u8().is_multiple_of(4) {
                         blobs[input.u8() as usize % blobs.len()].clone()
                     } else {
                         input.frame().to_vec()
@@ -339,7 +339,7 @@ pub fn c_abi(api: Api, md: &ModelDescription, data: &[u8]) {
                         0 => input.u32(),
                         _ => u32::from(input.u8() % 4),
                     });
-                    let null = input.u8() % 8 == 0;
+                    let null = input.u8().is_multiple_of(8);
                     let (mut st, mut r, mut i, mut b) = (fmi2OK, 0.0, 0, 0);
                     let mut sp: fmi2String = ptr::null();
                     let status = match input.u8() % 5 {
@@ -385,7 +385,7 @@ pub fn c_abi(api: Api, md: &ModelDescription, data: &[u8]) {
                         })
                         .collect();
                     let mut pointers: Vec<fmi2String> = owned.iter().map(|s| s.as_ptr()).collect();
-                    if !pointers.is_empty() && input.u8() % 8 == 0 {
+                    if !pointers.is_empty() && input.u8().is_multiple_of(8) {
                         let at = input.u8() as usize % pointers.len();
                         pointers[at] = ptr::null();
                     }

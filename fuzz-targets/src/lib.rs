@@ -40,3 +40,25 @@ macro_rules! auv_models {
 }
 
 pub use model_description::ModelDescription;
+
+/// The model descriptions of the two FMUs read from `dir/AuvPlant.xml` and `dir/AuvController.xml`
+/// (the seeds example writes them): for the fuzz binaries, which cannot link both FMU crates (their
+/// `fmi2*` symbols clash under the fuzzer's instrumentation).
+pub fn models_from(dir: &std::path::Path) -> Vec<(&'static str, ModelDescription)> {
+    [
+        ("AuvPlant.fmu", "AuvPlant.xml"),
+        ("AuvController.fmu", "AuvController.xml"),
+    ]
+    .into_iter()
+    .map(|(fmu, xml)| {
+        let path = dir.join(xml);
+        let bytes = std::fs::read(&path).unwrap_or_else(|e| {
+            panic!(
+                "{}: {e} (run `cargo run -p fuzz-targets --example seeds` first)",
+                path.display()
+            )
+        });
+        (fmu, ModelDescription::from_xml_bytes(&bytes).unwrap())
+    })
+    .collect()
+}

@@ -17,7 +17,9 @@ fn fmu_dir() -> PathBuf {
         .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("../target/fmu"))
 }
 
-/// The importer's table as the exporter-side [`Api`] the fuzz body takes.
+/// The importer's table as the exporter-side [`Api`] the fuzz body takes (one transmute per field: the
+/// annotations would restate the 32 signatures of both sides; free_instance's happen to be equal).
+#[allow(clippy::missing_transmute_annotations, clippy::useless_transmute)]
 fn api(f: &Fmi2Functions) -> Api {
     // SAFETY: each pair of types declares the same C function of fmi2FunctionTypes.h (importer side:
     // `int` statuses and enums, exporter side: `#[repr(transparent)]` wrappers of `unsigned int`; the

@@ -1,2 +1,11 @@
 #![no_main]
-libfuzzer_sys::fuzz_target!(|data: &[u8]| fuzz_targets::scenario_file(data, fuzz_targets::auv_models!()));
+use std::sync::OnceLock;
+
+static MODELS: OnceLock<Vec<(&'static str, fuzz_targets::ModelDescription)>> = OnceLock::new();
+
+libfuzzer_sys::fuzz_target!(|data: &[u8]| {
+    let models = MODELS.get_or_init(|| {
+        fuzz_targets::models_from(std::path::Path::new("seeds/model_description"))
+    });
+    fuzz_targets::scenario_file(data, models)
+});
