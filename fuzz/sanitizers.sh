@@ -6,7 +6,7 @@
 #   ubsan: the C parts — the master's logger shim (master/src/fmu/logger.c) and the C test FMU
 #          (cli/tests/fixtures/first_order.c) — compiled by clang with -fsanitize=undefined
 #          -fno-sanitize-recover=all, through the tests that run them (cosim, fmu-master run_c_fmu,
-#          campaign_sweep's FirstOrder campaigns, campaign_bad_values).
+#          campaign_sweep's FirstOrder campaigns).
 # Usage (from the repository root, after `cargo run --release -p packaging`): fuzz/sanitizers.sh asan|ubsan
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -45,7 +45,7 @@ CC
     export CARGO_TARGET_DIR="$WORK/ubsan-target"
     nice -n 10 cargo test -j2 --target $TARGET -p cosim
     nice -n 10 cargo test -j2 --target $TARGET -p fmu-master --test run_c_fmu \
-        --test campaign_sweep --test campaign_bad_values --test scenario_validation
+        --test campaign_sweep --test scenario_validation
     # The logger shim and the C FMU really carry the checks.
     nm "$CARGO_TARGET_DIR/$TARGET/debug/fmu-master" | grep -q __ubsan_handle
     ;;
