@@ -216,7 +216,7 @@ fn an_srt_run_is_paced_and_exchanges_data_every_step() {
     let started = std::time::Instant::now();
     simulation.run(&mut recorder, None).unwrap();
     // Paced: 1 s of simulated time takes about 1 s (printed: the pacer's release times are tested on a
-    // simulated clock in cosim::remote::pacing).
+    // simulated clock in cosim::pacing).
     eprintln!(
         "1 s of SRT run took {:.3} s",
         started.elapsed().as_secs_f64()

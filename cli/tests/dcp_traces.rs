@@ -20,7 +20,7 @@ use std::time::Duration;
 
 use cosim::fmu::Fmu;
 use cosim::recorder::MemoryRecorder;
-use cosim::remote::dcp_slave::{describe, slave_config, FmuModel};
+use dcp_fmi::dcp_slave::{describe, slave_config, FmuModel};
 use cosim::scenario::Overrides;
 use cosim::simulation::{self, Simulation};
 use dcp::pdu::PduType;

@@ -338,7 +338,7 @@ fn a_paced_run_reports_its_lateness() {
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert!(output.status.success(), "{stderr}");
     // Paced: 0.5 s simulated, about 0.5 s of wall clock (printed; the pacer's release times are tested on
-    // a simulated clock in cosim::remote::pacing).
+    // a simulated clock in cosim::pacing).
     eprintln!("0.5 s paced run took {elapsed:?}");
     assert!(
         stderr.contains("real time: 51 communication points, lateness mean "),

@@ -8,7 +8,7 @@
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-use cosim::remote::protocol::{self, MessageType, ReplyTiming};
+use hilp::protocol::{self, MessageType, ReplyTiming};
 use dcp::pdu::{NetworkInformation, Pdu, PduType};
 
 fn root() -> PathBuf {
@@ -268,7 +268,7 @@ fn main() {
         &fuzz_targets::dcp_engine::session_seed(),
     );
     for (name, md) in &models {
-        let description = cosim::remote::dcp_slave::describe(md, None);
+        let description = dcp_fmi::dcp_slave::describe(md, None);
         put(
             "dcp_slave_description",
             &format!("{name}.dcpx"),

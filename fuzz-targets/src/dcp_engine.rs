@@ -10,7 +10,7 @@
 use std::net::SocketAddr;
 
 use dcp::pdu::Family;
-use dcp::slave::{Model, Slave, SlaveConfig, Value};
+use dcp::slave::{Model, Outputs, Slave, SlaveConfig, Value};
 use dcp::state::{reception, Reception};
 use dcp::time::Resolution;
 use dcp::{DataType, OpMode, Pdu, PduType, State};
@@ -30,7 +30,12 @@ pub fn config(feedthrough: bool) -> SlaveConfig {
         input_starts: vec![0.5, -1.0],
         outputs: OUTPUTS.to_vec(),
         parameters: vec![(5, DataType::Float64), (6, DataType::Int32)],
-        feedthrough,
+        // The old `feedthrough` slave read its outputs before the step: Outputs::BeforeStep now.
+        outputs_after: if feedthrough {
+            Outputs::BeforeStep
+        } else {
+            Outputs::AfterStep
+        },
         default_resolution: Resolution {
             numerator: 1,
             denominator: 100,

@@ -1,6 +1,6 @@
 //! The stateless readers: modelDescription.xml, DCP PDUs and slave descriptions, HILP datagrams.
 
-use cosim::remote::protocol::{self, MessageType};
+use hilp::protocol::{self, MessageType};
 use dcp::description::SlaveDescription;
 use dcp::Pdu;
 use model_description::ModelDescription;
