@@ -68,6 +68,13 @@ fn run() -> Result<()> {
             held.join(",")
         );
     }
+    if !platforms.is_empty() && !Platform::host().is_some_and(|h| platforms.contains(&h)) {
+        // The SSP export loads both FMUs to read them, which needs this machine's binary.
+        bail!(
+            "wrote the FMUs, but not the .ssp: its export loads the FMUs, so --platforms must include this machine's ({})",
+            Platform::host().map_or("none", Platform::directory)
+        );
+    }
     let scenarios = ws.root.join("scenarios");
     let runs = ["paper-bstsmc.toml", "paper-abstsmc.toml"]
         .iter()
