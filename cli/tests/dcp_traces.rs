@@ -20,11 +20,11 @@ use std::time::Duration;
 
 use cosim::fmu::Fmu;
 use cosim::recorder::MemoryRecorder;
-use dcp_fmi::dcp_slave::{describe, slave_config, FmuModel};
 use cosim::scenario::Overrides;
 use cosim::simulation::{self, Simulation};
 use dcp::pdu::PduType;
 use dcp::slave::{Outputs, Slave};
+use dcp_fmi::dcp_slave::{describe, slave_config, FmuModel};
 
 fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("..")

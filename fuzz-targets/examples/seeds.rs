@@ -8,8 +8,8 @@
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-use hilp::protocol::{self, MessageType, ReplyTiming};
 use dcp::pdu::{NetworkInformation, Pdu, PduType};
+use hilp::protocol::{self, MessageType, ReplyTiming};
 
 fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("..")

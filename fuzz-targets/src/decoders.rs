@@ -1,8 +1,8 @@
 //! The stateless readers: modelDescription.xml, DCP PDUs and slave descriptions, HILP datagrams.
 
-use hilp::protocol::{self, MessageType};
 use dcp::description::SlaveDescription;
 use dcp::Pdu;
+use hilp::protocol::{self, MessageType};
 use model_description::ModelDescription;
 
 /// modelDescription.xml bytes through the reader and, when they parse, the validator: an error names
