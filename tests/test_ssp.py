@@ -574,3 +574,383 @@ def test_what_cannot_be_run_is_refused(case, needles, fmu_paths, master_bin, tmp
     ssd = ssd or hand_written_ssd(paper_connections(), extra_component=extra_component)
     ssp = write_ssp(tmp_path / f"{case}.ssp", fmu_paths, ssd, extra=extra)
     fails(master_bin, ssp, tmp_path, *needles)
+
+
+OMS_FIXTURES = Path(__file__).parent / "fixtures" / "omsimulator"
+
+
+def read_fixture(path: Path) -> tuple[list[str], np.ndarray, dict[str, str]]:
+    """A recorded OMSimulator trace: `# key: value` header lines, then a CSV with OMSimulator's column names."""
+    meta, lines = {}, []
+    for line in path.read_text().splitlines():
+        if line.startswith("#"):
+            key, _, value = line[1:].partition(":")
+            meta[key.strip()] = value.strip()
+        else:
+            lines.append(line)
+    rows = list(csv.reader(lines))
+    return rows[0], np.array(rows[1:], dtype=float), meta
+
+
+@pytest.mark.parametrize("run", ["paper-bstsmc", "paper-abstsmc"])
+def test_master_agrees_with_recorded_omsimulator(run, paper_ssp, master_bin, tmp_path):
+    """OMSimulator 3.0.0 ran target/ssp/AuvClosedLoop.ssp (tests/fixtures/omsimulator/README.md says how); its
+    plant.eta and plant.nu every 1 s are the fixture. Its weakly coupled master is ordered (the controller's
+    outputs reach the plant in the same step), so `fmu-master run` ordered must agree to rounding, and jacobi not."""
+    header, recorded, meta = read_fixture(OMS_FIXTURES / f"{run}.csv")
+    assert meta["tool"].startswith("OMSimulator v3.0.0") and recorded.shape == (181, 13), (meta, recorded.shape)
+    # OMSimulator's CSV writer prints %.12g: each recorded value is within half a unit of its 12th significant
+    # digit of what it computed, |e| <= 5e-12 |v|. Beyond that rounding the two runs differ by what OMSimulator's
+    # accumulated t += 0.01 grid (against our t_0 + k h) is the likely cause, not verified here: at full
+    # precision the issue measured 2.8e-12 on plant.eta; on plant.nu BSTSMC's super-twisting sign switching
+    # amplifies it to 1.25e-9 (heave velocity, t = 24 s, measured with this fixture). The absolute terms below
+    # cover those with a margin of 3.5x and 1.6x; jacobi is off by 1.5e-2, far outside both.
+    assert meta["tolerance"].startswith("relative 5e-12"), meta
+    absolute = np.array([1e-11] * 6 + [2e-9] * 6)
+    bound = 5e-12 * np.abs(recorded[:, 1:]) + absolute
+    gaps = {}
+    for exchange in ("ordered", "jacobi"):
+        out = tmp_path / exchange
+        proc = run_master(master_bin, ["run", str(paper_ssp), "--parameter-set", f"resources/{run}.ssv",
+                                       "--exchange", exchange, "--out", str(out)])
+        assert proc.returncode == 0, proc.stderr
+        ours_header, ours = read_results(out / "results.csv")
+        rows = np.rint(recorded[:, 0] / 0.01).astype(int)  # OMSimulator's t += 0.01 grid, to our t_0 + k h rows
+        assert np.allclose(ours[rows, 0], recorded[:, 0], rtol=0, atol=1e-9)
+        columns = [ours_header.index(name.removeprefix("AuvClosedLoop.root.")) for name in header[1:]]
+        gaps[exchange] = np.abs(ours[np.ix_(rows, columns)] - recorded[:, 1:]) / bound
+    worst = float(gaps["ordered"].max())
+    assert worst <= 1.0, f"ordered vs OMSimulator: worst |diff| is {worst:.3g} times the CSV rounding bound"
+    # The comparison can tell the two exchange orders apart: jacobi is far outside the rounding.
+    assert float(gaps["jacobi"].max()) > 1e3, float(gaps["jacobi"].max())
+
+
+# ---------------------------------------------------------------------------------------------------------------
+# fmpy.ssp against fmu-master --exchange jacobi
+
+
+@pytest.mark.parametrize("run", ["paper-bstsmc", "paper-abstsmc"])
+def test_fmpy_ssp_equals_jacobi_bit_for_bit(run, paper_ssp, master_bin, tmp_path, work_dir):
+    from fmpy.ssp.simulation import simulate_ssp
+    from fmpy.ssp.ssd import read_ssv
+
+    resource = f"resources/{run}.ssv"
+    fmpy_result = simulate_ssp(str(paper_ssp), stop_time=180.0, step_size=0.01,
+                               parameter_set=read_ssv(str(paper_ssp), resource=resource))
+    proc = run_master(master_bin, ["run", str(paper_ssp), "--exchange", "jacobi", "--parameter-set", resource,
+                                   "--out", str(tmp_path)])
+    assert proc.returncode == 0, proc.stderr
+    header, ours = read_results(tmp_path / "results.csv")
+    # fmpy's loop `while time < stop_time: time += step` makes 18001 steps (the sum of 0.01 stays below 180 after
+    # 18000); our CSV has 18001 rows t_0..t_18000. fmpy row k = our row k + 1, for k = 0..17999.
+    assert len(fmpy_result) == 18001 and ours.shape[0] == 18001
+    n = 18000
+    # fmpy labels a row with the step's start time (accumulated), ours with its end time (t_0 + k h).
+    assert np.allclose(np.asarray(fmpy_result["time"][:n]) + 0.01, ours[1:n + 1, 0], rtol=0, atol=1e-9)
+    columns = [c for c in header[1:] if c in fmpy_result.dtype.names]
+    assert len(columns) == 64, columns  # every recorded output is a connector fmpy records
+    differing = {}
+    for j, name in enumerate(header[1:], start=1):
+        if name not in columns:
+            continue
+        theirs = np.asarray(fmpy_result[name][:n], dtype=float)
+        mine = ours[1:n + 1, j]
+        if not np.array_equal(theirs.view(np.uint64), mine.view(np.uint64)):
+            bad = np.nonzero(theirs.view(np.uint64) != mine.view(np.uint64))[0]
+            differing[name] = (int(bad.size), float(np.max(np.abs(theirs - mine))))
+    assert not differing, f"columns that differ from fmpy.ssp (count, max |diff|): {differing}"
+
+    # ... and the loop still tracks the spiral with the one-step delay: position error after the 30 s start
+    # transient, from fmpy's own numbers (0.2 m initial offset; the ordered exchange gives 0.037 m RMS).
+    t = np.asarray(fmpy_result["time"])
+    error = np.stack([np.asarray(fmpy_result[f"plant.eta[{i}]"]) - np.asarray(fmpy_result[f"controller.eta_d[{i}]"])
+                      for i in (1, 2, 3)], axis=1)
+    norm = np.linalg.norm(error, axis=1)[t >= 30.0]
+    rms = float(np.sqrt(np.mean(norm ** 2)))
+    with open(work_dir / f"ssp_cross_master_{run}.txt", "w") as f:
+        f.write(f"{run}: fmpy.ssp vs fmu-master --exchange jacobi: {len(columns)} columns x {n} rows bit-identical; "
+                f"position error after 30 s: RMS {rms:.4f} m, max {norm.max():.4f} m\n")
+    assert rms < 0.1 and norm.max() < 0.2, (rms, norm.max())
+
+
+def test_jacobi_differs_from_ordered_by_the_one_step_delay(paper_ssp, master_bin, tmp_path):
+    """The two exchange orders are different semantics, not rounding: with jacobi the plant steps over [0, h) on its
+    command inputs' start value 0; ordered, on the controller's command at t_0."""
+    outs = {}
+    for exchange in ("ordered", "jacobi"):
+        proc = run_master(master_bin, ["run", str(paper_ssp), "--exchange", exchange, "--stop-time", "1",
+                                       "--out", str(tmp_path / exchange)])
+        assert proc.returncode == 0, proc.stderr
+        outs[exchange] = read_results(tmp_path / exchange / "results.csv")
+    header, ordered = outs["ordered"]
+    _, jacobi = outs["jacobi"]
+    cmd = [header.index(f"controller.thruster_cmd[{i}]") for i in range(1, 9)]
+    thrust = [header.index(f"plant.thrust[{i}]") for i in range(1, 9)]
+    # The controller's command at t_0 is not zero (the start transient saturates thrusters).
+    assert np.any(ordered[0, cmd] != 0.0)
+    # After the first step: jacobi's plant produced no thrust (its command input was 0 over [0, h)).
+    assert np.all(jacobi[1, thrust] == 0.0)
+    assert np.any(ordered[1, thrust] != 0.0)
+
+
+# ---------------------------------------------------------------------------------------------------------------
+# round trip
+
+
+@pytest.mark.parametrize("exchange", ["ordered", "jacobi"])
+def test_toml_to_ssp_round_trip_same_csv_bytes(exchange, scenario_paths, master_bin, tmp_path):
+    toml = scenario_paths["abstsmc"]
+    ssp = tmp_path / "abstsmc.ssp"
+    proc = run_master(master_bin, ["export-ssp", str(toml), str(ssp)])
+    assert proc.returncode == 0, proc.stderr
+    with zipfile.ZipFile(ssp) as z:
+        validate(z.read("SystemStructure.ssd"), "SystemStructureDescription.xsd")
+        validate(z.read("resources/paper-abstsmc.ssv"), "SystemStructureParameterValues.xsd")
+    common = ["--stop-time", "30", "--exchange", exchange]
+    for name, source in (("toml", toml), ("ssp", ssp)):
+        proc = run_master(master_bin, ["run", str(source), "--out", str(tmp_path / name), *common])
+        assert proc.returncode == 0, proc.stderr
+    assert (tmp_path / "toml" / "results.csv").read_bytes() == (tmp_path / "ssp" / "results.csv").read_bytes()
+    # The unpacked .ssd with its resources beside it runs the same.
+    unpacked = tmp_path / "unpacked"
+    with zipfile.ZipFile(ssp) as z:
+        z.extractall(unpacked)
+    proc = run_master(master_bin, ["run", str(unpacked / "SystemStructure.ssd"), "--out", str(tmp_path / "ssd"),
+                                   *common])
+    assert proc.returncode == 0, proc.stderr
+    assert (tmp_path / "toml" / "results.csv").read_bytes() == (tmp_path / "ssd" / "results.csv").read_bytes()
+
+
+def test_exchange_in_the_scenario_equals_the_flag(scenario_paths, fmu_paths, master_bin, tmp_path):
+    text = scenario_paths["bstsmc"].read_text()
+    for name, path in fmu_paths.items():
+        text = text.replace(f"../target/fmu/{name}.fmu", str(path.resolve()))
+    scenario = tmp_path / "jacobi.toml"
+    scenario.write_text(text.replace("step = 0.01", 'step = 0.01\nexchange = "jacobi"', 1))
+    a = run_master(master_bin, ["run", str(scenario), "--stop-time", "5", "--out", str(tmp_path / "a")])
+    b = run_master(master_bin, ["run", str(scenario_paths["bstsmc"]), "--stop-time", "5", "--exchange", "jacobi",
+                                "--out", str(tmp_path / "b")])
+    c = run_master(master_bin, ["run", str(scenario_paths["bstsmc"]), "--stop-time", "5", "--out", str(tmp_path / "c")])
+    assert a.returncode == 0 and b.returncode == 0 and c.returncode == 0, a.stderr + b.stderr + c.stderr
+    assert (tmp_path / "a" / "results.csv").read_bytes() == (tmp_path / "b" / "results.csv").read_bytes()
+    assert (tmp_path / "a" / "results.csv").read_bytes() != (tmp_path / "c" / "results.csv").read_bytes()
+
+
+# ---------------------------------------------------------------------------------------------------------------
+# an .ssp written by hand, in the layout other tools (OMSimulator) write
+
+
+def hand_written_ssd(connections: list[str], extra_component: str = "", vehicle_source: str = "resources/0001_vehicle.fmu",
+                     ) -> str:
+    def connectors(names_kinds):
+        return "".join(f'<ssd:Connector name="{n}" kind="{k}"><ssc:Real/><ssd:ConnectorGeometry x="0" y="0.5"/>'
+                       f'</ssd:Connector>' for n, k in names_kinds)
+
+    vehicle = [(f"thruster_cmd[{i}]", "input") for i in range(1, 9)]
+    vehicle += [(f"{v}[{i}]", "output") for v in ("eta", "nu") for i in range(1, 7)]
+    ctl = [(f"{v}[{i}]", "input") for v in ("eta", "nu") for i in range(1, 7)]
+    ctl += [(f"thruster_cmd[{i}]", "output") for i in range(1, 9)]
+    return f"""<?xml version="1.0" encoding="UTF-8"?>
+<!-- written by hand, as OMSimulator lays out its exports -->
+<ssd:SystemStructureDescription xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon"
+  xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription"
+  xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues"
+  xmlns:ssm="http://ssp-standard.org/SSP1/SystemStructureParameterMapping"
+  xmlns:oms="https://raw.githubusercontent.com/OpenModelica/OMSimulator/master/schema/oms.xsd"
+  name="HandMade" version="1.0">
+  <ssd:System name="Root">
+    <ssd:Elements>
+      <ssd:Component name="ctl" type="application/x-fmu-sharedlibrary" source="resources/0002_ctl.fmu">
+        <ssd:Connectors>{connectors(ctl)}</ssd:Connectors>
+        <ssd:ParameterBindings>
+          <ssd:ParameterBinding source="resources/ctl.ssv">
+            <ssd:ParameterMapping source="resources/ctl.ssm"/>
+          </ssd:ParameterBinding>
+        </ssd:ParameterBindings>
+      </ssd:Component>
+      <ssd:Component name="vehicle" source="{vehicle_source}">
+        <ssd:Connectors>{connectors(vehicle)}</ssd:Connectors>
+        <ssd:ElementGeometry x1="10" y1="0" x2="20" y2="10"/>
+        <ssd:ParameterBindings><ssd:ParameterBinding source="resources/vehicle.ssv"/></ssd:ParameterBindings>
+      </ssd:Component>{extra_component}
+    </ssd:Elements>
+    <ssd:Connections>{"".join(connections)}</ssd:Connections>
+    <ssd:Annotations>
+      <ssc:Annotation type="org.openmodelica">
+        <oms:Annotations><oms:SimulationInformation>
+          <oms:FixedStepMaster description="oms-ma" stepSize="0.01" absoluteTolerance="0.0001"/>
+        </oms:SimulationInformation></oms:Annotations>
+      </ssc:Annotation>
+    </ssd:Annotations>
+  </ssd:System>
+  <ssd:DefaultExperiment startTime="0" stopTime="180"/>
+</ssd:SystemStructureDescription>
+"""
+
+
+def connection(a, ac, b, bc):
+    return f'<ssd:Connection startElement="{a}" startConnector="{ac}" endElement="{b}" endConnector="{bc}"/>'
+
+
+def paper_connections() -> list[str]:
+    out = [connection("vehicle", f"{v}[{i}]", "ctl", f"{v}[{i}]") for v in ("eta", "nu") for i in range(1, 7)]
+    # Some written end-to-start (SSP 1.0: start and end do not imply a direction).
+    out += [connection("ctl", f"thruster_cmd[{i}]", "vehicle", f"thruster_cmd[{i}]") if i % 2 else
+            connection("vehicle", f"thruster_cmd[{i}]", "ctl", f"thruster_cmd[{i}]") for i in range(1, 9)]
+    rng = np.random.default_rng(11)
+    return [out[i] for i in rng.permutation(len(out))]
+
+
+def ssv(name: str, parameters: list[tuple[str, str, str]]) -> str:
+    body = "".join(f'<ssv:Parameter name="{n}"><ssv:{t} value="{v}"/></ssv:Parameter>' for n, t, v in parameters)
+    return (f'<?xml version="1.0" encoding="UTF-8"?><ssv:ParameterSet xmlns:ssv="http://ssp-standard.org/SSP1/'
+            f'SystemStructureParameterValues" version="1.0" name="{name}"><ssv:Parameters>{body}</ssv:Parameters>'
+            f'</ssv:ParameterSet>')
+
+
+VEHICLE_VALUES = [("fault_thruster", "Integer", "3"), ("fault_effectiveness", "Real", "0.0"), ("fault_time", "Real", "0"),
+                  ("current_speed", "Real", "0.15"), ("current_direction", "Real", "0.7853981633974483")]
+VEHICLE_VALUES += [(f"disturbance_bias[{i + 1}]", "Real", v) for i, v in enumerate(["2.0", "-1.5", "1.0", "0.1", "-0.1", "0.05"])]
+VEHICLE_VALUES += [(f"disturbance_amplitude[{i + 1}]", "Real", v) for i, v in enumerate(["3", "3", "2", "0.2", "0.2", "0.1"])]
+VEHICLE_VALUES += [(f"disturbance_frequency[{i + 1}]", "Real", v) for i, v in enumerate(["0.1", "0.125", "0.15", "0.2", "0.2", "0.1"])]
+CTL_VALUES = [("Kind", "Integer", "2"), ("trajectory", "Integer", "1")]
+for base, value in (("epsilon", "0.01"), ("lambda", "0.1"), ("gamma1", "0.1"), ("omega1", "0.01")):
+    CTL_VALUES += [(f"{base}[{i}]", "Real", value) for i in range(1, 7)]
+# the controller's set names the controller kind `Kind`; the .ssm maps it, and halves lambda[1] back (0.2 * 0.5)
+CTL_VALUES = [(n, t, "0.2") if n == "lambda[1]" else (n, t, v) for n, t, v in CTL_VALUES]
+CTL_SSM = """<?xml version="1.0" encoding="UTF-8"?>
+<ssm:ParameterMapping xmlns:ssm="http://ssp-standard.org/SSP1/SystemStructureParameterMapping"
+  xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon" version="1.0">
+  <ssm:MappingEntry source="Kind" target="controller"/>
+  <ssm:MappingEntry source="lambda[1]" target="lambda[1]"><ssc:LinearTransformation factor="0.5" offset="0"/></ssm:MappingEntry>
+</ssm:ParameterMapping>
+"""
+
+
+def write_ssp(path: Path, fmu_paths, ssd: str, extra: dict[str, bytes] | None = None,
+              vehicle_ssv: str | None = None, skip: tuple[str, ...] = ()) -> Path:
+    files = {
+        "SystemStructure.ssd": ssd.encode(),
+        "resources/0001_vehicle.fmu": fmu_paths["AuvPlant"].read_bytes(),
+        "resources/0002_ctl.fmu": fmu_paths["AuvController"].read_bytes(),
+        "resources/vehicle.ssv": (vehicle_ssv or ssv("vehicle", VEHICLE_VALUES)).encode(),
+        "resources/ctl.ssv": ssv("ctl", CTL_VALUES).encode(),
+        "resources/ctl.ssm": CTL_SSM.encode(),
+    }
+    files.update(extra or {})
+    with zipfile.ZipFile(path, "w", zipfile.ZIP_DEFLATED) as z:
+        for name, data in files.items():
+            if name not in skip:
+                z.writestr(name, data)
+    return path
+
+
+def test_hand_written_ssp_runs_like_the_toml(fmu_paths, scenario_paths, master_bin, tmp_path):
+    ssd = hand_written_ssd(paper_connections())
+    validate(ssd.encode(), "SystemStructureDescription.xsd")
+    ssp = write_ssp(tmp_path / "hand.ssp", fmu_paths, ssd)
+    proc = run_master(master_bin, ["run", str(ssp), "--stop-time", "20", "--out", str(tmp_path / "ssp")])
+    assert proc.returncode == 0, proc.stderr
+    proc = run_master(master_bin, ["run", str(scenario_paths["abstsmc"]), "--stop-time", "20",
+                                   "--out", str(tmp_path / "toml")])
+    assert proc.returncode == 0, proc.stderr
+    hand_header, hand = read_results(tmp_path / "ssp" / "results.csv")
+    toml_header, toml = read_results(tmp_path / "toml" / "results.csv")
+    # Without this master's annotation every output connector is recorded, in element order.
+    assert hand_header[1:3] == ["ctl.thruster_cmd[1]", "ctl.thruster_cmd[2]"] and len(hand_header) == 1 + 8 + 12
+    assert hand.shape[0] == toml.shape[0] == 2001
+    for j, name in enumerate(hand_header[1:], start=1):
+        same = name.replace("vehicle.", "plant.").replace("ctl.", "controller.")
+        k = toml_header.index(same)
+        assert np.array_equal(hand[:, j], toml[:, k]), name
+
+
+# ---------------------------------------------------------------------------------------------------------------
+# hostile and broken archives: a clear error naming the file and element, nothing written outside the temp dir
+
+
+def fails(master_bin, ssp: Path, tmp_path: Path, *needles: str) -> str:
+    scratch = tmp_path / "tmpdir"
+    scratch.mkdir(exist_ok=True)
+    env = dict(os.environ, TMPDIR=str(scratch))
+    out = tmp_path / "out"
+    proc = run_master(master_bin, ["run", str(ssp), "--out", str(out)], env=env)
+    assert proc.returncode != 0, proc.stderr
+    for needle in needles:
+        assert needle in proc.stderr, f"`{needle}` not in:\n{proc.stderr}"
+    assert "panicked" not in proc.stderr
+    assert not out.exists(), "a failed import wrote results"
+    assert list(scratch.iterdir()) == [], f"left behind: {list(scratch.iterdir())}"
+    return proc.stderr
+
+
+def test_zip_slip_entry_is_refused(fmu_paths, master_bin, tmp_path):
+    ssp = write_ssp(tmp_path / "slip.ssp", fmu_paths, hand_written_ssd(paper_connections()),
+                    extra={"../../escaped.txt": b"owned"})
+    fails(master_bin, ssp, tmp_path, "slip.ssp", "`..`")
+    assert not (tmp_path / "escaped.txt").exists() and not (tmp_path.parent / "escaped.txt").exists()
+
+
+def test_missing_resource(fmu_paths, master_bin, tmp_path):
+    ssp = write_ssp(tmp_path / "missing.ssp", fmu_paths, hand_written_ssd(paper_connections()),
+                    skip=("resources/0001_vehicle.fmu",))
+    fails(master_bin, ssp, tmp_path, "missing.ssp!/SystemStructure.ssd", '<ssd:Component name="vehicle">',
+          "attribute `source`", "no such resource")
+
+
+def test_connection_to_unknown_connector(fmu_paths, master_bin, tmp_path):
+    connections = paper_connections() + [connection("vehicle", "eta[1]", "ctl", "eta[7]")]
+    ssp = write_ssp(tmp_path / "unknown.ssp", fmu_paths, hand_written_ssd(connections))
+    fails(master_bin, ssp, tmp_path, "SystemStructure.ssd:", "<ssd:Connection vehicle.eta[1] -> ctl.eta[7]>",
+          "attribute `endConnector`", "declares no connector `eta[7]`")
+
+
+def test_input_connected_twice(fmu_paths, master_bin, tmp_path):
+    connections = paper_connections() + [connection("vehicle", "nu[1]", "ctl", "eta[1]")]
+    ssp = write_ssp(tmp_path / "twice.ssp", fmu_paths, hand_written_ssd(connections))
+    fails(master_bin, ssp, tmp_path, "<ssd:Connection vehicle.nu[1] -> ctl.eta[1]>", "`ctl.eta[1]` is already connected")
+
+
+def test_parameter_of_the_wrong_type(fmu_paths, master_bin, tmp_path):
+    values = [("fault_thruster", "Real", "3.0") if n == "fault_thruster" else (n, t, v) for n, t, v in VEHICLE_VALUES]
+    ssp = write_ssp(tmp_path / "type.ssp", fmu_paths, hand_written_ssd(paper_connections()),
+                    vehicle_ssv=ssv("vehicle", values))
+    fails(master_bin, ssp, tmp_path, "type.ssp!/resources/vehicle.ssv:1", '<ssv:Parameter name="fault_thruster">',
+          "a Real value for `vehicle.fault_thruster`, which is Integer")
+
+
+def test_malformed_xml(fmu_paths, master_bin, tmp_path):
+    ssd = hand_written_ssd(paper_connections()).replace("</ssd:Elements>", "</ssd:Element>", 1)
+    ssp = write_ssp(tmp_path / "bad.ssp", fmu_paths, ssd)
+    line = ssd[:ssd.index("</ssd:Element>")].count("\n") + 1
+    fails(master_bin, ssp, tmp_path, f"bad.ssp!/SystemStructure.ssd:{line}:", "XML syntax error",
+          "`</ssd:Element>` was found")
+
+
+@pytest.mark.parametrize("case,needles", [
+    ("nested", ['<ssd:System name="Inner">', "nested system"]),
+    ("not_fmu", ['<ssd:Component name="table">', "attribute `type`", "not an FMU"]),
+    ("fmi3", ['<ssd:Component name="vehicle">', "FMI 1.0 or 3.0"]),
+    ("version2", ["attribute `version`", "`2.0` is not supported"]),
+])
+def test_what_cannot_be_run_is_refused(case, needles, fmu_paths, master_bin, tmp_path):
+    extra_component, extra, ssd = "", {}, None
+    if case == "nested":
+        extra_component = '<ssd:System name="Inner"><ssd:Elements/></ssd:System>'
+    elif case == "not_fmu":
+        extra_component = '<ssd:Component name="table" type="text/csv" source="resources/table.csv"/>'
+        extra = {"resources/table.csv": b"t,x\n0,1\n"}
+    elif case == "fmi3":
+        buffer = io.BytesIO()
+        with zipfile.ZipFile(fmu_paths["AuvPlant"]) as src, zipfile.ZipFile(buffer, "w") as dst:
+            for item in src.infolist():
+                data = src.read(item)
+                if item.filename == "modelDescription.xml":
+                    data = data.replace(b'fmiVersion="2.0"', b'fmiVersion="3.0"', 1)
+                dst.writestr(item, data)
+        extra = {"resources/0001_vehicle.fmu": buffer.getvalue()}
+    elif case == "version2":
+        ssd = hand_written_ssd(paper_connections()).replace('name="HandMade" version="1.0"', 'name="HandMade" version="2.0"')
+    ssd = ssd or hand_written_ssd(paper_connections(), extra_component=extra_component)
+    ssp = write_ssp(tmp_path / f"{case}.ssp", fmu_paths, ssd, extra=extra)
+    fails(master_bin, ssp, tmp_path, *needles)

@@ -19,6 +19,7 @@ use std::path::{Path, PathBuf};
 use std::time::Duration;
 
 use cosim::fmu::Fmu;
+use cosim::kind::UnitKinds;
 use cosim::recorder::MemoryRecorder;
 use cosim::scenario::Overrides;
 use cosim::simulation::{self, Simulation};
@@ -220,7 +221,8 @@ fn fmu_master_driving_dcplib_slave_replays_byte_for_byte() {
             }
         }
     });
-    let loaded = simulation::load(&scenario, Overrides::default()).unwrap();
+    let kinds = UnitKinds::new().with(dcp_fmi::Dcp);
+    let loaded = simulation::load_with(&scenario, Overrides::default(), &kinds).unwrap();
     let mut simulation = Simulation::new(loaded).unwrap();
     let mut recorder = MemoryRecorder::with_capacity(201);
     simulation.run(&mut recorder, None).unwrap();

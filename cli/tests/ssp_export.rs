@@ -120,7 +120,9 @@ fn an_exported_ssp_is_valid_ssp_1_0_and_reads_back_to_its_scenarios() {
             "SystemStructure.ssd",
             "resources/first_order.fmu",
             "resources/loop.ssv",
-            "resources/other.ssv"
+            "resources/other.ssv",
+            // OMSimulator's signal filter: the recorded variables (ssp/src/oms.rs)
+            "resources/signalFilter.xml"
         ]
     );
     let text = |name: &str| String::from_utf8(files[name].clone()).unwrap();
