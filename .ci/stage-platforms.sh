@@ -26,18 +26,22 @@ for fmu in target/fmu/AuvPlant.fmu target/fmu/AuvController.fmu; do
 done
 stamp "FMUs for win64, linux64, darwin64, aarch64-linux"
 
-# fmu-master for win64 and aarch64: Debian's Rust, std built from source.
+# fmu-master for win64 and aarch64: Debian's Rust, std built from source, side by side (each in its own
+# target directory), in the `ci` profile at opt-level 1 (these masters run the test, they do not ship; the
+# FMU binaries they load, which compute every value of results.csv, are the release ones packed above, and
+# Rust's floating point does not depend on the optimisation level).
 cross() { # target linker
     local var="CARGO_TARGET_$(echo "$1" | tr 'a-z.-' 'A-Z__')_LINKER"
-    env -u RUSTUP_TOOLCHAIN RUSTC=/usr/bin/rustc RUSTC_BOOTSTRAP=1 CARGO_TARGET_DIR="$root/target/cross" \
+    env -u RUSTUP_TOOLCHAIN RUSTC=/usr/bin/rustc RUSTC_BOOTSTRAP=1 CARGO_TARGET_DIR="$root/target/cross-master/$1" CARGO_PROFILE_CI_OPT_LEVEL=1 \
         "$var=$2" "CC_$(echo "$1" | tr '.-' '__')=$2" \
-        nice -n 10 /usr/bin/cargo build --quiet --release -Zbuild-std=std,panic_abort --target "$1" -p fmu-master
+        nice -n 10 /usr/bin/cargo build --quiet --profile ci -Zbuild-std=std,panic_abort --target "$1" -p fmu-master
 }
-cross x86_64-win7-windows-gnu x86_64-w64-mingw32-gcc
-stamp "fmu-master for win64"
-cross aarch64-unknown-linux-gnu aarch64-linux-gnu-gcc
-stamp "fmu-master for aarch64"
+cross x86_64-win7-windows-gnu x86_64-w64-mingw32-gcc & win_build=$!
+cross aarch64-unknown-linux-gnu aarch64-linux-gnu-gcc & arm_build=$!
 nice -n 10 cargo build --release --quiet -p fmu-master
+wait $win_build || { echo "error: the win64 fmu-master did not build" >&2; exit 1; }
+wait $arm_build || { echo "error: the aarch64 fmu-master did not build" >&2; exit 1; }
+stamp "fmu-master for win64 and aarch64 (and linux64)"
 
 # The paper loop (ABSTSMC) with each platform's binaries.
 work=$(mktemp -d)
@@ -48,10 +52,10 @@ sed 's#"../target/fmu/#"../#' scenarios/paper-abstsmc.toml > "$work/scenarios/pa
 scenario="$work/scenarios/paper-abstsmc.toml"
 target/release/fmu-master run "$scenario" --out "$work/linux64" >/dev/null
 stamp "linux64 loop"
-export WINEPREFIX="$root/target/cross/wine" WINEDEBUG=-all
-(cd "$work" && wine "$root/target/cross/x86_64-win7-windows-gnu/release/fmu-master.exe" run scenarios/paper-abstsmc.toml --out win64 >/dev/null)
+export WINEPREFIX="$root/target/wine" WINEDEBUG=-all WINEDLLOVERRIDES="mscoree,mshtml="  # no Mono/Gecko prompts in a headless prefix
+(cd "$work" && wine "$root/target/cross-master/x86_64-win7-windows-gnu/x86_64-win7-windows-gnu/ci/fmu-master.exe" run scenarios/paper-abstsmc.toml --out win64 >/dev/null)
 stamp "win64 loop (Wine $(wine --version))"
-qemu-aarch64 -L /usr/aarch64-linux-gnu target/cross/aarch64-unknown-linux-gnu/release/fmu-master run "$scenario" --out "$work/aarch64" >/dev/null
+qemu-aarch64 -L /usr/aarch64-linux-gnu target/cross-master/aarch64-unknown-linux-gnu/aarch64-unknown-linux-gnu/ci/fmu-master run "$scenario" --out "$work/aarch64" >/dev/null
 stamp "aarch64 loop ($(qemu-aarch64 --version | head -1))"
 for p in win64 aarch64; do
     cmp "$work/linux64/results.csv" "$work/$p/results.csv" \

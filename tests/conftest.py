@@ -181,9 +181,10 @@ def first_order_fmu(work_dir) -> Path:
 
 
 def _install_package() -> None:
-    """maturin build + pip install, as ./run-tests does."""
+    """maturin build + pip install, as ./run-tests does (manylinux2014: glibc >= 2.17, linked by zig)."""
     wheels = REPO / "target" / "wheels"
-    _run([sys.executable, "-m", "maturin", "build", "--release", "--quiet", "-m", "python/Cargo.toml",
+    _run([sys.executable, "-m", "maturin", "build", "--release", "--quiet", "--zig", "--compatibility",
+          "manylinux2014", "-m", "python/Cargo.toml",
           "--interpreter", sys.executable, "--out", str(wheels)], "building the fmu_master package")
     wheel = max(wheels.glob("fmu_master-*.whl"), key=lambda p: p.stat().st_mtime)
     proc = subprocess.run([sys.executable, "-m", "pip", "install", "--quiet", "--force-reinstall", "--no-deps",

@@ -160,3 +160,18 @@ def test_bad_files_raise_clear_errors(fm, tmp_path):
     assert caught.value.results is None
     with pytest.raises(TypeError):
         fm.simulate(12)
+
+
+def test_the_extension_module_loads_on_glibc_2_17(fm):
+    """Issue 20, item 4: the wheel is built for manylinux2014 (maturin --zig), so `pip install` works on
+    every Linux the FMUs load on. Read independently of maturin's own audit: the dynamic symbol table of
+    the installed extension (binutils' objdump) names no glibc symbol version above 2.17, and the wheel
+    carries the manylinux_2_17 tag."""
+    import importlib.util
+    native = Path(importlib.util.find_spec("fmu_master._native").origin)
+    dump = subprocess.run(["objdump", "-T", str(native)], capture_output=True, text=True, check=True).stdout
+    versions = {tuple(int(p) for p in m.split(".")) for m in re.findall(r"GLIBC_([0-9]+(?:\.[0-9]+)+)", dump)}
+    assert versions, f"objdump found no GLIBC symbol versions in {native}"
+    assert max(versions) <= (2, 17), f"{native.name} needs GLIBC_{'.'.join(map(str, max(versions)))}"
+    wheels = sorted((REPO / "target" / "wheels").glob("fmu_master-*.whl"))
+    assert wheels and all("manylinux_2_17_x86_64" in w.name for w in wheels), [w.name for w in wheels]

@@ -139,7 +139,8 @@ impl Workspace {
         toolchain: &Toolchain,
     ) -> Result<PathBuf> {
         let route = platform.route();
-        let dir = self.target_dir.join("cross");
+        // A target directory per platform, so that the platforms build side by side.
+        let dir = self.target_dir.join("cross").join(platform.directory());
         let mut built = Vec::new();
         for &(triple, macos_version) in route.targets {
             let mut cmd = if route.zig {
@@ -178,6 +179,20 @@ impl Workspace {
             }
             if let Some(version) = macos_version {
                 cmd.env("MACOSX_DEPLOYMENT_TARGET", version);
+            }
+            if platform == Platform::Darwin64 {
+                // zig's Mach-O linker ignores `-exported_symbols_list`, through which rustc limits
+                // a cdylib's exports on every other platform, so each of the ~2200 Rust symbols of
+                // std and our crates would be exported. Hidden visibility at codegen (std included:
+                // it is built here with build-std) leaves only the C-level symbols visible: the
+                // `fmi2*` functions and the runtime's few (symbols::MACHO_RUNTIME_EXPORTS).
+                cmd.env(
+                    format!(
+                        "CARGO_TARGET_{}_RUSTFLAGS",
+                        triple.to_uppercase().replace(['-', '.'], "_")
+                    ),
+                    "-Zdefault-visibility=hidden",
+                );
             }
             cmd.current_dir(&self.root)
                 .env("CARGO_TARGET_DIR", &dir)

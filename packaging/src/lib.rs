@@ -96,15 +96,37 @@ pub fn package_for(
         for &platform in platforms {
             toolchain.check(platform, platform::find_on_path)?;
         }
-        for &platform in platforms {
-            let built = ws.cross_build_cdylib(
-                &source.package,
-                &source.target,
-                platform,
-                &source.model_identifier,
-                &toolchain,
-            )?;
-            binaries.push((platform, built));
+        // One cargo per platform, side by side (each in its own target directory): most of a
+        // build is std's and nalgebra's single-unit codegen, which keeps one core busy, so the
+        // platforms' builds overlap on a small machine. Every build runs to its end; the first
+        // failure, in the platforms' order, is reported.
+        let results: Vec<Result<PathBuf>> = std::thread::scope(|scope| {
+            let builds: Vec<_> = platforms
+                .iter()
+                .map(|&platform| {
+                    let toolchain = &toolchain;
+                    scope.spawn(move || {
+                        ws.cross_build_cdylib(
+                            &source.package,
+                            &source.target,
+                            platform,
+                            &source.model_identifier,
+                            toolchain,
+                        )
+                    })
+                })
+                .collect();
+            builds
+                .into_iter()
+                .map(|build| {
+                    build
+                        .join()
+                        .unwrap_or_else(|_| Err(anyhow::anyhow!("a cross build thread panicked")))
+                })
+                .collect()
+        });
+        for (&platform, built) in platforms.iter().zip(results) {
+            binaries.push((platform, built?));
         }
     }
     let mut contents = Vec::new();

@@ -75,14 +75,35 @@ pub fn exported_symbols(binary: &Path) -> Result<Vec<BTreeSet<String>>> {
     images(&data)?.into_iter().map(parse).collect()
 }
 
-/// Errors unless every image of `binary` exports exactly [`fmi2::EXPORTED_FUNCTIONS`]; returns their
-/// number.
+/// What a Mach-O dylib linked by zig exports beside the `fmi2*` functions (names without Mach-O's
+/// leading underscore): the linker's own `_mh_dylib_header` and `__dso_handle`, compiler-rt's
+/// `@available` probes, and the unwinder's personality routine. zig's linker exports every global
+/// symbol (it ignores `-exported_symbols_list`); these are the C-level ones that stay global after
+/// codegen with hidden visibility. macOS binds symbols by two-level namespace (library and name), so
+/// two FMUs exporting them side by side do not interpose each other.
+pub const MACHO_RUNTIME_EXPORTS: [&str; 5] = [
+    "_mh_dylib_header",
+    "__dso_handle",
+    "__isOSVersionAtLeast",
+    "__isPlatformVersionAtLeast",
+    "rust_eh_personality",
+];
+
+/// Errors unless every image of `binary` exports exactly [`fmi2::EXPORTED_FUNCTIONS`] (a Mach-O image
+/// also at most [`MACHO_RUNTIME_EXPORTS`]); returns their number.
 pub fn check_exports(binary: &Path) -> Result<usize> {
     let want: BTreeSet<String> = fmi2::EXPORTED_FUNCTIONS
         .iter()
         .map(|s| s.to_string())
         .collect();
-    for have in exported_symbols(binary)? {
+    let macho = matches!(
+        FileKind::parse(&*read(binary)?)?,
+        FileKind::MachO64 | FileKind::MachOFat32 | FileKind::MachOFat64
+    );
+    for mut have in exported_symbols(binary)? {
+        if macho {
+            have.retain(|name| !MACHO_RUNTIME_EXPORTS.contains(&name.as_str()));
+        }
         let missing: Vec<_> = want.difference(&have).collect();
         let extra: Vec<_> = have.difference(&want).collect();
         if !missing.is_empty() || !extra.is_empty() {
