@@ -305,7 +305,7 @@ fn serve(fmu: &Path, bind: std::net::SocketAddr, once: bool, logging: bool) -> a
     eprintln!("serve: {} ({name}) on udp {address}", fmu.display());
     let stop = stop_on_signals()?;
     let outcome = server.run(&stop, once);
-    eprintln!("serve: {}", server.stats);
+    eprintln!("serve: {}", server.stats());
     Ok(outcome?)
 }
 

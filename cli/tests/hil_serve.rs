@@ -61,7 +61,7 @@ fn the_server_validates_caches_catches_up_and_survives_garbage() {
     let thread = std::thread::spawn(move || {
         let mut server = server;
         let outcome = server.run(&flag, true);
-        (outcome.map_err(|e| e.to_string()), server.stats.clone())
+        (outcome.map_err(|e| e.to_string()), server.stats().clone())
     });
     let client = UdpSocket::bind("127.0.0.1:0").unwrap();
     client

@@ -308,6 +308,90 @@ fn main() {
     .unwrap();
     put("hilp_packet", "INIT", &out);
 
+    // The HILP endpoints, in their targets' frame formats (fuzz-targets/src/hilp_endpoints.rs). The
+    // server: a session of AuvController (INIT with 3 inputs and 2 outputs, mode 1 or 0; a parameter
+    // in the second), five steps at the running time, a retransmission, a stranger, TERMINATE.
+    const INIT: u8 = 2 << 1 | 8;
+    const STEP: u8 = 1 << 1 | 8 | 16;
+    const TERMINATE: u8 = 3 << 1 | 8;
+    for (name, init) in [
+        (
+            "session-mode1",
+            vec![
+                INIT,
+                3 << 2 | 2 << 5,
+                0,
+                8,
+                16,
+                0,
+                8,
+                1,
+                5,
+                1,
+                6,
+                1,
+                7,
+                1,
+                0,
+            ],
+        ),
+        (
+            "session-mode0-parameter",
+            vec![
+                INIT,
+                1 | 3 << 2 | 2 << 5,
+                0,
+                0,
+                8,
+                16,
+                0,
+                8,
+                1,
+                10,
+                1,
+                5,
+                1,
+                6,
+                1,
+                7,
+                0,
+                0,
+            ],
+        ),
+    ] {
+        let mut seed = init;
+        for k in 0..5 {
+            seed.extend_from_slice(&[STEP, 3, 1, k, 1, 6, 1, 7]);
+        }
+        seed.extend_from_slice(&[STEP & !8 & !16, 6, 0, 0, 0, 1, 0, 1, 3, 0]); // the last step again: a retransmission
+        seed.extend_from_slice(&[STEP | 1, 0]); // a stranger
+        seed.extend_from_slice(&[0, 4, b'H', b'I', b'L', b'P']); // garbage
+        seed.push(TERMINATE);
+        seed.push(TERMINATE & !8); // a retransmitted TERMINATE needs its sequence: garbage here
+        put("hilp_serve", name, &seed);
+    }
+    // The unit: shape (inputs, outputs, feedthrough), policy (retries, hold, max_lost), steps, then
+    // what each receive finds: an answer (2, values), garbage (1, frame), a field off (4), an ERROR (5),
+    // nothing (0).
+    let answer2 = [2u8, 1, 3, 1, 4];
+    for (name, head) in [
+        ("feedthrough-hold", [2 | 1 << 2 | 16, 1 | 4 | 2 << 3, 6]),
+        ("plant-fail", [1 | 1 << 2, 0, 6]),
+    ] {
+        let mut seed = head.to_vec();
+        for k in 0..8u8 {
+            match k % 4 {
+                1 => seed.extend_from_slice(&[1, 3, b'a', b'b', b'c']),
+                2 => seed.extend_from_slice(&[4, 1, 0]),
+                3 => seed.push(0),
+                _ => {}
+            }
+            seed.extend_from_slice(&answer2);
+        }
+        seed.extend_from_slice(&[5, 5, b'b', b'r', b'o', b'k', b'e']);
+        put("hilp_unit", name, &seed);
+    }
+
     // The C ABI: a short life (instantiate, set up, initialise, step, state round trip, free).
     for f in ["c_abi_plant", "c_abi_controller"] {
         put(

@@ -10,6 +10,7 @@ pub mod bytes;
 pub mod c_abi;
 pub mod dcp_engine;
 pub mod decoders;
+pub mod hilp_endpoints;
 pub mod replay;
 pub mod scenario;
 pub mod ssp_files;
@@ -18,6 +19,7 @@ pub use archive::{fmu_archive, ssp_archive};
 pub use c_abi::c_abi;
 pub use dcp_engine::dcp_slave_engine;
 pub use decoders::{dcp_pdu, dcp_slave_description, hilp_packet, model_description};
+pub use hilp_endpoints::{hilp_serve, hilp_unit};
 pub use scenario::{campaign_file, scenario_file, Models};
 pub use ssp_files::{ssd, ssm, ssp_import, ssv};
 
@@ -61,4 +63,26 @@ pub fn models_from(dir: &std::path::Path) -> Vec<(&'static str, ModelDescription
         (fmu, ModelDescription::from_xml_bytes(&bytes).unwrap())
     })
     .collect()
+}
+
+/// The folder with the packaged AuvPlant.fmu and AuvController.fmu: `FUZZ_FMU_DIR`, else `target/fmu`
+/// of the workspace (which `cargo run --release -p packaging` writes).
+pub fn fmu_dir() -> std::path::PathBuf {
+    std::env::var_os("FUZZ_FMU_DIR")
+        .map(std::path::PathBuf::from)
+        .unwrap_or_else(|| std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../target/fmu"))
+}
+
+/// The packaged AuvController, loaded once per thread by the master's FFI layer (for `hilp_serve`).
+pub fn served_fmu() -> &'static cosim::fmu::Fmu {
+    thread_local! {
+        static FMU: &'static cosim::fmu::Fmu = {
+            let path = fmu_dir().join("AuvController.fmu");
+            let fmu = cosim::fmu::Fmu::load(&path).unwrap_or_else(|e| {
+                panic!("{}: {e} (run `cargo run --release -p packaging` first)", path.display())
+            });
+            Box::leak(Box::new(fmu))
+        };
+    }
+    FMU.with(|fmu| *fmu)
 }

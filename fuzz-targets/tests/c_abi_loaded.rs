@@ -4,18 +4,10 @@
 //! (README "Reliability"); `FUZZ_FMU_DIR` names the folder with AuvPlant.fmu and AuvController.fmu
 //! (default `target/fmu`, which `cargo run --release -p packaging` writes).
 
-use std::path::{Path, PathBuf};
-
 use cosim::fmu::archive::{unpack, Limits};
 use cosim::fmu::library::{Fmi2Functions, Library};
 use fmi2::testing::Api;
 use model_description::ModelDescription;
-
-fn fmu_dir() -> PathBuf {
-    std::env::var_os("FUZZ_FMU_DIR")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("../target/fmu"))
-}
 
 /// The importer's table as the exporter-side [`Api`] the fuzz body takes (one transmute per field: the
 /// annotations would restate the 32 signatures of both sides; free_instance's happen to be equal).
@@ -70,7 +62,7 @@ fn both_packaged_fmus_through_the_masters_ffi_layer() {
         ("AuvPlant", "c_abi_plant"),
         ("AuvController", "c_abi_controller"),
     ] {
-        let fmu = fmu_dir().join(format!("{name}.fmu"));
+        let fmu = fuzz_targets::fmu_dir().join(format!("{name}.fmu"));
         assert!(
             fmu.is_file(),
             "{} is missing: package the FMUs first (`cargo run --release -p packaging`)",

@@ -35,3 +35,12 @@ replay_test!(dcp_slave_description);
 replay_test!(hilp_packet);
 replay_test!(scenario_file, models);
 replay_test!(campaign_file);
+replay_test!(hilp_unit);
+
+/// Serves the packaged AuvController (`cargo run --release -p packaging`, or `FUZZ_FMU_DIR`).
+#[test]
+fn hilp_serve() {
+    let fmu = fuzz_targets::served_fmu();
+    let n = replay("hilp_serve", |data| fuzz_targets::hilp_serve(data, fmu));
+    println!("hilp_serve: {n} inputs");
+}

@@ -14,10 +14,15 @@
 //! master went on without a reply, `on_timeout = "hold"`) is first caught up by a doStep with the
 //! previous inputs held — what hardware does while it waits.
 //!
-//! The server keeps its last reply: a retransmitted request (same sequence) gets it again without a
-//! second step. Requests with an older sequence are discarded; datagrams that fail validation are
+//! The server keeps its last reply: a retransmitted request (the same bytes) gets it again without a
+//! second step; another datagram with that sequence is no retransmission and is discarded (counted
+//! as a bad sequence), and an ERROR to a datagram outside the session (no session yet, a bad INIT)
+//! leaves the kept reply as it was. Requests with an older sequence are discarded; datagrams that fail validation are
 //! counted (no reply to garbage: a peer never answers what it cannot attribute); well-formed requests
 //! it cannot serve get an ERROR reply.
+//!
+//! The protocol lives in [`Endpoint`] (one datagram in, at most one reply out, no socket), so that it
+//! can be driven with bytes (the `hilp_serve` fuzz target); [`Server`] is the socket loop around it.
 
 use std::io::ErrorKind;
 use std::net::{SocketAddr, UdpSocket};
@@ -87,6 +92,8 @@ struct Session {
     time: f64,
     init_sequence: u32,
     last_sequence: u32,
+    /// The request answered last (INIT, then each STEP_REQUEST): its retransmission is these bytes.
+    last_request: Vec<u8>,
     /// Set once a call failed: every later request gets this as ERROR.
     failed: Option<String>,
 }
@@ -94,39 +101,56 @@ struct Session {
 /// The last reply of an ended session, for a retransmitted TERMINATE.
 struct Finished {
     peer: SocketAddr,
-    sequence: u32,
+    /// The TERMINATE that ended it.
+    request: Vec<u8>,
 }
 
-/// An FMU served on a UDP socket.
-pub struct Server {
-    fmu: Fmu,
-    socket: UdpSocket,
+/// Which buffer answers the datagram being handled.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Answer {
+    /// The kept reply (what a retransmission gets again).
+    Kept,
+    /// A one-off ERROR to a datagram outside the session.
+    OneOff,
+}
+
+/// The served side of the protocol without the socket: sessions, the cached reply and the counters.
+/// [`Endpoint::handle`] takes one datagram and gives the reply to send back, if any.
+pub struct Endpoint {
     logging: bool,
     session: Option<Session>,
     finished: Option<Finished>,
-    /// The last reply sent (of the session, or the TERMINATE_ACK of the finished one).
+    /// The last reply made (of the session, or the TERMINATE_ACK of the finished one).
     reply: Vec<u8>,
-    receive: Box<[u8]>,
+    /// An ERROR that is not the session's (and must not replace `reply`).
+    one_off: Vec<u8>,
+    /// How the datagram being handled is answered, if at all.
+    answer: Option<Answer>,
     pub stats: ServeStats,
     verbose: bool,
 }
 
-impl Server {
-    /// Binds `address` (port 0: the OS picks one; see [`Server::local_addr`]).
-    pub fn bind(fmu: Fmu, address: SocketAddr, logging: bool) -> std::io::Result<Server> {
-        let socket = UdpSocket::bind(address)?;
-        socket.set_read_timeout(Some(POLL))?;
-        Ok(Server {
-            fmu,
-            socket,
+/// What one datagram did.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Handled<'a> {
+    /// The datagram to send back to the sender.
+    pub reply: Option<&'a [u8]>,
+    /// A session terminated.
+    pub ended: bool,
+}
+
+impl Endpoint {
+    pub fn new(logging: bool) -> Endpoint {
+        Endpoint {
             logging,
             session: None,
             finished: None,
             reply: Vec::with_capacity(protocol::MAX_DATAGRAM),
-            receive: vec![0u8; protocol::MAX_DATAGRAM + 1].into_boxed_slice(),
+            one_off: Vec::new(),
+            answer: None,
             stats: ServeStats::default(),
             verbose: true,
-        })
+        }
     }
 
     /// No session notices on stderr (library use).
@@ -135,34 +159,22 @@ impl Server {
         self
     }
 
-    pub fn local_addr(&self) -> std::io::Result<SocketAddr> {
-        self.socket.local_addr()
+    /// The address of the session's master, if a session is open.
+    pub fn session_peer(&self) -> Option<SocketAddr> {
+        self.session.as_ref().map(|s| s.peer)
     }
 
-    /// Answers requests until `stop` is set, or (with `once`) until the first session terminates.
-    pub fn run(&mut self, stop: &AtomicBool, once: bool) -> std::io::Result<()> {
-        while !stop.load(Ordering::Relaxed) {
-            let (length, from) = match self.socket.recv_from(&mut self.receive) {
-                Ok(received) => received,
-                Err(e)
-                    if matches!(
-                        e.kind(),
-                        ErrorKind::WouldBlock | ErrorKind::TimedOut | ErrorKind::Interrupted
-                    ) =>
-                {
-                    continue
-                }
-                // A master that went away makes the kernel report ICMP errors on the next receive.
-                Err(e) if e.kind() == ErrorKind::ConnectionRefused => continue,
-                Err(e) => return Err(e),
-            };
-            self.stats.datagrams += 1;
-            let ended = self.handle(length, from)?;
-            if ended && once {
-                return Ok(());
-            }
-        }
-        Ok(())
+    /// Handles one datagram from `from`, instantiating `fmu` on INIT.
+    pub fn handle(&mut self, fmu: &Fmu, datagram: &[u8], from: SocketAddr) -> Handled<'_> {
+        self.stats.datagrams += 1;
+        self.answer = None;
+        let ended = self.dispatch(fmu, datagram, from);
+        let reply = match self.answer {
+            Some(Answer::Kept) => Some(self.reply.as_slice()),
+            Some(Answer::OneOff) => Some(self.one_off.as_slice()),
+            None => None,
+        };
+        Handled { reply, ended }
     }
 
     fn notice(&self, message: std::fmt::Arguments<'_>) {
@@ -172,109 +184,106 @@ impl Server {
     }
 
     /// Handles one datagram; returns whether a session terminated.
-    fn handle(&mut self, length: usize, from: SocketAddr) -> std::io::Result<bool> {
-        if length > protocol::MAX_DATAGRAM {
+    fn dispatch(&mut self, fmu: &Fmu, datagram: &[u8], from: SocketAddr) -> bool {
+        if datagram.len() > protocol::MAX_DATAGRAM {
             self.stats.rejected[Reject::Size.index()] += 1;
-            return Ok(false);
+            return false;
         }
-        let header = match protocol::decode_header(&self.receive[..length]) {
+        let header = match protocol::decode_header(datagram) {
             Ok(header) => header,
             Err(reason) => {
                 self.stats.rejected[reason.index()] += 1;
-                return Ok(false);
+                return false;
             }
         };
         match header.kind {
             MessageType::Init => {
-                self.init(length, header, from)?;
-                Ok(false)
+                self.init(fmu, datagram, header, from);
+                false
             }
             MessageType::StepRequest => {
-                self.step(length, header, from)?;
-                Ok(false)
+                self.step(datagram, header, from);
+                false
             }
-            MessageType::Terminate => self.terminate(header, from),
+            MessageType::Terminate => self.terminate(datagram, header, from),
             _ => {
                 self.stats.rejected[Reject::Type.index()] += 1;
-                Ok(false)
+                false
             }
         }
     }
 
-    fn send_reply(&mut self, to: SocketAddr) -> std::io::Result<()> {
-        match self.socket.send_to(&self.reply, to) {
-            Ok(_) => Ok(()),
-            // The master is gone; its next INIT (or nothing) follows.
-            Err(e) if e.kind() == ErrorKind::ConnectionRefused => Ok(()),
-            Err(e) => Err(e),
-        }
+    /// Answers the datagram with `self.reply` as it stands.
+    fn send_reply(&mut self) {
+        self.answer = Some(Answer::Kept);
     }
 
-    fn send_error(
-        &mut self,
-        to: SocketAddr,
-        sequence: u32,
-        time: f64,
-        text: &str,
-    ) -> std::io::Result<()> {
+    /// Answers with an ERROR that a retransmission gets again (the session's request failed).
+    fn send_error(&mut self, sequence: u32, time: f64, text: &str) {
         self.stats.errors_sent += 1;
         protocol::encode_error(&mut self.reply, sequence, time, text);
-        self.send_reply(to)
+        self.send_reply();
     }
 
-    /// The sequence check shared by STEP_REQUEST and TERMINATE: `Some(true)` = new, process;
-    /// `Some(false)` = answered again or discarded.
-    fn fresh(&mut self, header: &Header, from: SocketAddr) -> std::io::Result<Option<bool>> {
+    /// Answers with an ERROR that leaves the kept reply alone (the datagram is not the session's).
+    fn send_one_off_error(&mut self, sequence: u32, time: f64, text: &str) {
+        self.stats.errors_sent += 1;
+        protocol::encode_error(&mut self.one_off, sequence, time, text);
+        self.answer = Some(Answer::OneOff);
+    }
+
+    /// The sequence check shared by STEP_REQUEST and TERMINATE: true = new, process; false =
+    /// answered again or discarded.
+    fn fresh(&mut self, datagram: &[u8], header: &Header, from: SocketAddr) -> bool {
         let Some(session) = &self.session else {
             if let Some(finished) = &self.finished {
-                if finished.peer == from && finished.sequence == header.sequence {
+                if finished.peer == from && finished.request == datagram {
                     self.stats.duplicates += 1;
-                    self.send_reply(from)?;
-                    return Ok(Some(false));
+                    self.send_reply();
+                    return false;
                 }
             }
             self.stats.foreign += 1;
-            self.send_error(
-                from,
-                header.sequence,
-                header.time,
-                "no session: send INIT first",
-            )?;
-            return Ok(Some(false));
+            self.send_one_off_error(header.sequence, header.time, "no session: send INIT first");
+            return false;
         };
         if session.peer != from {
             self.stats.foreign += 1;
-            return Ok(Some(false));
+            return false;
         }
         if header.sequence == session.last_sequence {
-            self.stats.duplicates += 1;
-            self.send_reply(from)?;
-            return Ok(Some(false));
+            if session.last_request == datagram {
+                self.stats.duplicates += 1;
+                self.send_reply();
+            } else {
+                // The sequence of another request: not a retransmission of it.
+                self.stats.rejected[Reject::Sequence.index()] += 1;
+            }
+            return false;
         }
         if header.sequence < session.last_sequence {
             self.stats.stale += 1;
-            return Ok(Some(false));
+            return false;
         }
-        Ok(Some(true))
+        true
     }
 
-    fn init(&mut self, length: usize, header: Header, from: SocketAddr) -> std::io::Result<()> {
+    fn init(&mut self, fmu: &Fmu, datagram: &[u8], header: Header, from: SocketAddr) {
         if let Some(session) = &self.session {
             if session.peer == from
                 && session.init_sequence == header.sequence
                 && session.last_sequence == header.sequence
+                && session.last_request == datagram
             {
                 self.stats.duplicates += 1;
-                return self.send_reply(from);
+                return self.send_reply();
             }
         }
-        let datagram = &self.receive[..length];
         let init = match protocol::decode_init(datagram, header) {
             Ok(init) => init,
             Err(reason) => {
                 self.stats.rejected[reason.index()] += 1;
-                return self.send_error(
-                    from,
+                return self.send_one_off_error(
                     header.sequence,
                     header.time,
                     &format!("malformed INIT (bad {})", reason.name()),
@@ -287,7 +296,7 @@ impl Server {
                 old.peer
             ));
         }
-        match start_session(&self.fmu, &init, from, self.logging) {
+        match start_session(fmu, &init, datagram, from, self.logging) {
             Ok((session, warnings)) => {
                 for warning in warnings {
                     self.notice(format_args!("warning: {warning}"));
@@ -310,21 +319,23 @@ impl Server {
                     session.timing as u32
                 ));
                 self.session = Some(session);
-                self.send_reply(from)
+                self.send_reply()
             }
             Err(message) => {
                 self.notice(format_args!("INIT from {from} refused: {message}"));
-                self.send_error(from, header.sequence, header.time, &message)
+                self.send_one_off_error(header.sequence, header.time, &message)
             }
         }
     }
 
-    fn step(&mut self, length: usize, header: Header, from: SocketAddr) -> std::io::Result<()> {
-        if self.fresh(&header, from)? != Some(true) {
-            return Ok(());
+    fn step(&mut self, datagram: &[u8], header: Header, from: SocketAddr) {
+        if !self.fresh(datagram, &header, from) {
+            return;
         }
         let session = self.session.as_mut().expect("checked by fresh");
         session.last_sequence = header.sequence;
+        session.last_request.clear();
+        session.last_request.extend_from_slice(datagram);
         let (time, step) = (header.time, header.step);
         let problem = if let Some(failed) = &session.failed {
             Some(failed.clone())
@@ -345,7 +356,7 @@ impl Server {
                 session.time
             ))
         } else {
-            protocol::read_values(&self.receive[..length], &mut session.inputs);
+            protocol::read_values(datagram, &mut session.inputs);
             match advance(session, time, step, &mut self.stats) {
                 Ok(()) => None,
                 Err(message) => {
@@ -355,7 +366,7 @@ impl Server {
             }
         };
         match problem {
-            Some(message) => self.send_error(from, header.sequence, time, &message),
+            Some(message) => self.send_error(header.sequence, time, &message),
             None => {
                 self.stats.steps += 1;
                 protocol::encode(
@@ -366,20 +377,20 @@ impl Server {
                     step,
                     &session.outputs,
                 );
-                self.send_reply(from)
+                self.send_reply()
             }
         }
     }
 
-    fn terminate(&mut self, header: Header, from: SocketAddr) -> std::io::Result<bool> {
-        if self.fresh(&header, from)? != Some(true) {
-            return Ok(false);
+    fn terminate(&mut self, datagram: &[u8], header: Header, from: SocketAddr) -> bool {
+        if !self.fresh(datagram, &header, from) {
+            return false;
         }
         let mut session = self.session.take().expect("checked by fresh");
         let outcome = session.instance.terminate();
         self.finished = Some(Finished {
             peer: from,
-            sequence: header.sequence,
+            request: datagram.to_vec(),
         });
         match outcome {
             Ok(()) => {
@@ -391,15 +402,88 @@ impl Server {
                     header.step,
                     &[],
                 );
-                self.send_reply(from)?;
+                self.send_reply();
             }
-            Err(e) => self.send_error(from, header.sequence, header.time, &e.to_string())?,
+            Err(e) => self.send_error(header.sequence, header.time, &e.to_string()),
         }
         self.notice(format_args!(
             "session with {from} terminated at t = {} s",
             session.time
         ));
-        Ok(true)
+        true
+    }
+}
+
+/// An FMU served on a UDP socket: the receive loop around an [`Endpoint`].
+pub struct Server {
+    fmu: Fmu,
+    socket: UdpSocket,
+    receive: Box<[u8]>,
+    endpoint: Endpoint,
+}
+
+impl Server {
+    /// Binds `address` (port 0: the OS picks one; see [`Server::local_addr`]).
+    pub fn bind(fmu: Fmu, address: SocketAddr, logging: bool) -> std::io::Result<Server> {
+        let socket = UdpSocket::bind(address)?;
+        socket.set_read_timeout(Some(POLL))?;
+        Ok(Server {
+            fmu,
+            socket,
+            // One byte more than a datagram may have: a longer one is seen, and rejected.
+            receive: vec![0u8; protocol::MAX_DATAGRAM + 1].into_boxed_slice(),
+            endpoint: Endpoint::new(logging),
+        })
+    }
+
+    /// No session notices on stderr (library use).
+    pub fn quiet(mut self) -> Self {
+        self.endpoint = self.endpoint.quiet();
+        self
+    }
+
+    pub fn local_addr(&self) -> std::io::Result<SocketAddr> {
+        self.socket.local_addr()
+    }
+
+    /// What the server saw.
+    pub fn stats(&self) -> &ServeStats {
+        &self.endpoint.stats
+    }
+
+    /// Answers requests until `stop` is set, or (with `once`) until the first session terminates.
+    pub fn run(&mut self, stop: &AtomicBool, once: bool) -> std::io::Result<()> {
+        while !stop.load(Ordering::Relaxed) {
+            let (length, from) = match self.socket.recv_from(&mut self.receive) {
+                Ok(received) => received,
+                Err(e)
+                    if matches!(
+                        e.kind(),
+                        ErrorKind::WouldBlock | ErrorKind::TimedOut | ErrorKind::Interrupted
+                    ) =>
+                {
+                    continue
+                }
+                // A master that went away makes the kernel report ICMP errors on the next receive.
+                Err(e) if e.kind() == ErrorKind::ConnectionRefused => continue,
+                Err(e) => return Err(e),
+            };
+            let handled = self
+                .endpoint
+                .handle(&self.fmu, &self.receive[..length], from);
+            if let Some(reply) = handled.reply {
+                match self.socket.send_to(reply, from) {
+                    Ok(_) => {}
+                    // The master is gone; its next INIT (or nothing) follows.
+                    Err(e) if e.kind() == ErrorKind::ConnectionRefused => {}
+                    Err(e) => return Err(e),
+                }
+            }
+            if handled.ended && once {
+                return Ok(());
+            }
+        }
+        Ok(())
     }
 }
 
@@ -454,6 +538,7 @@ fn advance(
 fn start_session(
     fmu: &Fmu,
     init: &protocol::Init<'_>,
+    datagram: &[u8],
     peer: SocketAddr,
     logging: bool,
 ) -> Result<(Session, Vec<String>), String> {
@@ -592,6 +677,7 @@ fn start_session(
             time: init.header.time,
             init_sequence: init.header.sequence,
             last_sequence: init.header.sequence,
+            last_request: datagram.to_vec(),
             failed: None,
         },
         warnings,

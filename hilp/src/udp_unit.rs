@@ -21,6 +21,9 @@
 //! the run ends at once.
 //!
 //! Buffers are allocated once: the per-step exchange does not allocate.
+//!
+//! The unit talks through a [`Link`]: its connected UDP socket, or any other carrier of datagrams
+//! (the `hilp_unit` fuzz target feeds it scripted replies, without a socket).
 
 use std::io::ErrorKind;
 use std::net::{SocketAddr, UdpSocket};
@@ -173,11 +176,38 @@ enum Answer {
     Lost { attempts: u32 },
 }
 
-/// A remote unit, connected to its peer.
-pub struct RemoteUnit {
+/// What carries a remote unit's datagrams to its peer and back.
+pub trait Link {
+    /// Sends one datagram to the peer.
+    fn send(&mut self, datagram: &[u8]) -> std::io::Result<()>;
+    /// Waits up to `timeout` for the next datagram from the peer and puts it into `buffer` (which is
+    /// one byte longer than a datagram may be, so that an oversized one shows): its length, or `None`
+    /// when none came in time.
+    fn receive(&mut self, buffer: &mut [u8], timeout: Duration) -> std::io::Result<Option<usize>>;
+}
+
+/// The socket, connected to the peer (so that only the peer's datagrams arrive, and ICMP errors are
+/// reported as `ConnectionRefused`).
+impl Link for UdpSocket {
+    fn send(&mut self, datagram: &[u8]) -> std::io::Result<()> {
+        UdpSocket::send(self, datagram).map(|_| ())
+    }
+
+    fn receive(&mut self, buffer: &mut [u8], timeout: Duration) -> std::io::Result<Option<usize>> {
+        self.set_read_timeout(Some(timeout))?;
+        match self.recv(buffer) {
+            Ok(n) => Ok(Some(n)),
+            Err(e) if matches!(e.kind(), ErrorKind::WouldBlock | ErrorKind::TimedOut) => Ok(None),
+            Err(e) => Err(e),
+        }
+    }
+}
+
+/// A remote unit, connected to its peer through `L` (a UDP socket unless said otherwise).
+pub struct RemoteUnit<L: Link = UdpSocket> {
     /// Boxed: the spec holds the interface's model description, cold data.
     spec: Box<RemoteSpec>,
-    socket: UdpSocket,
+    link: L,
     timing: ReplyTiming,
     parameters: Vec<f64>,
     inputs: Vec<f64>,
@@ -202,7 +232,7 @@ pub struct RemoteUnit {
     stats: LinkStats,
 }
 
-impl RemoteUnit {
+impl RemoteUnit<UdpSocket> {
     /// Opens the socket (bound to `spec.bind`, connected to the peer, so that only the peer's
     /// datagrams are received and ICMP errors are reported). `nominal_step` is sent in INIT.
     pub fn connect(spec: RemoteSpec, nominal_step: f64) -> Result<RemoteUnit, RemoteError> {
@@ -217,8 +247,20 @@ impl RemoteUnit {
         socket
             .connect(spec.peer)
             .map_err(|e| io("connecting the UDP socket to the peer", e))?;
+        Ok(RemoteUnit::with_link(spec, nominal_step, socket))
+    }
+
+    /// The local address of the link's socket.
+    pub fn local_addr(&self) -> Option<SocketAddr> {
+        self.link.local_addr().ok()
+    }
+}
+
+impl<L: Link> RemoteUnit<L> {
+    /// The unit of `spec` talking through `link`. `nominal_step` is sent in INIT.
+    pub fn with_link(spec: RemoteSpec, nominal_step: f64, link: L) -> RemoteUnit<L> {
         let longest = spec.inputs.len().max(spec.outputs.len());
-        Ok(RemoteUnit {
+        RemoteUnit {
             timing: spec.timing(),
             parameters: vec![0.0; spec.parameters.len()],
             inputs: vec![0.0; spec.inputs.len()],
@@ -238,9 +280,9 @@ impl RemoteUnit {
             consecutive_lost: 0,
             warnings: 0,
             stats: LinkStats::default(),
-            socket,
+            link,
             spec: Box::new(spec),
-        })
+        }
     }
 
     pub fn name(&self) -> &str {
@@ -251,13 +293,13 @@ impl RemoteUnit {
         self.spec.peer
     }
 
-    /// The local address of the link's socket.
-    pub fn local_addr(&self) -> Option<SocketAddr> {
-        self.socket.local_addr().ok()
-    }
-
     pub fn stats(&self) -> &LinkStats {
         &self.stats
+    }
+
+    /// What carries the datagrams.
+    pub fn link(&self) -> &L {
+        &self.link
     }
 
     fn usage(&self, message: impl Into<String>) -> RemoteError {
@@ -568,7 +610,7 @@ impl RemoteUnit {
             if attempt > 0 {
                 self.stats.retransmissions += 1;
             }
-            match self.socket.send(&self.send) {
+            match self.link.send(&self.send) {
                 Ok(_) => {}
                 Err(e) if e.kind() == ErrorKind::ConnectionRefused => {
                     return Err(self.gone(
@@ -585,14 +627,9 @@ impl RemoteUnit {
                 if remaining < Duration::from_micros(1) {
                     break;
                 }
-                if let Err(e) = self.socket.set_read_timeout(Some(remaining)) {
-                    return Err(self.io("setting the read timeout", e));
-                }
-                let length = match self.socket.recv(&mut self.receive) {
-                    Ok(n) => n,
-                    Err(e) if matches!(e.kind(), ErrorKind::WouldBlock | ErrorKind::TimedOut) => {
-                        break
-                    }
+                let length = match self.link.receive(&mut self.receive, remaining) {
+                    Ok(Some(n)) => n,
+                    Ok(None) => break,
                     Err(e) if e.kind() == ErrorKind::Interrupted => continue,
                     Err(e) if e.kind() == ErrorKind::ConnectionRefused => {
                         return Err(self.gone(
@@ -710,7 +747,7 @@ impl RemoteUnit {
     }
 }
 
-impl Drop for RemoteUnit {
+impl<L: Link> Drop for RemoteUnit<L> {
     /// A run that stopped early tells the peer, best effort (no wait), so that it can end its session.
     fn drop(&mut self) {
         if self.phase == Phase::Running {
@@ -723,7 +760,7 @@ impl Drop for RemoteUnit {
                     0.0,
                     &[],
                 );
-                let _ = self.socket.send(&self.send);
+                let _ = self.link.send(&self.send);
             }
         }
     }
