@@ -20,7 +20,8 @@
 //! [[factors]]
 //! target = "plant.current_speed"   # unit.parameter; a family element `unit.name[3]`; or a list of them
 //! uniform = [0.0, 0.3]             # or log_uniform = [a, b], normal = {mean, sd, min, max},
-//!                                  # or values = [...] (a list: a grid, or drawn with equal weights)
+//!                                  # or values = [...] (a list: a grid, or drawn with equal weights;
+//!                                  # nan or ±inf in it give those runs the status `error`)
 //! # levels = 5                     # factorial over a range: 5 points (linear, or log for log_uniform)
 //! # scale = true                   # the value multiplies the base value (each element of a family)
 //! # name = "current"               # the runs.csv column (default: the first target)
@@ -302,7 +303,8 @@ impl Campaign {
                 if numbers.is_empty() {
                     return Err(err(&format!("{key}.values"), "is empty".into()));
                 }
-                finite(path, &format!("{key}.values"), &numbers)?;
+                // A listed value may be nan or ±inf: it is a value of some runs, each of which the
+                // master refuses and records as `error`; the campaign's other runs go on.
                 distribution = Some(Distribution::Values(numbers));
             }
             if let Some([min, max]) = factor.uniform {

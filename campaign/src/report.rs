@@ -580,9 +580,10 @@ fn sensitivity_panel(
     y_label: &str,
     path: &Path,
 ) -> Result<(), String> {
+    // A non-finite factor value has no place on an axis (an infinite log axis never ends drawing).
     let points: Vec<(usize, f64, f64)> = rows
         .iter()
-        .filter(|r| r.status == Status::Ok && r.metrics[m].is_finite())
+        .filter(|r| r.status == Status::Ok && r.metrics[m].is_finite() && r.values[f].is_finite())
         .map(|r| (r.arm, r.values[f], r.metrics[m]))
         .collect();
     let (xlo, xhi) = span(points.iter().map(|p| p.1));

@@ -117,7 +117,7 @@ pub fn sweep(
                     ),
                 ));
             }
-            if all[row.id].values != row.values || all[row.id].paired != row.paired {
+            if !same_values(&all[row.id].values, &row.values) || all[row.id].paired != row.paired {
                 return Err(CampaignError::new(
                     &runs_path,
                     "",
@@ -277,4 +277,14 @@ pub fn sweep(
         run_time,
         jobs,
     })
+}
+
+/// Whether a resumed row's factor values are the plan's: equal, or both NaN (a listed `nan` reads
+/// back from runs.csv as a NaN, which `==` would call different).
+fn same_values(plan: &[f64], row: &[f64]) -> bool {
+    plan.len() == row.len()
+        && plan
+            .iter()
+            .zip(row)
+            .all(|(a, b)| a == b || (a.is_nan() && b.is_nan()))
 }

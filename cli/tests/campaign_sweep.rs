@@ -519,3 +519,193 @@ values = [0.5]
         }
     }
 }
+
+/// What a factor value does to a FirstOrder run of 0.5 s at h = 0.1 s with u = 1 (decided here from
+/// the FMU's equations and model description, not from the sweep): refused when the master sets it
+/// (NaN, ±inf, T below its declared min 0), the FMU's error at initialisation (T = 0), the FMU's error
+/// in the doStep at t (fail_at ≤ t), a first step that overflows (y0 = v, k = −v with |v| = 1e308:
+/// y0 − k·u = ±inf, so y(0.1) = ±inf), or nothing.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Effect {
+    Refused,
+    InitFails,
+    FailsAt(f64),
+    Diverges,
+    Good,
+}
+
+/// The 25 × 20 × 20 = 10 000 runs of `bad_values_are_error_or_diverged_and_no_row_is_lost`: per
+/// factor, ordinary values then bad ones.
+fn bad_value_factors() -> [(&'static str, Vec<(f64, Effect)>); 3] {
+    use Effect::*;
+    let good = |values: &[f64]| values.iter().map(|&v| (v, Good)).collect::<Vec<_>>();
+    let non_finite = [
+        (f64::NAN, Refused),
+        (f64::INFINITY, Refused),
+        (f64::NEG_INFINITY, Refused),
+    ];
+    let mut t = good(&[
+        0.25, 0.5, 0.75, 1.0, 1.5, 2.0, 3.0, 4.0, 5.0, 6.0, 8.0, 10.0, 12.0, 16.0, 20.0, 25.0,
+        30.0, 40.0, 50.0, 100.0,
+    ]);
+    t.extend([(0.0, InitFails), (-1.0, Refused)]);
+    t.extend(non_finite);
+    let mut v = good(&[
+        0.0, 0.5, 1.0, 1.5, 2.0, 2.5, 3.0, -1.0, -2.0, -3.0, 0.25, 4.0, 5.0, 0.1, -0.5,
+    ]);
+    v.extend([(1e308, Diverges), (-1e308, Diverges)]);
+    v.extend(non_finite);
+    // The last doStep starts at t = 0.4 s: fail_at above it is never reached.
+    let mut fail_at = good(&[
+        1e300, 1e6, 1000.0, 100.0, 10.0, 5.0, 2.0, 1.0, 0.75, 0.6, 0.55, 0.51, 1e9, 1e12, 50.0,
+    ]);
+    // The first communication point at or after fail_at: 0.3 s, and 0 s.
+    fail_at.extend([(0.25, FailsAt(0.3)), (0.0, FailsAt(0.0))]);
+    fail_at.extend(non_finite);
+    [("fo.T", t), ("extreme", v), ("fo.fail_at", fail_at)]
+}
+
+/// A TOML float, NaN and the infinities as TOML spells them.
+fn toml_float(v: f64) -> String {
+    if v.is_nan() {
+        "nan".into()
+    } else if v.is_infinite() {
+        if v > 0.0 { "inf" } else { "-inf" }.into()
+    } else {
+        format!("{v:?}")
+    }
+}
+
+/// Issue 23, item 5: a campaign of 10^4 runs whose factors reach NaN, ±inf, a value below the declared
+/// minimum, a value the FMU refuses, failures and values that make a run overflow, beside ordinary
+/// values. Every run has its row, once; each bad-valued run is `error` or `diverged` as its values
+/// say; each other run is `ok` with finite metrics and the exact solution. The sweep stops after
+/// 4000 runs and is resumed (the NaN values read back from runs.csv are the plan's).
+#[test]
+fn bad_values_are_error_or_diverged_and_no_row_is_lost() {
+    let dir = tempfile::tempdir().unwrap();
+    let fmu = common::first_order_fmu(dir.path());
+    // y0 = 1 and k = −1 in the base: the factor `extreme` scales both (y0 = v, k = −v).
+    std::fs::write(
+        dir.path().join("base.toml"),
+        format!(
+            "stop_time = 2.0\nstep = 0.1\nrecord = [\"fo.y\"]\n[units.fo]\nfmu = \"{}\"\n[units.fo.parameters]\ny0 = 1.0\nk = -1.0\n[units.fo.start]\nu = 1.0\n",
+            fmu.display()
+        ),
+    )
+    .unwrap();
+    let factors = bad_value_factors();
+    let mut text = String::from(
+        "base = \"base.toml\"\nstop_time = 0.5\nmetrics = \"signals\"\nsignals = [\"fo.y\"]\nplan = \"factorial\"\n",
+    );
+    for (name, values) in &factors {
+        let list: Vec<String> = values.iter().map(|(v, _)| toml_float(*v)).collect();
+        let target = if *name == "extreme" {
+            "name = \"extreme\"\ntarget = [\"fo.y0\", \"fo.k\"]\nscale = true".to_owned()
+        } else {
+            format!("target = \"{name}\"")
+        };
+        text.push_str(&format!(
+            "[[factors]]\n{target}\nvalues = [{}]\n",
+            list.join(", ")
+        ));
+    }
+    let campaign = dir.path().join("bad.toml");
+    std::fs::write(&campaign, text).unwrap();
+    let out = dir.path().join("out");
+    let c = campaign.to_str().unwrap();
+    let o = out.to_str().unwrap();
+    ok(&sweep(
+        &[c, "--out", o, "--jobs", "2", "--limit", "4000"],
+        dir.path(),
+    ));
+    assert_eq!(rows(&out.join("runs.csv")).len(), 1 + 4000);
+    ok(&sweep(
+        &[c, "--out", o, "--jobs", "2", "--resume"],
+        dir.path(),
+    ));
+
+    let table = rows(&out.join("runs.csv"));
+    let header = &table[0];
+    let column = |name: &str| header.iter().position(|h| h == name).unwrap();
+    let sizes = factors.each_ref().map(|(_, values)| values.len());
+    let total = sizes.iter().product::<usize>();
+    assert_eq!(total, 10_000);
+    assert_eq!(table.len(), 1 + total, "one row per run");
+    let mut seen = vec![false; total];
+    let mut counts = std::collections::BTreeMap::new();
+    for row in &table[1..] {
+        let id: usize = row[column("run")].parse().unwrap();
+        assert!(!seen[id], "run {id} has two rows");
+        seen[id] = true;
+        // Factorial, the last factor fastest.
+        let at = [
+            id / (sizes[1] * sizes[2]),
+            id / sizes[2] % sizes[1],
+            id % sizes[2],
+        ];
+        let chosen: Vec<(f64, Effect)> = (0..3).map(|f| factors[f].1[at[f]]).collect();
+        for (f, (value, _)) in chosen.iter().enumerate() {
+            let written: f64 = row[column(factors[f].0)].parse().unwrap();
+            assert!(
+                written == *value || (written.is_nan() && value.is_nan()),
+                "run {id}: {} = {written}, the plan says {value}",
+                factors[f].0
+            );
+        }
+        let effects: Vec<Effect> = chosen.iter().map(|c| c.1).collect();
+        let status = row[column("status")].as_str();
+        let message = &row[column("message")];
+        let fails_at = effects.iter().find_map(|e| match e {
+            Effect::FailsAt(t) => Some(*t),
+            _ => None,
+        });
+        let expected = if effects.contains(&Effect::Refused) {
+            assert!(
+                message.contains("a Real value must be a finite number")
+                    || message.contains("is outside the range of `T`: [0, inf]"),
+                "run {id}: {message}"
+            );
+            "error"
+        } else if effects.contains(&Effect::InitFails) {
+            assert!(message.contains("must be positive"), "run {id}: {message}");
+            "error"
+        } else if effects.contains(&Effect::Diverges) && fails_at != Some(0.0) {
+            // Diverged at the first step (0.1 s), before any failure at 0.3 s.
+            assert_eq!(row[column("time")], "0.1", "run {id}");
+            assert!(
+                message.contains("fo.y is not finite"),
+                "run {id}: {message}"
+            );
+            "diverged"
+        } else if let Some(t) = fails_at {
+            let time: f64 = row[column("time")].parse().unwrap();
+            assert!(
+                (time - t).abs() < 1e-9,
+                "run {id}: failed at {time}, not {t}"
+            );
+            assert!(message.contains("fail_at reached"), "run {id}: {message}");
+            "error"
+        } else {
+            // y(t) = k + (y0 − k)·e^(−t/T) exactly (zero-order hold, u = 1), y0 = v, k = −v.
+            let (t, v) = (chosen[0].0, chosen[1].0);
+            let exact = -v + 2.0 * v * (-0.5 / t).exp();
+            let metrics = ["fo.y:final", "fo.y:max_abs", "fo.y:mean_abs"]
+                .map(|m| row[column(m)].parse::<f64>().unwrap());
+            assert!(metrics.iter().all(|m| m.is_finite()), "run {id}: {row:?}");
+            assert!(
+                (metrics[0] - exact).abs() <= 1e-12 * v.abs().max(1.0),
+                "run {id}: y(0.5) = {} vs {exact}",
+                metrics[0]
+            );
+            "ok"
+        };
+        assert_eq!(status, expected, "run {id} ({chosen:?}): {row:?}");
+        *counts.entry(expected).or_insert(0) += 1;
+    }
+    assert!(seen.iter().all(|&s| s), "a run has no row");
+    // 20 good T × 15 good v × 15 good fail_at; divergence: 20 T × 2 v × 16 fail_at (not 0).
+    assert_eq!(counts.get("ok"), Some(&4500));
+    assert_eq!(counts.get("diverged"), Some(&640));
+    assert_eq!(counts.get("error"), Some(&(total - 4500 - 640)));
+}

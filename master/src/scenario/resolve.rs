@@ -627,9 +627,15 @@ pub fn setting_value(
                 Some(SimpleTypeKind::Real { min, max, .. }) => (*min, *max),
                 _ => (None, None),
             };
+            // NaN and ±inf are no values an FMU can compute with (a declared range without a bound
+            // on that side would let ±inf through): refused, not passed on.
+            if !number.is_finite() {
+                return Err(format!(
+                    "{number} for `{name}`: a Real value must be a finite number"
+                ));
+            }
             let (min, max) = (attributes.min.or(type_min), attributes.max.or(type_max));
-            if min.is_some_and(|m| number < m) || max.is_some_and(|m| number > m) || number.is_nan()
-            {
+            if min.is_some_and(|m| number < m) || max.is_some_and(|m| number > m) {
                 return Err(format!(
                     "{number} is outside the range of `{name}`: [{}, {}]",
                     min.map_or("-inf".into(), |m| m.to_string()),
