@@ -171,11 +171,7 @@ impl Workspace {
                     .arg("-Zbuild-std=std,panic_abort");
             }
             if let Some((linker, _)) = route.linker {
-                let var = format!(
-                    "CARGO_TARGET_{}_LINKER",
-                    triple.to_uppercase().replace(['-', '.'], "_")
-                );
-                cmd.env(var, linker);
+                cmd.env(target_variable(triple, "LINKER"), linker);
             }
             if let Some(version) = macos_version {
                 cmd.env("MACOSX_DEPLOYMENT_TARGET", version);
@@ -187,10 +183,7 @@ impl Workspace {
                 // it is built here with build-std) leaves only the C-level symbols visible: the
                 // `fmi2*` functions and the runtime's few (symbols::MACHO_RUNTIME_EXPORTS).
                 cmd.env(
-                    format!(
-                        "CARGO_TARGET_{}_RUSTFLAGS",
-                        triple.to_uppercase().replace(['-', '.'], "_")
-                    ),
+                    target_variable(triple, "RUSTFLAGS"),
                     "-Zdefault-visibility=hidden",
                 );
             }
@@ -248,6 +241,14 @@ impl Workspace {
         }
         Ok(universal)
     }
+}
+
+/// Cargo's per-target configuration variable `CARGO_TARGET_<TRIPLE>_<key>` for `triple`.
+fn target_variable(triple: &str, key: &str) -> String {
+    format!(
+        "CARGO_TARGET_{}_{key}",
+        triple.to_uppercase().replace(['-', '.'], "_")
+    )
 }
 
 /// The shared library (`.so`, `.dll`, `.dylib`) cargo built for `package`'s cdylib `target`, read from
