@@ -21,7 +21,7 @@ for fmu in target/fmu/AuvPlant.fmu target/fmu/AuvController.fmu; do
     listing=$(unzip -Z1 "$fmu" | grep '^binaries/' | sort | tr '\n' ' ')
     want="binaries/aarch64-linux/$id.so binaries/darwin64/$id.dylib binaries/linux64/$id.so binaries/win64/$id.dll "
     [ "$listing" = "$want" ] || { echo "error: $fmu holds [$listing], expected [$want]" >&2; exit 1; }
-    unzip -Z1 target/ssp/AuvClosedLoop.ssp | grep -qx "resources/$id.fmu" \
+    unzip -Z1 target/ssp/AuvClosedLoop.ssp | grep -x "resources/$id.fmu" >/dev/null \
         || { echo "error: the .ssp does not carry $id.fmu" >&2; exit 1; }
 done
 stamp "FMUs for win64, linux64, darwin64, aarch64-linux"
@@ -29,12 +29,14 @@ stamp "FMUs for win64, linux64, darwin64, aarch64-linux"
 # fmu-master for win64 and aarch64: Debian's Rust, std built from source, side by side (each in its own
 # target directory), in the `ci` profile at opt-level 1 (these masters run the test, they do not ship; the
 # FMU binaries they load, which compute every value of results.csv, are the release ones packed above, and
-# Rust's floating point does not depend on the optimisation level).
+# Rust's floating point does not depend on the optimisation level), and without the feature `study` (the
+# generic master: `run` is all this stage asks of them; the campaign stack's parquet and plotting crates
+# are most of the build).
 cross() { # target linker
     local var="CARGO_TARGET_$(echo "$1" | tr 'a-z.-' 'A-Z__')_LINKER"
     env -u RUSTUP_TOOLCHAIN RUSTC=/usr/bin/rustc RUSTC_BOOTSTRAP=1 CARGO_TARGET_DIR="$root/target/cross-master/$1" CARGO_PROFILE_CI_OPT_LEVEL=1 \
         "$var=$2" "CC_$(echo "$1" | tr '.-' '__')=$2" \
-        nice -n 10 /usr/bin/cargo build --quiet --profile ci -Zbuild-std=std,panic_abort --target "$1" -p fmu-master
+        nice -n 10 /usr/bin/cargo build --quiet --profile ci -Zbuild-std=std,panic_abort --target "$1" -p fmu-master --no-default-features
 }
 cross x86_64-win7-windows-gnu x86_64-w64-mingw32-gcc & win_build=$!
 cross aarch64-unknown-linux-gnu aarch64-linux-gnu-gcc & arm_build=$!

@@ -47,7 +47,7 @@ CC
     nice -n 10 cargo test -j2 --target $TARGET -p fmu-master --test run_c_fmu \
         --test campaign_sweep --test scenario_validation
     # The logger shim and the C FMU really carry the checks.
-    nm "$CARGO_TARGET_DIR/$TARGET/debug/fmu-master" | grep -q __ubsan_handle
+    nm "$CARGO_TARGET_DIR/$TARGET/debug/fmu-master" | grep __ubsan_handle >/dev/null
     ;;
 *)
     echo "usage: $0 asan|ubsan" >&2

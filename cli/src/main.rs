@@ -13,6 +13,9 @@
 //! fmu-master sweep CAMPAIGN.toml [--out DIR] [--jobs N] [--resume]      # DIR/runs.csv, summary.md, PNGs
 //! fmu-master bench-sweep [--campaign FILE] [--runs N]                   # per-run overhead, 2 vs 1 workers
 //! ```
+//!
+//! `paper`, `bench`, `sweep` and `bench-sweep` are the AUV study's (feature `study`, on by default);
+//! built without it (`--no-default-features`) this is the generic FMI 2.0 master alone.
 
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -122,6 +125,7 @@ enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
     },
+    #[cfg(feature = "study")]
     /// Run the paper's two scenarios, print Tables I–VI, write tables.md, the CSVs and Figures 3–7.
     Paper {
         /// Output directory.
@@ -137,6 +141,7 @@ enum Command {
         /// The .fmu file.
         fmu: PathBuf,
     },
+    #[cfg(feature = "study")]
     /// Run a campaign: every sample of its plan under each arm of its paired factor, in parallel, the
     /// FMUs loaded once per worker; writes DIR/runs.csv (one row per run), timing.csv, summary.md,
     /// summary.json and PNG figures.
@@ -156,6 +161,7 @@ enum Command {
         #[arg(long)]
         limit: Option<usize>,
     },
+    #[cfg(feature = "study")]
     /// Time a campaign's runs: the per-run overhead (everything but stepping) against the stepping
     /// time, and the throughput of 2 workers against 1 on the same runs.
     BenchSweep {
@@ -166,6 +172,7 @@ enum Command {
         #[arg(long, default_value_t = 40)]
         runs: usize,
     },
+    #[cfg(feature = "study")]
     /// Time the paper's closed loop through the FMUs against the same loop calling `auv` directly.
     Bench {
         /// Runs of each variant (the fastest is reported).
@@ -402,6 +409,7 @@ fn progress_bar(length: u64) -> Option<indicatif::ProgressBar> {
     Some(bar)
 }
 
+#[cfg(feature = "study")]
 /// `sweep`: runs (or resumes) the campaign, then writes the summary and figures.
 fn sweep(
     file: &Path,
@@ -532,8 +540,11 @@ fn main() -> ExitCode {
         Command::Info { fmu } => cosim::fmu::Fmu::load(&fmu)
             .map(|fmu| print!("{}", cosim::info::describe(fmu.model_description())))
             .map_err(anyhow::Error::from),
+        #[cfg(feature = "study")]
         Command::Paper { out, scenarios } => auv_study::paper::run(&scenarios, &out),
+        #[cfg(feature = "study")]
         Command::Bench { runs, scenarios } => auv_study::bench::run(&scenarios, runs),
+        #[cfg(feature = "study")]
         Command::Sweep {
             campaign,
             out,
@@ -541,6 +552,7 @@ fn main() -> ExitCode {
             resume,
             limit,
         } => sweep(&campaign, out, jobs, resume, limit),
+        #[cfg(feature = "study")]
         Command::BenchSweep { campaign, runs } => auv_study::bench::sweep(&campaign, runs),
     };
     match result {
