@@ -6,6 +6,7 @@
 //! fmu-master export-ssp SCENARIO.toml OUT.ssp [--also OTHER.toml]      # the scenario as SSP 1.0
 //! fmu-master serve FMU --bind 127.0.0.1:PORT [--once]                  # an FMU as a remote (HIL) unit
 //! fmu-master serve FMU --dcp --bind 127.0.0.1:PORT [--description F]  # an FMU as a DCP 1.0 slave
+//! fmu-master serve FMU --ros2 [--bridge F] [--scenario S --unit N]      # an FMU as a ROS 2 node
 //! fmu-master dcp-description FMU [--bind ADDR] [--out F]                # its DCP slave description
 //! fmu-master paper [--out results/paper]                                # Tables I–VI, Figures 3–7
 //! fmu-master info FMU                                                   # variables and capabilities
@@ -27,6 +28,9 @@ use clap::{Parser, Subcommand};
 use cosim::recorder::{BackgroundRecorder, CsvRecorder};
 use cosim::scenario::Overrides;
 use cosim::simulation::{self, Simulation};
+
+#[cfg(feature = "ros2")]
+mod ros2_node;
 
 #[derive(Parser)]
 #[command(
@@ -92,8 +96,8 @@ enum Command {
         /// The .fmu file.
         fmu: PathBuf,
         /// The local address to listen on (port 0: the OS picks one; the address is printed).
-        #[arg(long)]
-        bind: std::net::SocketAddr,
+        #[arg(long, required_unless_present = "ros2")]
+        bind: Option<std::net::SocketAddr>,
         /// Exit after the first session terminates.
         #[arg(long)]
         once: bool,
@@ -112,6 +116,14 @@ enum Command {
         /// Turn on the FMU's logging (loggingOn) and print its OK messages too.
         #[arg(long)]
         logging: bool,
+        /// Serve the FMU as a ROS 2 node (docs/ros2.md) for one run: its bridge maps variables to
+        /// topics (--bridge, or the shipped default for AuvPlant/AuvController).
+        #[cfg(feature = "ros2")]
+        #[arg(long, conflicts_with_all = ["dcp", "bind", "once"])]
+        ros2: bool,
+        #[cfg(feature = "ros2")]
+        #[command(flatten)]
+        ros2_options: ros2_node::Ros2Args,
     },
     /// Write the DCP slave description of an FMU (what `serve --dcp` exposes): its uuid, operating
     /// modes, variables with value references, types, start values and dependencies.
@@ -187,9 +199,12 @@ enum Command {
 /// The unit kinds a scenario may use besides FMUs: HILP (`[units.NAME.udp]`) and DCP
 /// (`[units.NAME.dcp]`).
 fn unit_kinds() -> cosim::kind::UnitKinds {
-    cosim::kind::UnitKinds::new()
+    let kinds = cosim::kind::UnitKinds::new()
         .with(hilp::Hilp)
-        .with(dcp_fmi::Dcp)
+        .with(dcp_fmi::Dcp);
+    #[cfg(feature = "ros2")]
+    let kinds = kinds.with(ros2_bridge::Ros2);
+    kinds
 }
 
 fn run(
@@ -513,14 +528,23 @@ fn main() -> ExitCode {
             out,
             also,
         } => export_ssp(&scenario, &also, &out),
+        #[cfg(feature = "ros2")]
         Command::Serve {
             fmu,
-            bind,
+            logging,
+            ros2: true,
+            ros2_options,
+            ..
+        } => ros2_node::serve(&fmu, logging, &ros2_options),
+        Command::Serve {
+            fmu,
+            bind: Some(bind),
             once,
             logging,
             dcp: true,
             description,
             dcp_outputs,
+            ..
         } => serve_dcp(
             &fmu,
             bind,
@@ -531,11 +555,14 @@ fn main() -> ExitCode {
         ),
         Command::Serve {
             fmu,
-            bind,
+            bind: Some(bind),
             once,
             logging,
             ..
         } => serve(&fmu, bind, once, logging),
+        Command::Serve { bind: None, .. } => {
+            Err(anyhow::anyhow!("serve needs --bind ADDRESS (or --ros2)"))
+        }
         Command::DcpDescription { fmu, bind, out } => dcp_description(&fmu, bind, out.as_deref()),
         Command::Info { fmu } => cosim::fmu::Fmu::load(&fmu)
             .map(|fmu| print!("{}", cosim::info::describe(fmu.model_description())))

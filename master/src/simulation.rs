@@ -90,6 +90,64 @@ impl LoadedUnit {
     }
 }
 
+/// The communication grid of a run: points t_k = start + k·step for k < count, then the end time; the
+/// last step is shorter when the step does not divide the interval. Whoever steps an FMU outside the
+/// simulation loop (a served node) and must give the same bits takes its times from here.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepPlan {
+    pub start: f64,
+    pub stop: f64,
+    /// Steps to take.
+    pub count: usize,
+    pub step: f64,
+    /// The size of the last step.
+    pub last: f64,
+}
+
+impl StepPlan {
+    pub fn new(start: f64, stop: f64, step: f64) -> StepPlan {
+        let exact = (stop - start) / step;
+        let rounded = exact.round();
+        let (count, last) = if (exact - rounded).abs() <= 1e-9 * exact.max(1.0) {
+            (rounded as usize, step)
+        } else {
+            let full = exact.floor() as usize;
+            (full + 1, stop - (start + full as f64 * step))
+        };
+        StepPlan {
+            start,
+            stop,
+            count,
+            step,
+            last,
+        }
+    }
+
+    /// Communication point `k` < `count` and the step that follows it.
+    #[inline]
+    pub fn point(&self, k: usize) -> (f64, f64) {
+        let t = self.start + k as f64 * self.step;
+        (
+            t,
+            if k + 1 == self.count {
+                self.last
+            } else {
+                self.step
+            },
+        )
+    }
+
+    /// The time of the last communication point: the stop time, or the grid's last point when the
+    /// steps divide the interval (equal to the stop time to rounding).
+    pub fn end_time(&self) -> f64 {
+        if self.last == self.step {
+            self.start + self.count as f64 * self.step
+        } else {
+            self.stop
+        }
+    }
+}
+
 /// A scenario loaded with its FMUs (and remote units' interfaces) and validated against them.
 pub struct Loaded {
     pub scenario: Scenario,
@@ -470,29 +528,14 @@ impl Simulation {
 
     /// The communication points: `(count of steps, step size, size of the last step)`.
     pub fn step_plan(&self) -> (usize, f64, f64) {
-        let exact = (self.stop_time - self.start_time) / self.step;
-        let rounded = exact.round();
-        if (exact - rounded).abs() <= 1e-9 * exact.max(1.0) {
-            (rounded as usize, self.step, self.step)
-        } else {
-            let full = exact.floor() as usize;
-            (
-                full + 1,
-                self.step,
-                self.stop_time - (self.start_time + full as f64 * self.step),
-            )
-        }
+        let plan = StepPlan::new(self.start_time, self.stop_time, self.step);
+        (plan.count, plan.step, plan.last)
     }
 
     /// The time of the last communication point (the last recorded row): the stop time, or the grid's
     /// last point when the steps divide the interval (equal to the stop time to rounding).
     pub fn end_time(&self) -> f64 {
-        let (count, h, last) = self.step_plan();
-        if last == h {
-            self.start_time + count as f64 * h
-        } else {
-            self.stop_time
-        }
+        StepPlan::new(self.start_time, self.stop_time, self.step).end_time()
     }
 
     /// The time of the first communication point.
@@ -544,11 +587,10 @@ impl Simulation {
             self.initialize()?;
         }
         recorder.begin(&self.columns)?;
-        let (count, h, last) = self.step_plan();
-        let start = self.start_time;
+        let plan = StepPlan::new(self.start_time, self.stop_time, self.step);
+        let count = plan.count;
         for k in 0..count {
-            let t = start + k as f64 * h;
-            let step = if k + 1 == count { last } else { h };
+            let (t, step) = plan.point(k);
             self.communication_point(t, step);
             if k == 0 && self.exchange == Exchange::Jacobi {
                 // No exchange before the first step: inputs keep their start values.
@@ -743,8 +785,9 @@ fn apply_log_categories(instance: &mut Instance, plan: &UnitPlan) -> Result<(), 
     Ok(())
 }
 
-/// Sets parameters and start values before initialisation, one call per type.
-fn apply_settings(
+/// Sets parameters and start values before initialisation, one call per type (also for a unit served
+/// outside a simulation, such as an FMU made a ROS 2 node).
+pub fn apply_settings(
     instance: &mut Unit,
     settings: &[crate::scenario::Setting],
 ) -> Result<(), UnitError> {

@@ -3,6 +3,7 @@
 //! ```toml
 //! node = "auv_plant"            # the ROS 2 node name
 //! namespace = "/"               # default "/"
+//! clock = true                  # publish /clock (the sim-time source); default false
 //!
 //! [parameters]                 # set on the FMU before initialisation, as a scenario's
 //! fault_thruster = 3            # [units.NAME.parameters] (numbers; arrays for families)
@@ -22,7 +23,8 @@
 //! ```
 //!
 //! A `[[publish]]` entry maps outputs, a `[[subscribe]]` entry inputs (of the FMU made a node). Every name is checked: a
-//! family must have its six elements, a `{i}` topic needs a range, no topic or variable twice.
+//! family must have its six elements, a `{i}` topic needs a range, no topic twice, no input from two
+//! topics (an output may go out on several: odometry and Float64).
 
 use std::path::Path;
 
@@ -67,6 +69,10 @@ pub struct BridgeFile {
     pub node: String,
     #[serde(default)]
     pub namespace: Option<String>,
+    /// Publish `/clock` (rosgraph_msgs/Clock) at every communication point: the node is the sim-time
+    /// source, as Gazebo is.
+    #[serde(default)]
+    pub clock: bool,
     #[serde(default)]
     pub parameters: std::collections::BTreeMap<String, toml::Value>,
     #[serde(default)]
@@ -110,6 +116,8 @@ impl Mapping {
 pub struct Bridge {
     pub node: String,
     pub namespace: String,
+    /// The node publishes `/clock`.
+    pub clock: bool,
     /// Parameter values by element name (`disturbance_bias[2]`), numbers as written.
     pub parameters: Vec<(String, toml::Value)>,
     pub publish: Vec<Mapping>,
@@ -300,12 +308,15 @@ impl Bridge {
         let bridge = Bridge {
             node: file.node.clone(),
             namespace,
+            clock: file.clock,
             parameters,
             publish: mappings(&file.publish, "publish")?,
             subscribe: mappings(&file.subscribe, "subscribe")?,
         };
         let mut topics = std::collections::HashSet::new();
-        let mut variables = std::collections::HashSet::new();
+        let published: std::collections::HashSet<&String> =
+            bridge.publish.iter().flat_map(|m| m.variables()).collect();
+        let mut subscribed = std::collections::HashSet::new();
         for (what, list) in [
             ("publish", &bridge.publish),
             ("subscribe", &bridge.subscribe),
@@ -317,11 +328,21 @@ impl Bridge {
                         format!("topic `{}` is mapped twice", mapping.topic()),
                     ));
                 }
-                for v in mapping.variables() {
-                    if !variables.insert(v.clone()) {
-                        return Err(error(what, format!("variable `{v}` is mapped twice")));
-                    }
-                }
+            }
+        }
+        // An output may go out on several topics (odometry and Float64); an input comes from one.
+        for v in bridge.subscribe.iter().flat_map(|m| m.variables()) {
+            if !subscribed.insert(v) {
+                return Err(error(
+                    "subscribe",
+                    format!("variable `{v}` is mapped twice"),
+                ));
+            }
+            if published.contains(v) {
+                return Err(error(
+                    "subscribe",
+                    format!("variable `{v}` is both published and subscribed"),
+                ));
             }
         }
         if bridge.publish.is_empty() && bridge.subscribe.is_empty() {
@@ -352,13 +373,43 @@ impl Bridge {
         };
         Some(Bridge::parse(model_name, text).expect("the shipped bridges are valid"))
     }
+
+    /// One of the shipped bridges by file stem (`plant`, `plant-state`, `controller`,
+    /// `controller-state`).
+    pub fn shipped(stem: &str) -> Option<Bridge> {
+        let text = match stem {
+            "plant" => PLANT,
+            "plant-state" => PLANT_STATE,
+            "controller" => CONTROLLER,
+            "controller-state" => CONTROLLER_STATE,
+            _ => return None,
+        };
+        Some(Bridge::parse(stem, text).expect("the shipped bridges are valid"))
+    }
+
+    /// How many values the publish (`true`) or subscribe mappings carry, in mapping order.
+    pub fn width(&self, publish: bool) -> usize {
+        let list = if publish {
+            &self.publish
+        } else {
+            &self.subscribe
+        };
+        list.iter().map(|m| m.variables().len()).sum()
+    }
 }
 
-/// The plant as a ROS 2 vehicle: its odometry out, one Float64 per thruster in (the topics of
-/// Gazebo's Thruster system for a BlueROV2 Heavy model, bridged by ros_gz_bridge).
+/// The plant as a ROS 2 vehicle: its odometry (and its η, ν as Float64, lossless) out, one Float64
+/// per thruster in (the topics of Gazebo's Thruster system for a BlueROV2 Heavy model, bridged by
+/// ros_gz_bridge), `/clock` out.
 pub const PLANT: &str = include_str!("../bridges/plant.toml");
+/// The plant's lossless topics alone (η, ν as Float64, the thrusters): what a unit reaching the plant
+/// node reads, each variable from one topic.
+pub const PLANT_STATE: &str = include_str!("../bridges/plant-state.toml");
 /// The controller, the mirror: odometry in, thruster commands out.
 pub const CONTROLLER: &str = include_str!("../bridges/controller.toml");
+/// The controller on the plant's lossless η, ν topics: a lockstep loop over these gives the in-process
+/// bits (the odometry's quaternion rounds).
+pub const CONTROLLER_STATE: &str = include_str!("../bridges/controller-state.toml");
 
 #[cfg(test)]
 mod tests {
@@ -368,8 +419,18 @@ mod tests {
     fn the_shipped_bridges_mirror_each_other() {
         let plant = Bridge::default_for("AuvPlant").unwrap();
         let controller = Bridge::default_for("AuvController").unwrap();
-        assert_eq!(plant.publish, controller.subscribe);
-        assert_eq!(plant.subscribe, controller.publish);
+        let state = Bridge::shipped("controller-state").unwrap();
+        // Each controller reads a part of what the plant publishes and writes what the plant reads.
+        for reader in [&controller, &state] {
+            for mapping in &reader.subscribe {
+                assert!(plant.publish.contains(mapping), "{mapping:?}");
+            }
+            assert_eq!(plant.subscribe, reader.publish);
+        }
+        assert_eq!(controller.subscribe.len(), 1);
+        assert_eq!(state.subscribe.len(), 12);
+        assert_eq!(plant.width(true), 24);
+        assert!(plant.clock && !controller.clock && !state.clock);
         assert_eq!(plant.subscribe.len(), 8);
         assert_eq!(
             plant.subscribe[2],

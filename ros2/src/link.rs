@@ -1,0 +1,467 @@
+//! One side of a bridge on DDS (ros2-client over RustDDS): a ROS 2 node with a writer per topic it
+//! publishes and a reader per topic it reads, QoS, stamps and frames as `docs/ros2.md` says. Values
+//! cross as one flat `f64` slice per direction, in the order of the mappings' variables; the node that
+//! serves an FMU ([`crate::serve`]) and the unit that reaches a node ([`crate::unit`]) both sit on it.
+
+use std::time::{Duration, Instant};
+
+use ros2_client::dds::rustdds::mio1::{Events, Interest, Poll, Token};
+use ros2_client::dds::{Context, ContextOptions, Node, Publisher, Subscription};
+use ros2_client::qos::{Durability, History, Reliability, WhenFull};
+use ros2_client::{MessageTypeName, Name, NodeName, NodeOptions, QosProfile};
+
+use crate::bridge::{Bridge, Mapping};
+use crate::frames;
+use crate::msg::{
+    Clock, Float64, Header, Odometry, PoseWithCovariance, RosMessage, Time, TwistWithCovariance,
+};
+
+/// Why a link failed: the topic (or the node) and what happened.
+#[derive(Debug, Clone, thiserror::Error)]
+pub enum LinkError {
+    #[error("ROS 2 node `{node}`: {message}")]
+    Setup { node: String, message: String },
+    #[error("topic `{topic}`: no sample for t = {time} s within {waited:?}{hint}")]
+    Timeout {
+        topic: String,
+        time: f64,
+        waited: Duration,
+        hint: &'static str,
+    },
+    #[error("topic `{topic}`: a sample stamped {stamp} s where t = {time} s was due (lockstep)")]
+    OutOfStep {
+        topic: String,
+        stamp: f64,
+        time: f64,
+    },
+    #[error("topic `{topic}`: a second sample for t = {time} s before the step was taken (lockstep: one sample per topic per step)")]
+    Extra { topic: String, time: f64 },
+    #[error("topic `{topic}`: a malformed sample ({message})")]
+    Malformed { topic: String, message: String },
+    #[error("topic `{topic}`: cannot publish for t = {time} s: {message}")]
+    Publish {
+        topic: String,
+        time: f64,
+        message: String,
+    },
+}
+
+/// Which way the bridge's mappings point for this side.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Side {
+    /// The node the bridge describes: it publishes `[[publish]]` and reads `[[subscribe]]`.
+    Node,
+    /// Its peer (a unit reaching that node): it publishes `[[subscribe]]` and reads `[[publish]]`.
+    Peer,
+}
+
+/// The QoS of every topic (`docs/ros2.md`): reliable, keep-last 10, transient-local.
+pub fn qos() -> QosProfile {
+    QosProfile {
+        reliability: Reliability::Reliable {
+            when_full: WhenFull::DEFAULT,
+        },
+        durability: Durability::TransientLocal,
+        history: History::KeepLast { depth: 10 },
+        ..QosProfile::publisher_default()
+    }
+}
+
+enum Writer {
+    Odometry {
+        publisher: Publisher<Odometry>,
+        frame_id: String,
+        child_frame_id: String,
+    },
+    Float64(Publisher<Float64>),
+}
+
+enum Reader {
+    Odometry(Subscription<Odometry>),
+    Float64(Subscription<Float64>),
+}
+
+/// A reader with the topic it reads, where its values go, and whether this step's sample came.
+struct Input {
+    topic: String,
+    reader: Reader,
+    offset: usize,
+    fresh: bool,
+    /// Real time: when its last sample came.
+    last: Option<Instant>,
+}
+
+/// Counts for the end-of-run line.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct LinkStats {
+    pub published: u64,
+    pub received: u64,
+    /// Real time: topics with no new sample by a communication point (their last value held).
+    pub held: u64,
+}
+
+impl std::fmt::Display for LinkStats {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{} samples published, {} received, {} held (no new sample by the deadline)",
+            self.published, self.received, self.held
+        )
+    }
+}
+
+/// One side of a bridge on DDS.
+pub struct Link {
+    node_name: String,
+    // The node and its context must outlive the readers and writers.
+    _node: Node,
+    _context: Context,
+    outputs: Vec<(Writer, String, usize)>,
+    inputs: Vec<Input>,
+    clock: Option<Publisher<Clock>>,
+    poll: Poll,
+    events: Events,
+    out_width: usize,
+    in_width: usize,
+    opened: Instant,
+    pub stats: LinkStats,
+}
+
+fn stamp(topic: &str, time: f64) -> Result<Time, LinkError> {
+    Time::from_seconds(time).ok_or_else(|| LinkError::Publish {
+        topic: topic.to_owned(),
+        time,
+        message: "the time has no ROS stamp (negative, or past 2^31 s)".into(),
+    })
+}
+
+impl Link {
+    /// Creates the node (`name`: the bridge's node, or the peer's own name) and its topics. The DDS
+    /// domain is `ROS_DOMAIN_ID` (default 0), as for every ROS 2 node.
+    pub fn open(bridge: &Bridge, side: Side, name: &str) -> Result<Link, LinkError> {
+        let setup = |message: String| LinkError::Setup {
+            node: name.to_owned(),
+            message,
+        };
+        let domain = match std::env::var("ROS_DOMAIN_ID") {
+            Ok(text) => text
+                .trim()
+                .parse::<u16>()
+                .ok()
+                .filter(|d| *d <= 232)
+                .ok_or_else(|| setup(format!("ROS_DOMAIN_ID=`{text}` is not a domain (0–232)")))?,
+            Err(_) => 0,
+        };
+        let context = Context::with_options(ContextOptions::new().domain_id(domain))
+            .map_err(|e| setup(format!("cannot join DDS domain {domain}: {e:?}")))?;
+        let node_name = NodeName::new(&bridge.namespace, name)
+            .map_err(|e| setup(format!("not a node name: {e:?}")))?;
+        let mut node = context
+            .new_node(node_name, NodeOptions::new().enable_rosout(false))
+            .map_err(|e| setup(format!("cannot create the node: {e:?}")))?;
+        let (publish, subscribe) = match side {
+            Side::Node => (&bridge.publish, &bridge.subscribe),
+            Side::Peer => (&bridge.subscribe, &bridge.publish),
+        };
+        let topic = |node: &mut Node, name: &str, package: &str, ty: &str| {
+            let parsed = Name::parse(name).map_err(|e| setup(format!("topic `{name}`: {e:?}")))?;
+            node.create_topic(&parsed, MessageTypeName::new(package, ty), &qos())
+                .map_err(|e| setup(format!("topic `{name}`: {e:?}")))
+        };
+        let mut outputs = Vec::new();
+        let mut offset = 0;
+        for mapping in publish {
+            let writer = match mapping {
+                Mapping::Odometry {
+                    topic: name,
+                    frame_id,
+                    child_frame_id,
+                    ..
+                } => {
+                    let t = topic(&mut node, name, Odometry::PACKAGE, Odometry::NAME)?;
+                    Writer::Odometry {
+                        publisher: node
+                            .create_publisher(&t, None)
+                            .map_err(|e| setup(format!("writer `{name}`: {e:?}")))?,
+                        frame_id: frame_id.clone(),
+                        child_frame_id: child_frame_id.clone(),
+                    }
+                }
+                Mapping::Float64 { topic: name, .. } => {
+                    let t = topic(&mut node, name, Float64::PACKAGE, Float64::NAME)?;
+                    Writer::Float64(
+                        node.create_publisher(&t, None)
+                            .map_err(|e| setup(format!("writer `{name}`: {e:?}")))?,
+                    )
+                }
+            };
+            outputs.push((writer, mapping.topic().to_owned(), offset));
+            offset += mapping.variables().len();
+        }
+        let out_width = offset;
+        let poll = Poll::new().map_err(|e| setup(format!("cannot poll: {e}")))?;
+        let mut inputs = Vec::new();
+        let mut offset = 0;
+        for (n, mapping) in subscribe.iter().enumerate() {
+            let name = mapping.topic();
+            let reader = match mapping {
+                Mapping::Odometry { .. } => {
+                    let t = topic(&mut node, name, Odometry::PACKAGE, Odometry::NAME)?;
+                    let mut s = node
+                        .create_subscription(&t, None)
+                        .map_err(|e| setup(format!("reader `{name}`: {e:?}")))?;
+                    poll.registry()
+                        .register(&mut s, Token(n), Interest::READABLE)
+                        .map_err(|e| setup(format!("reader `{name}`: {e}")))?;
+                    Reader::Odometry(s)
+                }
+                Mapping::Float64 { .. } => {
+                    let t = topic(&mut node, name, Float64::PACKAGE, Float64::NAME)?;
+                    let mut s = node
+                        .create_subscription(&t, None)
+                        .map_err(|e| setup(format!("reader `{name}`: {e:?}")))?;
+                    poll.registry()
+                        .register(&mut s, Token(n), Interest::READABLE)
+                        .map_err(|e| setup(format!("reader `{name}`: {e}")))?;
+                    Reader::Float64(s)
+                }
+            };
+            inputs.push(Input {
+                topic: name.to_owned(),
+                reader,
+                offset,
+                fresh: false,
+                last: None,
+            });
+            offset += mapping.variables().len();
+        }
+        let clock = if bridge.clock && side == Side::Node {
+            let t = topic(&mut node, "/clock", Clock::PACKAGE, Clock::NAME)?;
+            Some(
+                node.create_publisher(&t, None)
+                    .map_err(|e| setup(format!("writer `/clock`: {e:?}")))?,
+            )
+        } else {
+            None
+        };
+        Ok(Link {
+            node_name: name.to_owned(),
+            _node: node,
+            _context: context,
+            outputs,
+            inputs,
+            clock,
+            poll,
+            events: Events::with_capacity(64),
+            out_width,
+            in_width: offset,
+            opened: Instant::now(),
+            stats: LinkStats::default(),
+        })
+    }
+
+    pub fn node_name(&self) -> &str {
+        &self.node_name
+    }
+
+    /// How many values this side publishes and reads.
+    pub fn widths(&self) -> (usize, usize) {
+        (self.out_width, self.in_width)
+    }
+
+    /// The topics this side reads, in value order.
+    pub fn input_topics(&self) -> impl Iterator<Item = &str> {
+        self.inputs.iter().map(|i| i.topic.as_str())
+    }
+
+    /// Publishes the values for communication point `time` (and `/clock`, if this side is the clock).
+    pub fn publish(&mut self, time: f64, values: &[f64]) -> Result<(), LinkError> {
+        debug_assert_eq!(values.len(), self.out_width);
+        if let Some(clock) = &self.clock {
+            let message = Clock {
+                clock: stamp("/clock", time)?,
+            };
+            clock.publish(message).map_err(|e| LinkError::Publish {
+                topic: "/clock".into(),
+                time,
+                message: format!("{e:?}"),
+            })?;
+            self.stats.published += 1;
+        }
+        for (writer, topic, offset) in &self.outputs {
+            let failed = |e: String| LinkError::Publish {
+                topic: topic.clone(),
+                time,
+                message: e,
+            };
+            match writer {
+                Writer::Odometry {
+                    publisher,
+                    frame_id,
+                    child_frame_id,
+                } => {
+                    let v = &values[*offset..*offset + 12];
+                    let eta: [f64; 6] = v[..6].try_into().expect("six");
+                    let nu: [f64; 6] = v[6..].try_into().expect("six");
+                    let message = Odometry {
+                        header: Header {
+                            stamp: stamp(topic, time)?,
+                            frame_id: frame_id.clone(),
+                        },
+                        child_frame_id: child_frame_id.clone(),
+                        pose: PoseWithCovariance {
+                            pose: frames::pose_from_eta(&eta),
+                            ..Default::default()
+                        },
+                        twist: TwistWithCovariance {
+                            twist: frames::twist_from_nu(&nu),
+                            ..Default::default()
+                        },
+                    };
+                    publisher
+                        .publish(message)
+                        .map_err(|e| failed(format!("{e:?}")))?;
+                }
+                Writer::Float64(publisher) => publisher
+                    .publish(Float64 {
+                        data: values[*offset],
+                    })
+                    .map_err(|e| failed(format!("{e:?}")))?,
+            }
+            self.stats.published += 1;
+        }
+        Ok(())
+    }
+
+    /// Takes the next sample of input `i` into `values` (at the input's offset): `Ok(false)` when none
+    /// is there. A stamped sample must be for `due` (lockstep), when given.
+    fn take(&mut self, i: usize, due: Option<f64>, values: &mut [f64]) -> Result<bool, LinkError> {
+        let input = &self.inputs[i];
+        let malformed = |e: String| LinkError::Malformed {
+            topic: input.topic.clone(),
+            message: e,
+        };
+        let at = input.offset;
+        match &input.reader {
+            Reader::Float64(reader) => {
+                match reader.take().map_err(|e| malformed(format!("{e:?}")))? {
+                    Some((message, _)) => values[at] = message.data,
+                    None => return Ok(false),
+                }
+            }
+            Reader::Odometry(reader) => {
+                let Some((message, _)) = reader.take().map_err(|e| malformed(format!("{e:?}")))?
+                else {
+                    return Ok(false);
+                };
+                if let Some(time) = due {
+                    if message.header.stamp != stamp(&input.topic, time)? {
+                        return Err(LinkError::OutOfStep {
+                            topic: input.topic.clone(),
+                            stamp: message.header.stamp.nanos() as f64 * 1e-9,
+                            time,
+                        });
+                    }
+                }
+                values[at..at + 6].copy_from_slice(&frames::eta_from_pose(&message.pose.pose));
+                values[at + 6..at + 12]
+                    .copy_from_slice(&frames::nu_from_twist(&message.twist.twist));
+            }
+        }
+        self.stats.received += 1;
+        Ok(true)
+    }
+
+    /// Lockstep: waits until every input has its one sample for `time` (at most `timeout` in all),
+    /// writing the values into `values`.
+    pub fn receive_step(
+        &mut self,
+        time: f64,
+        values: &mut [f64],
+        timeout: Duration,
+    ) -> Result<(), LinkError> {
+        debug_assert_eq!(values.len(), self.in_width);
+        let deadline = Instant::now() + timeout;
+        for input in &mut self.inputs {
+            input.fresh = false;
+        }
+        loop {
+            for i in 0..self.inputs.len() {
+                if !self.inputs[i].fresh && self.take(i, Some(time), values)? {
+                    self.inputs[i].fresh = true;
+                    // One sample per topic per step: the peer waits for us before its next one
+                    // (a second one is an error, so overwriting the values does no harm).
+                    if self.take(i, None, values)? {
+                        return Err(LinkError::Extra {
+                            topic: self.inputs[i].topic.clone(),
+                            time,
+                        });
+                    }
+                }
+            }
+            let Some(missing) = self.inputs.iter().find(|i| !i.fresh) else {
+                return Ok(());
+            };
+            let now = Instant::now();
+            if now >= deadline {
+                return Err(LinkError::Timeout {
+                    topic: missing.topic.clone(),
+                    time,
+                    waited: timeout,
+                    hint: "",
+                });
+            }
+            // Edge-triggered readiness: a sample that came between take() and poll() still wakes us,
+            // and a spurious wake-up only costs one more round of take().
+            let wait = (deadline - now).min(Duration::from_millis(20));
+            let _ = self.poll.poll(&mut self.events, Some(wait));
+        }
+    }
+
+    /// Real time: takes every sample that has come, keeping the newest of each topic; returns how
+    /// many topics had none (their values are held, counted in the statistics). A topic silent for
+    /// longer than `timeout` (`first_timeout` before its first sample, from the link's opening) ends
+    /// the run: its node is taken as gone.
+    pub fn receive_latest(
+        &mut self,
+        time: f64,
+        values: &mut [f64],
+        timeout: Duration,
+        first_timeout: Duration,
+    ) -> Result<usize, LinkError> {
+        let now = Instant::now();
+        let mut held = 0;
+        for i in 0..self.inputs.len() {
+            let mut any = false;
+            while self.take(i, None, values)? {
+                any = true;
+            }
+            let input = &mut self.inputs[i];
+            if any {
+                input.last = Some(now);
+                continue;
+            }
+            held += 1;
+            let (since, limit) = match input.last {
+                Some(last) => (last, timeout),
+                None => (self.opened, first_timeout),
+            };
+            if now.duration_since(since) > limit {
+                return Err(LinkError::Timeout {
+                    topic: input.topic.clone(),
+                    time,
+                    waited: limit,
+                    hint: " (real time: no new sample for that long; the node seems gone)",
+                });
+            }
+        }
+        self.stats.held += held as u64;
+        Ok(held)
+    }
+
+    /// Gives the reliable samples published last time to the peer before the node goes: ros2-client
+    /// offers no wait for acknowledgements, so the node stays up for `linger`.
+    pub fn linger(&self, linger: Duration) {
+        std::thread::sleep(linger);
+    }
+}
