@@ -367,11 +367,22 @@ def cyclone_config(unicast: bool) -> str:
             f"</Interfaces>{general}</General>{discovery}</Domain></CycloneDDS>")
 
 
-class Inbox:
-    """A reader of one subscribe topic, taking exactly one sample per communication point."""
+DEPTH = 10  # KEEP_LAST depth of every reader and writer (QOS)
 
-    def __init__(self, participant, mapping: Mapping):
+
+class Inbox:
+    """A reader of one subscribe topic, taking exactly one sample per communication point.
+
+    In lockstep a second unread sample is an error. With `backlog` (a paced master, `fmu-master run
+    --realtime`, which does not wait for this node to match before it starts publishing), queued samples are
+    taken one per point in order: the writer's TRANSIENT_LOCAL history reaches us at once when we match,
+    and the k-th sample of a topic is still the value for tₖ. DEPTH samples at once may mean the reader's
+    KEEP_LAST history dropped older ones (the grid would slip): an error."""
+
+    def __init__(self, participant, mapping: Mapping, backlog: bool = False):
         self.mapping = mapping
+        self.backlog = backlog
+        self.queue: list = []
         topic = Topic(participant, dds_topic(mapping.topic), mapping.message, qos=QOS)
         self.reader = DataReader(participant, topic, qos=QOS)
         self.waitset = WaitSet(participant)
@@ -380,19 +391,23 @@ class Inbox:
     def take(self, k: int, t: float, deadline: float):
         """The one sample for tₖ; waits until `deadline` (time.monotonic()) at most."""
         topic = self.mapping.topic
-        while True:
-            # N=2: a second unread sample would mean the other side ran ahead of lockstep. Invalid samples
+        while not self.queue:
+            # A second unread sample would mean the other side ran ahead of lockstep. Invalid samples
             # (a writer gone) carry no data and are dropped.
-            samples = [s for s in self.reader.take(N=2) if not isinstance(s, InvalidSample)]
-            if len(samples) > 1:
+            samples = [s for s in self.reader.take(N=DEPTH) if not isinstance(s, InvalidSample)]
+            if len(samples) > 1 and not self.backlog:
                 raise PeerError(f"{topic}: a second unread sample at t_{k} = {t!r} s (lockstep broken)")
-            if samples:
+            if len(samples) >= DEPTH:
+                raise PeerError(f"{topic}: {len(samples)} samples queued at t_{k} = {t!r} s: the KEEP_LAST "
+                                f"{DEPTH} history may have dropped older ones (the grid would slip)")
+            self.queue.extend(samples)
+            if self.queue:
                 break
             left = deadline - time.monotonic()
             if left <= 0:
                 raise PeerError(f"no sample on {topic} for t_{k} = {t!r} s (timed out)")
             self.waitset.wait(duration(seconds=left))
-        sample = samples[0]
+        sample = self.queue.pop(0)
         if isinstance(sample, Odometry):
             want, got = stamp(t), sample.header.stamp
             if (got.sec, got.nanosec) != (want.sec, want.nanosec):
@@ -422,9 +437,29 @@ class Outbox:
 
 # --- The node -------------------------------------------------------------------------------------------------------
 
-def communication_points(start: float, stop: float, h: float) -> list[float]:
-    """tₖ = start + k·h for k = 0 … N, N = round((stop − start)/h), as the cosim master computes them."""
-    return [start + k * h for k in range(round((stop - start) / h) + 1)]
+def _round_half_away(x: float) -> float:
+    """Rust's f64::round for x >= 0 (Python's round() rounds halves to even)."""
+    whole = math.floor(x)
+    return whole + 1.0 if x - whole >= 0.5 else whole
+
+
+def communication_points(start: float, stop: float, h: float) -> tuple[list[float], list[float]]:
+    """The master's grid, as cosim::simulation::StepPlan computes it (master/src/simulation.rs): `count` steps
+    from tₖ = start + k·h (k < count), the last one shorter when h does not divide the interval (to within
+    1e-9 of a step), then the end time: start + count·h when the steps divide it, else the stop time.
+    Returns the count + 1 points and the count steps that follow all but the last."""
+    if not (h > 0.0 and stop > start):
+        raise PeerError(f"the times must be start < stop and step > 0 (got start {start}, stop {stop}, step {h})")
+    exact = (stop - start) / h
+    rounded = _round_half_away(exact)
+    if abs(exact - rounded) <= 1e-9 * max(exact, 1.0):
+        count, last = int(rounded), h
+    else:
+        full = math.floor(exact)
+        count, last = full + 1, stop - (start + full * h)
+    times = [start + k * h for k in range(count)]
+    times.append(start + count * h if last == h else stop)
+    return times, ([h] * (count - 1) + [last]) if count else []
 
 
 def run_node(args) -> int:
@@ -437,7 +472,7 @@ def run_node(args) -> int:
     start = float(scenario.get("start_time", 0.0))
     stop = float(args.stop_time if args.stop_time is not None else scenario["stop_time"])
     h = float(scenario["step"])
-    times = communication_points(start, stop, h)
+    times, steps = communication_points(start, stop, h)
 
     fmu = Fmu(args.fmu, unit.get("instance", args.unit))
     try:
@@ -447,12 +482,12 @@ def run_node(args) -> int:
         fmu.slave.setupExperiment(tolerance=scenario.get("tolerance"), startTime=start, stopTime=stop)
         fmu.slave.enterInitializationMode()
         fmu.slave.exitInitializationMode()
-        return lockstep(args, bridge, fmu, times, h)
+        return lockstep(args, bridge, fmu, times, steps)
     finally:
         fmu.free()
 
 
-def lockstep(args, bridge: Bridge, fmu: Fmu, times: list[float], h: float) -> int:
+def lockstep(args, bridge: Bridge, fmu: Fmu, times: list[float], steps: list[float]) -> int:
     outputs = list(dict.fromkeys(v for m in bridge.publish for v in m.variables))
     inputs = list(dict.fromkeys(v for m in bridge.subscribe for v in m.variables))
     out_refs, in_refs = fmu.real_refs(outputs), fmu.real_refs(inputs)
@@ -460,7 +495,7 @@ def lockstep(args, bridge: Bridge, fmu: Fmu, times: list[float], h: float) -> in
 
     participant = DomainParticipant(int(os.environ.get("ROS_DOMAIN_ID", "0")))
     outboxes = [Outbox(participant, m) for m in bridge.publish]
-    inboxes = [Inbox(participant, m) for m in bridge.subscribe]
+    inboxes = [Inbox(participant, m, args.backlog) for m in bridge.subscribe]
     clock = None
     if bridge.clock:  # the run's clock source: /clock = tₖ
         clock = DataWriter(participant, Topic(participant, "rt/clock", Clock, qos=QOS), qos=QOS)
@@ -499,7 +534,7 @@ def lockstep(args, bridge: Bridge, fmu: Fmu, times: list[float], h: float) -> in
             out.writerow([repr(x) for x in [t] + received + sent])
             f.flush()  # an error ends the run: the rows so far are kept
             if k < n:
-                fmu.slave.doStep(currentCommunicationPoint=t, communicationStepSize=h)
+                fmu.slave.doStep(currentCommunicationPoint=t, communicationStepSize=steps[k])
     # Leave only once the last reliable samples are acknowledged (at most 2 s), or the other side may miss them.
     ack_deadline = time.monotonic() + 2.0
     writers = [b.writer for b in outboxes] + ([clock] if clock is not None else [])
@@ -522,6 +557,10 @@ def main(argv=None) -> int:
     node.add_argument("--out", type=Path, required=True, help="CSV: time, then the unit's mapped variables")
     node.add_argument("--stop-time", type=float, help="instead of the scenario's (as fmu-master run --stop-time)")
     node.add_argument("--timeout", type=float, default=1000.0, help="ms to wait for a sample (10 s for the first)")
+    node.add_argument("--backlog", action="store_true",
+                      help="take queued samples one per point instead of failing on a second unread one: for a "
+                           "master paced to the wall clock (run --realtime), which starts publishing before this "
+                           "node matched (its TRANSIENT_LOCAL history then arrives at once)")
     node.add_argument("--unicast", action="store_true",
                       help="no multicast: discovery by unicast to 127.0.0.1 (ignored when CYCLONEDDS_URI is set)")
     args = parser.parse_args(argv)
