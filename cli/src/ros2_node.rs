@@ -126,7 +126,9 @@ pub fn serve(fmu_path: &Path, logging: bool, args: &Ros2Args) -> anyhow::Result<
     let (report, outcome) =
         ros2_bridge::serve::serve(&fmu, &bridge, &settings, &options, recorder.as_mut());
     drop(recorder);
-    eprintln!("serve: {report}");
+    if report.points > 0 {
+        eprintln!("serve: {report}");
+    }
     if let (Err(_), Some(path)) = (&outcome, &csv_path) {
         eprintln!(
             "note: the rows up to the failure are kept in {}",

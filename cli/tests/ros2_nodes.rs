@@ -227,3 +227,86 @@ fn an_odometry_stamped_off_the_grid_is_refused() {
         "{stderr}"
     );
 }
+
+/// `fmu-master ARGS…` (no DDS involved: these fail before any node is made).
+fn master_fails(args: &[&str]) -> String {
+    let output = Command::new(master())
+        .args(args)
+        .current_dir(root())
+        .output()
+        .unwrap();
+    assert!(!output.status.success());
+    String::from_utf8_lossy(&output.stderr).into_owned()
+}
+
+#[test]
+fn a_ros2_unit_is_checked_like_any_unit() {
+    let dir = tempfile::tempdir().unwrap();
+    let plant_node =
+        std::fs::read_to_string(root().join("scenarios/ros2/paper-abstsmc-plant-node.toml"))
+            .unwrap()
+            .replace("\"../../", &format!("\"{}/", root().display()));
+    // A plant node declared with direct feedthrough closes a loop with the controller FMU's.
+    let looped = dir.path().join("looped.toml");
+    std::fs::write(
+        &looped,
+        plant_node.replace("feedthrough = false", "feedthrough = true"),
+    )
+    .unwrap();
+    let stderr = master_fails(&["run", looped.to_str().unwrap()]);
+    assert!(
+        stderr.contains("algebraic loop through direct feedthrough: plant.thruster_cmd[8] => plant.nu[6] -> controller.nu[6]"),
+        "{stderr}"
+    );
+    // A connection to a variable the node's bridge does not carry.
+    let unknown = dir.path().join("unknown.toml");
+    std::fs::write(
+        &unknown,
+        plant_node.replace(
+            "\"plant.nu -> controller.nu\"",
+            "\"plant.r -> controller.nu\"",
+        ),
+    )
+    .unwrap();
+    let stderr = master_fails(&["run", unknown.to_str().unwrap()]);
+    assert!(
+        stderr.contains("connections[1]") && stderr.contains("`r`"),
+        "{stderr}"
+    );
+}
+
+#[test]
+fn a_bridge_that_does_not_fit_the_fmu_is_refused_before_any_node_is_made() {
+    let plant = fmu("AuvPlant");
+    let stderr = master_fails(&[
+        "serve",
+        &plant,
+        "--ros2",
+        "--bridge",
+        "ros2/bridges/controller.toml",
+        "--stop-time",
+        "1",
+        "--step",
+        "0.01",
+    ]);
+    assert!(
+        stderr.contains("error: the bridge does not fit the FMU `AuvPlant`: `eta[1]` is Output, the bridge maps it as Input"),
+        "{stderr}"
+    );
+    assert!(!stderr.contains("communication points"), "{stderr}");
+    let stderr = master_fails(&["serve", &plant, "--ros2"]);
+    assert!(stderr.contains("needs the run's times"), "{stderr}");
+    let stderr = master_fails(&[
+        "serve",
+        &plant,
+        "--ros2",
+        "--scenario",
+        "scenarios/paper-abstsmc.toml",
+        "--unit",
+        "controller",
+    ]);
+    assert!(
+        stderr.contains("unit `controller` is another FMU"),
+        "{stderr}"
+    );
+}

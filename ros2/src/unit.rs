@@ -480,3 +480,83 @@ impl ExternalUnit for Ros2Unit {
         self
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn bridges() -> String {
+        format!("{}/bridges", env!("CARGO_MANIFEST_DIR"))
+    }
+
+    /// Declares unit `controller` of a scenario whose `[units.controller]` is `unit`.
+    fn declare(unit: &str) -> Result<Ros2Spec, ScenarioError> {
+        let text =
+            format!("start_time = 0.0\nstop_time = 1.0\nstep = 0.01\n[units.controller]\n{unit}\n");
+        let scenario = Scenario::parse(std::path::Path::new("/nowhere/s.toml"), &text)?;
+        let file = &scenario.file.units["controller"];
+        Ros2Spec::from_scenario(&scenario, "controller", file)
+    }
+
+    #[test]
+    fn a_bridge_file_declares_the_nodes_interface() {
+        let spec = declare(&format!(
+            "[units.controller.ros2]\nbridge = \"{}/controller-state.toml\"\nfeedthrough = true",
+            bridges()
+        ))
+        .unwrap();
+        let model = spec.model_description();
+        let names: Vec<&str> = model
+            .model_variables
+            .iter()
+            .map(|v| v.name.as_str())
+            .collect();
+        // Its inputs are what the node subscribes (η, ν), its outputs what it publishes.
+        assert_eq!(names.len(), 20);
+        assert_eq!(names[0], "eta[1]");
+        assert_eq!(names[11], "nu[6]");
+        assert_eq!(names[12], "thruster_cmd[1]");
+        assert_eq!(spec.node, "fmu_master_controller");
+        assert_eq!(spec.timeout, Duration::from_millis(DEFAULT_TIMEOUT_MS));
+        assert_eq!(spec.mode, Ros2Mode::Lockstep);
+    }
+
+    #[test]
+    fn an_inline_bridge_declares_it_too() {
+        let spec = declare(
+            "[units.controller.ros2]\nnode_name = \"their_controller\"\nmode = \"realtime\"\n\
+             subscribe = [{ topic = \"/odom\", type = \"nav_msgs/msg/Odometry\", pose = \"eta\", twist = \"nu\" }]\n\
+             publish = [{ topic = \"/t{i}\", type = \"std_msgs/msg/Float64\", variable = \"u[1..2]\" }]",
+        )
+        .unwrap();
+        assert_eq!(spec.bridge.node, "their_controller");
+        assert_eq!(spec.model_description().model_variables.len(), 14);
+        assert_eq!(spec.mode, Ros2Mode::Realtime);
+    }
+
+    #[test]
+    fn bad_tables_name_the_key() {
+        let state = format!("{}/controller-state.toml", bridges());
+        let cases = [
+            ("[units.controller.ros2]\nfeedthrough = true".to_owned(), "units.controller.ros2.bridge"),
+            (format!("[units.controller.ros2]\nbridge = \"{state}\"\nnode_name = \"x\""), "units.controller.ros2.bridge"),
+            ("[units.controller.ros2]\nbridge = \"missing.toml\"".to_owned(), "units.controller.ros2.bridge"),
+            (format!("[units.controller.ros2]\nbridge = \"{state}\"\ntimeout = 0"), "units.controller.ros2.timeout"),
+            (format!("[units.controller.ros2]\nbridge = \"{state}\"\nnode = \"9lives\""), "units.controller.ros2.node"),
+            (format!("[units.controller.ros2]\nbridge = \"{state}\"\nmode = \"fast\""), "units.controller.ros2"),
+            (format!("[units.controller.parameters]\nk = 1\n[units.controller.ros2]\nbridge = \"{state}\""), "units.controller.parameters"),
+            // The plant's full bridge publishes η twice (odometry and Float64): ambiguous to read.
+            (format!("[units.controller.ros2]\nbridge = \"{}/plant.toml\"", bridges()), "units.controller.ros2.bridge"),
+            ("[units.controller.ros2]\nnode_name = \"n\"\npublish = [{ topic = \"a//b\", type = \"std_msgs/msg/Float64\", variable = \"y\" }]".to_owned(), "units.controller.ros2.publish[0].topic"),
+        ];
+        for (table, key) in cases {
+            let error = declare(&table).unwrap_err();
+            assert_eq!(error.key, key, "{table}: {error}");
+        }
+        let error = declare("[units.controller.ros2]\nbridge = \"missing.toml\"").unwrap_err();
+        assert!(
+            error.message.contains("/nowhere/missing.toml: cannot read"),
+            "{error}"
+        );
+    }
+}
