@@ -44,6 +44,10 @@ pub struct Ros2Args {
     /// With --ros2: ms to wait for the first samples (DDS discovery included).
     #[arg(long, default_value_t = 10_000, requires = "ros2")]
     first_timeout: u64,
+    /// With --ros2: the durability the node's readers ask for: transient-local (gets a peer's first
+    /// sample whenever it matched) or volatile (matches ROS 2's default, volatile, publishers).
+    #[arg(long, value_enum, default_value = "transient-local", requires = "ros2")]
+    durability: Durability,
     /// With --ros2: write the node's inputs and outputs at every communication point to
     /// DIR/results.csv.
     #[arg(long, requires = "ros2")]
@@ -92,6 +96,10 @@ pub fn serve(fmu_path: &Path, logging: bool, args: &Ros2Args) -> anyhow::Result<
         timeout: Duration::from_millis(args.timeout.max(1)),
         first_timeout: Duration::from_millis(args.first_timeout.max(1)),
         linger: Duration::from_millis(500),
+        durability: match args.durability {
+            Durability::TransientLocal => ros2_bridge::link::ReaderDurability::TransientLocal,
+            Durability::Volatile => ros2_bridge::link::ReaderDurability::Volatile,
+        },
         logging,
     };
     let (csv_path, file) = match &args.out {
@@ -136,6 +144,13 @@ pub fn serve(fmu_path: &Path, logging: bool, args: &Ros2Args) -> anyhow::Result<
         );
     }
     Ok(outcome?)
+}
+
+/// `--durability`.
+#[derive(clap::ValueEnum, Debug, Clone, Copy)]
+enum Durability {
+    TransientLocal,
+    Volatile,
 }
 
 /// A recorder that keeps nothing (no --out).

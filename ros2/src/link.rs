@@ -55,7 +55,8 @@ pub enum Side {
     Peer,
 }
 
-/// The QoS of every topic (`docs/ros2.md`): reliable, keep-last 10, transient-local.
+/// The QoS of every writer (`docs/ros2.md`): reliable, keep-last 10, transient-local (which a
+/// volatile reader, ROS 2's default, matches too).
 pub fn qos() -> QosProfile {
     QosProfile {
         reliability: Reliability::Reliable {
@@ -64,6 +65,30 @@ pub fn qos() -> QosProfile {
         durability: Durability::TransientLocal,
         history: History::KeepLast { depth: 10 },
         ..QosProfile::publisher_default()
+    }
+}
+
+/// The durability this side's readers ask for. Transient-local (the default) gets a peer's first
+/// sample even when it was written before the reader matched, so lockstep has no discovery race; but
+/// it matches only transient-local writers, and ROS 2's default publishers (rclcpp, rclpy,
+/// ros_gz_bridge) are volatile: against those, read `volatile`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ReaderDurability {
+    #[default]
+    TransientLocal,
+    Volatile,
+}
+
+impl ReaderDurability {
+    fn qos(self) -> QosProfile {
+        QosProfile {
+            durability: match self {
+                ReaderDurability::TransientLocal => Durability::TransientLocal,
+                ReaderDurability::Volatile => Durability::Volatile,
+            },
+            ..qos()
+        }
     }
 }
 
@@ -136,9 +161,15 @@ fn stamp(topic: &str, time: f64) -> Result<Time, LinkError> {
 }
 
 impl Link {
-    /// Creates the node (`name`: the bridge's node, or the peer's own name) and its topics. The DDS
-    /// domain is `ROS_DOMAIN_ID` (default 0), as for every ROS 2 node.
-    pub fn open(bridge: &Bridge, side: Side, name: &str) -> Result<Link, LinkError> {
+    /// Creates the node (`name`: the bridge's node, or the peer's own name) and its topics, its readers
+    /// with `readers` durability. The DDS domain is `ROS_DOMAIN_ID` (default 0), as for every ROS 2
+    /// node.
+    pub fn open(
+        bridge: &Bridge,
+        side: Side,
+        name: &str,
+        readers: ReaderDurability,
+    ) -> Result<Link, LinkError> {
         let setup = |message: String| LinkError::Setup {
             node: name.to_owned(),
             message,
@@ -208,7 +239,7 @@ impl Link {
                 Mapping::Odometry { .. } => {
                     let t = topic(&mut node, name, Odometry::PACKAGE, Odometry::NAME)?;
                     let mut s = node
-                        .create_subscription(&t, None)
+                        .create_subscription(&t, Some(readers.qos()))
                         .map_err(|e| setup(format!("reader `{name}`: {e:?}")))?;
                     poll.registry()
                         .register(&mut s, Token(n), Interest::READABLE)
@@ -218,7 +249,7 @@ impl Link {
                 Mapping::Float64 { .. } => {
                     let t = topic(&mut node, name, Float64::PACKAGE, Float64::NAME)?;
                     let mut s = node
-                        .create_subscription(&t, None)
+                        .create_subscription(&t, Some(readers.qos()))
                         .map_err(|e| setup(format!("reader `{name}`: {e:?}")))?;
                     poll.registry()
                         .register(&mut s, Token(n), Interest::READABLE)

@@ -41,6 +41,8 @@ pub struct Options {
     pub first_timeout: Duration,
     /// After the last publish, how long the node stays up to deliver it.
     pub linger: Duration,
+    /// What the node's readers ask for.
+    pub durability: crate::link::ReaderDurability,
     pub logging: bool,
 }
 
@@ -197,7 +199,7 @@ fn run(
         .collect();
     columns.splice(0..0, inputs_then);
     recorder.begin(&columns)?;
-    let mut link = Link::open(bridge, Side::Node, &bridge.node)?;
+    let mut link = Link::open(bridge, Side::Node, &bridge.node, options.durability)?;
     let fmu_error = |time: f64| {
         move |e: cosim::unit::UnitError| ServeError::Fmu {
             time,

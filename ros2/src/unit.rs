@@ -11,6 +11,7 @@
 //! timeout = 1000            # ms to wait for a step's samples (real time: for any new sample)
 //! first_timeout = 10000     # ms for the first samples, DDS discovery included
 //! node = "fmu_master_controller"  # this side's ROS 2 node name (default fmu_master_<unit>)
+//! durability = "volatile"   # our readers' durability: "transient_local" (default) or "volatile"
 //! # node_name = "auv_controller", [[units.controller.ros2.publish]], [[…subscribe]]: a bridge inline
 //! ```
 
@@ -25,7 +26,7 @@ use model_description::ModelDescription;
 use serde::Deserialize;
 
 use crate::bridge::{Bridge, BridgeFile, TopicFile};
-use crate::link::{Link, LinkError, Side};
+use crate::link::{Link, LinkError, ReaderDurability, Side};
 
 /// `mode = …`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Default)]
@@ -65,6 +66,10 @@ pub struct Ros2File {
     /// This side's node name.
     #[serde(default)]
     pub node: Option<String>,
+    /// What this side's readers ask for: "transient_local" (default) or "volatile" (against ROS 2's
+    /// default, volatile, publishers).
+    #[serde(default)]
+    pub durability: ReaderDurability,
 }
 
 pub const DEFAULT_TIMEOUT_MS: u64 = 1000;
@@ -82,6 +87,7 @@ pub struct Ros2Spec {
     pub mode: Ros2Mode,
     pub timeout: Duration,
     pub first_timeout: Duration,
+    pub durability: ReaderDurability,
     model: ModelDescription,
 }
 
@@ -203,6 +209,7 @@ impl Ros2Spec {
             mode: file.mode,
             timeout,
             first_timeout,
+            durability: file.durability,
             model,
         })
     }
@@ -292,11 +299,14 @@ pub struct Ros2Unit {
 
 impl Ros2Unit {
     pub fn connect(spec: Ros2Spec) -> Result<Ros2Unit, Ros2Error> {
-        let link = Link::open(&spec.bridge, Side::Peer, &spec.node).map_err(|e| Ros2Error {
-            unit: spec.unit.clone(),
-            node: spec.bridge.node.clone(),
-            error: e.into(),
-        })?;
+        let link =
+            Link::open(&spec.bridge, Side::Peer, &spec.node, spec.durability).map_err(|e| {
+                Ros2Error {
+                    unit: spec.unit.clone(),
+                    node: spec.bridge.node.clone(),
+                    error: e.into(),
+                }
+            })?;
         let (n_in, n_out) = link.widths();
         Ok(Ros2Unit {
             spec,

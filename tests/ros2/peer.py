@@ -373,16 +373,19 @@ DEPTH = 10  # KEEP_LAST depth of every reader and writer (QOS)
 class Inbox:
     """A reader of one subscribe topic, taking exactly one sample per communication point.
 
-    In lockstep a second unread sample is an error. With `backlog` (a paced master, `fmu-master run
-    --realtime`, which does not wait for this node to match before it starts publishing), queued samples are
-    taken one per point in order: the writer's TRANSIENT_LOCAL history reaches us at once when we match,
-    and the k-th sample of a topic is still the value for tₖ. DEPTH samples at once may mean the reader's
-    KEEP_LAST history dropped older ones (the grid would slip): an error."""
+    In lockstep a second unread sample is an error. With `follow` (the other side is paced to the wall
+    clock, `fmu-master run --realtime`, and does not wait for this node to match before it publishes),
+    queued samples are taken one per point, in order: the writer's TRANSIENT_LOCAL history reaches us at
+    once when we match. A full history (DEPTH samples) means older ones may have been dropped: in the
+    middle of a run that is an error; at the first point it is a late join, and this topic's k-th sample is
+    then for t_(k+s), s >= 0 unknown (a Float64 has no stamp): `late` records it."""
 
-    def __init__(self, participant, mapping: Mapping, backlog: bool = False):
+    def __init__(self, participant, mapping: Mapping, follow: bool = False):
         self.mapping = mapping
-        self.backlog = backlog
+        self.follow = follow
         self.queue: list = []
+        self.taken = 0
+        self.late = False
         topic = Topic(participant, dds_topic(mapping.topic), mapping.message, qos=QOS)
         self.reader = DataReader(participant, topic, qos=QOS)
         self.waitset = WaitSet(participant)
@@ -395,11 +398,14 @@ class Inbox:
             # A second unread sample would mean the other side ran ahead of lockstep. Invalid samples
             # (a writer gone) carry no data and are dropped.
             samples = [s for s in self.reader.take(N=DEPTH) if not isinstance(s, InvalidSample)]
-            if len(samples) > 1 and not self.backlog:
+            if len(samples) > 1 and not self.follow:
                 raise PeerError(f"{topic}: a second unread sample at t_{k} = {t!r} s (lockstep broken)")
             if len(samples) >= DEPTH:
-                raise PeerError(f"{topic}: {len(samples)} samples queued at t_{k} = {t!r} s: the KEEP_LAST "
-                                f"{DEPTH} history may have dropped older ones (the grid would slip)")
+                if self.taken:
+                    raise PeerError(f"{topic}: {len(samples)} samples queued at t_{k} = {t!r} s: the KEEP_LAST "
+                                    f"{DEPTH} history may have dropped older ones (the grid would slip)")
+                self.late = True
+            self.taken += len(samples)
             self.queue.extend(samples)
             if self.queue:
                 break
@@ -495,10 +501,12 @@ def lockstep(args, bridge: Bridge, fmu: Fmu, times: list[float], steps: list[flo
 
     participant = DomainParticipant(int(os.environ.get("ROS_DOMAIN_ID", "0")))
     outboxes = [Outbox(participant, m) for m in bridge.publish]
-    inboxes = [Inbox(participant, m, args.backlog) for m in bridge.subscribe]
+    inboxes = [Inbox(participant, m, args.follow) for m in bridge.subscribe]
     clock = None
     if bridge.clock:  # the run's clock source: /clock = tₖ
         clock = DataWriter(participant, Topic(participant, "rt/clock", Clock, qos=QOS), qos=QOS)
+    if args.ready is not None:  # every reader and writer exists: a driver may start the other side now
+        args.ready.touch()
 
     def publish(t: float) -> list[float]:
         values = dict(zip(outputs, fmu.slave.getReal(out_refs)))
@@ -540,6 +548,11 @@ def lockstep(args, bridge: Bridge, fmu: Fmu, times: list[float], steps: list[flo
     writers = [b.writer for b in outboxes] + ([clock] if clock is not None else [])
     acked = all(w.wait_for_acks(duration(seconds=max(0.0, ack_deadline - time.monotonic()))) for w in writers)
     wall = time.perf_counter() - wall0
+    late = [b.mapping.topic for b in inboxes if b.late]
+    if late:
+        print(f"peer.py {name}: joined late on {len(late)} of {len(inboxes)} topics ({', '.join(late)}): their "
+              f"first {DEPTH} samples filled the history, earlier ones were dropped (this node's t_k lag)",
+              file=sys.stderr)
     print(f"peer.py {name}: {len(times)} points over Cyclone DDS ({'feedthrough' if feedthrough else 'no feedthrough'}"
           f"), published {len(times) * len(writers)} and took {len(times) * len(inboxes)} samples in {wall:.3f} s"
           + ("" if acked else "; not all acknowledged within 2 s"), file=sys.stderr)
@@ -557,10 +570,15 @@ def main(argv=None) -> int:
     node.add_argument("--out", type=Path, required=True, help="CSV: time, then the unit's mapped variables")
     node.add_argument("--stop-time", type=float, help="instead of the scenario's (as fmu-master run --stop-time)")
     node.add_argument("--timeout", type=float, default=1000.0, help="ms to wait for a sample (10 s for the first)")
-    node.add_argument("--backlog", action="store_true",
-                      help="take queued samples one per point instead of failing on a second unread one: for a "
-                           "master paced to the wall clock (run --realtime), which starts publishing before this "
-                           "node matched (its TRANSIENT_LOCAL history then arrives at once)")
+    node.add_argument("--follow", action="store_true",
+                      help="the other side is paced to the wall clock (fmu-master run --realtime) and does not "
+                           "wait for this node: take queued samples one per point instead of failing on a second "
+                           "unread one, and accept joining late (a full KEEP_LAST history at the first point: "
+                           "earlier samples were dropped, and this node's t_k lag the other side's by as many "
+                           "points, which Float64 topics cannot tell; stderr says so)")
+    node.add_argument("--ready", type=Path, metavar="FILE",
+                      help="create FILE once the node's readers and writers exist (for a driver that starts the "
+                           "other side only then, e.g. a master paced to the wall clock)")
     node.add_argument("--unicast", action="store_true",
                       help="no multicast: discovery by unicast to 127.0.0.1 (ignored when CYCLONEDDS_URI is set)")
     args = parser.parse_args(argv)
