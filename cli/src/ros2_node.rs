@@ -120,10 +120,9 @@ pub fn serve(fmu_path: &Path, logging: bool, args: &Ros2Args) -> anyhow::Result<
         None => Box::new(Discard),
     };
     eprintln!(
-        "serve: {} ({model}) as ROS 2 node `{}{}{}` ({}), t = {start} … {stop} s, step {step} s",
+        "serve: {} ({model}) as ROS 2 node `{}/{}` ({}), t = {start} … {stop} s, step {step} s",
         fmu_path.display(),
         bridge.namespace.trim_end_matches('/'),
-        "/",
         bridge.node,
         if args.realtime {
             "real time"
