@@ -248,10 +248,7 @@ impl DcpSpec {
             &outputs,
             feedthrough,
         );
-        let ms = file.timeout.unwrap_or(DEFAULT_TIMEOUT_MS);
-        if ms == 0 || ms > 3_600_000 {
-            return Err(scenario.error(key("timeout"), "must be 1 ms … one hour"));
-        }
+        let timeout = scenario.milliseconds(key("timeout"), file.timeout, DEFAULT_TIMEOUT_MS)?;
         Ok(DcpSpec {
             unit: name.to_owned(),
             peer,
@@ -259,7 +256,7 @@ impl DcpSpec {
             description_path,
             description,
             mode,
-            timeout: Duration::from_millis(ms),
+            timeout,
             retries: file.retries.unwrap_or(DEFAULT_RETRIES),
             parameters,
             inputs,

@@ -198,12 +198,8 @@ impl RemoteSpec {
                 ),
             ));
         }
-        let ms = |value: Option<u64>, default: u64, k: &str| -> Result<Duration, ScenarioError> {
-            match value.unwrap_or(default) {
-                0 => Err(scenario.error(key(k), "must be at least 1 ms")),
-                v if v > 3_600_000 => Err(scenario.error(key(k), "must be at most one hour")),
-                v => Ok(Duration::from_millis(v)),
-            }
+        let ms = |value: Option<u64>, default: u64, k: &str| {
+            scenario.milliseconds(key(k), value, default)
         };
         let timeout = ms(file.timeout, DEFAULT_TIMEOUT_MS, "timeout")?;
         let init_timeout = ms(file.init_timeout, DEFAULT_INIT_TIMEOUT_MS, "init_timeout")?;

@@ -235,26 +235,33 @@ impl Link {
         let mut offset = 0;
         for (n, mapping) in subscribe.iter().enumerate() {
             let name = mapping.topic();
+            // A reader of `M` on topic `name`, registered with the poll under token n.
+            fn reader<M: serde::de::DeserializeOwned + 'static>(
+                node: &mut Node,
+                topic: &ros2_client::dds::rustdds::Topic,
+                poll: &Poll,
+                n: usize,
+                qos: QosProfile,
+            ) -> Result<Subscription<M>, String> {
+                let mut s = node
+                    .create_subscription(topic, Some(qos))
+                    .map_err(|e| format!("{e:?}"))?;
+                poll.registry()
+                    .register(&mut s, Token(n), Interest::READABLE)
+                    .map_err(|e| e.to_string())?;
+                Ok(s)
+            }
+            let failed = |e: String| setup(format!("reader `{name}`: {e}"));
             let reader = match mapping {
                 Mapping::Odometry { .. } => {
                     let t = topic(&mut node, name, Odometry::PACKAGE, Odometry::NAME)?;
-                    let mut s = node
-                        .create_subscription(&t, Some(readers.qos()))
-                        .map_err(|e| setup(format!("reader `{name}`: {e:?}")))?;
-                    poll.registry()
-                        .register(&mut s, Token(n), Interest::READABLE)
-                        .map_err(|e| setup(format!("reader `{name}`: {e}")))?;
-                    Reader::Odometry(s)
+                    Reader::Odometry(
+                        reader(&mut node, &t, &poll, n, readers.qos()).map_err(failed)?,
+                    )
                 }
                 Mapping::Float64 { .. } => {
                     let t = topic(&mut node, name, Float64::PACKAGE, Float64::NAME)?;
-                    let mut s = node
-                        .create_subscription(&t, Some(readers.qos()))
-                        .map_err(|e| setup(format!("reader `{name}`: {e:?}")))?;
-                    poll.registry()
-                        .register(&mut s, Token(n), Interest::READABLE)
-                        .map_err(|e| setup(format!("reader `{name}`: {e}")))?;
-                    Reader::Float64(s)
+                    Reader::Float64(reader(&mut node, &t, &poll, n, readers.qos()).map_err(failed)?)
                 }
             };
             inputs.push(Input {

@@ -274,6 +274,21 @@ impl Scenario {
         }
     }
 
+    /// A duration in milliseconds at `key` of a unit kind's table (`timeout = 1000`): `default` when
+    /// absent; 0 and more than an hour are refused (a typo, not a wish).
+    pub fn milliseconds(
+        &self,
+        key: impl Into<String>,
+        value: Option<u64>,
+        default: u64,
+    ) -> Result<std::time::Duration, ScenarioError> {
+        match value.unwrap_or(default) {
+            0 => Err(self.error(key, "must be at least 1 ms")),
+            v if v > 3_600_000 => Err(self.error(key, "must be at most one hour")),
+            v => Ok(std::time::Duration::from_millis(v)),
+        }
+    }
+
     /// An error at `key` of this scenario file.
     pub fn error(&self, key: impl Into<String>, message: impl Into<String>) -> ScenarioError {
         ScenarioError {
