@@ -404,4 +404,107 @@ fn main() {
         put(f, "foreign-guid", &[6]);
         put(f, "bad-instantiate", &[7, 0x3f]);
     }
+
+    // ROS 2: the shipped bridges and bad ones; the ROS 2 scenarios with their bridges by file name
+    // (ros2_unit's scenario sits in ros2/bridges/), one inline, one missing; samples of each message.
+    let bridges = root().join("ros2/bridges");
+    for entry in std::fs::read_dir(&bridges).unwrap() {
+        let path = entry.unwrap().path();
+        let name = path.file_name().unwrap().to_string_lossy().into_owned();
+        put("ros2_bridge", &name, &std::fs::read(&path).unwrap());
+    }
+    let float64 =
+        "[[publish]]\ntopic = \"/y{i}\"\ntype = \"std_msgs/msg/Float64\"\nvariable = \"y[1..3]\"\n";
+    for (name, text) in [
+        ("bad-node", format!("node = \"9x\"\n{float64}")),
+        ("namespace", format!("node = \"n\"\nnamespace = \"/lab/auv\"\nclock = true\n[parameters]\nk = 2\nfamily = [[1.0, 2.0], [3.0, 4.0]]\n{float64}")),
+        ("twice", format!("node = \"n\"\n{float64}[[subscribe]]\ntopic = \"/y1\"\ntype = \"std_msgs/msg/Float64\"\nvariable = \"u\"\n")),
+        ("in-and-out", format!("node = \"n\"\n{float64}[[subscribe]]\ntopic = \"/u\"\ntype = \"std_msgs/msg/Float64\"\nvariable = \"y[2]\"\n")),
+        ("odometry", "node = \"n\"\n[[subscribe]]\ntopic = \"odom\"\ntype = \"nav_msgs/msg/Odometry\"\npose = \"eta\"\ntwist = \"nu\"\nframe_id = \"map\"\n".to_owned()),
+        ("no-topic", "node = \"n\"\n".to_owned()),
+    ] {
+        put("ros2_bridge", name, text.as_bytes());
+    }
+    for entry in std::fs::read_dir(root().join("scenarios/ros2")).unwrap() {
+        let path = entry.unwrap().path();
+        let text = std::fs::read_to_string(&path).unwrap();
+        let name = path.file_name().unwrap().to_string_lossy().into_owned();
+        put(
+            "ros2_unit",
+            &name,
+            text.replace("../../ros2/bridges/", "").as_bytes(),
+        );
+        put(
+            "ros2_unit",
+            &format!("missing-{name}"),
+            text.replace("../../ros2/bridges/", "not-").as_bytes(),
+        );
+    }
+    put(
+        "ros2_unit",
+        "inline.toml",
+        b"start_time = 0.0\nstop_time = 1.0\nstep = 0.1\n\n[units.node.ros2]\nnode_name = \"auv_controller\"\n\
+          namespace = \"/lab\"\nmode = \"realtime\"\ntimeout = 5\nnode = \"me\"\ndurability = \"volatile\"\n\n\
+          [[units.node.ros2.subscribe]]\ntopic = \"odom\"\ntype = \"nav_msgs/msg/Odometry\"\npose = \"eta\"\ntwist = \"nu\"\n\n\
+          [[units.node.ros2.publish]]\ntopic = \"/cmd{i}\"\ntype = \"std_msgs/msg/Float64\"\nvariable = \"thruster_cmd[1..8]\"\n",
+    );
+    let odometry = ros2_bridge::msg::Odometry {
+        header: ros2_bridge::msg::Header {
+            stamp: ros2_bridge::msg::Time::from_seconds(12.34).unwrap(),
+            frame_id: "odom".into(),
+        },
+        child_frame_id: "base_link".into(),
+        pose: ros2_bridge::msg::PoseWithCovariance {
+            pose: ros2_bridge::frames::pose_from_eta(&[1.0, -2.0, 3.0, 0.1, -0.2, 2.5]),
+            ..Default::default()
+        },
+        twist: ros2_bridge::msg::TwistWithCovariance {
+            twist: ros2_bridge::frames::twist_from_nu(&[0.5, 0.1, -0.1, 0.01, 0.02, -0.03]),
+            ..Default::default()
+        },
+    };
+    let gimbal = ros2_bridge::msg::Odometry {
+        pose: ros2_bridge::msg::PoseWithCovariance {
+            pose: ros2_bridge::frames::pose_from_eta(&[
+                0.0,
+                0.0,
+                0.0,
+                0.3,
+                std::f64::consts::FRAC_PI_2,
+                -1.0,
+            ]),
+            ..Default::default()
+        },
+        ..odometry.clone()
+    };
+    use ros2_client::dds::rustdds::{
+        serialization::to_writer_with_rep_id, RepresentationIdentifier as Rep,
+    };
+    fn sample<T: serde::Serialize>(value: &T, rep: Rep) -> Vec<u8> {
+        let id = rep.to_bytes();
+        let mut out = vec![id[0], id[1], 0, 0];
+        to_writer_with_rep_id(&mut out, value, rep).unwrap();
+        out
+    }
+    for (rep, e) in [
+        (Rep::CDR_LE, "le"),
+        (Rep::CDR_BE, "be"),
+        (Rep::PL_CDR_LE, "pl-le"),
+    ] {
+        put(
+            "ros2_sample",
+            &format!("odometry-{e}"),
+            &sample(&odometry, rep),
+        );
+        put("ros2_sample", &format!("gimbal-{e}"), &sample(&gimbal, rep));
+        put(
+            "ros2_sample",
+            &format!("float64-{e}"),
+            &sample(&ros2_bridge::msg::Float64 { data: -1.5 }, rep),
+        );
+        let clock = ros2_bridge::msg::Clock {
+            clock: ros2_bridge::msg::Time { sec: 7, nanosec: 5 },
+        };
+        put("ros2_sample", &format!("clock-{e}"), &sample(&clock, rep));
+    }
 }

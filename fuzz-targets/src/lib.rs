@@ -12,6 +12,7 @@ pub mod dcp_engine;
 pub mod decoders;
 pub mod hilp_endpoints;
 pub mod replay;
+pub mod ros2;
 pub mod scenario;
 pub mod ssp_files;
 
@@ -20,6 +21,7 @@ pub use c_abi::c_abi;
 pub use dcp_engine::dcp_slave_engine;
 pub use decoders::{dcp_pdu, dcp_slave_description, hilp_packet, model_description};
 pub use hilp_endpoints::{hilp_serve, hilp_unit};
+pub use ros2::{ros2_bridge, ros2_sample, ros2_unit};
 pub use scenario::{campaign_file, scenario_file, Models};
 pub use ssp_files::{ssd, ssm, ssp_import, ssv};
 

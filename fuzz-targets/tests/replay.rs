@@ -36,6 +36,9 @@ replay_test!(hilp_packet);
 replay_test!(scenario_file, models);
 replay_test!(campaign_file);
 replay_test!(hilp_unit);
+replay_test!(ros2_bridge);
+replay_test!(ros2_unit);
+replay_test!(ros2_sample);
 
 /// Serves the packaged AuvController (`cargo run --release -p packaging`, or `FUZZ_FMU_DIR`).
 #[test]

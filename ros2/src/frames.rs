@@ -47,12 +47,37 @@ pub fn quaternion_from_euler(phi: f64, theta: f64, psi: f64) -> Quaternion {
     }
 }
 
-/// The ZYX Euler angles (φ, θ, ψ) of a unit quaternion q_NED←FRD; θ in [−π/2, π/2].
+/// The ZYX Euler angles (φ, θ, ψ) of a unit quaternion q_NED←FRD; θ in [−π/2, π/2], φ and ψ in
+/// [−π, π]. The half-angle method of Bernardes and Viollet (PLoS ONE 17(11), 2022; scipy's `as_euler`,
+/// here for extrinsic x-y-z, which is intrinsic Z-Y-X): each angle is an atan2 of sums of the
+/// quaternion's components, so it stays accurate up to the gimbal lock (θ = ±π/2), where only φ ∓ ψ
+/// is defined and ψ is taken as 0. (asin and the two atan2 of the textbook formulas lost the attitude
+/// there: their arguments are rounding noise, and (φ 0.3, θ π/2, ψ −1) came back as (0, π/2, −π/2).)
 pub fn euler_from_quaternion(q: Quaternion) -> [f64; 3] {
-    let phi = (2.0 * (q.w * q.x + q.y * q.z)).atan2(1.0 - 2.0 * (q.x * q.x + q.y * q.y));
-    let theta = (2.0 * (q.w * q.y - q.z * q.x)).clamp(-1.0, 1.0).asin();
-    let psi = (2.0 * (q.w * q.z + q.x * q.y)).atan2(1.0 - 2.0 * (q.y * q.y + q.z * q.z));
-    [phi, theta, psi]
+    use std::f64::consts::PI;
+    let (a, b, c, d) = (q.w - q.y, q.x + q.z, q.y + q.w, q.z - q.x);
+    // θ + π/2, in [0, π].
+    let theta = 2.0 * c.hypot(d).atan2(a.hypot(b));
+    let half_sum = b.atan2(a);
+    let half_diff = d.atan2(c);
+    const LOCK: f64 = 1e-7;
+    let (phi, psi) = if theta.abs() <= LOCK {
+        (2.0 * half_sum, 0.0)
+    } else if (theta - PI).abs() <= LOCK {
+        (-2.0 * half_diff, 0.0)
+    } else {
+        (half_sum - half_diff, half_sum + half_diff)
+    };
+    let wrap = |angle: f64| {
+        if angle < -PI {
+            angle + 2.0 * PI
+        } else if angle > PI {
+            angle - 2.0 * PI
+        } else {
+            angle
+        }
+    };
+    [wrap(phi), theta - PI / 2.0, wrap(psi)]
 }
 
 /// The pose of the body in ROS's frames (base_link FLU in odom ENU) from η (NED, FRD).
@@ -204,6 +229,32 @@ mod tests {
         let q = pose_from_eta(&[0.0; 6]).orientation;
         let yaw = (2.0 * (q.w * q.z + q.x * q.y)).atan2(1.0 - 2.0 * (q.y * q.y + q.z * q.z));
         assert!((yaw - std::f64::consts::FRAC_PI_2).abs() < 1e-15);
+    }
+
+    /// At θ = ±π/2 only φ ∓ ψ is defined: the attitude comes back, with ψ = 0 (found by the
+    /// `ros2_sample` fuzz target: (0.3, π/2, −1) came back as (0, π/2, −π/2)).
+    #[test]
+    fn the_attitude_survives_the_gimbal_lock() {
+        use std::f64::consts::FRAC_PI_2;
+        for [phi, theta, psi] in [
+            [0.3, FRAC_PI_2, -1.0],
+            [-2.0, -FRAC_PI_2, 0.5],
+            [0.1, FRAC_PI_2 - 1e-9, 0.2],
+        ] {
+            let eta = [0.0, 0.0, 0.0, phi, theta, psi];
+            let back = eta_from_pose(&pose_from_eta(&eta));
+            let (a, b) = (
+                matrix(pose_from_eta(&eta).orientation),
+                matrix(pose_from_eta(&back).orientation),
+            );
+            for i in 0..3 {
+                for j in 0..3 {
+                    assert!((a[i][j] - b[i][j]).abs() < 1e-7, "{eta:?} → {back:?}");
+                }
+            }
+        }
+        let back = eta_from_pose(&pose_from_eta(&[0.0, 0.0, 0.0, 0.3, FRAC_PI_2, -1.0]));
+        assert!((back[3] - 1.3).abs() < 1e-7 && back[5] == 0.0, "{back:?}");
     }
 
     #[test]
