@@ -142,7 +142,7 @@ pub fn serve(fmu_path: &Path, logging: bool, args: &Ros2Args) -> anyhow::Result<
             path.display()
         );
     }
-    Ok(outcome?)
+    outcome.with_context(|| format!("ROS 2 node `{}`", bridge.node))
 }
 
 /// `--durability`.

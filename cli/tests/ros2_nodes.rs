@@ -290,7 +290,7 @@ fn a_bridge_that_does_not_fit_the_fmu_is_refused_before_any_node_is_made() {
         "0.01",
     ]);
     assert!(
-        stderr.contains("error: the bridge does not fit the FMU `AuvPlant`: `eta[1]` is Output, the bridge maps it as Input"),
+        stderr.contains("error: ROS 2 node `auv_controller`: the bridge does not fit the FMU `AuvPlant`: `eta[1]` is Output, the bridge maps it as Input"),
         "{stderr}"
     );
     assert!(!stderr.contains("communication points"), "{stderr}");
@@ -309,4 +309,92 @@ fn a_bridge_that_does_not_fit_the_fmu_is_refused_before_any_node_is_made() {
         stderr.contains("unit `controller` is another FMU"),
         "{stderr}"
     );
+}
+
+/// The controller-node scenario with absolute paths and `edit` applied to its text.
+fn controller_node_scenario(dir: &Path, name: &str, edit: impl Fn(String) -> String) -> PathBuf {
+    let text =
+        std::fs::read_to_string(root().join("scenarios/ros2/paper-abstsmc-controller-node.toml"))
+            .unwrap()
+            .replace("\"../../", &format!("\"{}/", root().display()));
+    let path = dir.join(name);
+    std::fs::write(&path, edit(text)).unwrap();
+    path
+}
+
+#[test]
+fn a_node_that_is_not_there_ends_the_run_before_it_starts() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = controller_node_scenario(dir.path(), "alone.toml", |t| {
+        t.replace("first_timeout = 20000", "first_timeout = 1500")
+    });
+    let output = in_netns(&format!(
+        "$M run {} --out {}",
+        path.display(),
+        dir.path().join("run").display()
+    ));
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("ROS 2 unit `controller` (node `auv_controller`): topic `/model/bluerov2_heavy/joint/thruster1_joint/cmd_thrust`: no writer matched within 1.5s"),
+        "{stderr}"
+    );
+}
+
+#[test]
+fn in_real_time_both_sides_report_their_lateness_and_the_loop_tracks() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = controller_node_scenario(dir.path(), "realtime.toml", |t| {
+        t.replace(
+            "feedthrough = true ",
+            "mode = \"realtime\"\nfeedthrough = true ",
+        )
+    });
+    let out = dir.path().join("run");
+    let output = in_netns(&format!(
+        "$M serve {controller} --ros2 --bridge ros2/bridges/controller-state.toml \
+           --scenario scenarios/paper-abstsmc.toml --unit controller --stop-time 3 --realtime & \
+         $M run {path} --stop-time 3 --realtime --out {out}; r=$?; wait $! && exit $r",
+        controller = fmu("AuvController"),
+        path = path.display(),
+        out = out.display()
+    ));
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(output.status.success(), "{stderr}");
+    // Both the served node and the master paced 301 points and say how late they were (the figures
+    // are the machine's; no bound on them here).
+    assert_eq!(
+        stderr
+            .matches("real time: 301 communication points, lateness mean ")
+            .count(),
+        2,
+        "{stderr}"
+    );
+    assert!(
+        stderr.contains(
+            "link `controller` (ROS 2 node `auv_controller`, Realtime): 3612 samples published"
+        ),
+        "{stderr}"
+    );
+    // The vehicle follows the spiral's start: the desired path is the controller's own eta_d in the
+    // in-process run (the reference does not depend on the vehicle), the bound that of the lockstep
+    // runs' tracking (tests/ros2/test_interop.py derives 0.15 m from the paper's errors).
+    let reference = in_process(dir.path(), 3.0);
+    let run = csv(&out.join("results.csv"));
+    let col = |t: &(Vec<String>, Vec<Vec<String>>), name: &str| {
+        t.0.iter().position(|c| c == name).unwrap()
+    };
+    for (k, (a, b)) in reference.1.iter().zip(&run.1).enumerate().skip(200) {
+        let error: f64 = (1..=3)
+            .map(|i| {
+                let p: f64 = b[col(&run, &format!("plant.eta[{i}]"))].parse().unwrap();
+                let d: f64 = a[col(&reference, &format!("controller.eta_d[{i}]"))]
+                    .parse()
+                    .unwrap();
+                (p - d).powi(2)
+            })
+            .sum::<f64>()
+            .sqrt();
+        assert!(error < 0.15, "position error {error} m at row {k}");
+    }
 }

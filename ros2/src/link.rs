@@ -38,6 +38,12 @@ pub enum LinkError {
     Extra { topic: String, time: f64 },
     #[error("topic `{topic}`: a malformed sample ({message})")]
     Malformed { topic: String, message: String },
+    #[error("topic `{topic}`: no {what} matched within {waited:?} (is the node running, on this ROS_DOMAIN_ID, with compatible QoS?)")]
+    Unmatched {
+        topic: String,
+        what: &'static str,
+        waited: Duration,
+    },
     #[error("topic `{topic}`: cannot publish for t = {time} s: {message}")]
     Publish {
         topic: String,
@@ -139,8 +145,11 @@ impl std::fmt::Display for LinkStats {
 pub struct Link {
     node_name: String,
     // The node and its context must outlive the readers and writers.
-    _node: Node,
+    node: Node,
     _context: Context,
+    /// ros2-client's spinner, which keeps the node's view of matched remote readers and writers
+    /// (DDS discovery events), on a thread of its own; it ends when the node stops it.
+    spinner: Option<std::thread::JoinHandle<()>>,
     outputs: Vec<(Writer, String, usize)>,
     inputs: Vec<Input>,
     clock: Option<Publisher<Clock>>,
@@ -149,6 +158,7 @@ pub struct Link {
     out_width: usize,
     in_width: usize,
     opened: Instant,
+    unmatched: Vec<String>,
     pub stats: LinkStats,
 }
 
@@ -162,13 +172,14 @@ fn stamp(topic: &str, time: f64) -> Result<Time, LinkError> {
 
 impl Link {
     /// Creates the node (`name`: the bridge's node, or the peer's own name) and its topics, its readers
-    /// with `readers` durability. The DDS domain is `ROS_DOMAIN_ID` (default 0), as for every ROS 2
-    /// node.
+    /// with `readers` durability, and a `/clock` writer if `clock`. The DDS domain is `ROS_DOMAIN_ID`
+    /// (default 0), as for every ROS 2 node.
     pub fn open(
         bridge: &Bridge,
         side: Side,
         name: &str,
         readers: ReaderDurability,
+        clock: bool,
     ) -> Result<Link, LinkError> {
         let setup = |message: String| LinkError::Setup {
             node: name.to_owned(),
@@ -273,7 +284,7 @@ impl Link {
             });
             offset += mapping.variables().len();
         }
-        let clock = if bridge.clock && side == Side::Node {
+        let clock = if clock {
             let t = topic(&mut node, "/clock", Clock::PACKAGE, Clock::NAME)?;
             Some(
                 node.create_publisher(&t, None)
@@ -282,10 +293,22 @@ impl Link {
         } else {
             None
         };
+        let spinner = node
+            .spinner()
+            .map_err(|e| setup(format!("cannot start the spinner: {e:?}")))?;
+        let spinner = std::thread::Builder::new()
+            .name(format!("ros2-spinner-{name}"))
+            .spawn(move || {
+                // Discovery bookkeeping only: an error here leaves the counts at zero, which
+                // wait_for_peers reports.
+                let _ = futures::executor::block_on(spinner.spin());
+            })
+            .map_err(|e| setup(format!("cannot start the spinner thread: {e}")))?;
         Ok(Link {
             node_name: name.to_owned(),
-            _node: node,
+            node,
             _context: context,
+            spinner: Some(spinner),
             outputs,
             inputs,
             clock,
@@ -294,6 +317,7 @@ impl Link {
             out_width,
             in_width: offset,
             opened: Instant::now(),
+            unmatched: Vec::new(),
             stats: LinkStats::default(),
         })
     }
@@ -456,16 +480,89 @@ impl Link {
         }
     }
 
+    /// Waits (at most `timeout`) until every reader of this side has a matched remote writer (DDS
+    /// discovery, as the spinner sees it), then up to a second more for every writer to have a remote
+    /// reader; writers still without one are noted in [`Link::unmatched`] (a node may publish what
+    /// nobody reads, like the odometry in a loop on the state topics). A side without readers waits
+    /// the whole `timeout` for its writers. Then a real-time run starts with its peer there, and a
+    /// peer's volatile reader misses no first sample.
+    pub fn wait_for_peers(&mut self, timeout: Duration) -> Result<(), LinkError> {
+        let start = Instant::now();
+        let unread = |link: &Link| -> Vec<String> {
+            link.outputs
+                .iter()
+                .filter(|(writer, ..)| {
+                    let count = match writer {
+                        Writer::Odometry { publisher, .. } => {
+                            publisher.get_subscription_count(&link.node)
+                        }
+                        Writer::Float64(publisher) => publisher.get_subscription_count(&link.node),
+                    };
+                    count == 0
+                })
+                .map(|(_, topic, _)| topic.clone())
+                .collect()
+        };
+        let unwritten = |link: &Link| -> Option<String> {
+            link.inputs
+                .iter()
+                .find(|input| {
+                    let count = match &input.reader {
+                        Reader::Odometry(s) => s.get_publisher_count(&link.node),
+                        Reader::Float64(s) => s.get_publisher_count(&link.node),
+                    };
+                    count == 0
+                })
+                .map(|input| input.topic.clone())
+        };
+        let poll = Duration::from_millis(5);
+        while let Some(topic) = unwritten(self) {
+            if start.elapsed() >= timeout {
+                return Err(LinkError::Unmatched {
+                    topic,
+                    what: "writer",
+                    waited: timeout,
+                });
+            }
+            std::thread::sleep(poll);
+        }
+        let grace = if self.inputs.is_empty() {
+            timeout
+        } else {
+            start.elapsed() + Duration::from_secs(1)
+        };
+        loop {
+            let topics = unread(self);
+            if topics.is_empty() || start.elapsed() >= grace {
+                if self.inputs.is_empty() && !topics.is_empty() {
+                    return Err(LinkError::Unmatched {
+                        topic: topics[0].clone(),
+                        what: "reader",
+                        waited: timeout,
+                    });
+                }
+                self.unmatched = topics;
+                self.opened = Instant::now();
+                return Ok(());
+            }
+            std::thread::sleep(poll);
+        }
+    }
+
+    /// The topics this side writes that had no remote reader when the run began.
+    pub fn unmatched(&self) -> &[String] {
+        &self.unmatched
+    }
+
     /// Real time: takes every sample that has come, keeping the newest of each topic; returns how
     /// many topics had none (their values are held, counted in the statistics). A topic silent for
-    /// longer than `timeout` (`first_timeout` before its first sample, from the link's opening) ends
-    /// the run: its node is taken as gone.
+    /// longer than `timeout` (before its first sample: since the peers matched, or the link opened)
+    /// ends the run: its node is taken as gone.
     pub fn receive_latest(
         &mut self,
         time: f64,
         values: &mut [f64],
         timeout: Duration,
-        first_timeout: Duration,
     ) -> Result<usize, LinkError> {
         let now = Instant::now();
         let mut held = 0;
@@ -480,15 +577,12 @@ impl Link {
                 continue;
             }
             held += 1;
-            let (since, limit) = match input.last {
-                Some(last) => (last, timeout),
-                None => (self.opened, first_timeout),
-            };
-            if now.duration_since(since) > limit {
+            let since = input.last.unwrap_or(self.opened);
+            if now.duration_since(since) > timeout {
                 return Err(LinkError::Timeout {
                     topic: input.topic.clone(),
                     time,
-                    waited: limit,
+                    waited: timeout,
                     hint: " (real time: no new sample for that long; the node seems gone)",
                 });
             }
@@ -501,5 +595,14 @@ impl Link {
     /// offers no wait for acknowledgements, so the node stays up for `linger`.
     pub fn linger(&self, linger: Duration) {
         std::thread::sleep(linger);
+    }
+}
+
+impl Drop for Link {
+    fn drop(&mut self) {
+        self.node.stop_spinner();
+        if let Some(spinner) = self.spinner.take() {
+            let _ = spinner.join();
+        }
     }
 }

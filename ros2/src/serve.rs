@@ -37,7 +37,7 @@ pub struct Options {
     pub mode: Mode,
     /// Lockstep: the wait for each step's samples.
     pub timeout: Duration,
-    /// Lockstep: the wait for the first samples (which includes DDS discovery).
+    /// The wait for the peers to match (DDS discovery), and in lockstep for the first samples.
     pub first_timeout: Duration,
     /// After the last publish, how long the node stays up to deliver it.
     pub linger: Duration,
@@ -69,6 +69,8 @@ pub struct Report {
     pub stats: crate::link::LinkStats,
     /// Real time: the pacing summary.
     pub pacing: Option<String>,
+    /// Topics the node publishes that no reader had matched when the run began.
+    pub unmatched: Vec<String>,
     pub wall: Duration,
 }
 
@@ -87,6 +89,9 @@ impl std::fmt::Display for Report {
             self.wall.as_secs_f64(),
             self.stats
         )?;
+        if !self.unmatched.is_empty() {
+            write!(f, "; no reader matched {}", self.unmatched.join(", "))?;
+        }
         if let Some(pacing) = &self.pacing {
             write!(f, "\n{pacing}")?;
         }
@@ -160,6 +165,7 @@ pub fn serve(
         feedthrough: false,
         stats: Default::default(),
         pacing: None,
+        unmatched: Vec::new(),
         wall: Duration::ZERO,
     };
     let result = run(fmu, bridge, settings, options, recorder, &mut report);
@@ -199,7 +205,16 @@ fn run(
         .collect();
     columns.splice(0..0, inputs_then);
     recorder.begin(&columns)?;
-    let mut link = Link::open(bridge, Side::Node, &bridge.node, options.durability)?;
+    let mut link = Link::open(
+        bridge,
+        Side::Node,
+        &bridge.node,
+        options.durability,
+        bridge.clock,
+    )?;
+    // The peers first: a real-time run starts with them there, a volatile reader misses nothing.
+    link.wait_for_peers(options.first_timeout)?;
+    report.unmatched = link.unmatched().to_vec();
     let fmu_error = |time: f64| {
         move |e: cosim::unit::UnitError| ServeError::Fmu {
             time,
@@ -251,7 +266,7 @@ fn run(
             match options.mode {
                 Mode::Lockstep => link.receive_step(time, inputs, wait)?,
                 Mode::Realtime { .. } => {
-                    link.receive_latest(time, inputs, options.timeout, options.first_timeout)?;
+                    link.receive_latest(time, inputs, options.timeout)?;
                 }
             }
             Ok(())

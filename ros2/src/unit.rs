@@ -9,9 +9,10 @@
 //! feedthrough = true        # the node's outputs answer its inputs of the same instant (a controller)
 //! mode = "lockstep"         # or "realtime" (with `fmu-master run --realtime`)
 //! timeout = 1000            # ms to wait for a step's samples (real time: for any new sample)
-//! first_timeout = 10000     # ms for the first samples, DDS discovery included
+//! first_timeout = 10000     # ms for the node to match (DDS discovery) and, lockstep, its first samples
 //! node = "fmu_master_controller"  # this side's ROS 2 node name (default fmu_master_<unit>)
 //! durability = "volatile"   # our readers' durability: "transient_local" (default) or "volatile"
+//! clock = true              # publish /clock: the master is the node's sim-time source (default false)
 //! # node_name = "auv_controller", [[units.controller.ros2.publish]], [[…subscribe]]: a bridge inline
 //! ```
 
@@ -70,6 +71,9 @@ pub struct Ros2File {
     /// default, volatile, publishers).
     #[serde(default)]
     pub durability: ReaderDurability,
+    /// Publish `/clock` at every communication point: the master is the node's sim-time source.
+    #[serde(default)]
+    pub clock: bool,
 }
 
 pub const DEFAULT_TIMEOUT_MS: u64 = 1000;
@@ -88,6 +92,7 @@ pub struct Ros2Spec {
     pub timeout: Duration,
     pub first_timeout: Duration,
     pub durability: ReaderDurability,
+    pub clock: bool,
     model: ModelDescription,
 }
 
@@ -206,6 +211,7 @@ impl Ros2Spec {
             timeout,
             first_timeout,
             durability: file.durability,
+            clock: file.clock,
             model,
         })
     }
@@ -295,13 +301,24 @@ pub struct Ros2Unit {
 
 impl Ros2Unit {
     pub fn connect(spec: Ros2Spec) -> Result<Ros2Unit, Ros2Error> {
-        let link =
-            Link::open(&spec.bridge, Side::Peer, &spec.node, spec.durability).map_err(|e| {
-                Ros2Error {
-                    unit: spec.unit.clone(),
-                    node: spec.bridge.node.clone(),
-                    error: e.into(),
-                }
+        let link = Link::open(
+            &spec.bridge,
+            Side::Peer,
+            &spec.node,
+            spec.durability,
+            spec.clock,
+        )
+        .map_err(|e| Ros2Error {
+            unit: spec.unit.clone(),
+            node: spec.bridge.node.clone(),
+            error: e.into(),
+        })?;
+        let mut link = link;
+        link.wait_for_peers(spec.first_timeout)
+            .map_err(|e| Ros2Error {
+                unit: spec.unit.clone(),
+                node: spec.bridge.node.clone(),
+                error: e.into(),
             })?;
         let (n_in, n_out) = link.widths();
         Ok(Ros2Unit {
@@ -346,12 +363,7 @@ impl Ros2Unit {
             }
             Ros2Mode::Realtime => self
                 .link
-                .receive_latest(
-                    self.time,
-                    &mut self.outputs,
-                    self.spec.timeout,
-                    self.spec.first_timeout,
-                )
+                .receive_latest(self.time, &mut self.outputs, self.spec.timeout)
                 .map(|_| ()),
         };
         self.first = false;
@@ -391,8 +403,12 @@ impl ExternalUnit for Ros2Unit {
     }
 
     fn link_report(&self) -> Option<String> {
+        let unmatched = match self.link.unmatched() {
+            [] => String::new(),
+            topics => format!("; no reader matched {}", topics.join(", ")),
+        };
         Some(format!(
-            "link `{}` (ROS 2 node `{}`, {:?}): {}",
+            "link `{}` (ROS 2 node `{}`, {:?}): {}{unmatched}",
             self.spec.unit, self.spec.bridge.node, self.spec.mode, self.link.stats
         ))
     }
