@@ -21,7 +21,7 @@ def test_a_served_plant_is_a_ros2_node_with_its_endpoints(master_bin, fmu_paths,
     plant = [n for n in nodes if n["name"] == "auv_plant"]
     assert len(plant) == 1, nodes
     assert plant[0]["namespace"] == "/"
-    # ros2/bridges/plant.toml: 8 thruster topics in; odometry, 12 state topics and /clock out (ros2-client adds
-    # writers of its own, /parameter_events and the like: at least 14).
-    assert plant[0]["readers"] == 8, plant
+    # ros2/bridges/plant.toml: 8 thruster topics in; odometry, 12 state topics and /clock out. ros2-client's
+    # spinner adds endpoints of its own (a /clock reader, /parameter_events, ...): at least 8 and 14.
+    assert plant[0]["readers"] >= 8, plant
     assert plant[0]["writers"] >= 14, plant
