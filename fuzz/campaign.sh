@@ -3,6 +3,8 @@
 # $WORK/corpus/TARGET from fuzz/seeds/TARGET and fuzz/corpus/TARGET; the last status line of each run
 # (executions, coverage, features, corpus) goes to $WORK/summary.txt. Crashes land in fuzz/artifacts/.
 # Usage: fuzz/campaign.sh [-s none|address] TARGET=SECONDS ...   (from the repository root)
+# NICE (default 10) is the fuzzer's niceness; CARGO_TARGET_DIR, when set, is cargo fuzz's --target-dir;
+# RUNS, when set, also stops each target after that many executions.
 set -u
 sanitizer=none
 if [ "${1:-}" = "-s" ]; then sanitizer=$2; shift 2; fi
@@ -15,10 +17,11 @@ for spec in "$@"; do
     mkdir -p "$WORK/corpus/$target" "seeds/$target" "corpus/$target"
     log="$WORK/$target.$sanitizer.log"
     echo "== $target ($sanitizer, ${seconds}s) $(date -u +%H:%M:%S)" | tee -a "$WORK/summary.txt"
-    RUSTC_BOOTSTRAP=1 nice -n 10 cargo fuzz run -s "$sanitizer" -a "$target" \
+    RUSTC_BOOTSTRAP=1 nice -n "${NICE:-10}" cargo fuzz run -s "$sanitizer" -a "$target" \
+        ${CARGO_TARGET_DIR:+--target-dir "$CARGO_TARGET_DIR"} \
         "$WORK/corpus/$target" "seeds/$target" "corpus/$target" -- \
         -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=16384 \
-        -print_final_stats=1 > "$log" 2>&1
+        ${RUNS:+-runs="$RUNS"} -print_final_stats=1 > "$log" 2>&1
     echo "exit $? $(grep -E '^#[0-9]+' "$log" | tail -1)" | tee -a "$WORK/summary.txt"
     grep -E 'stat::number_of_executed_units|stat::peak_rss_mb' "$log" | tee -a "$WORK/summary.txt"
 done

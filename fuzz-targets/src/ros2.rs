@@ -318,7 +318,8 @@ fn check_odometry(odometry: &Odometry) {
         eta[4]
     );
     let again = frames::pose_from_eta(&eta);
-    assert_eq!(again.position, p);
+    let xyz = |p: ros2_bridge::msg::Point| [p.x, p.y, p.z].map(f64::to_bits);
+    assert_eq!(xyz(again.position), xyz(p));
     let r = again.orientation;
     let a = [q.x, q.y, q.z, q.w];
     let b = [r.x, r.y, r.z, r.w];

@@ -133,16 +133,18 @@ pub fn unpack(fmu: &Path, limits: &Limits) -> Result<Unpacked, FmuError> {
     let mut budget = limits.max_total_bytes;
     for (index, (relative, is_dir)) in plan.into_iter().enumerate() {
         let target = root.join(&relative);
-        let io_error = |e: io::Error| FmuError::Io {
-            path: target.clone(),
-            source: e,
+        // An error names the .fmu and the entry (the private directory's path is no use to the
+        // user): a name the file system refuses (a component longer than 255 bytes) fails here.
+        let entry_error = |what: &str, e: io::Error| {
+            archive_error(format!("entry `{}` {what}: {e}", relative.display()))
         };
         if is_dir {
-            std::fs::create_dir_all(&target).map_err(io_error)?;
+            std::fs::create_dir_all(&target).map_err(|e| entry_error("cannot be created", e))?;
             continue;
         }
         if let Some(parent) = target.parent() {
-            std::fs::create_dir_all(parent).map_err(io_error)?;
+            std::fs::create_dir_all(parent)
+                .map_err(|e| entry_error("cannot have its folder created", e))?;
         }
         let mut entry = archive
             .by_index(index)
@@ -170,7 +172,8 @@ pub fn unpack(fmu: &Path, limits: &Limits) -> Result<Unpacked, FmuError> {
             )));
         }
         budget -= written;
-        out.flush().map_err(io_error)?;
+        out.flush()
+            .map_err(|e| entry_error("cannot be written", e))?;
     }
     Ok(Unpacked { dir })
 }
