@@ -16,7 +16,10 @@ export RUSTC_BOOTSTRAP=1
 mkdir -p "$WORK"
 case "${1:-}" in
 asan)
-    export RUSTFLAGS="-Zsanitizer=address -Cforce-frame-pointers=yes"
+    # -rdynamic: the ASan runtime is linked into the test executable; the ASan-built FMU libraries it
+    # dlopens resolve their __asan_* symbols from it, which needs the executable to export them
+    # (without it: "undefined symbol: __asan_option_detect_stack_use_after_return").
+    export RUSTFLAGS="-Zsanitizer=address -Cforce-frame-pointers=yes -Clink-arg=-rdynamic"
     export CARGO_TARGET_DIR="$WORK/asan-target"
     nice -n 10 cargo test -j2 --target $TARGET -p fmi2 -p fmu-plant -p fmu-controller --tests
     # Both FMUs with their cdylibs built under ASan, loaded by cosim's dlopen layer in an ASan test.

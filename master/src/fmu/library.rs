@@ -83,7 +83,7 @@ impl Library {
     pub fn open(path: &Path) -> Result<Self, FmuError> {
         let library = load(path).map_err(|e| FmuError::Library {
             path: path.to_owned(),
-            message: e.to_string(),
+            message: describe(&e),
         })?;
         // On an error the library is dropped (closed) here, before anything of it was used.
         let functions = resolve_all(&library, path)?;
@@ -130,8 +130,38 @@ unsafe fn symbol<T: Copy>(
         .map_err(|e| FmuError::MissingSymbol {
             library: path.to_owned(),
             symbol: name,
-            detail: e.to_string(),
+            detail: describe(&e),
         })
+}
+
+/// A loader error with the loader's own words: libloading's message is generic ("dlopen failed"), the
+/// reason (`dlerror()`, Windows' error code) is its source.
+fn describe(error: &libloading::Error) -> String {
+    match std::error::Error::source(error) {
+        Some(reason) => format!("{error}: {reason}"),
+        None => error.to_string(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// What the loader said reaches the message: a file that is no shared library is refused with
+    /// dlerror()'s reason, not just "dlopen failed".
+    #[cfg(target_os = "linux")]
+    #[test]
+    fn a_library_that_does_not_load_says_why() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("NotAnElf.so");
+        // Longer than an ELF header (64 bytes), so that the loader reads it as one.
+        std::fs::write(&path, "this is no ELF file. ".repeat(8)).unwrap();
+        let Err(FmuError::Library { message, .. }) = Library::open(&path) else {
+            panic!("a text file loaded as a library");
+        };
+        assert!(message.starts_with("dlopen failed: "), "{message}");
+        assert!(message.contains("invalid ELF header"), "{message}");
+    }
 }
 
 fn resolve_all(library: &libloading::Library, path: &Path) -> Result<Fmi2Functions, FmuError> {
