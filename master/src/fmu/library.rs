@@ -143,27 +143,6 @@ fn describe(error: &libloading::Error) -> String {
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// What the loader said reaches the message: a file that is no shared library is refused with
-    /// dlerror()'s reason, not just "dlopen failed".
-    #[cfg(target_os = "linux")]
-    #[test]
-    fn a_library_that_does_not_load_says_why() {
-        let dir = tempfile::tempdir().unwrap();
-        let path = dir.path().join("NotAnElf.so");
-        // Longer than an ELF header (64 bytes), so that the loader reads it as one.
-        std::fs::write(&path, "this is no ELF file. ".repeat(8)).unwrap();
-        let Err(FmuError::Library { message, .. }) = Library::open(&path) else {
-            panic!("a text file loaded as a library");
-        };
-        assert!(message.starts_with("dlopen failed: "), "{message}");
-        assert!(message.contains("invalid ELF header"), "{message}");
-    }
-}
-
 fn resolve_all(library: &libloading::Library, path: &Path) -> Result<Fmi2Functions, FmuError> {
     macro_rules! resolve {
         ($name:literal, $type:ty) => {{
@@ -220,4 +199,25 @@ fn resolve_all(library: &libloading::Library, path: &Path) -> Result<Fmi2Functio
         get_boolean_status: resolve!("fmi2GetBooleanStatus", fmi2GetBooleanStatusTYPE),
         get_string_status: resolve!("fmi2GetStringStatus", fmi2GetStringStatusTYPE),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// What the loader said reaches the message: a file that is no shared library is refused with
+    /// dlerror()'s reason, not just "dlopen failed".
+    #[cfg(target_os = "linux")]
+    #[test]
+    fn a_library_that_does_not_load_says_why() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("NotAnElf.so");
+        // Longer than an ELF header (64 bytes), so that the loader reads it as one.
+        std::fs::write(&path, "this is no ELF file. ".repeat(8)).unwrap();
+        let Err(FmuError::Library { message, .. }) = Library::open(&path) else {
+            panic!("a text file loaded as a library");
+        };
+        assert!(message.starts_with("dlopen failed: "), "{message}");
+        assert!(message.contains("invalid ELF header"), "{message}");
+    }
 }
