@@ -143,7 +143,6 @@ impl std::fmt::Display for LinkStats {
 
 /// One side of a bridge on DDS.
 pub struct Link {
-    node_name: String,
     // The node and its context must outlive the readers and writers.
     node: Node,
     _context: Context,
@@ -305,7 +304,6 @@ impl Link {
             })
             .map_err(|e| setup(format!("cannot start the spinner thread: {e}")))?;
         Ok(Link {
-            node_name: name.to_owned(),
             node,
             _context: context,
             spinner: Some(spinner),
@@ -322,18 +320,9 @@ impl Link {
         })
     }
 
-    pub fn node_name(&self) -> &str {
-        &self.node_name
-    }
-
     /// How many values this side publishes and reads.
     pub fn widths(&self) -> (usize, usize) {
         (self.out_width, self.in_width)
-    }
-
-    /// The topics this side reads, in value order.
-    pub fn input_topics(&self) -> impl Iterator<Item = &str> {
-        self.inputs.iter().map(|i| i.topic.as_str())
     }
 
     /// Publishes the values for communication point `time` (and `/clock`, if this side is the clock).

@@ -391,10 +391,6 @@ impl Ros2Unit {
         self.phase = Phase::Done;
         Ok(())
     }
-
-    pub fn stats(&self) -> crate::link::LinkStats {
-        self.link.stats
-    }
 }
 
 impl ExternalUnit for Ros2Unit {
