@@ -134,11 +134,7 @@ pub fn package_for(
         symbols::check_exports(&file)?;
         if platform == Platform::Linux64 && !platforms.is_empty() {
             // The point of the linux64 cross build: it loads on every maintained Linux.
-            if let Some((major, minor)) = symbols::required_glibc(&file)? {
-                if (major, minor) > (2, 17) {
-                    bail!("{} needs GLIBC_{major}.{minor}, above 2.17", file.display());
-                }
-            }
+            symbols::check_glibc_ceiling(&file)?;
         }
         if platform == Platform::Darwin64 && !platforms.is_empty() {
             let want = format!("@rpath/{}.dylib", source.model_identifier);

@@ -142,6 +142,32 @@ pub fn required_glibc(binary: &Path) -> Result<Option<(u32, u32)>> {
     Ok(highest)
 }
 
+/// The newest glibc a linux64 FMU may need: 2.17 (CentOS 7, RHEL 7), so that it loads on every
+/// maintained Linux (manylinux2014's floor).
+pub const GLIBC_CEILING: (u32, u32) = (2, 17);
+
+/// Whether a binary that needs `GLIBC_major.minor` stays within [`GLIBC_CEILING`] (versions compare
+/// as numbers, major first: 2.9 < 2.17 < 2.18 < 3.0).
+pub fn within_glibc_ceiling(needed: (u32, u32)) -> bool {
+    needed <= GLIBC_CEILING
+}
+
+/// Errors, naming the file and the version, when `binary` needs a glibc above [`GLIBC_CEILING`];
+/// returns what it needs (`None`: no glibc version, or not ELF).
+pub fn check_glibc_ceiling(binary: &Path) -> Result<Option<(u32, u32)>> {
+    let needed = required_glibc(binary)?;
+    if let Some((major, minor)) = needed {
+        if !within_glibc_ceiling((major, minor)) {
+            let (top_major, top_minor) = GLIBC_CEILING;
+            bail!(
+                "{} needs GLIBC_{major}.{minor}, above {top_major}.{top_minor}",
+                binary.display()
+            );
+        }
+    }
+    Ok(needed)
+}
+
 /// The install name (`LC_ID_DYLIB`) of each image of a Mach-O dylib: the path a program linked against
 /// it records. `@rpath/<file>` is relocatable; the build path the linker writes by default is not.
 pub fn install_names(binary: &Path) -> Result<Vec<String>> {
