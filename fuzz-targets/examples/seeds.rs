@@ -419,6 +419,7 @@ fn main() {
         ("bad-node", format!("node = \"9x\"\n{float64}")),
         ("namespace", format!("node = \"n\"\nnamespace = \"/lab/auv\"\nclock = true\n[parameters]\nk = 2\nfamily = [[1.0, 2.0], [3.0, 4.0]]\n{float64}")),
         ("twice", format!("node = \"n\"\n{float64}[[subscribe]]\ntopic = \"/y1\"\ntype = \"std_msgs/msg/Float64\"\nvariable = \"u\"\n")),
+        ("input-from-two-topics", format!("node = \"n\"\n{float64}[[subscribe]]\ntopic = \"/u_a\"\ntype = \"std_msgs/msg/Float64\"\nvariable = \"u\"\n[[subscribe]]\ntopic = \"/u_b\"\ntype = \"std_msgs/msg/Float64\"\nvariable = \"u\"\n")),
         ("in-and-out", format!("node = \"n\"\n{float64}[[subscribe]]\ntopic = \"/u\"\ntype = \"std_msgs/msg/Float64\"\nvariable = \"y[2]\"\n")),
         ("odometry", "node = \"n\"\n[[subscribe]]\ntopic = \"odom\"\ntype = \"nav_msgs/msg/Odometry\"\npose = \"eta\"\ntwist = \"nu\"\nframe_id = \"map\"\n".to_owned()),
         ("no-topic", "node = \"n\"\n".to_owned()),

@@ -316,7 +316,7 @@ impl Bridge {
         let mut topics = std::collections::HashSet::new();
         let published: std::collections::HashSet<&String> =
             bridge.publish.iter().flat_map(|m| m.variables()).collect();
-        let mut subscribed = std::collections::HashSet::new();
+        let mut subscribed = std::collections::HashMap::new();
         for (what, list) in [
             ("publish", &bridge.publish),
             ("subscribe", &bridge.subscribe),
@@ -331,18 +331,26 @@ impl Bridge {
             }
         }
         // An output may go out on several topics (odometry and Float64); an input comes from one.
-        for v in bridge.subscribe.iter().flat_map(|m| m.variables()) {
-            if !subscribed.insert(v) {
-                return Err(error(
-                    "subscribe",
-                    format!("variable `{v}` is mapped twice"),
-                ));
-            }
-            if published.contains(v) {
-                return Err(error(
-                    "subscribe",
-                    format!("variable `{v}` is both published and subscribed"),
-                ));
+        for mapping in &bridge.subscribe {
+            for v in mapping.variables() {
+                if let Some(first) = subscribed.insert(v, mapping.topic()) {
+                    let topic = mapping.topic();
+                    return Err(error(
+                        "subscribe",
+                        if first == topic {
+                            // An odometry whose pose and twist name the same family.
+                            format!("variable `{v}` is mapped twice on topic `{topic}`")
+                        } else {
+                            format!("variable `{v}` is subscribed from two topics, `{first}` and `{topic}` (an input comes from one)")
+                        },
+                    ));
+                }
+                if published.contains(v) {
+                    return Err(error(
+                        "subscribe",
+                        format!("variable `{v}` is both published and subscribed"),
+                    ));
+                }
             }
         }
         if bridge.publish.is_empty() && bridge.subscribe.is_empty() {
@@ -444,6 +452,43 @@ mod tests {
         };
         assert_eq!(variables[0], "eta[1]");
         assert_eq!(variables[11], "nu[6]");
+    }
+
+    /// The module doc's rule "no input from two topics": one input subscribed from two topics, the
+    /// bridge otherwise valid (each topic once, nothing published twice), is refused with the key and
+    /// the variable; from one topic it validates.
+    #[test]
+    fn an_input_from_two_topics_is_refused() {
+        let subscribe = |topic: &str| {
+            format!("[[subscribe]]\ntopic = \"{topic}\"\ntype = \"std_msgs/msg/Float64\"\nvariable = \"u\"\n")
+        };
+        let one = format!("node = \"n\"\n{}", subscribe("/a"));
+        let bridge = Bridge::parse("one.toml", &one).unwrap();
+        assert_eq!(bridge.width(false), 1);
+        let two = format!("{one}{}", subscribe("/b"));
+        assert_eq!(
+            Bridge::parse("two.toml", &two).unwrap_err(),
+            "two.toml: subscribe: variable `u` is subscribed from two topics, `/a` and `/b` (an input comes from one)"
+        );
+        // The same through a range: `{i}` gives u[1] and u[2] their own topics, and a second entry
+        // maps u[2] again.
+        let range = "node = \"n\"\n[[subscribe]]\ntopic = \"/u{i}\"\ntype = \"std_msgs/msg/Float64\"\nvariable = \"u[1..2]\"\n\
+                     [[subscribe]]\ntopic = \"/again\"\ntype = \"std_msgs/msg/Float64\"\nvariable = \"u[2]\"\n";
+        let file: BridgeFile = toml::from_str(range).unwrap();
+        assert_eq!(
+            Bridge::from_file(&file),
+            Err(BridgeError {
+                key: "subscribe".into(),
+                message: "variable `u[2]` is subscribed from two topics, `/u2` and `/again` (an input comes from one)"
+                    .into()
+            })
+        );
+        // One topic mapping an input twice: an odometry with the same family as pose and twist.
+        let same = "node = \"n\"\n[[subscribe]]\ntopic = \"/odom\"\ntype = \"nav_msgs/msg/Odometry\"\npose = \"x\"\ntwist = \"x\"\n";
+        assert_eq!(
+            Bridge::parse("same.toml", same).unwrap_err(),
+            "same.toml: subscribe: variable `x[1]` is mapped twice on topic `/odom`"
+        );
     }
 
     #[test]

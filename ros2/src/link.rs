@@ -169,6 +169,21 @@ fn stamp(topic: &str, time: f64) -> Result<Time, LinkError> {
     })
 }
 
+/// Lockstep: a stamped sample read for communication point `due` must carry exactly `due`'s stamp;
+/// one stamped before it (a stale sample, e.g. the previous point's) or after it is out of step.
+fn check_stamp(topic: &str, received: Time, due: f64) -> Result<(), LinkError> {
+    if received == stamp(topic, due)? {
+        return Ok(());
+    }
+    Err(LinkError::OutOfStep {
+        topic: topic.to_owned(),
+        // Integer nanoseconds divided (not multiplied by 1e-9): the nearest f64 to the decimal
+        // stamp, so 0.03 s prints as 0.03.
+        stamp: received.nanos() as f64 / 1e9,
+        time: due,
+    })
+}
+
 impl Link {
     /// Creates the node (`name`: the bridge's node, or the peer's own name) and its topics, its readers
     /// with `readers` durability, and a `/clock` writer if `clock`. The DDS domain is `ROS_DOMAIN_ID`
@@ -406,13 +421,7 @@ impl Link {
                     return Ok(false);
                 };
                 if let Some(time) = due {
-                    if message.header.stamp != stamp(&input.topic, time)? {
-                        return Err(LinkError::OutOfStep {
-                            topic: input.topic.clone(),
-                            stamp: message.header.stamp.nanos() as f64 * 1e-9,
-                            time,
-                        });
-                    }
+                    check_stamp(&input.topic, message.header.stamp, time)?;
                 }
                 values[at..at + 6].copy_from_slice(&frames::eta_from_pose(&message.pose.pose));
                 values[at + 6..at + 12]
@@ -593,5 +602,63 @@ impl Drop for Link {
         if let Some(spinner) = self.spinner.take() {
             let _ = spinner.join();
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The check `take` applies to every stamped sample in lockstep, on the grid t_k = t0 + k·h (the
+    /// master's f64 arithmetic) with the stamps worked out in integer nanoseconds here: t_k's own
+    /// stamp passes; t_{k−1}'s (stale) and t_{k+1}'s (early) are refused naming the topic, the stamp
+    /// and t_k, as is a stamp one nanosecond off.
+    #[test]
+    fn a_stamp_other_than_the_due_points_is_out_of_step() {
+        let topic = "/auv/odom";
+        // (t0, h, k) and t0, h in ns: 0.5 s + 3·0.01 s, and 100 s + 12345·0.01 s (a second's carry).
+        for (t0, h, k, t0_ns, h_ns) in [
+            (0.5, 0.01, 3u32, 500_000_000u64, 10_000_000u64),
+            (100.0, 0.01, 12345, 100_000_000_000, 10_000_000),
+        ] {
+            let due = t0 + f64::from(k) * h;
+            let at = |ns: u64| Time {
+                sec: (ns / 1_000_000_000) as i32,
+                nanosec: (ns % 1_000_000_000) as u32,
+            };
+            let due_ns = t0_ns + u64::from(k) * h_ns;
+            assert!(check_stamp(topic, at(due_ns), due).is_ok(), "t_k = {due}");
+            for (what, ns) in [
+                ("stale", due_ns - h_ns),
+                ("early", due_ns + h_ns),
+                ("1 ns before", due_ns - 1),
+                ("1 ns after", due_ns + 1),
+            ] {
+                let error = check_stamp(topic, at(ns), due).expect_err(what);
+                let LinkError::OutOfStep {
+                    topic: named,
+                    stamp,
+                    time,
+                } = &error
+                else {
+                    panic!("{what}: {error}")
+                };
+                assert_eq!((named.as_str(), *time), (topic, due), "{what}");
+                assert_eq!(*stamp, ns as f64 / 1e9, "{what}");
+            }
+        }
+        // The message as the user reads it: the stale stamp of t_2 = 0.52 s where t_3 = 0.53 s was due.
+        let stale = check_stamp(topic, Time { sec: 0, nanosec: 520_000_000 }, 0.5 + 3.0 * 0.01);
+        assert_eq!(
+            stale.unwrap_err().to_string(),
+            "topic `/auv/odom`: a sample stamped 0.52 s where t = 0.53 s was due (lockstep)"
+        );
+        // 100 + 12344·0.01 = 223.44 s stale against 223.45 s (printed as the grid's f64 prints).
+        let due = 100.0 + 12345.0 * 0.01;
+        let stale = check_stamp(topic, Time { sec: 223, nanosec: 440_000_000 }, due);
+        assert_eq!(
+            stale.unwrap_err().to_string(),
+            format!("topic `/auv/odom`: a sample stamped 223.44 s where t = {due} s was due (lockstep)")
+        );
     }
 }
