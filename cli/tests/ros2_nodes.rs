@@ -196,36 +196,72 @@ fn a_node_that_goes_away_ends_the_run_naming_the_topic_and_time_and_the_rows_sta
     assert_eq!(rows[200][0], "2.0");
 }
 
-#[test]
-fn an_odometry_stamped_off_the_grid_is_refused() {
-    let dir = tempfile::tempdir().unwrap();
-    // The plant node reached through its odometry (an inline bridge), while it runs 5 ms late.
+/// The plant-node scenario reaching the plant through its odometry (an inline bridge), written to
+/// `dir/odometry.toml` with the master's grid starting at `start_time`.
+fn odometry_scenario(dir: &Path, start_time: &str) -> PathBuf {
     let scenario = std::fs::read_to_string(root().join("scenarios/ros2/paper-abstsmc-plant-node.toml"))
         .unwrap()
         .replace("\"../../target/", &format!("\"{}/target/", root().display()))
+        .replace("start_time = 0.0\n", &format!("start_time = {start_time}\n"))
         .replace(
             "bridge = \"../../ros2/bridges/plant-state.toml\"",
             "node_name = \"auv_plant\"\n\
              publish = [{ topic = \"/auv/odom\", type = \"nav_msgs/msg/Odometry\", pose = \"eta\", twist = \"nu\" }]\n\
              subscribe = [{ topic = \"/model/bluerov2_heavy/joint/thruster{i}_joint/cmd_thrust\", type = \"std_msgs/msg/Float64\", variable = \"thruster_cmd[1..8]\" }]",
         );
-    let path = dir.path().join("odometry.toml");
+    assert!(scenario.contains(&format!("start_time = {start_time}\n")));
+    let path = dir.join("odometry.toml");
     std::fs::write(&path, scenario).unwrap();
+    path
+}
+
+/// The plant node served from `node_start` and the master's run of `scenario` to 1 s: the exit code
+/// and the master's and the node's standard error.
+fn odometry_run(dir: &Path, scenario: &Path, node_start: &str) -> (Option<i32>, String) {
     let output = in_netns(&format!(
-        "$M serve {plant} --ros2 --scenario scenarios/paper-abstsmc.toml --unit plant --start-time 0.005 --stop-time 1 --first-timeout 3000 & \
+        "$M serve {plant} --ros2 --scenario scenarios/paper-abstsmc.toml --unit plant --start-time {node_start} --stop-time 1 --first-timeout 3000 & \
          $M run {path} --stop-time 1 --out {out}; r=$?; kill $! 2>/dev/null; wait $!; exit $r",
         plant = fmu("AuvPlant"),
-        path = path.display(),
-        out = dir.path().join("run").display()
+        path = scenario.display(),
+        out = dir.join("run").display()
     ));
-    let stderr = String::from_utf8_lossy(&output.stderr);
-    assert_eq!(output.status.code(), Some(1), "{stderr}");
+    (
+        output.status.code(),
+        String::from_utf8_lossy(&output.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn an_odometry_stamped_off_the_grid_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    // The plant node runs 5 ms ahead of the master's grid t_k = 0 + k·0.01.
+    let scenario = odometry_scenario(dir.path(), "0.0");
+    let (code, stderr) = odometry_run(dir.path(), &scenario, "0.005");
+    assert_eq!(code, Some(1), "{stderr}");
     assert!(
         stderr.contains(
             "topic `/auv/odom`: a sample stamped 0.005 s where t = 0 s was due (lockstep)"
         ),
         "{stderr}"
     );
+}
+
+#[test]
+fn an_odometry_stamped_for_the_previous_point_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    // The master's grid is t_k = 0.01 + k·0.01, the node's one step behind (0 + k·0.01): at the
+    // master's t_0 = 0.01 s the node's first odometry carries the stamp of t_{-1} = 0 s (sec 0,
+    // nanosec 0), a stale sample.
+    let scenario = odometry_scenario(dir.path(), "0.01");
+    let (code, stderr) = odometry_run(dir.path(), &scenario, "0");
+    assert_eq!(code, Some(1), "{stderr}");
+    assert!(
+        stderr.contains("topic `/auv/odom`: a sample stamped 0 s where t = 0.01 s was due (lockstep)"),
+        "{stderr}"
+    );
+    // Refused at the first point: no row of the run's recorded after its header.
+    let text = std::fs::read_to_string(dir.path().join("run/results.csv")).unwrap_or_default();
+    assert!(text.lines().count() <= 1, "{text}");
 }
 
 /// `fmu-master ARGS…` (no DDS involved: these fail before any node is made).

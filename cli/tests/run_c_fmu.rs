@@ -270,3 +270,89 @@ fn simulations_run_side_by_side_on_threads() {
         }
     }
 }
+
+/// Runs FirstOrder to 1 s with doStep failing from t = 0.45 (so at t = 0.5) with `fail_status` (3 =
+/// fmi2Error, 4 = fmi2Fatal): the master's output, the rows it kept, and the FMU's own record of the
+/// calls (`FIRST_ORDER_CALL_LOG`: the line of the failure, then the name of every entry point the
+/// master called on the instance after it).
+fn run_until_failure(fail_status: i32) -> (std::process::Output, usize, Vec<String>) {
+    let dir = tempfile::tempdir().unwrap();
+    first_order_fmu(dir.path());
+    std::fs::write(
+        dir.path().join("fail.toml"),
+        format!(
+            "stop_time = 1.0\nstep = 0.1\nrecord = [\"plant.y\"]\n[units.plant]\nfmu = \"first_order.fmu\"\n\
+             parameters = {{ fail_at = 0.45, fail_status = {fail_status} }}\nstart = {{ u = 1.0 }}\n"
+        ),
+    )
+    .unwrap();
+    let calls = dir.path().join("calls.txt");
+    let output = std::process::Command::new(env!("CARGO_BIN_EXE_fmu-master"))
+        .args(["run", "fail.toml", "--out", "fail"])
+        .env("FIRST_ORDER_CALL_LOG", &calls)
+        .current_dir(dir.path())
+        .output()
+        .unwrap();
+    let (_, rows) = read_csv(&dir.path().join("fail/results.csv"));
+    let calls = std::fs::read_to_string(&calls)
+        .unwrap_or_else(|e| panic!("the FMU wrote no call log: {e}"))
+        .lines()
+        .map(str::to_owned)
+        .collect();
+    (output, rows.len(), calls)
+}
+
+/// FMI 2.0 §2.1.3: after fmi2Fatal "it is not possible to call any other function for any of the FMU
+/// instances" — not fmi2Terminate, not fmi2FreeInstance. The run fails naming fmi2Fatal and keeps its
+/// rows, and the FMU counts no call after its doStep returned it.
+#[test]
+fn after_fmi2fatal_the_master_calls_nothing_more() {
+    let (output, rows, calls) = run_until_failure(4);
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains(
+            "unit `plant` at t = 0.5 s: fmi2DoStep returned fmi2Fatal: fail_at reached at t = 0.5"
+        ),
+        "{stderr}"
+    );
+    assert_eq!(rows, 6, "the rows of t = 0 … 0.5 stay");
+    assert_eq!(calls[0], "failed with fmi2Fatal at t = 0.5");
+    let after = &calls[1..];
+    assert_eq!(after.len(), 0, "called after fmi2Fatal: {after:?}");
+}
+
+/// FMI 2.0 §2.1.3 (as of 2.0.5, fmi2Reset included): after fmi2Error the instance may only be freed,
+/// reset, or have its FMU state restored (fmi2SetFMUstate and the other state functions) or its
+/// debug logging set. The master, which does not retry, frees it: exactly one fmi2FreeInstance, and
+/// no fmi2Terminate, no fmi2GetReal of the final values.
+#[test]
+fn after_fmi2error_the_master_only_frees_the_instance() {
+    const ALLOWED: [&str; 9] = [
+        "fmi2FreeInstance",
+        "fmi2Reset",
+        "fmi2SetDebugLogging",
+        "fmi2GetFMUstate",
+        "fmi2SetFMUstate",
+        "fmi2FreeFMUstate",
+        "fmi2SerializedFMUstateSize",
+        "fmi2SerializeFMUstate",
+        "fmi2DeSerializeFMUstate",
+    ];
+    let (output, rows, calls) = run_until_failure(3);
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains(
+            "unit `plant` at t = 0.5 s: fmi2DoStep returned fmi2Error: fail_at reached at t = 0.5"
+        ),
+        "{stderr}"
+    );
+    assert_eq!(rows, 6);
+    assert_eq!(calls[0], "failed with fmi2Error at t = 0.5");
+    let after = &calls[1..];
+    for call in after {
+        assert!(ALLOWED.contains(&call.as_str()), "{call} after fmi2Error: {after:?}");
+    }
+    assert_eq!(after, ["fmi2FreeInstance"]);
+}
