@@ -79,7 +79,7 @@ impl ThrustAllocation {
     pub fn allocate(&self, tau: &Vector6) -> Allocated {
         let f = self.b_pinv * tau;
         let mut saturated = [false; THRUSTERS];
-        let thrust = std::array::from_fn(|i| {
+        let thrust = core::array::from_fn(|i| {
             saturated[i] = f[i] > self.thrust_max || f[i] < self.thrust_min;
             saturate(f[i], self.thrust_min, self.thrust_max)
         });

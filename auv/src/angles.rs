@@ -1,6 +1,6 @@
 //! Angle helpers shared by control and metrics (design.md §1: orientation errors are smallest signed angles).
 
-use std::f64::consts::PI;
+use core::f64::consts::PI;
 
 /// Wraps an angle to the half-open interval (-pi, pi]: the smallest signed angle equivalent to `angle`.
 ///
@@ -11,7 +11,10 @@ pub fn wrap_to_pi(angle: f64) -> f64 {
     if angle > -PI && angle <= PI {
         return angle;
     }
-    let wrapped = (angle + PI).rem_euclid(2.0 * PI) - PI;
+    // `f64::rem_euclid` written out (it is std-only): `%` is `fmod`, exact in every implementation
+    // (glibc's on the desktop, compiler-builtins' on a microcontroller), so both builds agree.
+    let r = (angle + PI) % (2.0 * PI);
+    let wrapped = if r < 0.0 { r + 2.0 * PI } else { r } - PI;
     // rem_euclid maps onto [-pi, pi); move the lower end to +pi so the interval is (-pi, pi].
     if wrapped <= -PI {
         wrapped + 2.0 * PI

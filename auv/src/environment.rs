@@ -1,6 +1,8 @@
 //! The environment of eq. (1): an ocean current (entering through nu_r = nu − nu_c and M_A nu_c_dot) and the
 //! disturbance tau_dist (design.md §5). Both are unknown to the controller.
 
+use alloc::format;
+
 use nalgebra::{Matrix3, Vector3};
 
 use crate::params::ParameterError;
@@ -113,7 +115,7 @@ impl Disturbance {
             let f = self.frequency[j];
             let sine = match last {
                 Some((frequency, sine)) if frequency == f => sine,
-                _ => libm::sin(std::f64::consts::TAU * f * t),
+                _ => libm::sin(core::f64::consts::TAU * f * t),
             };
             last = Some((f, sine));
             out[j] += self.amplitude[j] * sine;

@@ -3,6 +3,15 @@
 //! Physics (Section II): [`params`], [`kinematics`], [`dynamics`], [`thrusters`], [`environment`],
 //! [`plant`]. Control (Section III): [`reference`], [`allocation`], [`control`]. Scoring (Section IV):
 //! [`metrics`]. No FFI here: the FMUs wrap these types.
+//!
+//! Without the default feature `std` the crate is `no_std` (with `alloc`, for error messages and
+//! reports only), so the same source builds the controller for a microcontroller (`pil-firmware/`).
+//! Every transcendental function is `libm`'s in both builds, and `sqrt` is `libm::sqrt` (IEEE 754
+//! correctly rounded, as the hardware instructions are), so both builds compute the same bits.
+
+#![cfg_attr(not(feature = "std"), no_std)]
+
+extern crate alloc;
 
 pub mod allocation;
 pub mod angles;

@@ -12,8 +12,9 @@
 //! Orientation errors are smallest signed angles ([`crate::angles::wrap_to_pi`], design.md §1) in rad;
 //! the table layer converts to degrees.
 
-use std::cmp::Ordering;
-use std::fmt;
+use alloc::vec::Vec;
+use core::cmp::Ordering;
+use core::fmt;
 
 use crate::angles::wrap_to_pi;
 
@@ -78,7 +79,7 @@ impl fmt::Display for MetricsError {
     }
 }
 
-impl std::error::Error for MetricsError {}
+impl core::error::Error for MetricsError {}
 
 /// The window's sample range: `(i, j, t1, t2)` with samples `i..j` strictly inside (t1, t2), and
 /// the window ends clamped to the samples where they are within the tolerance.
@@ -166,7 +167,7 @@ pub fn mean_integral_abs(
 /// The tracking error e = eta − eta_d of one sample: positions as they are, orientations (indices
 /// 3, 4, 5: phi, theta, psi) as smallest signed angles.
 pub fn pose_error(eta: &[f64; 6], eta_d: &[f64; 6]) -> [f64; 6] {
-    std::array::from_fn(|i| {
+    core::array::from_fn(|i| {
         let e = eta[i] - eta_d[i];
         if i >= 3 {
             wrap_to_pi(e)

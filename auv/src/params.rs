@@ -6,7 +6,9 @@
 //! Hydrodynamic coefficients are stored as *positive magnitudes* (Wu writes X_udot = -5.5 etc.); the sign is
 //! in the equations of motion, see [`crate::dynamics`].
 
-use std::fmt;
+use alloc::format;
+use alloc::string::String;
+use core::fmt;
 
 use nalgebra::Vector3;
 
@@ -60,7 +62,7 @@ impl Default for VehicleParams {
     /// thruster configuration matrix (tested in [`crate::thrusters`]). Thrust limits: Blue Robotics T200
     /// performance data at 16 V (51.4 N forward, 39.9 N reverse).
     fn default() -> Self {
-        let s = std::f64::consts::FRAC_1_SQRT_2;
+        let s = core::f64::consts::FRAC_1_SQRT_2;
         let horizontal = |x: f64, y: f64, dx: f64, dy: f64| Thruster {
             position: Vector3::new(x, y, 0.085),
             direction: Vector3::new(dx * s, dy * s, 0.0),
@@ -105,7 +107,7 @@ impl fmt::Display for ParameterError {
     }
 }
 
-impl std::error::Error for ParameterError {}
+impl core::error::Error for ParameterError {}
 
 /// Largest accepted deviation of a thruster direction's length from 1 (Wu's TCM prints 0.707 for 1/√2).
 pub const DIRECTION_NORM_TOLERANCE: f64 = 1e-3;

@@ -11,7 +11,8 @@
 //! Like eq. (1), the model has no free surface and no depth dependence: W and B act in full at any z,
 //! including z < 0 (above the surface), and Euler angles are used throughout (theta = ±90° is singular).
 
-use std::fmt;
+use alloc::format;
+use core::fmt;
 
 use nalgebra::{SVector, Vector3};
 
@@ -133,7 +134,7 @@ impl fmt::Display for PlantError {
     }
 }
 
-impl std::error::Error for PlantError {}
+impl core::error::Error for PlantError {}
 
 impl From<ParameterError> for PlantError {
     fn from(e: ParameterError) -> Self {
@@ -183,7 +184,7 @@ pub const MAX_SUBSTEPS: usize = 1_000_000;
 /// A length that is a multiple of `max_step` up to round-off (0.01 / 0.005, 0.010000000000005116 / 0.01)
 /// gets exactly that multiple, not one more; a substep is then at most 1e-9 relative longer than `max_step`.
 pub fn substep_count(length: f64, max_step: f64) -> usize {
-    let n = (length / max_step * (1.0 - SUBSTEP_TOLERANCE)).ceil();
+    let n = libm::ceil(length / max_step * (1.0 - SUBSTEP_TOLERANCE));
     n.max(1.0) as usize
 }
 

@@ -4,6 +4,8 @@
 //! Thrusters respond instantly (no motor dynamics): the paper models none, and the T200's time constant
 //! (≈ 0.1 s) is not part of its Section II.
 
+use alloc::format;
+
 use nalgebra::SMatrix;
 
 use crate::params::{ParameterError, VehicleParams};
@@ -99,7 +101,7 @@ pub fn produced_thrust(
     fault: &ThrusterFault,
     fault_active: bool,
 ) -> [f64; THRUSTERS] {
-    std::array::from_fn(|i| {
+    core::array::from_fn(|i| {
         saturate(
             fault.effectiveness_of(i, fault_active) * cmd[i],
             p.thrust_min,

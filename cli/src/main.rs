@@ -196,12 +196,13 @@ enum Command {
     },
 }
 
-/// The unit kinds a scenario may use besides FMUs: HILP (`[units.NAME.udp]`) and DCP
-/// (`[units.NAME.dcp]`).
+/// The unit kinds a scenario may use besides FMUs: HILP (`[units.NAME.udp]`), DCP
+/// (`[units.NAME.dcp]`) and HILP over a serial line or TCP (`[units.NAME.serial]`, processor in the loop).
 fn unit_kinds() -> cosim::kind::UnitKinds {
     let kinds = cosim::kind::UnitKinds::new()
         .with(hilp::Hilp)
-        .with(dcp_fmi::Dcp);
+        .with(dcp_fmi::Dcp)
+        .with(pil::Serial);
     #[cfg(feature = "ros2")]
     let kinds = kinds.with(ros2_bridge::Ros2);
     kinds

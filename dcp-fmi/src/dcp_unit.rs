@@ -485,7 +485,7 @@ impl DcpUnit {
     ) -> Result<DcpUnit, RemoteError> {
         let usage = |message: String| RemoteError::Usage {
             unit: spec.unit.clone(),
-            peer: SocketAddr::V4(spec.peer),
+            peer: SocketAddr::V4(spec.peer).into(),
             message,
         };
         let resolution = Resolution::of_step(step).ok_or_else(|| {
@@ -504,7 +504,7 @@ impl DcpUnit {
         }
         let io = |context: &'static str, e: std::io::Error| RemoteError::Io {
             unit: spec.unit.clone(),
-            peer: SocketAddr::V4(spec.peer),
+            peer: SocketAddr::V4(spec.peer).into(),
             context,
             source: std::sync::Arc::new(e),
         };
@@ -579,7 +579,7 @@ impl DcpUnit {
     fn error(&self, message: String) -> RemoteError {
         RemoteError::Dcp {
             unit: self.spec.unit.clone(),
-            peer: self.peer(),
+            peer: self.peer().into(),
             time: self.time,
             message,
         }
@@ -601,7 +601,7 @@ impl DcpUnit {
     fn gone(&self, what: PduType) -> RemoteError {
         RemoteError::PeerGone {
             unit: self.spec.unit.clone(),
-            peer: self.peer(),
+            peer: self.peer().into(),
             time: self.time,
             reason: format!("ICMP port unreachable while waiting for the answer to {what}: nothing listens at the slave's address"),
         }

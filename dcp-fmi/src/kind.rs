@@ -74,7 +74,7 @@ impl ExternalUnit for DcpUnit {
     fn real_only(&self, what: &str) -> UnitError {
         UnitError::external(RemoteError::Usage {
             unit: self.name().to_owned(),
-            peer: self.peer(),
+            peer: self.peer().into(),
             message: format!("{what}: a remote unit carries Real values only"),
         })
     }

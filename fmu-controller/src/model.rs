@@ -175,17 +175,7 @@ impl AuvController {
         } else {
             Trajectory::Spiral(self.spiral)
         };
-        // beta0: all 0 = eq. (17) (`None`); otherwise the elements set, eq. (17) for those left at 0.
-        let beta0 = (self.beta0 != Vector6::zeros()).then(|| {
-            let derived = self.config.adaptation.beta(&self.config.alpha0);
-            Vector6::from_fn(|i, _| {
-                if self.beta0[i] == 0.0 {
-                    derived[i]
-                } else {
-                    self.beta0[i]
-                }
-            })
-        });
+        let beta0 = self.config.beta0_from_parameter(&self.beta0);
         ControllerConfig {
             trajectory,
             beta0,

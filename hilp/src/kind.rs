@@ -6,7 +6,7 @@ use cosim::scenario::{Scenario, ScenarioError, UnitFile};
 use cosim::unit::{ExternalUnit, UnitError};
 use model_description::ModelDescription;
 
-use crate::{RemoteError, RemoteSpec, RemoteUnit};
+use crate::{Link, RemoteError, RemoteSpec, RemoteUnit};
 
 /// The unit kind `[units.NAME.udp]`.
 #[derive(Debug, Clone, Copy, Default)]
@@ -47,7 +47,7 @@ impl From<RemoteError> for UnitError {
     }
 }
 
-impl ExternalUnit for RemoteUnit {
+impl<L: Link + Send + 'static> ExternalUnit for RemoteUnit<L> {
     fn name(&self) -> &str {
         RemoteUnit::name(self)
     }
@@ -64,7 +64,7 @@ impl ExternalUnit for RemoteUnit {
     fn real_only(&self, what: &str) -> UnitError {
         UnitError::from(RemoteError::Usage {
             unit: self.name().to_owned(),
-            peer: self.peer(),
+            peer: self.peer().clone(),
             message: format!("{what}: a remote unit carries Real values only"),
         })
     }

@@ -50,6 +50,7 @@ use serde::Deserialize;
 
 pub use kind::Hilp;
 pub use protocol::ReplyTiming;
+pub use udp_unit::Link;
 pub use udp_unit::{LinkStats, RemoteError, RemoteUnit};
 
 /// What to do when a reply does not come (after the retries).
@@ -89,12 +90,52 @@ pub struct RemoteFile {
     pub bind: Option<String>,
 }
 
+/// Where a remote unit's peer is, as messages name it: a UDP address (`[units.NAME.udp]`), or the
+/// description of another carrier of HILP messages (a serial line, say) given by its crate.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Peer {
+    Address(SocketAddr),
+    Described(String),
+}
+
+impl std::fmt::Display for Peer {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Peer::Address(address) => address.fmt(f),
+            Peer::Described(text) => f.write_str(text),
+        }
+    }
+}
+
+impl From<SocketAddr> for Peer {
+    fn from(address: SocketAddr) -> Peer {
+        Peer::Address(address)
+    }
+}
+
+/// The interface and link policy of a remote unit as written, whatever carries its messages: the
+/// fields `[units.NAME.udp]` shares with the tables of other carriers (see [`RemoteSpec::declare`]).
+#[derive(Debug, Clone, Default)]
+pub struct InterfaceFile {
+    pub inputs: Vec<String>,
+    pub outputs: Vec<String>,
+    pub feedthrough: bool,
+    /// ms.
+    pub timeout: Option<u64>,
+    /// ms.
+    pub init_timeout: Option<u64>,
+    pub retries: Option<u32>,
+    pub on_timeout: Option<OnTimeout>,
+    pub max_lost: Option<u32>,
+}
+
 /// A remote unit, validated: where the peer is, its interface, and the link policy.
 #[derive(Debug, Clone)]
 pub struct RemoteSpec {
     pub unit: String,
-    pub peer: SocketAddr,
-    pub bind: SocketAddr,
+    pub peer: Peer,
+    /// The local UDP address (UDP peers only).
+    pub bind: Option<SocketAddr>,
     pub parameters: Vec<String>,
     pub inputs: Vec<String>,
     pub outputs: Vec<String>,
@@ -105,6 +146,15 @@ pub struct RemoteSpec {
     pub on_timeout: OnTimeout,
     pub max_lost: u32,
     model: ModelDescription,
+}
+
+/// What one message of a carrier can hold, for [`RemoteSpec::declare`].
+#[derive(Debug, Clone, Copy)]
+pub struct CarrierLimits {
+    /// The most f64 values of one message.
+    pub max_values: usize,
+    /// The message, for errors ("one datagram", "one serial frame").
+    pub what: &'static str,
 }
 
 /// Default reply timeout.
@@ -145,11 +195,51 @@ impl RemoteSpec {
                 "the local address and the peer must both be IPv4 or both IPv6",
             ));
         }
+        let interface = InterfaceFile {
+            inputs: file.inputs,
+            outputs: file.outputs,
+            feedthrough: file.feedthrough,
+            timeout: file.timeout,
+            init_timeout: file.init_timeout,
+            retries: file.retries,
+            on_timeout: file.on_timeout,
+            max_lost: file.max_lost,
+        };
+        let limits = CarrierLimits {
+            max_values: protocol::MAX_VALUES,
+            what: "one datagram",
+        };
+        RemoteSpec::declare(
+            scenario,
+            name,
+            unit,
+            "udp",
+            Peer::Address(peer),
+            Some(bind),
+            interface,
+            limits,
+        )
+    }
+
+    /// Validates the interface and link policy of unit `name`, whose messages a carrier of table
+    /// `[units.NAME.<table>]` brings to `peer`: the signal lists, the parameters, the timeouts.
+    #[allow(clippy::too_many_arguments)]
+    pub fn declare(
+        scenario: &Scenario,
+        name: &str,
+        unit: &UnitFile,
+        table: &str,
+        peer: Peer,
+        bind: Option<SocketAddr>,
+        file: InterfaceFile,
+        limits: CarrierLimits,
+    ) -> Result<RemoteSpec, ScenarioError> {
+        let key = |k: &str| format!("units.{name}.{table}.{k}");
         let mut seen = std::collections::HashMap::new();
         let mut declare = |list: &[String], what: &str| -> Result<Vec<String>, ScenarioError> {
             let mut names = Vec::new();
             for (i, text) in list.iter().enumerate() {
-                let at = format!("units.{name}.udp.{what}[{i}]");
+                let at = format!("units.{name}.{table}.{what}[{i}]");
                 for signal in expand_signal(text).map_err(|m| scenario.error(&at, m))? {
                     if let Some(first) = seen.insert(signal.clone(), at.clone()) {
                         return Err(scenario.error(
@@ -189,12 +279,12 @@ impl RemoteSpec {
             }
         }
         let values = inputs.len().max(outputs.len());
-        if values > protocol::MAX_VALUES {
+        if values > limits.max_values {
             return Err(scenario.error(
                 key("outputs"),
                 format!(
-                    "{values} signals do not fit one datagram (at most {})",
-                    protocol::MAX_VALUES
+                    "{values} signals do not fit {} (at most {})",
+                    limits.what, limits.max_values
                 ),
             ));
         }

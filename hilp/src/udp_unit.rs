@@ -30,7 +30,7 @@ use std::net::{SocketAddr, UdpSocket};
 use std::time::{Duration, Instant};
 
 use super::protocol::{self, MessageType, Reject, ReplyTiming};
-use super::{OnTimeout, RemoteSpec};
+use super::{OnTimeout, Peer, RemoteSpec};
 
 /// Warnings printed per link before rejections, stale replies and holds are only counted.
 const WARNINGS_SHOWN: u32 = 5;
@@ -41,7 +41,7 @@ pub enum RemoteError {
     #[error("unit `{unit}` ({peer}) at t = {time} s: no reply to {} sequence {sequence} within {timeout_ms} ms ({attempts} attempt{}){}", request.name(), if *attempts == 1 { "" } else { "s" }, policy_note(*request, *policy))]
     Timeout {
         unit: String,
-        peer: SocketAddr,
+        peer: Peer,
         time: f64,
         request: MessageType,
         sequence: u32,
@@ -52,14 +52,23 @@ pub enum RemoteError {
     #[error("unit `{unit}` ({peer}) at t = {time} s: the peer is gone: {reason}")]
     PeerGone {
         unit: String,
-        peer: SocketAddr,
+        peer: Peer,
+        time: f64,
+        reason: String,
+    },
+    /// The carrier of the messages failed mid-run: a corrupt frame on a serial line, the board
+    /// restarting (see [`Link::receive`]).
+    #[error("unit `{unit}` ({peer}) at t = {time} s: the link failed: {reason}")]
+    Link {
+        unit: String,
+        peer: Peer,
         time: f64,
         reason: String,
     },
     #[error("unit `{unit}` ({peer}) at t = {time} s: the peer answered {} sequence {sequence} with ERROR: {message}", request.name())]
     Peer {
         unit: String,
-        peer: SocketAddr,
+        peer: Peer,
         time: f64,
         request: MessageType,
         sequence: u32,
@@ -68,21 +77,21 @@ pub enum RemoteError {
     #[error("unit `{unit}` ({peer}): {context}: {source}")]
     Io {
         unit: String,
-        peer: SocketAddr,
+        peer: Peer,
         context: &'static str,
         source: std::sync::Arc<std::io::Error>,
     },
     #[error("unit `{unit}` ({peer}): {message}")]
     Usage {
         unit: String,
-        peer: SocketAddr,
+        peer: Peer,
         message: String,
     },
     /// A DCP slave (see the `dcp-fmi` crate) refused a request, reported an error, or stopped answering.
     #[error("DCP unit `{unit}` ({peer}) at t = {time} s: {message}")]
     Dcp {
         unit: String,
-        peer: SocketAddr,
+        peer: Peer,
         time: f64,
         message: String,
     },
@@ -182,7 +191,9 @@ pub trait Link {
     fn send(&mut self, datagram: &[u8]) -> std::io::Result<()>;
     /// Waits up to `timeout` for the next datagram from the peer and puts it into `buffer` (which is
     /// one byte longer than a datagram may be, so that an oversized one shows): its length, or `None`
-    /// when none came in time.
+    /// when none came in time. An error of kind `InvalidData` (a frame that failed its check),
+    /// `ConnectionReset` (the peer restarted) or `UnexpectedEof` (the line closed) ends the run with
+    /// [`RemoteError::Link`], naming the time.
     fn receive(&mut self, buffer: &mut [u8], timeout: Duration) -> std::io::Result<Option<usize>>;
 }
 
@@ -238,14 +249,20 @@ impl RemoteUnit<UdpSocket> {
     pub fn connect(spec: RemoteSpec, nominal_step: f64) -> Result<RemoteUnit, RemoteError> {
         let io = |context: &'static str, e: std::io::Error| RemoteError::Io {
             unit: spec.unit.clone(),
-            peer: spec.peer,
+            peer: spec.peer.clone(),
             context,
             source: std::sync::Arc::new(e),
         };
-        let socket =
-            UdpSocket::bind(spec.bind).map_err(|e| io("binding the local UDP socket", e))?;
+        let (Peer::Address(peer), Some(bind)) = (&spec.peer, spec.bind) else {
+            return Err(RemoteError::Usage {
+                unit: spec.unit.clone(),
+                peer: spec.peer.clone(),
+                message: "not a UDP peer".into(),
+            });
+        };
+        let socket = UdpSocket::bind(bind).map_err(|e| io("binding the local UDP socket", e))?;
         socket
-            .connect(spec.peer)
+            .connect(*peer)
             .map_err(|e| io("connecting the UDP socket to the peer", e))?;
         Ok(RemoteUnit::with_link(spec, nominal_step, socket))
     }
@@ -289,8 +306,8 @@ impl<L: Link> RemoteUnit<L> {
         &self.spec.unit
     }
 
-    pub fn peer(&self) -> SocketAddr {
-        self.spec.peer
+    pub fn peer(&self) -> &Peer {
+        &self.spec.peer
     }
 
     pub fn stats(&self) -> &LinkStats {
@@ -305,7 +322,7 @@ impl<L: Link> RemoteUnit<L> {
     fn usage(&self, message: impl Into<String>) -> RemoteError {
         RemoteError::Usage {
             unit: self.spec.unit.clone(),
-            peer: self.spec.peer,
+            peer: self.spec.peer.clone(),
             message: message.into(),
         }
     }
@@ -520,7 +537,7 @@ impl<L: Link> RemoteUnit<L> {
             }
             Answer::Lost { attempts } => Err(RemoteError::Timeout {
                 unit: self.spec.unit.clone(),
-                peer: self.spec.peer,
+                peer: self.spec.peer.clone(),
                 time: self.start_time,
                 request: MessageType::Init,
                 sequence,
@@ -562,7 +579,7 @@ impl<L: Link> RemoteUnit<L> {
         match self.spec.on_timeout {
             OnTimeout::Fail => Err(RemoteError::Timeout {
                 unit: self.spec.unit.clone(),
-                peer: self.spec.peer,
+                peer: self.spec.peer.clone(),
                 time,
                 request: MessageType::StepRequest,
                 sequence,
@@ -575,7 +592,7 @@ impl<L: Link> RemoteUnit<L> {
                 if self.consecutive_lost >= self.spec.max_lost {
                     return Err(RemoteError::PeerGone {
                         unit: self.spec.unit.clone(),
-                        peer: self.spec.peer,
+                        peer: self.spec.peer.clone(),
                         time,
                         reason: format!(
                             "no reply to {} requests in a row (max_lost = {}), the last sequence {sequence}",
@@ -631,6 +648,21 @@ impl<L: Link> RemoteUnit<L> {
                     Ok(Some(n)) => n,
                     Ok(None) => break,
                     Err(e) if e.kind() == ErrorKind::Interrupted => continue,
+                    Err(e)
+                        if matches!(
+                            e.kind(),
+                            ErrorKind::InvalidData
+                                | ErrorKind::ConnectionReset
+                                | ErrorKind::UnexpectedEof
+                        ) =>
+                    {
+                        return Err(RemoteError::Link {
+                            unit: self.spec.unit.clone(),
+                            peer: self.spec.peer.clone(),
+                            time,
+                            reason: e.to_string(),
+                        })
+                    }
                     Err(e) if e.kind() == ErrorKind::ConnectionRefused => {
                         return Err(self.gone(
                             time,
@@ -697,7 +729,7 @@ impl<L: Link> RemoteUnit<L> {
             let message = protocol::error_text(datagram);
             return Err(Some(RemoteError::Peer {
                 unit: self.spec.unit.clone(),
-                peer: self.spec.peer,
+                peer: self.spec.peer.clone(),
                 time,
                 request,
                 sequence,
@@ -730,7 +762,7 @@ impl<L: Link> RemoteUnit<L> {
     fn gone(&self, time: f64, reason: &str) -> RemoteError {
         RemoteError::PeerGone {
             unit: self.spec.unit.clone(),
-            peer: self.spec.peer,
+            peer: self.spec.peer.clone(),
             time,
             reason: reason.to_owned(),
         }
@@ -740,7 +772,7 @@ impl<L: Link> RemoteUnit<L> {
     fn io(&self, context: &'static str, e: std::io::Error) -> RemoteError {
         RemoteError::Io {
             unit: self.spec.unit.clone(),
-            peer: self.spec.peer,
+            peer: self.spec.peer.clone(),
             context,
             source: std::sync::Arc::new(e),
         }

@@ -24,6 +24,8 @@
 //! bound of |d_i| ≤ delta |sigma_i|^½; [`Adaptation::finite_time_bound`] gives it, and
 //! [`Adaptation::below_finite_time_bound`] lists the gains below its delta = 0 value (the smallest it can be).
 
+use alloc::vec::Vec;
+
 use super::super_twisting::sign;
 use super::ControlError;
 use crate::Vector6;
@@ -67,8 +69,8 @@ pub struct BelowBound {
     pub bound: f64,
 }
 
-impl std::fmt::Display for BelowBound {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+impl core::fmt::Display for BelowBound {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
         write!(
             f,
             "{}[{}] = {} is below the finite-time bound of eq. (24), {:.6} (with delta = 0, its smallest \
@@ -154,8 +156,9 @@ impl Adaptation {
     /// decrease.
     pub fn alpha_rate(&self, alpha: &Vector6, sigma: &Vector6) -> Vector6 {
         Vector6::from_fn(|i, _| {
-            let rate =
-                self.omega1[i] * (0.5 * self.gamma1[i]).sqrt() * sign(sigma[i].abs() - self.mu[i]);
+            let rate = self.omega1[i]
+                * libm::sqrt(0.5 * self.gamma1[i])
+                * sign(sigma[i].abs() - self.mu[i]);
             if alpha[i] <= self.alpha_min[i] && rate < 0.0 {
                 0.0
             } else {

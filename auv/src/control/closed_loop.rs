@@ -29,8 +29,8 @@ pub enum LoopError {
     Plant(PlantError),
 }
 
-impl std::fmt::Display for LoopError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+impl core::fmt::Display for LoopError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
         match self {
             LoopError::Control(e) => write!(f, "controller: {e}"),
             LoopError::Plant(e) => write!(f, "plant: {e}"),
@@ -38,7 +38,7 @@ impl std::fmt::Display for LoopError {
     }
 }
 
-impl std::error::Error for LoopError {}
+impl core::error::Error for LoopError {}
 
 /// Runs `steps` communication steps of length h from the plant's current time, calling `observe` at each of
 /// the steps + 1 communication points (the first at the start, the last at the end).

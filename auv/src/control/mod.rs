@@ -25,7 +25,10 @@ pub mod closed_loop;
 pub mod nominal;
 pub mod super_twisting;
 
-use std::fmt;
+use alloc::format;
+use alloc::string::{String, ToString};
+use alloc::vec::Vec;
+use core::fmt;
 
 use crate::allocation::ThrustAllocation;
 use crate::dynamics::Vehicle;
@@ -92,7 +95,7 @@ impl fmt::Display for ControlError {
     }
 }
 
-impl std::error::Error for ControlError {}
+impl core::error::Error for ControlError {}
 
 impl From<ParameterError> for ControlError {
     fn from(e: ParameterError) -> Self {
@@ -186,6 +189,22 @@ impl ControllerConfig {
             .unwrap_or_else(|| self.adaptation.beta(&self.alpha0))
     }
 
+    /// beta0 as the AuvController FMU's `beta0` parameter gives it: all 0 (its start value) is eq. (17)
+    /// (`None`); otherwise the elements set, eq. (17) from this configuration's alpha0, epsilon,
+    /// lambda for those left at 0. The FMU and the PIL firmware build their configuration with it.
+    pub fn beta0_from_parameter(&self, beta0: &Vector6) -> Option<Vector6> {
+        (*beta0 != Vector6::zeros()).then(|| {
+            let derived = self.adaptation.beta(&self.alpha0);
+            Vector6::from_fn(|i, _| {
+                if beta0[i] == 0.0 {
+                    derived[i]
+                } else {
+                    beta0[i]
+                }
+            })
+        })
+    }
+
     /// The gains this controller can run with that are below eq. (24)'s finite-time bound (delta = 0):
     /// alpha0, and for the ABSTSMC with mu > 0 alpha_min (alpha can fall to it). Not an error: eq. (24)
     /// is sufficient, not necessary, and delta is unknown; the FMU logs them as warnings.
@@ -208,7 +227,7 @@ impl ControllerConfig {
                 } else {
                     "eq. (17) from alpha0, epsilon, lambda"
                 };
-                let beta0 = self.beta0().map(|b| (b * 1e6).round() / 1e6);
+                let beta0 = self.beta0().map(|b| libm::round(b * 1e6) / 1e6);
                 format!(
                     "BSTSMC: constant alpha = alpha0 = {}, beta = beta0 = {} ({source})",
                     fmt_vector(&self.alpha0),
@@ -220,7 +239,7 @@ impl ControllerConfig {
                     "ABSTSMC: the paper's adaptive law, eq. (17) as printed (mu = 0): alpha_dot = omega1 \
                      sqrt(gamma1/2) = {:.6} /s while sigma != 0, from alpha0 = {}; beta = 2 epsilon alpha + \
                      lambda + 4 epsilon^2",
-                    a.omega1[0] * (0.5 * a.gamma1[0]).sqrt(),
+                    a.omega1[0] * libm::sqrt(0.5 * a.gamma1[0]),
                     fmt_vector(&self.alpha0)
                 ),
                 adaptation::AdaptiveLaw::BoundaryLayer => format!(

@@ -19,7 +19,7 @@ pub fn sign(x: f64) -> f64 {
 
 /// −alpha |sigma|^½ sign(sigma) + v, element-wise: the bracket of eq. (16), in acceleration units (eta_ddot).
 pub fn switching_term(alpha: &Vector6, sigma: &Vector6, v: &Vector6) -> Vector6 {
-    Vector6::from_fn(|i, _| -alpha[i] * sigma[i].abs().sqrt() * sign(sigma[i]) + v[i])
+    Vector6::from_fn(|i, _| -alpha[i] * libm::sqrt(sigma[i].abs()) * sign(sigma[i]) + v[i])
 }
 
 /// v_dot = −beta sign(sigma), element-wise (eq. 16).
