@@ -33,3 +33,35 @@ target/release/fmu-master run scenarios/paper-bstsmc.toml --stop-time 10 --out "
 PIL_FIRMWARE="$firmware" pil-firmware/pil-loop.sh scenarios/pil-bstsmc.toml --stop-time 10 --out "$out/qemu"
 python3 pil-firmware/compare.py "$out/in-process/results.csv" "$out/qemu/results.csv"
 stamp "10 s closed loop with the firmware in QEMU: bit-identical to the in-process run"
+
+# Bad input, one firmware: a parameter it does not know, an enumeration out of range and a gain out of
+# range are each refused by the firmware with ERROR, which fmu-master prints and exits 1 on; then the
+# same firmware, not reset, runs a good session whose values are the in-process run's bit for bit.
+port=5599
+variant() { # name sed-expression
+    sed -e "s#\.\./target/fmu#$PWD/target/fmu#" -e "s#127\.0\.0\.1:5555#127.0.0.1:$port#" -e "$2" \
+        scenarios/pil-bstsmc.toml >"$out/$1.toml"
+}
+variant unknown 's/^controller = 1 .*/controller = 1\nmass = 12.0/'
+variant enumeration 's/^controller = 1 .*/controller = 3/'
+variant gain 's/^controller = 1 .*/controller = 1\nK1 = [-1.0, 2.0, 2.0, 5.0, 5.0, 5.0]/'
+variant good 's/^controller = 1 .*/controller = 1/'
+qemu-system-arm -M mps2-an500 -nographic -monitor none -semihosting-config enable=on,target=native \
+    -icount shift=0 -kernel "$firmware" -serial "tcp:127.0.0.1:$port,server=on,wait=on" >"$out/qemu-faults.log" 2>&1 &
+qemu=$!
+trap 'kill $qemu 2>/dev/null || true' EXIT
+expect_refusal() { # name text
+    if target/release/fmu-master run "$out/$1.toml" --stop-time 0.1 --out "$out/$1" 2>"$out/$1.err" >/dev/null; then
+        echo "error: the firmware accepted $1" >&2; exit 1
+    fi
+    grep -F "$2" "$out/$1.err" || { cat "$out/$1.err" >&2; echo "error: $1: no \"$2\"" >&2; exit 1; }
+}
+expect_refusal unknown 'parameter `mass` is not known to this firmware'
+expect_refusal enumeration 'controller must be 1 (BSTSMC) or 2 (ABSTSMC)'
+expect_refusal gain 'parameter K1[1] must be finite and > 0'
+target/release/fmu-master run "$out/good.toml" --stop-time 1 --out "$out/good" >/dev/null
+target/release/fmu-master run scenarios/paper-bstsmc.toml --stop-time 1 --out "$out/in-process-1s" >/dev/null
+python3 pil-firmware/compare.py "$out/in-process-1s/results.csv" "$out/good/results.csv"
+kill $qemu; wait $qemu 2>/dev/null || true
+trap - EXIT
+stamp "bad parameters refused by the firmware, then a good session on it without a reset"

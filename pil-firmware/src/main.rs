@@ -131,6 +131,7 @@ fn main() -> ! {
     let mut rejected: u32 = 0;
     loop {
         let Some(byte) = board.read_byte() else {
+            board.wait_for_byte();
             continue;
         };
         match decoder.push(byte) {

@@ -11,6 +11,10 @@ pub trait Board {
     fn describe(&self, out: &mut dyn core::fmt::Write) -> core::fmt::Result;
     /// The next byte from the master, if one has arrived (never blocks).
     fn read_byte(&mut self) -> Option<u8>;
+    /// Sleeps until a byte may have arrived (an interrupt), or returns at once if one is waiting.
+    /// Polling the port without a pause would also work, but under QEMU every poll of a device
+    /// register takes the emulator's global lock, which starves the thread that delivers the bytes.
+    fn wait_for_byte(&mut self);
     /// Sends one byte to the master (blocks while the transmitter is busy).
     fn write_byte(&mut self, byte: u8);
     /// The free-running counter, in [`Board::TICK_BITS`] bits; differences modulo 2^bits time code.
