@@ -65,3 +65,23 @@ python3 pil-firmware/compare.py "$out/in-process-1s/results.csv" "$out/good/resu
 kill $qemu; wait $qemu 2>/dev/null || true
 trap - EXIT
 stamp "bad parameters refused by the firmware, then a good session on it without a reset"
+
+# A board reset mid-run (QEMU's monitor: system_reset): the firmware boots again and announces it; the
+# run ends with an error naming the unit and the time, and the rows before it are in results.csv.
+qemu-system-arm -M mps2-an500 -nographic -semihosting-config enable=on,target=native \
+    -icount shift=0 -kernel "$firmware" -serial "tcp:127.0.0.1:$port,server=on,wait=on" \
+    -monitor "unix:$out/monitor.sock,server=on,wait=off" >"$out/qemu-reset.log" 2>&1 &
+qemu=$!
+trap 'kill $qemu 2>/dev/null || true' EXIT
+# The whole 180 s, which takes minutes here: the reset 5 s after the start comes long before its end.
+target/release/fmu-master run "$out/good.toml" --out "$out/reset" 2>"$out/reset.err" >/dev/null &
+run=$!
+sleep 5
+python3 -c 'import socket, sys; s = socket.socket(socket.AF_UNIX); s.connect(sys.argv[1]); s.sendall(b"system_reset\n")' \
+    "$out/monitor.sock"
+if wait $run; then echo "error: the run went on after the board reset" >&2; exit 1; fi
+grep -F "the board restarted during the session" "$out/reset.err" || { cat "$out/reset.err" >&2; exit 1; }
+echo "rows kept: $(($(wc -l <"$out/reset/results.csv") - 1))"
+kill $qemu; wait $qemu 2>/dev/null || true
+trap - EXIT
+stamp "a board reset mid-run ends the run with the unit and the time, rows kept"

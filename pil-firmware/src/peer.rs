@@ -352,7 +352,7 @@ impl Peer {
         let step = f64_at(message, 24);
         let count = u32_at(message, 32) as usize;
         let request = (pil_frame::crc32(message), message.len());
-        if kind != INIT && self.session.is_some() && sequence == self.last_sequence {
+        if kind != INIT && sequence == self.last_sequence && self.reply_len > 0 {
             if request == self.last_request {
                 return Answer::Reply(self.reply_len); // a retransmission: the kept reply
             }
