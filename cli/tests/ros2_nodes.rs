@@ -256,7 +256,9 @@ fn an_odometry_stamped_for_the_previous_point_is_refused() {
     let (code, stderr) = odometry_run(dir.path(), &scenario, "0");
     assert_eq!(code, Some(1), "{stderr}");
     assert!(
-        stderr.contains("topic `/auv/odom`: a sample stamped 0 s where t = 0.01 s was due (lockstep)"),
+        stderr.contains(
+            "topic `/auv/odom`: a sample stamped 0 s where t = 0.01 s was due (lockstep)"
+        ),
         "{stderr}"
     );
     // Refused at the first point: no row of the run's recorded after its header.

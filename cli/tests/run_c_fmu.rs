@@ -352,7 +352,10 @@ fn after_fmi2error_the_master_only_frees_the_instance() {
     assert_eq!(calls[0], "failed with fmi2Error at t = 0.5");
     let after = &calls[1..];
     for call in after {
-        assert!(ALLOWED.contains(&call.as_str()), "{call} after fmi2Error: {after:?}");
+        assert!(
+            ALLOWED.contains(&call.as_str()),
+            "{call} after fmi2Error: {after:?}"
+        );
     }
     assert_eq!(after, ["fmi2FreeInstance"]);
 }

@@ -8,7 +8,9 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use packaging::symbols::{check_glibc_ceiling, required_glibc, within_glibc_ceiling, GLIBC_CEILING};
+use packaging::symbols::{
+    check_glibc_ceiling, required_glibc, within_glibc_ceiling, GLIBC_CEILING,
+};
 
 #[test]
 fn the_ceiling_is_2_17_compared_as_numbers() {
@@ -27,7 +29,9 @@ fn run(program: &str, args: &[&std::ffi::OsStr]) -> String {
     let output = Command::new(program)
         .args(args)
         .output()
-        .unwrap_or_else(|e| panic!("cannot run `{program}` (this test needs cc and binutils' objdump): {e}"));
+        .unwrap_or_else(|e| {
+            panic!("cannot run `{program}` (this test needs cc and binutils' objdump): {e}")
+        });
     assert!(
         output.status.success(),
         "`{program} {args:?}` failed:\n{}",

@@ -648,17 +648,33 @@ mod tests {
             }
         }
         // The message as the user reads it: the stale stamp of t_2 = 0.52 s where t_3 = 0.53 s was due.
-        let stale = check_stamp(topic, Time { sec: 0, nanosec: 520_000_000 }, 0.5 + 3.0 * 0.01);
+        let stale = check_stamp(
+            topic,
+            Time {
+                sec: 0,
+                nanosec: 520_000_000,
+            },
+            0.5 + 3.0 * 0.01,
+        );
         assert_eq!(
             stale.unwrap_err().to_string(),
             "topic `/auv/odom`: a sample stamped 0.52 s where t = 0.53 s was due (lockstep)"
         );
         // 100 + 12344·0.01 = 223.44 s stale against 223.45 s (printed as the grid's f64 prints).
         let due = 100.0 + 12345.0 * 0.01;
-        let stale = check_stamp(topic, Time { sec: 223, nanosec: 440_000_000 }, due);
+        let stale = check_stamp(
+            topic,
+            Time {
+                sec: 223,
+                nanosec: 440_000_000,
+            },
+            due,
+        );
         assert_eq!(
             stale.unwrap_err().to_string(),
-            format!("topic `/auv/odom`: a sample stamped 223.44 s where t = {due} s was due (lockstep)")
+            format!(
+                "topic `/auv/odom`: a sample stamped 223.44 s where t = {due} s was due (lockstep)"
+            )
         );
     }
 }
