@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # CI stage (issue 32): processor in the loop. Builds the controller firmware for the Cortex-M7 with
-# Debian's rustc (rustc-web, rust-web-src) and lld, runs the paper's loop for 10 s with it in QEMU's
-# mps2-an500 (qemu-system-arm) against the plant FMU, and checks every recorded value against the
-# in-process run of scenarios/paper-bstsmc.toml bit for bit. Needs the FMUs (cargo run --release -p
-# packaging) and fmu-master (release). Prints its own time; exits non-zero on failure.
+# Debian's toolchain (rustc-web, rust-web-src, rust-web-clippy, lld) and lints it; runs the paper's
+# loop for 10 s with it in QEMU's mps2-an500 (qemu-system-arm) against the plant FMU and checks every
+# recorded value against the in-process run of scenarios/paper-bstsmc.toml bit for bit; then the
+# firmware's refusals of bad parameters, a new session without a reset, and a reset mid-run.
+# Needs the FMUs (cargo run --release -p packaging). Prints its own time; exits non-zero on failure.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 t0=$(date +%s)
@@ -14,17 +15,21 @@ command -v qemu-system-arm >/dev/null || need+=(qemu-system-arm)
 [ -x /usr/bin/ld.lld ] || need+=(lld)
 [ -x /usr/bin/rustc ] || need+=(rustc-web)
 compgen -G "/usr/src/rustc-*/library/core" >/dev/null || need+=(rust-web-src)
+[ -x /usr/bin/clippy-driver ] || need+=(rust-web-clippy)
 if [ ${#need[@]} -gt 0 ]; then
     apt-get update -qq
     DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "${need[@]}" >/dev/null
 fi
 stamp "tools: $(qemu-system-arm --version | head -1); $(/usr/bin/rustc --version)"
 
-(cd pil-firmware && env -u RUSTUP_TOOLCHAIN RUSTC=/usr/bin/rustc RUSTC_BOOTSTRAP=1 \
-    nice -n 10 /usr/bin/cargo build --release --locked --quiet)
+# Debian's toolchain throughout (PATH first: cargo clippy runs the clippy-driver next to it).
+debian() { (cd pil-firmware && env -u RUSTUP_TOOLCHAIN RUSTC=/usr/bin/rustc RUSTC_BOOTSTRAP=1 PATH="/usr/bin:$PATH" \
+    nice -n 10 /usr/bin/cargo "$@" --release --locked --quiet); }
+debian build
+debian clippy -- -D warnings
 firmware=pil-firmware/target/thumbv7em-none-eabihf/release/pil-firmware
 llvm-size "$firmware"
-stamp "firmware built"
+stamp "firmware built, clippy clean"
 
 cargo build --release --quiet -p fmu-master
 out=results/pil-ci

@@ -137,12 +137,15 @@ fn input_named(name: &str) -> Option<Input> {
         .or_else(|| element(name, "nu", 6).map(Input::Nu))
 }
 
+/// An output family: its name, its length and its element.
+type OutputFamily = (&'static str, usize, fn(usize) -> Output);
+
 fn output_named(name: &str) -> Option<Output> {
     Some(match name {
         "step_ticks" => Output::StepTicks,
         "stack_high_water" => Output::StackHighWater,
         _ => {
-            let families: [(&str, usize, fn(usize) -> Output); 6] = [
+            let families: [OutputFamily; 6] = [
                 ("thruster_cmd", THRUSTERS, Output::ThrusterCmd),
                 ("eta_d", 6, Output::EtaD),
                 ("tau_cmd", 6, Output::TauCmd),
