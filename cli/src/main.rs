@@ -10,6 +10,7 @@
 //! fmu-master dcp-description FMU [--bind ADDR] [--out F]                # its DCP slave description
 //! fmu-master paper [--out results/paper]                                # Tables I–VI, Figures 3–7
 //! fmu-master info FMU                                                   # variables and capabilities
+//! fmu-master simulate FMU [--stop-time T] [--step H] [--input in.csv] [--set NAME=VALUE] [--output out.csv]
 //! fmu-master bench [--runs N]                                           # FMI path vs direct auv calls
 //! fmu-master sweep CAMPAIGN.toml [--out DIR] [--jobs N] [--resume]      # DIR/runs.csv, summary.md, PNGs
 //! fmu-master bench-sweep [--campaign FILE] [--runs N]                   # per-run overhead, 2 vs 1 workers
@@ -25,6 +26,7 @@ use std::process::ExitCode;
 use anyhow::Context;
 use clap::{Parser, Subcommand};
 
+use cosim::fmu::instance::display_time;
 use cosim::recorder::{BackgroundRecorder, CsvRecorder};
 use cosim::scenario::Overrides;
 use cosim::simulation::{self, Simulation};
@@ -75,6 +77,45 @@ enum Command {
         spin_us: u64,
         /// Print every FMI call to the FMU units, with its arguments and returned status, on standard
         /// error (as fmusim's --log-fmi-calls and fmpy's fmiCallLogger do).
+        #[arg(long)]
+        log_fmi_calls: bool,
+        /// Drive unit NAME's inputs from a CSV (`time`, then one column per input name), as the
+        /// scenario key `[units.NAME] input = "FILE"` does. Repeatable.
+        #[arg(long, value_name = "NAME=FILE")]
+        input: Vec<String>,
+        /// Refuse an FMU for every FMI 2.0 rule its description breaks, not only for those a
+        /// co-simulation cannot run with (as the scenario key `strict = true`).
+        #[arg(long)]
+        strict: bool,
+    },
+    /// Run one FMU without a scenario file, as `fmpy simulate` and fmusim do: every output recorded
+    /// (bare variable names as columns), times from the command line or the FMU's DefaultExperiment.
+    Simulate {
+        /// The .fmu file.
+        fmu: PathBuf,
+        /// Start time in s [default: DefaultExperiment startTime, else 0].
+        #[arg(long)]
+        start_time: Option<f64>,
+        /// Stop time in s [default: DefaultExperiment stopTime, else start + 1].
+        #[arg(long)]
+        stop_time: Option<f64>,
+        /// Communication step in s [default: DefaultExperiment stepSize, else (stop − start) / 500].
+        #[arg(long)]
+        step: Option<f64>,
+        /// A CSV driving the FMU's inputs (`time`, then one column per input name).
+        #[arg(long)]
+        input: Option<PathBuf>,
+        /// The CSV to write [default: <FMU stem>_out.csv].
+        #[arg(long)]
+        output: Option<PathBuf>,
+        /// A parameter or an input's start value, VALUE as in a scenario file (`2.5`, `3`, `true`,
+        /// an enumeration item or a String). Repeatable.
+        #[arg(long = "set", value_name = "NAME=VALUE")]
+        set: Vec<String>,
+        /// Refuse the FMU for every FMI 2.0 rule its description breaks.
+        #[arg(long)]
+        strict: bool,
+        /// Print every FMI call on standard error.
         #[arg(long)]
         log_fmi_calls: bool,
     },
@@ -148,7 +189,8 @@ enum Command {
         scenarios: PathBuf,
     },
     /// Print an FMU's model description: variables (vr, causality, variability, type, unit, start,
-    /// description) and capabilities.
+    /// description) and capabilities, then every FMI 2.0 rule it breaks (whether or not `run` would
+    /// refuse the FMU for it).
     Info {
         /// The .fmu file.
         fmu: PathBuf,
@@ -207,46 +249,108 @@ fn unit_kinds() -> cosim::kind::UnitKinds {
     kinds
 }
 
-fn run(
-    scenario: &Path,
+/// What `run` takes from the command line besides the scenario.
+struct RunOptions {
     out: Option<PathBuf>,
     overrides: Overrides,
     realtime: Option<std::time::Duration>,
     parameter_set: Option<String>,
     log_fmi_calls: bool,
+    inputs: Vec<String>,
+    strict: bool,
+}
+
+/// `--input NAME=FILE` and `--strict` applied to a parsed scenario.
+fn apply_command_line(
+    scenario: &mut cosim::scenario::Scenario,
+    inputs: &[String],
+    strict: bool,
 ) -> anyhow::Result<()> {
+    scenario.file.strict |= strict;
+    for argument in inputs {
+        let (name, file) = argument
+            .split_once('=')
+            .ok_or_else(|| anyhow::anyhow!("--input {argument}: expected NAME=FILE"))?;
+        let names: Vec<&str> = scenario.file.units.keys().map(String::as_str).collect();
+        let names = names.join(", ");
+        let unit = scenario.file.units.get_mut(name).ok_or_else(|| {
+            anyhow::anyhow!(
+                "--input {argument}: the scenario has no unit `{name}` (units: {names})"
+            )
+        })?;
+        // Relative to the working directory, as every command-line path.
+        unit.input = Some(std::path::absolute(file)?);
+    }
+    Ok(())
+}
+
+fn run(scenario: &Path, options: RunOptions) -> anyhow::Result<()> {
     // An imported SSP's unpacked archive must outlive the run (the scenario points into it).
     let mut _imported = None;
-    let loaded = if ssp::import::is_system(scenario) {
-        let options = ssp::import::Options { parameter_set };
-        let imported = ssp::import::import(scenario, &options)?;
+    let parsed = if ssp::import::is_system(scenario) {
+        let ssp_options = ssp::import::Options {
+            parameter_set: options.parameter_set,
+        };
+        let imported = ssp::import::import(scenario, &ssp_options)?;
         for warning in &imported.warnings {
             eprintln!("warning: {warning}");
         }
-        let loaded =
-            simulation::load_scenario_with(imported.scenario.clone(), overrides, &unit_kinds())?;
+        let parsed = imported.scenario.clone();
         _imported = Some(imported);
-        loaded
+        parsed
     } else {
-        if parameter_set.is_some() {
+        if options.parameter_set.is_some() {
             anyhow::bail!("--parameter-set applies to an .ssp or .ssd system only");
         }
-        simulation::load_with(scenario, overrides, &unit_kinds())?
+        cosim::scenario::Scenario::load(scenario)?
     };
-    for warning in &loaded.resolved.warnings {
-        eprintln!("warning: {warning}");
-    }
-    let out = out.unwrap_or_else(|| {
+    let mut parsed = parsed;
+    apply_command_line(&mut parsed, &options.inputs, options.strict)?;
+    let loaded = simulation::load_scenario_with(parsed, options.overrides, &unit_kinds())?;
+    let out = options.out.unwrap_or_else(|| {
         PathBuf::from("results").join(scenario.file_stem().unwrap_or_else(|| "run".as_ref()))
     });
     std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
-    let csv_path = out.join("results.csv");
-    let file = std::fs::File::create(&csv_path)
+    execute(
+        loaded,
+        &out.join("results.csv"),
+        options.realtime,
+        options.log_fmi_calls,
+        false,
+    )
+}
+
+/// Runs a loaded scenario into `csv_path`: the warnings first, progress on a terminal, the summary
+/// (or the failure, with the rows so far kept) at the end. `bare_names`: columns without the
+/// `unit.` prefix (one-FMU `simulate`, as fmpy and fmusim name them).
+fn execute(
+    loaded: simulation::Loaded,
+    csv_path: &Path,
+    realtime: Option<std::time::Duration>,
+    log_fmi_calls: bool,
+    bare_names: bool,
+) -> anyhow::Result<()> {
+    for warning in &loaded.resolved.warnings {
+        eprintln!("warning: {warning}");
+    }
+    let has_text = !loaded.resolved.record_text.is_empty();
+    let file = std::fs::File::create(csv_path)
         .with_context(|| format!("creating {}", csv_path.display()))?;
     // Formatting the CSV on a second thread overlaps it with the run (and keeps it off a paced run's
-    // deadline path); it writes the same bytes (recorder::background).
-    let mut recorder = BackgroundRecorder::new(CsvRecorder::new(file))
-        .context("starting the CSV writer thread")?;
+    // deadline path); it writes the same bytes (recorder::background). It carries numbers only, so
+    // a run that records Strings writes on this thread.
+    let csv: Box<dyn cosim::recorder::Recorder> = if has_text {
+        Box::new(CsvRecorder::new(file))
+    } else {
+        Box::new(
+            BackgroundRecorder::new(CsvRecorder::new(file))
+                .context("starting the CSV writer thread")?,
+        )
+    };
+    let mut recorder = BareNames {
+        inner: csv,
+        strip: bare_names,
+    };
     let call_log = log_fmi_calls.then(cosim::fmu::CallLog::stderr);
     let mut simulation = Simulation::with_call_log(loaded, call_log)?;
     if let Some(spin) = realtime {
@@ -282,10 +386,19 @@ fn run(
     }
     match outcome {
         Ok(summary) => {
+            if let Some((u, t)) = summary.ended_by {
+                eprintln!(
+                    "unit `{}` ended the simulation itself at t = {} s (its fmi2DoStep from t = {} s \
+                     returned fmi2Discard with fmi2Terminated, FMI 2.0 §4.2.3); every unit terminated",
+                    simulation.units()[u].name(),
+                    display_time(summary.stop_time),
+                    display_time(t)
+                );
+            }
             eprintln!(
                 "{} steps to t = {} s in {:.1} ms; wrote {} ({} rows)",
                 summary.steps,
-                summary.stop_time,
+                display_time(summary.stop_time),
                 started.elapsed().as_secs_f64() * 1e3,
                 csv_path.display(),
                 summary.rows
@@ -300,6 +413,170 @@ fn run(
             Err(error.into())
         }
     }
+}
+
+/// Forwards to a recorder, with each column's `unit.` prefix dropped when `strip` is set.
+struct BareNames {
+    inner: Box<dyn cosim::recorder::Recorder>,
+    strip: bool,
+}
+
+impl cosim::recorder::Recorder for BareNames {
+    fn begin(&mut self, columns: &[String]) -> std::io::Result<()> {
+        if !self.strip {
+            return self.inner.begin(columns);
+        }
+        let bare: Vec<String> = columns
+            .iter()
+            .map(|c| c.split_once('.').map_or(c.as_str(), |(_, v)| v).to_owned())
+            .collect();
+        self.inner.begin(&bare)
+    }
+    fn sample(&mut self, time: f64, values: &[f64]) -> std::io::Result<()> {
+        self.inner.sample(time, values)
+    }
+    fn finish(&mut self) -> std::io::Result<()> {
+        self.inner.finish()
+    }
+    fn text_columns(&mut self, positions: &[usize]) -> std::io::Result<()> {
+        self.inner.text_columns(positions)
+    }
+    fn sample_with_text(
+        &mut self,
+        time: f64,
+        values: &[f64],
+        texts: &[String],
+    ) -> std::io::Result<()> {
+        self.inner.sample_with_text(time, values, texts)
+    }
+}
+
+/// What `simulate` takes from the command line.
+struct SimulateOptions {
+    start_time: Option<f64>,
+    stop_time: Option<f64>,
+    step: Option<f64>,
+    input: Option<PathBuf>,
+    output: Option<PathBuf>,
+    set: Vec<String>,
+    strict: bool,
+    log_fmi_calls: bool,
+}
+
+/// `simulate`: the FMU as the one unit of a scenario made here (named by its model identifier),
+/// every output recorded under its bare name.
+fn simulate(fmu: &Path, options: SimulateOptions) -> anyhow::Result<()> {
+    let description = cosim::fmu::Fmu::read_description(fmu)?.model_description;
+    let experiment = description.default_experiment.clone().unwrap_or_default();
+    let start_time = options.start_time.or(experiment.start_time).unwrap_or(0.0);
+    let stop_time = options
+        .stop_time
+        .or(experiment.stop_time)
+        .unwrap_or(start_time + 1.0);
+    let step = options
+        .step
+        .or(experiment.step_size)
+        .unwrap_or((stop_time - start_time) / 500.0);
+    let name = description
+        .co_simulation
+        .as_ref()
+        .map(|cs| cs.model_identifier.clone())
+        .filter(|n| !n.is_empty() && !n.contains('.'))
+        .unwrap_or_else(|| "fmu".to_owned());
+    let mut unit = cosim::scenario::UnitFile {
+        fmu: std::path::absolute(fmu)?,
+        instance: None,
+        logging: false,
+        log_categories: Vec::new(),
+        parameters: Default::default(),
+        start: Default::default(),
+        input: options
+            .input
+            .as_deref()
+            .map(std::path::absolute)
+            .transpose()?,
+        kinds: Default::default(),
+    };
+    for argument in &options.set {
+        let (variable, text) = argument
+            .split_once('=')
+            .ok_or_else(|| anyhow::anyhow!("--set {argument}: expected NAME=VALUE"))?;
+        let value = toml::from_str::<toml::Table>(&format!("v = {text}"))
+            .ok()
+            .and_then(|mut t| t.remove("v"))
+            .unwrap_or_else(|| toml::Value::String(text.to_owned()));
+        let causality = description
+            .variable_by_name(variable)
+            .map(|(_, v)| v.causality);
+        match causality {
+            Some(model_description::Causality::Input) => {
+                unit.start.insert(variable.to_owned(), value);
+            }
+            // Anything else goes where the scenario check names what it is.
+            _ => {
+                unit.parameters.insert(variable.to_owned(), value);
+            }
+        }
+    }
+    let file = cosim::scenario::ScenarioFile {
+        start_time: Some(start_time),
+        stop_time: Some(stop_time),
+        step: Some(step),
+        tolerance: experiment.tolerance,
+        exchange: None,
+        strict: options.strict,
+        connections: Vec::new(),
+        record: Vec::new(),
+        units: [(name, unit)].into_iter().collect(),
+    };
+    let scenario = cosim::scenario::Scenario {
+        path: PathBuf::from("fmu-master simulate"),
+        file,
+    };
+    let loaded = simulation::load_scenario_with(scenario, Overrides::default(), &unit_kinds())?;
+    let output = options.output.unwrap_or_else(|| {
+        PathBuf::from(format!(
+            "{}_out.csv",
+            fmu.file_stem()
+                .unwrap_or_else(|| "fmu".as_ref())
+                .to_string_lossy()
+        ))
+    });
+    execute(loaded, &output, None, options.log_fmi_calls, true)
+}
+
+/// `info`: the description whatever it holds, then the rules it breaks and what `run` does about
+/// each.
+fn info(fmu: &Path) -> anyhow::Result<()> {
+    let description = cosim::fmu::Fmu::read_description(fmu)?;
+    let model = &description.model_description;
+    print!("{}", cosim::info::describe(model));
+    if model.co_simulation.is_none() {
+        println!(
+            "\nno co-simulation interface (no <CoSimulation> element): fmu-master, a co-simulation \
+             master, cannot run this FMU"
+        );
+    }
+    if !description.violations.is_empty() {
+        println!(
+            "\nFMI 2.0 rules this model description breaks ({}):",
+            description.violations.len()
+        );
+        for violation in &description.violations {
+            let what = match violation.rule.severity() {
+                model_description::Severity::Refuse => {
+                    "refused: a co-simulation cannot run with it"
+                }
+                model_description::Severity::Warn => "warning: run loads it, --strict refuses it",
+            };
+            println!(
+                "  - rule {} ({what}): {}",
+                violation.rule.name(),
+                violation.message
+            );
+        }
+    }
+    Ok(())
 }
 
 /// `export-ssp`: the scenario (and the `--also` ones) as one .ssp.
@@ -511,17 +788,46 @@ fn main() -> ExitCode {
             realtime,
             spin_us,
             log_fmi_calls,
+            input,
+            strict,
         } => run(
             &scenario,
-            out,
-            Overrides {
+            RunOptions {
+                out,
+                overrides: Overrides {
+                    stop_time,
+                    step,
+                    exchange,
+                },
+                realtime: realtime.then(|| std::time::Duration::from_micros(spin_us)),
+                parameter_set,
+                log_fmi_calls,
+                inputs: input,
+                strict,
+            },
+        ),
+        Command::Simulate {
+            fmu,
+            start_time,
+            stop_time,
+            step,
+            input,
+            output,
+            set,
+            strict,
+            log_fmi_calls,
+        } => simulate(
+            &fmu,
+            SimulateOptions {
+                start_time,
                 stop_time,
                 step,
-                exchange,
+                input,
+                output,
+                set,
+                strict,
+                log_fmi_calls,
             },
-            realtime.then(|| std::time::Duration::from_micros(spin_us)),
-            parameter_set,
-            log_fmi_calls,
         ),
         Command::ExportSsp {
             scenario,
@@ -564,9 +870,7 @@ fn main() -> ExitCode {
             Err(anyhow::anyhow!("serve needs --bind ADDRESS (or --ros2)"))
         }
         Command::DcpDescription { fmu, bind, out } => dcp_description(&fmu, bind, out.as_deref()),
-        Command::Info { fmu } => cosim::fmu::Fmu::load(&fmu)
-            .map(|fmu| print!("{}", cosim::info::describe(fmu.model_description())))
-            .map_err(anyhow::Error::from),
+        Command::Info { fmu } => info(&fmu),
         #[cfg(feature = "study")]
         Command::Paper { out, scenarios } => auv_study::paper::run(&scenarios, &out),
         #[cfg(feature = "study")]

@@ -8,6 +8,7 @@
 
 pub mod fmu;
 pub mod info;
+pub mod input;
 pub mod interface;
 pub mod kind;
 pub mod pacing;

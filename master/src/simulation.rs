@@ -16,12 +16,14 @@ use std::path::{Path, PathBuf};
 
 use model_description::ModelDescription;
 
-use crate::fmu::{CallError, CallLog, Fmu, FmuError, Instance};
+use crate::fmu::{CallError, CallLog, Fmu, FmuError, Instance, LoadOptions};
+use crate::input::InputDrive;
 use crate::kind::{DeclaredUnit, RunTimes, UnitKinds};
 use crate::pacing::{Pacer, PacingReport};
 use crate::recorder::Recorder;
 use crate::scenario::{
-    Exchange, Overrides, Resolved, Scenario, ScenarioError, SettingValue, UnitPlan, ValueKind,
+    Exchange, Overrides, Resolved, Scenario, ScenarioError, SettingValue, TextPort, UnitPlan,
+    ValueKind,
 };
 use crate::schedule::{self, AlgebraicLoop, Transfer};
 use crate::unit::{Unit, UnitError};
@@ -199,15 +201,42 @@ pub fn load_scenario_with(
             continue;
         }
         let fmu_path = scenario.fmu_path(unit);
-        let fmu = Fmu::load(&fmu_path).map_err(|source| SimulationError::Fmu {
-            scenario: scenario.path.clone(),
-            unit: name.clone(),
-            error: Box::new(source),
-        })?;
+        let options = LoadOptions {
+            strict: scenario.file.strict,
+            ..LoadOptions::default()
+        };
+        let fmu =
+            Fmu::load_with_options(&fmu_path, &options).map_err(|source| SimulationError::Fmu {
+                scenario: scenario.path.clone(),
+                unit: name.clone(),
+                error: Box::new(source),
+            })?;
         units.push(LoadedUnit::Fmu(fmu));
     }
     let models: Vec<_> = units.iter().map(LoadedUnit::model_description).collect();
-    let resolved = crate::scenario::resolve(&scenario, &models, overrides)?;
+    let mut resolved = crate::scenario::resolve(&scenario, &models, overrides)?;
+    // Each broken rule once, before the scenario's own warnings.
+    let rule_warnings = scenario
+        .file
+        .units
+        .keys()
+        .zip(&units)
+        .filter_map(|(name, unit)| match unit {
+            LoadedUnit::Fmu(fmu) => Some((name, fmu)),
+            LoadedUnit::Declared(_) => None,
+        })
+        .flat_map(|(name, fmu)| {
+            fmu.warnings().iter().map(move |v| {
+                format!(
+                    "unit `{name}` ({}): {} (loaded: this rule does not stop a co-simulation; \
+                     `strict = true` or --strict refuses it)",
+                    fmu.path().display(),
+                    crate::fmu::describe_violation(v)
+                )
+            })
+        })
+        .collect::<Vec<_>>();
+    resolved.warnings.splice(0..0, rule_warnings);
     Ok(Loaded {
         scenario,
         units,
@@ -276,6 +305,11 @@ pub struct Simulation {
     values: Vec<f64>,
     record_slots: Vec<usize>,
     row: Vec<f64>,
+    /// Recorded String variables (read per row, outside the schedule) and their last values.
+    text_ports: Vec<TextPort>,
+    texts: Vec<String>,
+    /// Units' inputs driven from files: (unit, drive).
+    drives: Vec<(usize, InputDrive)>,
     columns: Vec<String>,
     start_time: f64,
     stop_time: f64,
@@ -292,7 +326,11 @@ pub const WALLCLOCK_LATENESS: &str = "wallclock_lateness";
 pub struct Summary {
     pub steps: usize,
     pub rows: usize,
+    /// The time of the last row: the end time, or when a unit ended the run itself.
     pub stop_time: f64,
+    /// The unit (index) that ended the run itself before the stop time (fmi2Discard with
+    /// fmi2Terminated, FMI 2.0 §4.2.3), and the communication point of the step it refused.
+    pub ended_by: Option<(usize, f64)>,
 }
 
 impl Simulation {
@@ -479,7 +517,16 @@ impl Simulation {
                 steps.iter().filter(|s| is_get(s)).count()
             }
         };
-        let columns = resolved.record.iter().map(|p| p.label.clone()).collect();
+        let mut columns: Vec<String> = resolved.record.iter().map(|p| p.label.clone()).collect();
+        for text in &resolved.record_text {
+            columns.insert(text.column, text.label.clone());
+        }
+        let drives = resolved
+            .units
+            .iter()
+            .enumerate()
+            .filter_map(|(u, plan)| plan.input.clone().map(|t| (u, InputDrive::new(t))))
+            .collect();
         Ok(Simulation {
             units,
             _fmus: Vec::new(),
@@ -490,6 +537,9 @@ impl Simulation {
             values: vec![0.0; schedule.slots],
             row: vec![0.0; schedule.record_slots.len()],
             record_slots: schedule.record_slots,
+            texts: vec![String::new(); resolved.record_text.len()],
+            text_ports: resolved.record_text,
+            drives,
             columns,
             start_time: resolved.start_time,
             stop_time: resolved.stop_time,
@@ -553,6 +603,7 @@ impl Simulation {
         for unit in &mut self.units {
             unit.enter_initialization_mode()?;
         }
+        self.apply_inputs(start)?;
         if self.exchange == Exchange::Ordered {
             self.propagate()?;
         }
@@ -587,11 +638,16 @@ impl Simulation {
             self.initialize()?;
         }
         recorder.begin(&self.columns)?;
+        if !self.text_ports.is_empty() {
+            let positions: Vec<usize> = self.text_ports.iter().map(|p| p.column).collect();
+            recorder.text_columns(&positions)?;
+        }
         let plan = StepPlan::new(self.start_time, self.stop_time, self.step);
         let count = plan.count;
         for k in 0..count {
             let (t, step) = plan.point(k);
             self.communication_point(t, step);
+            self.apply_inputs(t)?;
             if k == 0 && self.exchange == Exchange::Jacobi {
                 // No exchange before the first step: inputs keep their start values.
                 self.propagate_steps(self.gets)?;
@@ -599,8 +655,13 @@ impl Simulation {
                 self.propagate()?;
             }
             self.record(t, recorder)?;
-            for unit in &mut self.units {
-                unit.do_step(t, step)?;
+            for u in 0..self.units.len() {
+                if let Err(error) = self.units[u].do_step(t, step) {
+                    return match self.units[u].ended_itself(&error)? {
+                        Some(time) => self.end_early(recorder, k, u, t, time),
+                        None => Err(error.into()),
+                    };
+                }
             }
             if k % 1024 == 0 {
                 if let Some(report) = progress.as_mut() {
@@ -610,6 +671,7 @@ impl Simulation {
         }
         let end = self.end_time();
         self.communication_point(end, 0.0);
+        self.apply_inputs(end)?;
         // No step follows: read (and with ordered exchange, settle) the final values.
         self.propagate_steps(self.gets)?;
         self.record(end, recorder)?;
@@ -623,7 +685,62 @@ impl Simulation {
             steps: count,
             rows: count + 1,
             stop_time: end,
+            ended_by: None,
         })
+    }
+
+    /// Unit `u` ended the simulation itself in the step from `t` (point `k`), having reached
+    /// `time`: the outputs are read as they are (no input is set: a slave after fmi2Discard takes
+    /// no inputs), recorded at `time` unless that is `t` (recorded already), and every unit is
+    /// terminated.
+    fn end_early(
+        &mut self,
+        recorder: &mut dyn Recorder,
+        k: usize,
+        u: usize,
+        t: f64,
+        time: f64,
+    ) -> Result<Summary, SimulationError> {
+        let mut rows = k + 1;
+        if time > t {
+            self.read_outputs()?;
+            self.record(time, recorder)?;
+            rows += 1;
+        }
+        for unit in &mut self.units {
+            unit.terminate()?;
+        }
+        Ok(Summary {
+            steps: k + 1,
+            rows,
+            stop_time: time.max(t),
+            ended_by: Some((u, t)),
+        })
+    }
+
+    /// Sets the inputs driven from files to their values at `t`.
+    #[inline]
+    fn apply_inputs(&mut self, t: f64) -> Result<(), UnitError> {
+        for (u, drive) in &mut self.drives {
+            drive.apply(&mut self.units[*u], t)?;
+        }
+        Ok(())
+    }
+
+    /// Every Get of the schedule, no Set.
+    fn read_outputs(&mut self) -> Result<(), UnitError> {
+        let gets: Vec<usize> = (0..self.steps.len())
+            .filter(|&i| {
+                matches!(
+                    self.steps[i],
+                    Step::GetReal { .. } | Step::GetInteger { .. } | Step::GetBoolean { .. }
+                )
+            })
+            .collect();
+        for i in gets {
+            self.run_step(i)?;
+        }
+        Ok(())
     }
 
     /// Paces to the wall clock (with `--realtime`) and tells the units which point and step follow.
@@ -645,7 +762,15 @@ impl Simulation {
         if let (Some(pacer), Some(cell)) = (&self.pacer, self.row.last_mut()) {
             *cell = pacer.lateness().last().copied().unwrap_or(0.0);
         }
-        recorder.sample(time, &self.row)?;
+        if self.text_ports.is_empty() {
+            recorder.sample(time, &self.row)?;
+        } else {
+            for (text, port) in self.texts.iter_mut().zip(&self.text_ports) {
+                let mut values = self.units[port.unit].get_string(&[port.value_reference])?;
+                *text = values.pop().unwrap_or_default();
+            }
+            recorder.sample_with_text(time, &self.row, &self.texts)?;
+        }
         Ok(())
     }
 
@@ -658,8 +783,18 @@ impl Simulation {
     /// The first `count` transfers of the schedule.
     #[inline]
     fn propagate_steps(&mut self, count: usize) -> Result<(), UnitError> {
+        for i in 0..count {
+            self.run_step(i)?;
+        }
+        Ok(())
+    }
+
+    /// Transfer `i` of the schedule.
+    #[inline(always)]
+    fn run_step(&mut self, i: usize) -> Result<(), UnitError> {
         let values = &mut self.values;
-        for step in &mut self.steps[..count] {
+        {
+            let step = &mut self.steps[i];
             match step {
                 Step::GetReal { unit, vrs, slots } => {
                     self.units[*unit].get_real(vrs, &mut values[slots.clone()])?;

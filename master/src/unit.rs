@@ -69,6 +69,9 @@ pub trait ExternalUnit: Send {
     fn set_string(&mut self, _vrs: &[u32], _values: &[&str]) -> Result<(), UnitError> {
         Err(self.real_only("fmi2SetString"))
     }
+    fn get_string(&mut self, _vrs: &[u32]) -> Result<Vec<String>, UnitError> {
+        Err(self.real_only("fmi2GetString"))
+    }
     fn do_step(&mut self, time: f64, step: f64) -> Result<(), UnitError>;
     fn terminate(&mut self) -> Result<(), UnitError>;
     /// The unit as its own type (for a kind's statistics, in tests and reports).
@@ -195,6 +198,28 @@ impl Unit {
         match self {
             Unit::Fmu(instance) => Ok(instance.set_string(vrs, values)?),
             Unit::External(unit) => unit.set_string(vrs, values),
+        }
+    }
+
+    /// `fmi2GetString` (for recording: Strings are not connected).
+    pub fn get_string(&mut self, vrs: &[u32]) -> Result<Vec<String>, UnitError> {
+        match self {
+            Unit::Fmu(instance) => Ok(instance.get_string(vrs)?),
+            Unit::External(unit) => unit.get_string(vrs),
+        }
+    }
+
+    /// After a failed step: the time an FMU that ended the simulation itself reached (see
+    /// [`Instance::ended_itself`]), if `error` is its fmi2Discard from fmi2DoStep and it did.
+    pub fn ended_itself(&mut self, error: &UnitError) -> Result<Option<f64>, UnitError> {
+        match (self, error) {
+            (Unit::Fmu(instance), UnitError::Call(call))
+                if call.function == "fmi2DoStep"
+                    && call.status == crate::fmu::ffi::Status::Discard =>
+            {
+                Ok(instance.ended_itself()?)
+            }
+            _ => Ok(None),
         }
     }
 

@@ -60,7 +60,7 @@ pub use rules::{
     combination_allowed, combination_reason, default_initial, initial_rule, is_c_identifier,
     InitialRule,
 };
-pub use validate::{Rule, Violation};
+pub use validate::{Rule, Severity, Violation};
 pub use writer::format_real;
 
 /// `<fmiModelDescription>`: the root element.

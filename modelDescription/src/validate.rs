@@ -113,6 +113,81 @@ pub enum Rule {
     DependencyKnown,
 }
 
+/// What an importer does with a description that breaks a [`Rule`] (see [`Rule::severity`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Severity {
+    /// The co-simulation would be wrong or impossible: the FMU is refused.
+    Refuse,
+    /// The rule is broken but a master can still run the FMU correctly: loaded, with a warning
+    /// (refused only when asked to be strict).
+    Warn,
+}
+
+impl Rule {
+    /// How an importer treats a broken rule: refused where the master could not run the FMU right
+    /// (it would call the wrong library, address the wrong variable, read a type that is not the
+    /// one it is, or index past the variables), a warning where the master does not use what the
+    /// rule constrains or can honour the description anyway. The one table of this split; the
+    /// manual's chapter "Importing other tools' FMUs" gives each rule's reason.
+    pub fn severity(self) -> Severity {
+        use Rule as R;
+        match self {
+            // The version, the interface and the library name decide what is loaded and called.
+            R::FmiVersion | R::NoInterfaceType | R::ModelIdentifier => Severity::Refuse,
+            // Names address variables, declared types give an Enumeration its items and a variable
+            // its base type; two types of one name make both ambiguous.
+            R::DuplicateName | R::DeclaredType | R::DuplicateTypeName => Severity::Refuse,
+            // The causality × variability combination decides what may be set, and when.
+            R::CausalityVariability => Severity::Refuse,
+            // The schedule follows ModelStructure indices: one that names no variable cannot be
+            // followed.
+            R::StructureIndex => Severity::Refuse,
+            // Text, units and types the master only displays or checks settings against.
+            R::Capabilities
+            | R::XmlCharacters
+            | R::NormalizedString
+            | R::DateTime
+            | R::DuplicateUnit
+            | R::DuplicateDisplayUnit
+            | R::UnitConversion
+            | R::UndefinedUnit
+            | R::TypeNameIsVariableName
+            | R::EnumerationItems
+            | R::Range
+            | R::DuplicateLogCategory
+            | R::DefaultExperiment
+            | R::NoVariables
+            | R::VariableName => Severity::Warn,
+            // An alias set whose members disagree still has one value: the FMU's.
+            R::ValueReferenceConflict => Severity::Warn,
+            // Attribute combinations the master honours by what it does with the causality alone
+            // (a continuous Integer is sampled like a discrete one; a missing start keeps the FMU's).
+            R::ContinuousNotReal
+            | R::Initial
+            | R::StartMissing
+            | R::StartForbidden
+            | R::Independent
+            | R::EnumerationStart
+            | R::Derivative
+            | R::InputOnlyAttribute
+            | R::Reinit => Severity::Warn,
+            // Dependency information: an output missing from Outputs, or with dependencies that are
+            // not the standard's knowns, is scheduled as depending on every input (conservative).
+            R::Outputs
+            | R::Derivatives
+            | R::InitialUnknowns
+            | R::DependencyOrder
+            | R::DependenciesKind
+            | R::DependencyKnown => Severity::Warn,
+        }
+    }
+
+    /// The rule's name in messages (`DependencyKnown`), as the enum variant reads.
+    pub fn name(self) -> String {
+        format!("{self:?}")
+    }
+}
+
 /// One broken rule, with a message that names the element (and index) concerned.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Violation {

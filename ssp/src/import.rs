@@ -268,6 +268,7 @@ impl Importer<'_> {
             step: None,
             tolerance: None,
             exchange: None,
+            strict: false,
             connections,
             record: Vec::new(),
             units: BTreeMap::new(),
@@ -336,6 +337,7 @@ impl Importer<'_> {
                 log_categories: Vec::new(),
                 parameters: BTreeMap::new(),
                 start: BTreeMap::new(),
+                input: None,
                 kinds: BTreeMap::new(),
             };
             for ((owner, name), (value, is_parameter)) in &values {

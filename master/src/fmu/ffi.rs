@@ -79,6 +79,10 @@ pub const FMI2_CO_SIMULATION: fmi2Type = 1;
 
 /// `fmi2StatusKind`.
 pub type fmi2StatusKind = c_int;
+/// `fmi2LastSuccessfulTime`: after fmi2Discard, the time the slave reached (FMI 2.0 §4.2.3).
+pub const FMI2_LAST_SUCCESSFUL_TIME: fmi2StatusKind = 2;
+/// `fmi2Terminated`: after fmi2Discard, whether the slave wants the simulation to end (§4.2.3).
+pub const FMI2_TERMINATED: fmi2StatusKind = 3;
 
 /// `fmi2CallbackLogger`: variadic in C (`message` is a printf format); implemented by the C shim
 /// `logger.c`, because stable Rust cannot define a variadic function.

@@ -21,13 +21,21 @@ use super::{Binary, FmuError};
 
 /// A failed FMI call: which unit, which function, when, what the FMU said.
 #[derive(Debug, Clone, thiserror::Error)]
-#[error("unit `{unit}` at t = {time} s: {function} returned {}{}", status.name(), message.as_deref().map(|m| format!(": {m}")).unwrap_or_default())]
+#[error("unit `{unit}` at t = {} s: {function} returned {}{}", display_time(*time), status.name(), message.as_deref().map(|m| format!(": {m}")).unwrap_or_default())]
 pub struct CallError {
     pub unit: String,
     pub function: &'static str,
     pub status: Status,
     pub time: f64,
     pub message: Option<String>,
+}
+
+/// A time for messages: rounded to 15 significant digits (`DBL_DIG`, what every double holds
+/// exactly in decimal) and then printed shortest, so that a grid point `t0 + k·h` reads as the
+/// communication point it stands for (8.8, not 8.799999999999999).
+pub fn display_time(time: f64) -> String {
+    let rounded: f64 = format!("{time:.14e}").parse().unwrap_or(time);
+    format!("{rounded}")
 }
 
 /// Where the call log goes: one line per FMI call, `[unit] fmi2DoStep(currentCommunicationPoint=0,
@@ -188,7 +196,7 @@ impl Instance {
                 eprintln!(
                     "warning: unit `{}` at t = {} s: {function} returned fmi2Warning{}",
                     self.name,
-                    self.time,
+                    display_time(self.time),
                     message.map(|m| format!(": {m}")).unwrap_or_default()
                 );
                 Ok(())
@@ -527,11 +535,12 @@ impl Instance {
         Ok(copy(&pointers))
     }
 
-    /// `fmi2DoStep(t, h, noSetFMUStatePriorToCurrentPoint = true)`; on success the instance's time is
-    /// `t + h`.
+    /// `fmi2DoStep(t, h, noSetFMUStatePriorToCurrentPoint = true)`; a failure is reported at `t`,
+    /// the communication point the step starts from; on success the instance's time is `t + h`.
     #[inline(always)]
     pub fn do_step(&mut self, t: f64, h: f64) -> Result<(), CallError> {
         let f = self.functions.do_step;
+        self.time = t;
         self.call(
             "fmi2DoStep",
             // SAFETY: `call` passes the live component; every other argument is a plain value.
@@ -545,6 +554,38 @@ impl Instance {
         )?;
         self.time = t + h;
         Ok(())
+    }
+}
+
+impl Instance {
+    /// After fmi2DoStep returned fmi2Discard (FMI 2.0 §4.2.3): `Some(last successful time)` if the
+    /// slave says it has terminated (fmi2GetBooleanStatus(fmi2Terminated) is true, then
+    /// fmi2GetRealStatus(fmi2LastSuccessfulTime)), `None` if it did not end itself.
+    pub fn ended_itself(&mut self) -> Result<Option<f64>, CallError> {
+        let mut terminated: fmi2Boolean = FMI2_FALSE;
+        let f = self.functions.get_boolean_status;
+        let out: *mut fmi2Boolean = &mut terminated;
+        self.call(
+            "fmi2GetBooleanStatus",
+            // SAFETY: `call` passes the live component; `out` points to `terminated`, alive and not
+            // otherwise borrowed until the call returns.
+            |c| unsafe { f(c, FMI2_TERMINATED, out) },
+            || "s=fmi2Terminated".to_owned(),
+        )?;
+        if terminated == FMI2_FALSE {
+            return Ok(None);
+        }
+        let mut time: f64 = self.time;
+        let f = self.functions.get_real_status;
+        let out: *mut f64 = &mut time;
+        self.call(
+            "fmi2GetRealStatus",
+            // SAFETY: as above, `out` points to `time`.
+            |c| unsafe { f(c, FMI2_LAST_SUCCESSFUL_TIME, out) },
+            || "s=fmi2LastSuccessfulTime".to_owned(),
+        )?;
+        self.time = time;
+        Ok(Some(time))
     }
 }
 

@@ -16,7 +16,7 @@ pub mod library;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-use model_description::ModelDescription;
+use model_description::{ModelDescription, Severity, Violation};
 
 pub use archive::Limits;
 pub use instance::{CallError, CallLog, Instance};
@@ -61,7 +61,33 @@ pub(crate) struct Binary {
 pub struct Fmu {
     path: PathBuf,
     model_description: ModelDescription,
+    /// The rules the description breaks that do not stop a co-simulation ([`Severity::Warn`]).
+    warnings: Vec<Violation>,
     binary: Arc<Binary>,
+}
+
+/// How strictly [`Fmu::load_with_options`] holds a model description to FMI 2.0.
+#[derive(Debug, Clone, Default)]
+pub struct LoadOptions {
+    pub limits: Limits,
+    /// Refuse every broken rule, also those that do not stop a co-simulation (`--strict`).
+    pub strict: bool,
+}
+
+/// A model description read from an FMU without opening its library (`fmu-master info`), with
+/// every rule it breaks.
+pub struct Description {
+    pub model_description: ModelDescription,
+    pub violations: Vec<Violation>,
+}
+
+/// `modelDescription.xml: FMI 2.0 rule NAME: message`, the form of every broken rule in messages.
+pub fn describe_violation(violation: &Violation) -> String {
+    format!(
+        "modelDescription.xml: FMI 2.0 rule {}: {}",
+        violation.rule.name(),
+        violation.message
+    )
 }
 
 /// The folders of `binaries/` this master loads from, in the order tried: FMI 2.0's names for the
@@ -116,15 +142,29 @@ fn library_path(root: &Path, identifier: &str) -> Result<PathBuf, String> {
 }
 
 impl Fmu {
-    /// Loads `path` with the default archive [`Limits`].
+    /// Loads `path` with the default archive [`Limits`], leniently (see [`LoadOptions`]).
     pub fn load(path: &Path) -> Result<Fmu, FmuError> {
         Self::load_with_limits(path, &Limits::default())
     }
 
     /// Loads `path`: unpack, read and check the model description, open the library.
     pub fn load_with_limits(path: &Path, limits: &Limits) -> Result<Fmu, FmuError> {
-        let unpacked = archive::unpack(path, limits)?;
-        let model_description = read_model_description(path, unpacked.root())?;
+        Self::load_with_options(
+            path,
+            &LoadOptions {
+                limits: limits.clone(),
+                strict: false,
+            },
+        )
+    }
+
+    /// Loads `path`: unpack, read and check the model description (a rule whose
+    /// [`Rule::severity`](model_description::Rule::severity) is `Refuse` refuses it, any rule with
+    /// `strict`), open the library. The other broken rules are kept as [`Fmu::warnings`].
+    pub fn load_with_options(path: &Path, options: &LoadOptions) -> Result<Fmu, FmuError> {
+        let unpacked = archive::unpack(path, &options.limits)?;
+        let (model_description, warnings) =
+            read_model_description(path, unpacked.root(), options.strict)?;
         let co_simulation = model_description
             .co_simulation
             .as_ref()
@@ -147,8 +187,26 @@ impl Fmu {
         Ok(Fmu {
             path: path.to_owned(),
             model_description,
+            warnings,
             binary: Arc::new(Binary { library, unpacked }),
         })
+    }
+
+    /// Reads the model description of `path` without checking it against a co-simulation's needs
+    /// or opening the library: for describing an FMU whatever it holds (`fmu-master info`).
+    pub fn read_description(path: &Path) -> Result<Description, FmuError> {
+        let unpacked = archive::unpack(path, &Limits::default())?;
+        let model_description = parse_model_description(path, unpacked.root())?;
+        let violations = model_description.validate().err().unwrap_or_default();
+        Ok(Description {
+            model_description,
+            violations,
+        })
+    }
+
+    /// The rules the model description breaks that were let through (none when loaded strictly).
+    pub fn warnings(&self) -> &[Violation] {
+        &self.warnings
     }
 
     /// The `.fmu` file this was loaded from.
@@ -196,8 +254,8 @@ impl Fmu {
     }
 }
 
-/// Reads `modelDescription.xml` of an unpacked FMU and checks it is FMI 2.0 with co-simulation.
-fn read_model_description(fmu: &Path, root: &Path) -> Result<ModelDescription, FmuError> {
+/// Reads `modelDescription.xml` of an unpacked FMU.
+fn parse_model_description(fmu: &Path, root: &Path) -> Result<ModelDescription, FmuError> {
     let problem = |message: String| FmuError::ModelDescription {
         fmu: fmu.to_owned(),
         message,
@@ -218,7 +276,22 @@ fn read_model_description(fmu: &Path, root: &Path) -> Result<ModelDescription, F
             })
         }
     };
-    let model_description = ModelDescription::from_xml(&xml).map_err(|e| problem(e.to_string()))?;
+    ModelDescription::from_xml(&xml).map_err(|e| problem(e.to_string()))
+}
+
+/// Reads `modelDescription.xml` of an unpacked FMU and checks it is FMI 2.0 with co-simulation and
+/// breaks no rule that a co-simulation cannot run with (with `strict`, no rule at all). Returns the
+/// description and the rules it breaks that were let through.
+fn read_model_description(
+    fmu: &Path,
+    root: &Path,
+    strict: bool,
+) -> Result<(ModelDescription, Vec<Violation>), FmuError> {
+    let problem = |message: String| FmuError::ModelDescription {
+        fmu: fmu.to_owned(),
+        message,
+    };
+    let model_description = parse_model_description(fmu, root)?;
     // The reader already refuses other versions; this keeps the check visible where it matters.
     if model_description.fmi_version != "2.0" {
         return Err(problem(format!(
@@ -227,20 +300,40 @@ fn read_model_description(fmu: &Path, root: &Path) -> Result<ModelDescription, F
         )));
     }
     if model_description.co_simulation.is_none() {
-        return Err(problem(
-            "modelDescription.xml: no <CoSimulation> element (a Model Exchange-only FMU cannot be run as a slave)".into(),
-        ));
-    }
-    if let Err(violations) = model_description.validate() {
-        let list: Vec<String> = violations.iter().map(|v| format!("  - {v}")).collect();
         return Err(problem(format!(
-            "modelDescription.xml breaks {} rule{} of FMI 2.0:\n{}",
-            violations.len(),
-            if violations.len() == 1 { "" } else { "s" },
+            "has no co-simulation interface (modelDescription.xml has no <CoSimulation> element{}); \
+             fmu-master is a co-simulation master and runs an FMU through fmi2DoStep only",
+            if model_description.model_exchange.is_some() {
+                ": it is a Model Exchange-only FMU, which needs an importer with its own solver"
+            } else {
+                ""
+            }
+        )));
+    }
+    let (refused, warnings): (Vec<Violation>, Vec<Violation>) = model_description
+        .validate()
+        .err()
+        .unwrap_or_default()
+        .into_iter()
+        .partition(|v| strict || v.rule.severity() == Severity::Refuse);
+    if !refused.is_empty() {
+        let list: Vec<String> = refused
+            .iter()
+            .map(|v| format!("  - rule {}: {}", v.rule.name(), v.message))
+            .collect();
+        return Err(problem(format!(
+            "modelDescription.xml breaks {} rule{} of FMI 2.0 {}:\n{}",
+            refused.len(),
+            if refused.len() == 1 { "" } else { "s" },
+            if strict {
+                "(refused: strict)"
+            } else {
+                "that a co-simulation cannot run with"
+            },
             list.join("\n")
         )));
     }
-    Ok(model_description)
+    Ok((model_description, warnings))
 }
 
 /// A `file://` URI for an absolute path, percent-encoding everything but RFC 3986 unreserved characters

@@ -16,10 +16,28 @@ pub trait Recorder {
     fn sample(&mut self, time: f64, values: &[f64]) -> io::Result<()>;
     /// Flushes; called at the end of a run and also when a run stops on an error.
     fn finish(&mut self) -> io::Result<()>;
+    /// Declares that the columns at `positions` (of those given to `begin`, ascending) hold text
+    /// (String variables); called after `begin` and before any sample. Rows then come through
+    /// [`Recorder::sample_with_text`]. A sink that keeps numbers only refuses (the default).
+    fn text_columns(&mut self, positions: &[usize]) -> io::Result<()> {
+        let _ = positions;
+        Err(io::Error::new(
+            io::ErrorKind::Unsupported,
+            "this recorder keeps numbers only, and String variables are recorded",
+        ))
+    }
+    /// One row with text columns: `values` the numeric columns in order, `texts` the text ones.
+    fn sample_with_text(&mut self, time: f64, values: &[f64], texts: &[String]) -> io::Result<()> {
+        let _ = (time, values, texts);
+        Err(io::Error::new(
+            io::ErrorKind::Unsupported,
+            "this recorder keeps numbers only",
+        ))
+    }
 }
 
 /// Quotes a CSV field if it needs it (RFC 4180).
-fn csv_field(name: &str) -> String {
+pub fn csv_field(name: &str) -> String {
     if name.contains([',', '"', '\n', '\r']) {
         format!("\"{}\"", name.replace('"', "\"\""))
     } else {
@@ -31,6 +49,8 @@ fn csv_field(name: &str) -> String {
 pub struct CsvRecorder<W: Write> {
     out: BufWriter<W>,
     float: zmij::Buffer,
+    /// For each column after `time`, whether it holds text (see [`Recorder::text_columns`]).
+    text: Vec<bool>,
 }
 
 impl<W: Write> CsvRecorder<W> {
@@ -38,6 +58,7 @@ impl<W: Write> CsvRecorder<W> {
         CsvRecorder {
             out: BufWriter::with_capacity(1 << 16, out),
             float: zmij::Buffer::new(),
+            text: Vec::new(),
         }
     }
 
@@ -54,6 +75,7 @@ impl<W: Write> CsvRecorder<W> {
 
 impl<W: Write> Recorder for CsvRecorder<W> {
     fn begin(&mut self, columns: &[String]) -> io::Result<()> {
+        self.text = vec![false; columns.len()];
         self.out.write_all(b"time")?;
         for column in columns {
             self.out.write_all(b",")?;
@@ -73,6 +95,40 @@ impl<W: Write> Recorder for CsvRecorder<W> {
 
     fn finish(&mut self) -> io::Result<()> {
         self.out.flush()
+    }
+
+    fn text_columns(&mut self, positions: &[usize]) -> io::Result<()> {
+        for &p in positions {
+            match self.text.get_mut(p) {
+                Some(cell) => *cell = true,
+                None => {
+                    return Err(io::Error::new(
+                        io::ErrorKind::InvalidInput,
+                        format!("text column {p} of {}", self.text.len()),
+                    ))
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Text cells are always quoted (RFC 4180), so that an empty String is `""`, not a missing value.
+    fn sample_with_text(&mut self, time: f64, values: &[f64], texts: &[String]) -> io::Result<()> {
+        self.write_number(time)?;
+        let (mut numbers, mut strings) = (values.iter(), texts.iter());
+        for c in 0..self.text.len() {
+            self.out.write_all(b",")?;
+            if self.text[c] {
+                let text = strings.next().map_or("", String::as_str);
+                self.out.write_all(b"\"")?;
+                self.out.write_all(text.replace('"', "\"\"").as_bytes())?;
+                self.out.write_all(b"\"")?;
+            } else {
+                let value = numbers.next().copied().unwrap_or(f64::NAN);
+                self.write_number(value)?;
+            }
+        }
+        self.out.write_all(b"\n")
     }
 }
 

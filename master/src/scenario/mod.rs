@@ -9,6 +9,8 @@
 //! step = 0.01            # s, communication step (or --step)
 //! # tolerance = 1e-6     # optional, passed to fmi2SetupExperiment
 //! # exchange = "ordered" # or "jacobi" (or --exchange): see [`Exchange`]
+//! # strict = true        # refuse an FMU for every FMI 2.0 rule its description breaks (or --strict);
+//!                        # by default only for those a co-simulation cannot run with (Rule::severity)
 //!
 //! # "unit.variable -> unit.variable". A family base name (`eta` for eta[1]…eta[6]) connects every
 //! # element with the same index; single elements (`plant.eta[3]`) connect one-to-one.
@@ -18,7 +20,8 @@
 //!     "controller.thruster_cmd -> plant.thruster_cmd",
 //! ]
 //!
-//! # Columns of DIR/results.csv after `time`, named `unit.variable` (families expand to their elements).
+//! # Columns of DIR/results.csv after `time`, named `unit.variable` (families expand to their elements),
+//! # of any type (Strings quoted per RFC 4180). Without `record`: every output of every unit.
 //! record = ["plant.eta", "controller.eta_d", "plant.thrust"]
 //!
 //! [units.plant]                           # the unit name is the table key
@@ -26,6 +29,8 @@
 //! # instance = "plant"                    # fmi2Instantiate instanceName, default the unit name
 //! # logging = true                        # loggingOn: the FMU's default categories (not logCalls)
 //! # log_categories = ["logStatusWarning"] # or loggingOn with these <LogCategories> only
+//! # input = "plant-inputs.csv"            # drive inputs from a CSV (time, then one column per
+//!                                         # input name; see crate::input), relative to this file
 //!
 //! [units.plant.parameters]                # causality="parameter", set before initialisation
 //! fault_thruster = 3                      # Integer / Enumeration: an integer (or an item name)
@@ -55,8 +60,8 @@ use std::path::{Path, PathBuf};
 use serde::Deserialize;
 
 pub use resolve::{
-    resolve, setting_value, Connection, Overrides, Port, Resolved, Setting, SettingValue, UnitPlan,
-    ValueKind,
+    resolve, setting_value, Connection, Overrides, Port, Resolved, Setting, SettingValue, TextPort,
+    UnitPlan, ValueKind,
 };
 
 /// A scenario file as written (see the module documentation for the format).
@@ -74,8 +79,13 @@ pub struct ScenarioFile {
     /// How values cross connections at a communication point (or --exchange); default ordered.
     #[serde(default)]
     pub exchange: Option<Exchange>,
+    /// Refuse an FMU for every rule its description breaks (or --strict), not only for those a
+    /// co-simulation cannot run with ([`model_description::Rule::severity`]).
+    #[serde(default)]
+    pub strict: bool,
     #[serde(default)]
     pub connections: Vec<String>,
+    /// Empty: every output of every unit.
     #[serde(default)]
     pub record: Vec<String>,
     pub units: BTreeMap<String, UnitFile>,
@@ -138,6 +148,9 @@ pub struct UnitFile {
     pub parameters: BTreeMap<String, toml::Value>,
     #[serde(default)]
     pub start: BTreeMap<String, toml::Value>,
+    /// A CSV whose columns drive the unit's inputs ([`crate::input`]), relative to the scenario file.
+    #[serde(default)]
+    pub input: Option<PathBuf>,
     /// Every other key: the table of a unit kind (`[units.NAME.udp]`, …, see [`crate::kind`]),
     /// parsed by the kind's crate. (Serde's `deny_unknown_fields` cannot be combined with this;
     /// [`Scenario::parse`] refuses keys that are not tables.)
@@ -146,7 +159,8 @@ pub struct UnitFile {
 }
 
 /// The keys of a unit table that are not a kind's table.
-const UNIT_KEYS: &str = "`fmu`, `instance`, `logging`, `log_categories`, `parameters`, `start`";
+const UNIT_KEYS: &str =
+    "`fmu`, `instance`, `logging`, `log_categories`, `parameters`, `start`, `input`";
 
 /// What is wrong with a scenario: the file, the key path and the problem.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -235,6 +249,12 @@ impl Scenario {
                 "a remote unit has no FMU instance name (remove `instance`)",
             ));
         }
+        if !has_fmu && unit.input.is_some() {
+            return Err(self.error(
+                format!("units.{name}.input"),
+                "an input file drives an FMU unit's inputs; a remote unit's inputs come from its connections",
+            ));
+        }
         if !has_fmu && (unit.logging || !unit.log_categories.is_empty()) {
             return Err(self.error(
                 format!("units.{name}.logging"),
@@ -267,10 +287,15 @@ impl Scenario {
 
     /// The FMU path of a unit, resolved against the scenario file's directory.
     pub fn fmu_path(&self, unit: &UnitFile) -> PathBuf {
-        if unit.fmu.is_absolute() {
-            unit.fmu.clone()
+        self.relative_path(&unit.fmu)
+    }
+
+    /// A path the scenario names (an FMU, an input file), resolved against the file's directory.
+    pub fn relative_path(&self, path: &Path) -> PathBuf {
+        if path.is_absolute() {
+            path.to_owned()
         } else {
-            self.path.parent().unwrap_or(Path::new(".")).join(&unit.fmu)
+            self.path.parent().unwrap_or(Path::new(".")).join(path)
         }
     }
 

@@ -7,6 +7,7 @@ use std::path::PathBuf;
 use model_description::{Causality, ModelDescription, SimpleTypeKind, Variability, VariableKind};
 
 use super::{Scenario, ScenarioError};
+use crate::input::{InputTable, InputVariable, Interpolation, SignalType};
 use crate::variables::{Selection, VariableTable};
 
 /// The base type a value travels as (FMI 2.0 enumerations travel as fmi2Integer).
@@ -64,6 +65,19 @@ pub struct UnitPlan {
     /// Categories for fmi2SetDebugLogging (checked against `<LogCategories>`); empty = all.
     pub log_categories: Vec<String>,
     pub settings: Vec<Setting>,
+    /// The file driving some of the unit's inputs (`input = "…"`), read and checked.
+    pub input: Option<InputTable>,
+}
+
+/// A recorded String variable: read with fmi2GetString at every row, written quoted (RFC 4180).
+#[derive(Debug, Clone, PartialEq)]
+pub struct TextPort {
+    /// The position among all recorded columns (after `time`).
+    pub column: usize,
+    pub unit: usize,
+    pub value_reference: u32,
+    /// `unit.variable`, as in the CSV header.
+    pub label: String,
 }
 
 /// A validated scenario: times, units, connections and recorded variables, all by value reference.
@@ -76,7 +90,10 @@ pub struct Resolved {
     pub exchange: super::Exchange,
     pub units: Vec<UnitPlan>,
     pub connections: Vec<Connection>,
+    /// The recorded numeric variables (Real, Integer, Enumeration, Boolean), in column order.
     pub record: Vec<Port>,
+    /// The recorded String variables, each with its place among the columns.
+    pub record_text: Vec<TextPort>,
     /// Things worth telling the user that do not stop the run (unconnected inputs).
     pub warnings: Vec<String>,
 }
@@ -250,6 +267,15 @@ pub fn resolve(
                 }
             }
         }
+        let input = match &unit.input {
+            Some(file) => Some(
+                InputTable::read(&scenario.relative_path(file), |column| {
+                    input_variable(table, column)
+                })
+                .map_err(|e| scenario.error(format!("units.{name}.input"), e.to_string()))?,
+            ),
+            None => None,
+        };
         units.push(UnitPlan {
             name: name.clone(),
             instance: unit.instance.clone().unwrap_or_else(|| name.clone()),
@@ -257,6 +283,7 @@ pub fn resolve(
             logging: unit.logging || !unit.log_categories.is_empty(),
             log_categories: unit.log_categories.clone(),
             settings,
+            input,
         });
     }
 
@@ -378,23 +405,65 @@ pub fn resolve(
         }
     }
 
-    // ---- recorded variables ----
-    let mut record = Vec::new();
-    let mut recorded: HashMap<(usize, usize), usize> = HashMap::new();
-    for (r, text) in file.record.iter().enumerate() {
-        let key = format!("record[{r}] (`{text}`)");
-        let (u, selection) = reference(text, &key)?;
-        for index in selection.indices() {
-            let variable = tables[u].variable(index);
-            if kind_of(&variable.kind).is_none() {
+    // ---- inputs driven from files ----
+    let mut from_file: HashMap<(usize, usize), ()> = HashMap::new();
+    for (u, plan) in units.iter().enumerate() {
+        for signal in plan.input.iter().flat_map(|t| &t.signals) {
+            let index = tables[u]
+                .index_of(&signal.name)
+                .expect("checked by input_variable");
+            if let Some(connection) = fed_by.get(&(u, index)) {
                 return Err(scenario.error(
-                    &key,
+                    format!("units.{}.input", plan.name),
                     format!(
-                        "`{}` is a String; only numbers can be recorded",
-                        variable.name
+                        "`{}` is driven by {} and also connected by {connection}; an input has one source",
+                        signal.name,
+                        signal_source(plan)
                     ),
                 ));
             }
+            from_file.insert((u, index), ());
+        }
+    }
+
+    // ---- recorded variables ----
+    let mut record = Vec::new();
+    let mut record_text = Vec::new();
+    let mut recorded: HashMap<(usize, usize), usize> = HashMap::new();
+    let mut wanted: Vec<(String, usize, Vec<usize>)> = Vec::new();
+    for (r, text) in file.record.iter().enumerate() {
+        let key = format!("record[{r}] (`{text}`)");
+        let (u, selection) = reference(text, &key)?;
+        wanted.push((key, u, selection.indices()));
+    }
+    let mut warnings = Vec::new();
+    if file.record.is_empty() {
+        // As fmpy does: every output (here of every unit), in variable order.
+        for (u, table) in tables.iter().enumerate() {
+            let outputs: Vec<usize> = table
+                .model
+                .model_variables
+                .iter()
+                .enumerate()
+                .filter(|(_, v)| v.causality == Causality::Output)
+                .map(|(i, _)| i)
+                .collect();
+            wanted.push((
+                format!("unit `{}` (all outputs)", unit_names[u]),
+                u,
+                outputs,
+            ));
+        }
+        let count: usize = wanted.iter().map(|(_, _, indices)| indices.len()).sum();
+        warnings.push(format!(
+            "{}: no `record`: recording every output of every unit ({count} column{})",
+            scenario.path.display(),
+            if count == 1 { "" } else { "s" }
+        ));
+    }
+    for (r, (key, u, indices)) in wanted.into_iter().enumerate() {
+        for index in indices {
+            let variable = tables[u].variable(index);
             if let Some(first) = recorded.insert((u, index), r) {
                 return Err(scenario.error(
                     &key,
@@ -404,19 +473,31 @@ pub fn resolve(
                     ),
                 ));
             }
-            record.push(port(u, index));
+            if kind_of(&variable.kind).is_none() {
+                record_text.push(TextPort {
+                    column: record.len() + record_text.len(),
+                    unit: u,
+                    value_reference: variable.value_reference,
+                    label: format!("{}.{}", unit_names[u], variable.name),
+                });
+            } else {
+                record.push(port(u, index));
+            }
         }
     }
 
     // ---- warnings ----
-    let mut warnings = Vec::new();
     for (u, table) in tables.iter().enumerate() {
         let open: Vec<&str> = table
             .model
             .model_variables
             .iter()
             .enumerate()
-            .filter(|(i, v)| v.causality == Causality::Input && !fed_by.contains_key(&(u, *i)))
+            .filter(|(i, v)| {
+                v.causality == Causality::Input
+                    && !fed_by.contains_key(&(u, *i))
+                    && !from_file.contains_key(&(u, *i))
+            })
             .map(|(_, v)| v.name.as_str())
             .collect();
         if !open.is_empty() {
@@ -440,7 +521,55 @@ pub fn resolve(
         units,
         connections,
         record,
+        record_text,
         warnings,
+    })
+}
+
+/// "the input file F", for messages.
+fn signal_source(plan: &UnitPlan) -> String {
+    plan.input
+        .as_ref()
+        .map(|t| format!("the input file {}", t.path.display()))
+        .unwrap_or_default()
+}
+
+/// What an input file's column `name` drives in `table`'s FMU, or why it cannot drive anything.
+fn input_variable(table: &VariableTable, name: &str) -> Result<InputVariable, String> {
+    let index = table.index_of(name).ok_or_else(|| {
+        let similar = table.similar(name);
+        format!(
+            "`{name}` is no variable of the FMU{}",
+            if similar.is_empty() {
+                String::new()
+            } else {
+                format!(" (similar: {})", similar.join(", "))
+            }
+        )
+    })?;
+    let variable = table.variable(index);
+    if variable.causality != Causality::Input {
+        return Err(format!(
+            "`{name}` is {}, not an input; an input file drives inputs only",
+            causality_name(variable.causality)
+        ));
+    }
+    let signal_type = match &variable.kind {
+        VariableKind::Real(_) => SignalType::Real,
+        VariableKind::Integer(_) | VariableKind::Enumeration(_) => SignalType::Integer,
+        VariableKind::Boolean { .. } => SignalType::Boolean,
+        VariableKind::String { .. } => SignalType::String,
+    };
+    let interpolation =
+        if signal_type == SignalType::Real && variable.variability == Variability::Continuous {
+            Interpolation::Linear
+        } else {
+            Interpolation::Hold
+        };
+    Ok(InputVariable {
+        value_reference: variable.value_reference,
+        signal_type,
+        interpolation,
     })
 }
 
