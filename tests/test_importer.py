@@ -14,8 +14,10 @@ asked, so fmpy's row k + 1 equals our row k (checked in test_reference_fmus_as_m
 from __future__ import annotations
 
 import csv
+import os
 import subprocess
 import sys
+import sysconfig
 from pathlib import Path
 
 import fmpy
@@ -34,6 +36,15 @@ REFERENCE = HERE.parent / "cli" / "tests" / "fixtures" / "reference-fmus"
 STOP, STEP = 2.0, 0.1
 
 
+def with_libpython() -> dict[str, str]:
+    """The environment for fmu-master on a pythonfmu FMU: its binary leaves the Python C API unresolved (it
+    expects to be loaded into a Python process, as fmpy is), so any other importer — fmu-master, the FMU
+    Compliance Checker — must have libpython loaded first: LD_PRELOAD of this Python's shared library."""
+    library = Path(sysconfig.get_config_var("LIBDIR")) / sysconfig.get_config_var("INSTSONAME")
+    assert library.is_file(), f"{library} missing: pythonfmu's FMUs need the shared libpython of {sys.executable}"
+    return dict(os.environ, LD_PRELOAD=str(library))
+
+
 @pytest.fixture(scope="session")
 def exported(tmp_path_factory) -> dict[str, Path]:
     """AllTypes.fmu and SelfEnding.fmu, exported by pythonfmu from tests/fixtures/importer/*.py."""
@@ -50,7 +61,7 @@ def exported(tmp_path_factory) -> dict[str, Path]:
 
 def simulate(master: Path, fmu: Path, out: Path, *extra: str) -> subprocess.CompletedProcess:
     return subprocess.run([str(master), "simulate", str(fmu), "--stop-time", str(STOP), "--step", str(STEP),
-                           "--output", str(out), *extra], capture_output=True, text=True)
+                           "--output", str(out), *extra], capture_output=True, text=True, env=with_libpython())
 
 
 def read_rows(path: Path) -> tuple[list[str], list[list[str]]]:
@@ -158,7 +169,7 @@ fmu = "{exported['SelfEnding']}"
 fmu = "{exported['AllTypes']}"
 """)
     proc = subprocess.run([str(master_bin), "run", str(scenario), "--out", str(tmp_path / "o")], capture_output=True,
-                          text=True)
+                          text=True, env=with_libpython())
     assert proc.returncode == 0, proc.stderr
     assert "no `record`: recording every output of every unit" in proc.stderr
     header, rows = read_rows(tmp_path / "o" / "results.csv")

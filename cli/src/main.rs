@@ -542,6 +542,10 @@ fn simulate(fmu: &Path, options: SimulateOptions) -> anyhow::Result<()> {
                 .to_string_lossy()
         ))
     });
+    if let Some(parent) = output.parent().filter(|p| !p.as_os_str().is_empty()) {
+        std::fs::create_dir_all(parent)
+            .with_context(|| format!("creating {}", parent.display()))?;
+    }
     execute(loaded, &output, None, options.log_fmi_calls, true)
 }
 

@@ -229,7 +229,7 @@ fn broken_model_descriptions_are_refused() {
         Limits::default(),
     );
     assert!(
-        error.contains("me_only.fmu: modelDescription.xml: no <CoSimulation> element"),
+        error.contains("me_only.fmu: has no co-simulation interface (modelDescription.xml has no <CoSimulation> element: it is a Model Exchange-only FMU"),
         "{error}"
     );
 

@@ -657,7 +657,7 @@ impl Simulation {
             self.record(t, recorder)?;
             for u in 0..self.units.len() {
                 if let Err(error) = self.units[u].do_step(t, step) {
-                    return match self.units[u].ended_itself(&error)? {
+                    return match self.units[u].ended_itself(&error) {
                         Some(time) => self.end_early(recorder, k, u, t, time),
                         None => Err(error.into()),
                     };

@@ -211,15 +211,15 @@ impl Unit {
 
     /// After a failed step: the time an FMU that ended the simulation itself reached (see
     /// [`Instance::ended_itself`]), if `error` is its fmi2Discard from fmi2DoStep and it did.
-    pub fn ended_itself(&mut self, error: &UnitError) -> Result<Option<f64>, UnitError> {
+    pub fn ended_itself(&mut self, error: &UnitError) -> Option<f64> {
         match (self, error) {
             (Unit::Fmu(instance), UnitError::Call(call))
                 if call.function == "fmi2DoStep"
                     && call.status == crate::fmu::ffi::Status::Discard =>
             {
-                Ok(instance.ended_itself()?)
+                instance.ended_itself()
             }
-            _ => Ok(None),
+            _ => None,
         }
     }
 

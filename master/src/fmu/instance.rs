@@ -560,8 +560,9 @@ impl Instance {
 impl Instance {
     /// After fmi2DoStep returned fmi2Discard (FMI 2.0 §4.2.3): `Some(last successful time)` if the
     /// slave says it has terminated (fmi2GetBooleanStatus(fmi2Terminated) is true, then
-    /// fmi2GetRealStatus(fmi2LastSuccessfulTime)), `None` if it did not end itself.
-    pub fn ended_itself(&mut self) -> Result<Option<f64>, CallError> {
+    /// fmi2GetRealStatus(fmi2LastSuccessfulTime)), `None` if it did not end itself or cannot say
+    /// (a status function that fails: the discard is then reported as it is).
+    pub fn ended_itself(&mut self) -> Option<f64> {
         let mut terminated: fmi2Boolean = FMI2_FALSE;
         let f = self.functions.get_boolean_status;
         let out: *mut fmi2Boolean = &mut terminated;
@@ -571,9 +572,10 @@ impl Instance {
             // otherwise borrowed until the call returns.
             |c| unsafe { f(c, FMI2_TERMINATED, out) },
             || "s=fmi2Terminated".to_owned(),
-        )?;
+        )
+        .ok()?;
         if terminated == FMI2_FALSE {
-            return Ok(None);
+            return None;
         }
         let mut time: f64 = self.time;
         let f = self.functions.get_real_status;
@@ -583,9 +585,12 @@ impl Instance {
             // SAFETY: as above, `out` points to `time`.
             |c| unsafe { f(c, FMI2_LAST_SUCCESSFUL_TIME, out) },
             || "s=fmi2LastSuccessfulTime".to_owned(),
-        )?;
-        self.time = time;
-        Ok(Some(time))
+        )
+        .ok()?;
+        (time.is_finite() && time >= self.time).then(|| {
+            self.time = time;
+            time
+        })
     }
 }
 

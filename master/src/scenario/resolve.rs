@@ -1,7 +1,7 @@
 //! Validating a scenario against the units' model descriptions, and resolving every name to value
 //! references once (the simulation's hot loop then never looks a name up).
 
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 use std::path::PathBuf;
 
 use model_description::{Causality, ModelDescription, SimpleTypeKind, Variability, VariableKind};
@@ -406,7 +406,7 @@ pub fn resolve(
     }
 
     // ---- inputs driven from files ----
-    let mut from_file: HashMap<(usize, usize), ()> = HashMap::new();
+    let mut from_file: HashSet<(usize, usize)> = HashSet::new();
     for (u, plan) in units.iter().enumerate() {
         for signal in plan.input.iter().flat_map(|t| &t.signals) {
             let index = tables[u]
@@ -416,13 +416,13 @@ pub fn resolve(
                 return Err(scenario.error(
                     format!("units.{}.input", plan.name),
                     format!(
-                        "`{}` is driven by {} and also connected by {connection}; an input has one source",
+                        "`{}` is driven by the input file {} and also connected by {connection}; an input has one source",
                         signal.name,
-                        signal_source(plan)
+                        plan.input.as_ref().map_or(String::new(), |t| t.path.display().to_string())
                     ),
                 ));
             }
-            from_file.insert((u, index), ());
+            from_file.insert((u, index));
         }
     }
 
@@ -496,7 +496,7 @@ pub fn resolve(
             .filter(|(i, v)| {
                 v.causality == Causality::Input
                     && !fed_by.contains_key(&(u, *i))
-                    && !from_file.contains_key(&(u, *i))
+                    && !from_file.contains(&(u, *i))
             })
             .map(|(_, v)| v.name.as_str())
             .collect();
@@ -524,14 +524,6 @@ pub fn resolve(
         record_text,
         warnings,
     })
-}
-
-/// "the input file F", for messages.
-fn signal_source(plan: &UnitPlan) -> String {
-    plan.input
-        .as_ref()
-        .map(|t| format!("the input file {}", t.path.display()))
-        .unwrap_or_default()
 }
 
 /// What an input file's column `name` drives in `table`'s FMU, or why it cannot drive anything.
