@@ -55,7 +55,7 @@ mod writer;
 pub use guid::{guid_of, interface_guid, InterfaceVariable};
 pub use lookup::BaseType;
 pub use naming::is_structured_name;
-pub use reader::ParseError;
+pub use reader::{fmi_version_of, ParseError};
 pub use rules::{
     combination_allowed, combination_reason, default_initial, initial_rule, is_c_identifier,
     InitialRule,
@@ -425,3 +425,5 @@ xml_enum!(DependencyKind {
     Tunable => "tunable",
     Discrete => "discrete",
 });
+
+pub mod fmi3;

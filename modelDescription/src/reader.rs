@@ -44,37 +44,66 @@ impl ModelDescription {
     /// order mark is skipped; UTF-16, a declared encoding other than UTF-8 and invalid UTF-8 are
     /// rejected (the last with the line and column of the first bad byte).
     pub fn from_xml_bytes(bytes: &[u8]) -> Result<Self, ParseError> {
-        let at_start = |message: &str| ParseError {
-            line: 1,
-            column: 1,
-            message: message.to_string(),
-        };
-        if bytes.starts_with(&[0xFF, 0xFE]) || bytes.starts_with(&[0xFE, 0xFF]) {
-            return Err(at_start("the file is UTF-16; FMI 2.0 requires UTF-8"));
-        }
-        let bytes = bytes.strip_prefix(&[0xEF, 0xBB, 0xBF]).unwrap_or(bytes);
-        let text = std::str::from_utf8(bytes).map_err(|e| {
-            let valid = std::str::from_utf8(&bytes[..e.valid_up_to()]).unwrap_or_default();
-            let mut err = Document { input: valid }.error(valid.len(), "");
-            err.message = format!(
-                "invalid UTF-8 (byte 0x{:02X}); FMI 2.0 requires UTF-8",
-                bytes[e.valid_up_to()]
-            );
-            err
-        })?;
-        if let Some(encoding) = declared_encoding(text) {
-            if !encoding.eq_ignore_ascii_case("utf-8") && !encoding.eq_ignore_ascii_case("utf8") {
-                let pos = text.find(encoding).unwrap_or(0);
-                return Err(Document { input: text }.error(
-                    pos,
-                    format!(
-                        "the XML declaration says encoding '{encoding}'; FMI 2.0 requires UTF-8"
-                    ),
-                ));
-            }
-        }
-        Self::from_xml(text)
+        Self::from_xml(decode_utf8(bytes, "FMI 2.0")?)
     }
+}
+
+/// The text of a modelDescription.xml as stored in an .fmu: FMI 2.0 and 3.0 files are both UTF-8
+/// (`standard` names the version in the messages). A UTF-8 byte order mark is skipped; UTF-16, a
+/// declared encoding other than UTF-8 and invalid UTF-8 are rejected (the last with the line and
+/// column of the first bad byte).
+pub(crate) fn decode_utf8<'b>(bytes: &'b [u8], standard: &str) -> Result<&'b str, ParseError> {
+    let at_start = |message: &str| ParseError {
+        line: 1,
+        column: 1,
+        message: message.to_string(),
+    };
+    if bytes.starts_with(&[0xFF, 0xFE]) || bytes.starts_with(&[0xFE, 0xFF]) {
+        return Err(at_start(&format!(
+            "the file is UTF-16; {standard} requires UTF-8"
+        )));
+    }
+    let bytes = bytes.strip_prefix(&[0xEF, 0xBB, 0xBF]).unwrap_or(bytes);
+    let text = std::str::from_utf8(bytes).map_err(|e| {
+        let valid = std::str::from_utf8(&bytes[..e.valid_up_to()]).unwrap_or_default();
+        let mut err = Document { input: valid }.error(valid.len(), "");
+        err.message = format!(
+            "invalid UTF-8 (byte 0x{:02X}); {standard} requires UTF-8",
+            bytes[e.valid_up_to()]
+        );
+        err
+    })?;
+    if let Some(encoding) = declared_encoding(text) {
+        if !encoding.eq_ignore_ascii_case("utf-8") && !encoding.eq_ignore_ascii_case("utf8") {
+            let pos = text.find(encoding).unwrap_or(0);
+            return Err(Document { input: text }.error(
+                pos,
+                format!(
+                    "the XML declaration says encoding '{encoding}'; {standard} requires UTF-8"
+                ),
+            ));
+        }
+    }
+    Ok(text)
+}
+
+/// The `fmiVersion` attribute of a modelDescription.xml as stored in an .fmu: what an importer reads
+/// first, to choose between the FMI 2.0 reader ([`ModelDescription::from_xml_bytes`]) and the FMI 3.0
+/// one ([`crate::fmi3::ModelDescription::from_xml_bytes`]).
+pub fn fmi_version_of(bytes: &[u8]) -> Result<String, ParseError> {
+    let text = decode_utf8(bytes, "FMI")?;
+    let doc = Document { input: text };
+    let root = doc.parse_tree()?;
+    if root.name != "fmiModelDescription" {
+        return Err(doc.error(
+            root.pos,
+            format!(
+                "root element is <{}>, expected <fmiModelDescription>",
+                root.name
+            ),
+        ));
+    }
+    doc.el(&root, "fmiModelDescription").req_str("fmiVersion")
 }
 
 /// The `encoding` of the XML declaration, if the document starts with one that names it.
@@ -91,16 +120,16 @@ fn declared_encoding(text: &str) -> Option<&str> {
 }
 
 /// One element of the parsed tree.
-struct Node {
-    name: String,
+pub(crate) struct Node {
+    pub(crate) name: String,
     /// Byte offset of the element's `<`.
-    pos: usize,
+    pub(crate) pos: usize,
     attrs: Vec<RawAttr>,
-    children: Vec<Node>,
+    pub(crate) children: Vec<Node>,
 }
 
 /// An attribute as written (not yet normalised or unescaped).
-struct RawAttr {
+pub(crate) struct RawAttr {
     name: String,
     raw: String,
     /// Byte offset of the attribute name.
@@ -108,24 +137,24 @@ struct RawAttr {
 }
 
 impl Node {
-    fn children<'n>(&'n self, name: &'n str) -> impl Iterator<Item = &'n Node> + 'n {
+    pub(crate) fn children<'n>(&'n self, name: &'n str) -> impl Iterator<Item = &'n Node> + 'n {
         self.children.iter().filter(move |c| c.name == name)
     }
 }
 
-struct Document<'a> {
-    input: &'a str,
+pub(crate) struct Document<'a> {
+    pub(crate) input: &'a str,
 }
 
 /// An element with the name it is reported under, e.g. `ScalarVariable 'x'`.
-struct El<'d, 'n> {
-    doc: &'d Document<'d>,
-    node: &'n Node,
-    ctx: String,
+pub(crate) struct El<'d, 'n> {
+    pub(crate) doc: &'d Document<'d>,
+    pub(crate) node: &'n Node,
+    pub(crate) ctx: String,
 }
 
 impl<'a> Document<'a> {
-    fn error(&self, offset: usize, message: impl Into<String>) -> ParseError {
+    pub(crate) fn error(&self, offset: usize, message: impl Into<String>) -> ParseError {
         let offset = offset.min(self.input.len());
         // Step back to a char boundary: offsets from quick-xml errors can point inside a character.
         let mut offset = offset;
@@ -220,7 +249,7 @@ impl<'a> Document<'a> {
         self.error(offset, format!("<{element}>: malformed attribute: {what}"))
     }
 
-    fn parse_tree(&self) -> Result<Node, ParseError> {
+    pub(crate) fn parse_tree(&self) -> Result<Node, ParseError> {
         let mut reader = Reader::from_str(self.input);
         let mut stack: Vec<Node> = Vec::new();
         let mut root: Option<Node> = None;
@@ -272,7 +301,7 @@ impl<'a> Document<'a> {
         root.ok_or_else(|| self.error(self.input.len(), "no root element: the file is empty"))
     }
 
-    fn el<'d, 'n>(&'d self, node: &'n Node, ctx: impl Into<String>) -> El<'d, 'n> {
+    pub(crate) fn el<'d, 'n>(&'d self, node: &'n Node, ctx: impl Into<String>) -> El<'d, 'n> {
         El {
             doc: self,
             node,
@@ -437,25 +466,10 @@ impl<'a> Document<'a> {
     fn unit(&self, n: &Node) -> Result<Unit, ParseError> {
         let name = self.el(n, "Unit").req_str("name")?;
         let el = self.el(n, format!("Unit '{name}'"));
-        let base_unit = match el.opt_single("BaseUnit")? {
-            None => None,
-            Some(b) => {
-                let b = self.el(b, format!("Unit '{name}' BaseUnit"));
-                let exp = |key: &str| b.opt_i32(key).map(|v| v.unwrap_or(0));
-                Some(BaseUnit {
-                    kg: exp("kg")?,
-                    m: exp("m")?,
-                    s: exp("s")?,
-                    a: exp("A")?,
-                    k: exp("K")?,
-                    mol: exp("mol")?,
-                    cd: exp("cd")?,
-                    rad: exp("rad")?,
-                    factor: b.opt_f64("factor")?.unwrap_or(1.0),
-                    offset: b.opt_f64("offset")?.unwrap_or(0.0),
-                })
-            }
-        };
+        let base_unit = el
+            .opt_single("BaseUnit")?
+            .map(|b| self.base_unit(b, &name))
+            .transpose()?;
         let display_units = n
             .children("DisplayUnit")
             .map(|d| {
@@ -474,6 +488,24 @@ impl<'a> Document<'a> {
             name,
             base_unit,
             display_units,
+        })
+    }
+
+    /// `<BaseUnit>` of the unit called `unit` (the same element in FMI 2.0 and 3.0).
+    pub(crate) fn base_unit(&self, n: &Node, unit: &str) -> Result<BaseUnit, ParseError> {
+        let b = self.el(n, format!("Unit '{unit}' BaseUnit"));
+        let exp = |key: &str| b.opt_i32(key).map(|v| v.unwrap_or(0));
+        Ok(BaseUnit {
+            kg: exp("kg")?,
+            m: exp("m")?,
+            s: exp("s")?,
+            a: exp("A")?,
+            k: exp("K")?,
+            mol: exp("mol")?,
+            cd: exp("cd")?,
+            rad: exp("rad")?,
+            factor: b.opt_f64("factor")?.unwrap_or(1.0),
+            offset: b.opt_f64("offset")?.unwrap_or(0.0),
         })
     }
 
@@ -664,17 +696,17 @@ impl<'a> Document<'a> {
 }
 
 impl El<'_, '_> {
-    fn attr(&self, name: &str) -> Option<&RawAttr> {
+    pub(crate) fn attr(&self, name: &str) -> Option<&RawAttr> {
         self.node.attrs.iter().find(|a| a.name == name)
     }
 
-    fn attr_error(&self, name: &str, message: String) -> ParseError {
+    pub(crate) fn attr_error(&self, name: &str, message: String) -> ParseError {
         let pos = self.attr(name).map_or(self.node.pos, |a| a.pos);
         self.doc.error(pos, message)
     }
 
     /// The attribute's value, normalised and unescaped.
-    fn opt_str(&self, name: &str) -> Result<Option<String>, ParseError> {
+    pub(crate) fn opt_str(&self, name: &str) -> Result<Option<String>, ParseError> {
         let Some(a) = self.attr(name) else {
             return Ok(None);
         };
@@ -684,18 +716,18 @@ impl El<'_, '_> {
         })
     }
 
-    fn req_str(&self, name: &str) -> Result<String, ParseError> {
+    pub(crate) fn req_str(&self, name: &str) -> Result<String, ParseError> {
         self.opt_str(name)?.ok_or_else(|| self.missing(name))
     }
 
-    fn missing(&self, name: &str) -> ParseError {
+    pub(crate) fn missing(&self, name: &str) -> ParseError {
         self.doc.error(
             self.node.pos,
             format!("{}: missing required attribute {name}", self.ctx),
         )
     }
 
-    fn req<T>(
+    pub(crate) fn req<T>(
         &self,
         get: impl FnOnce(&Self) -> Result<Option<T>, ParseError>,
         name: &str,
@@ -703,7 +735,7 @@ impl El<'_, '_> {
         get(self)?.ok_or_else(|| self.missing(name))
     }
 
-    fn opt_parsed<T>(
+    pub(crate) fn opt_parsed<T>(
         &self,
         name: &str,
         what: &str,
@@ -718,30 +750,30 @@ impl El<'_, '_> {
         }
     }
 
-    fn opt_u32(&self, name: &str) -> Result<Option<u32>, ParseError> {
+    pub(crate) fn opt_u32(&self, name: &str) -> Result<Option<u32>, ParseError> {
         self.opt_parsed(name, "an unsigned integer (xs:unsignedInt)", parse_u32)
     }
 
-    fn opt_i32(&self, name: &str) -> Result<Option<i32>, ParseError> {
+    pub(crate) fn opt_i32(&self, name: &str) -> Result<Option<i32>, ParseError> {
         self.opt_parsed(name, "an integer (xs:int)", |s| {
             s.trim().parse::<i32>().ok()
         })
     }
 
-    fn opt_f64(&self, name: &str) -> Result<Option<f64>, ParseError> {
+    pub(crate) fn opt_f64(&self, name: &str) -> Result<Option<f64>, ParseError> {
         self.opt_parsed(name, "a number (xs:double)", parse_real)
     }
 
-    fn opt_bool(&self, name: &str) -> Result<Option<bool>, ParseError> {
+    pub(crate) fn opt_bool(&self, name: &str) -> Result<Option<bool>, ParseError> {
         self.opt_parsed(name, "a boolean (true, false, 1 or 0)", parse_bool)
     }
 
     /// A boolean attribute whose XSD default is false.
-    fn flag(&self, name: &str) -> Result<bool, ParseError> {
+    pub(crate) fn flag(&self, name: &str) -> Result<bool, ParseError> {
         Ok(self.opt_bool(name)?.unwrap_or(false))
     }
 
-    fn opt_enum<T>(
+    pub(crate) fn opt_enum<T>(
         &self,
         name: &str,
         parse: impl Fn(&str) -> Option<T>,
@@ -764,7 +796,7 @@ impl El<'_, '_> {
     }
 
     /// The only child element called `name`, if any.
-    fn opt_single<'s>(&'s self, name: &'s str) -> Result<Option<&'s Node>, ParseError> {
+    pub(crate) fn opt_single<'s>(&'s self, name: &'s str) -> Result<Option<&'s Node>, ParseError> {
         let mut it = self.node.children(name);
         let first = it.next();
         if let Some(second) = it.next() {
@@ -775,7 +807,7 @@ impl El<'_, '_> {
         Ok(first)
     }
 
-    fn req_single<'s>(&'s self, name: &'s str) -> Result<&'s Node, ParseError> {
+    pub(crate) fn req_single<'s>(&'s self, name: &'s str) -> Result<&'s Node, ParseError> {
         self.opt_single(name)?.ok_or_else(|| {
             self.doc.error(
                 self.node.pos,
@@ -817,18 +849,18 @@ impl El<'_, '_> {
 
 /// XML 1.0 §3.3.3 attribute-value normalisation (for CDATA attributes), then the predefined entities
 /// and character references.
-fn attribute_value(raw: &str) -> Result<String, String> {
+pub(crate) fn attribute_value(raw: &str) -> Result<String, String> {
     let normalised = raw.replace("\r\n", " ").replace(['\t', '\n', '\r'], " ");
     quick_xml::escape::unescape(&normalised)
         .map(|s| s.into_owned())
         .map_err(|e| e.to_string())
 }
 
-fn parse_u32(s: &str) -> Option<u32> {
+pub(crate) fn parse_u32(s: &str) -> Option<u32> {
     s.trim().parse::<u32>().ok()
 }
 
-fn parse_bool(s: &str) -> Option<bool> {
+pub(crate) fn parse_bool(s: &str) -> Option<bool> {
     match s.trim() {
         "true" | "1" => Some(true),
         "false" | "0" => Some(false),
@@ -836,22 +868,8 @@ fn parse_bool(s: &str) -> Option<bool> {
     }
 }
 
-/// `xs:double`: decimal or scientific notation, `INF`, `-INF`, `+INF`, `NaN`. Rust's parser alone
-/// would also take "inf", "infinity" and "nan" in any case, which the XSD does not allow.
-fn parse_real(s: &str) -> Option<f64> {
-    let s = s.trim();
-    match s {
-        "INF" | "+INF" => return Some(f64::INFINITY),
-        "-INF" => return Some(f64::NEG_INFINITY),
-        "NaN" => return Some(f64::NAN),
-        _ => {}
-    }
-    if s.is_empty()
-        || !s
-            .bytes()
-            .all(|b| b.is_ascii_digit() || b"+-.eE".contains(&b))
-    {
-        return None;
-    }
-    s.parse::<f64>().ok()
+/// `xs:double`: decimal or scientific notation, `INF`, `-INF`, `+INF`, `NaN` (one parser for FMI 2.0
+/// and 3.0 numbers).
+pub(crate) fn parse_real(s: &str) -> Option<f64> {
+    <f64 as crate::fmi3::number::XsdNumber>::parse_xsd(s)
 }

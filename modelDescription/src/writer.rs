@@ -40,22 +40,14 @@ impl ModelDescription {
 /// Rust's `{:?}` prints the shortest digit string that round-trips (`0.1`, `1e-300`, `-0.0`,
 /// `1e300`), which is valid `xs:double` lexical form; only the non-finite values need the XSD spelling.
 pub fn format_real(x: f64) -> String {
-    if x.is_nan() {
-        "NaN".to_string()
-    } else if x == f64::INFINITY {
-        "INF".to_string()
-    } else if x == f64::NEG_INFINITY {
-        "-INF".to_string()
-    } else {
-        format!("{x:?}")
-    }
+    crate::fmi3::number::XsdNumber::format_xsd(x)
 }
 
 /// Escapes an attribute value: the five markup characters, and the whitespace characters that an XML
 /// parser would otherwise normalise to a space (XML 1.0 §3.3.3), so descriptions with line breaks or
 /// tabs survive a round trip. Other control characters cannot be represented in XML 1.0 at all;
 /// they are written as character references and [`ModelDescription::validate`] reports them.
-fn escape_attribute(value: &str) -> String {
+pub(crate) fn escape_attribute(value: &str) -> String {
     let mut s = String::with_capacity(value.len());
     for c in value.chars() {
         match c {
@@ -74,18 +66,18 @@ fn escape_attribute(value: &str) -> String {
 }
 
 /// One element under construction: its attributes in the order they are pushed.
-struct Element {
-    start: BytesStart<'static>,
+pub(crate) struct Element {
+    pub(crate) start: BytesStart<'static>,
 }
 
 impl Element {
-    fn new(name: &'static str) -> Self {
+    pub(crate) fn new(name: &'static str) -> Self {
         Self {
             start: BytesStart::new(name),
         }
     }
 
-    fn attr(&mut self, key: &'static str, value: &str) -> &mut Self {
+    pub(crate) fn attr(&mut self, key: &'static str, value: &str) -> &mut Self {
         self.start.push_attribute(Attribute {
             key: QName(key),
             value: Cow::Owned(escape_attribute(value)),
@@ -93,36 +85,40 @@ impl Element {
         self
     }
 
-    fn opt_str(&mut self, key: &'static str, value: &Option<String>) -> &mut Self {
+    pub(crate) fn opt_str(&mut self, key: &'static str, value: &Option<String>) -> &mut Self {
         if let Some(v) = value {
             self.attr(key, v);
         }
         self
     }
 
-    fn real(&mut self, key: &'static str, value: f64) -> &mut Self {
+    pub(crate) fn real(&mut self, key: &'static str, value: f64) -> &mut Self {
         self.attr(key, &format_real(value))
     }
 
-    fn opt_real(&mut self, key: &'static str, value: Option<f64>) -> &mut Self {
+    pub(crate) fn opt_real(&mut self, key: &'static str, value: Option<f64>) -> &mut Self {
         if let Some(v) = value {
             self.real(key, v);
         }
         self
     }
 
-    fn opt_int<T: ToString>(&mut self, key: &'static str, value: Option<T>) -> &mut Self {
+    pub(crate) fn opt_int<T: ToString>(
+        &mut self,
+        key: &'static str,
+        value: Option<T>,
+    ) -> &mut Self {
         if let Some(v) = value {
             self.attr(key, &v.to_string());
         }
         self
     }
 
-    fn bool(&mut self, key: &'static str, value: bool) -> &mut Self {
+    pub(crate) fn bool(&mut self, key: &'static str, value: bool) -> &mut Self {
         self.attr(key, if value { "true" } else { "false" })
     }
 
-    fn opt_bool(&mut self, key: &'static str, value: Option<bool>) -> &mut Self {
+    pub(crate) fn opt_bool(&mut self, key: &'static str, value: Option<bool>) -> &mut Self {
         if let Some(v) = value {
             self.bool(key, v);
         }
@@ -130,7 +126,7 @@ impl Element {
     }
 
     /// A boolean attribute whose XSD default is `false`: written only when `true`.
-    fn flag(&mut self, key: &'static str, value: bool) -> &mut Self {
+    pub(crate) fn flag(&mut self, key: &'static str, value: bool) -> &mut Self {
         if value {
             self.bool(key, true);
         }
@@ -138,31 +134,36 @@ impl Element {
     }
 }
 
-struct XmlOut {
-    w: Writer<Cursor<Vec<u8>>>,
+pub(crate) struct XmlOut {
+    pub(crate) w: Writer<Cursor<Vec<u8>>>,
 }
 
 impl XmlOut {
-    fn event(&mut self, e: Event<'_>) {
+    pub(crate) fn event(&mut self, e: Event<'_>) {
         self.w
             .write_event(e)
             .expect("writing to a Vec<u8> cannot fail");
     }
 
-    fn empty(&mut self, e: Element) {
+    pub(crate) fn empty(&mut self, e: Element) {
         self.event(Event::Empty(e.start));
     }
 
-    fn open(&mut self, e: Element) {
+    pub(crate) fn open(&mut self, e: Element) {
         self.event(Event::Start(e.start));
     }
 
-    fn close(&mut self, name: &'static str) {
+    pub(crate) fn close(&mut self, name: &'static str) {
         self.event(Event::End(BytesEnd::new(name)));
     }
 
     /// Writes `<name>` with the given children, or nothing when there are none.
-    fn list<T>(&mut self, name: &'static str, items: &[T], mut child: impl FnMut(&mut Self, &T)) {
+    pub(crate) fn list<T>(
+        &mut self,
+        name: &'static str,
+        items: &[T],
+        mut child: impl FnMut(&mut Self, &T),
+    ) {
         if items.is_empty() {
             return;
         }
@@ -310,7 +311,7 @@ impl XmlOut {
         self.close("Unit");
     }
 
-    fn base_unit(&mut self, b: &BaseUnit) {
+    pub(crate) fn base_unit(&mut self, b: &BaseUnit) {
         let mut e = Element::new("BaseUnit");
         for (key, exp) in [
             ("kg", b.kg),
