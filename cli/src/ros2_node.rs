@@ -189,6 +189,12 @@ fn from_scenario(
         cosim::simulation::LoadedUnit::Declared(_) => {
             anyhow::bail!("{}: unit `{unit}` is not an FMU unit", path.display())
         }
+        cosim::simulation::LoadedUnit::Fmi3(_) => {
+            anyhow::bail!(
+                "{}: unit `{unit}` is an FMI 3.0 FMU; a ROS 2 node serves FMI 2.0 FMUs",
+                path.display()
+            )
+        }
     };
     anyhow::ensure!(
         theirs == ours,

@@ -7,6 +7,7 @@
 //! (`auv-study`), and the `fmu-master` command (`cli/`) puts both behind one CLI.
 
 pub mod fmu;
+pub mod fmu3;
 pub mod info;
 pub mod interface;
 pub mod kind;

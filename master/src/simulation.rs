@@ -17,6 +17,7 @@ use std::path::{Path, PathBuf};
 use model_description::ModelDescription;
 
 use crate::fmu::{CallError, CallLog, Fmu, FmuError, Instance};
+use crate::fmu3::{AnyFmu, Fmu3};
 use crate::kind::{DeclaredUnit, RunTimes, UnitKinds};
 use crate::pacing::{Pacer, PacingReport};
 use crate::recorder::Recorder;
@@ -78,6 +79,8 @@ impl From<UnitError> for SimulationError {
 #[allow(clippy::large_enum_variant)]
 pub enum LoadedUnit {
     Fmu(Fmu),
+    /// An FMI 3.0 FMU, seen through its FMI 2.0-shaped view ([`crate::fmu3::View`]).
+    Fmi3(Fmu3),
     Declared(Box<dyn DeclaredUnit>),
 }
 
@@ -85,6 +88,7 @@ impl LoadedUnit {
     pub fn model_description(&self) -> &ModelDescription {
         match self {
             LoadedUnit::Fmu(fmu) => fmu.model_description(),
+            LoadedUnit::Fmi3(fmu) => fmu.model_description(),
             LoadedUnit::Declared(unit) => unit.model_description(),
         }
     }
@@ -199,12 +203,17 @@ pub fn load_scenario_with(
             continue;
         }
         let fmu_path = scenario.fmu_path(unit);
-        let fmu = Fmu::load(&fmu_path).map_err(|source| SimulationError::Fmu {
-            scenario: scenario.path.clone(),
-            unit: name.clone(),
-            error: Box::new(source),
+        let fmu = crate::fmu3::load_any(&fmu_path, &Default::default()).map_err(|source| {
+            SimulationError::Fmu {
+                scenario: scenario.path.clone(),
+                unit: name.clone(),
+                error: Box::new(source),
+            }
         })?;
-        units.push(LoadedUnit::Fmu(fmu));
+        units.push(match fmu {
+            AnyFmu::Fmi2(fmu) => LoadedUnit::Fmu(fmu),
+            AnyFmu::Fmi3(fmu) => LoadedUnit::Fmi3(fmu),
+        });
     }
     let models: Vec<_> = units.iter().map(LoadedUnit::model_description).collect();
     let resolved = crate::scenario::resolve(&scenario, &models, overrides)?;
@@ -261,12 +270,20 @@ enum Step {
     },
 }
 
+/// An FMU a simulation keeps loaded for its instances.
+// Kept, never matched on: only their drop order matters.
+#[allow(dead_code)]
+enum LoadedFmu {
+    Fmi2(Fmu),
+    Fmi3(Fmu3),
+}
+
 /// A running co-simulation.
 pub struct Simulation {
     // Instances before FMUs: an instance is freed before its library is closed (both are also tied by an
     // Arc, this just keeps the order obvious).
     units: Vec<Unit>,
-    _fmus: Vec<Fmu>,
+    _fmus: Vec<LoadedFmu>,
     /// Real-time pacing (`run --realtime`); its lateness is the last CSV column.
     pacer: Option<Pacer>,
     steps: Vec<Step>,
@@ -321,6 +338,9 @@ impl Simulation {
         for (plan, loaded) in resolved.units.iter().zip(&loaded_units) {
             units.push(match loaded {
                 LoadedUnit::Fmu(fmu) => instantiate(&scenario.path, fmu, plan, call_log.clone())?,
+                LoadedUnit::Fmi3(fmu) => {
+                    instantiate_fmi3(&scenario.path, fmu, plan, call_log.clone())?
+                }
                 LoadedUnit::Declared(unit) => Unit::External(unit.connect(RunTimes {
                     start_time: resolved.start_time,
                     stop_time: resolved.stop_time,
@@ -332,7 +352,8 @@ impl Simulation {
         simulation._fmus = loaded_units
             .into_iter()
             .filter_map(|unit| match unit {
-                LoadedUnit::Fmu(fmu) => Some(fmu),
+                LoadedUnit::Fmu(fmu) => Some(LoadedFmu::Fmi2(fmu)),
+                LoadedUnit::Fmi3(fmu) => Some(LoadedFmu::Fmi3(fmu)),
                 LoadedUnit::Declared(_) => None,
             })
             .collect();
@@ -602,6 +623,9 @@ impl Simulation {
             for unit in &mut self.units {
                 unit.do_step(t, step)?;
             }
+            if let Some(end) = self.units.iter().find_map(Unit::stopped_at) {
+                return self.finish_early(k + 1, end, recorder);
+            }
             if k % 1024 == 0 {
                 if let Some(report) = progress.as_mut() {
                     report(k, count);
@@ -622,6 +646,29 @@ impl Simulation {
         Ok(Summary {
             steps: count,
             rows: count + 1,
+            stop_time: end,
+        })
+    }
+
+    /// The end of a run a unit asked for (FMI 3.0 `terminateSimulation`) after `steps` steps, at the
+    /// unit's last successful time: that point is recorded like the stop time, then every unit
+    /// terminates and the run ends cleanly.
+    #[cold]
+    fn finish_early(
+        &mut self,
+        steps: usize,
+        end: f64,
+        recorder: &mut dyn Recorder,
+    ) -> Result<Summary, SimulationError> {
+        self.communication_point(end, 0.0);
+        self.propagate_steps(self.gets)?;
+        self.record(end, recorder)?;
+        for unit in &mut self.units {
+            unit.terminate()?;
+        }
+        Ok(Summary {
+            steps,
+            rows: steps + 1,
             stop_time: end,
         })
     }
@@ -774,6 +821,29 @@ fn instantiate(
         })?;
     apply_log_categories(&mut instance, plan)?;
     Ok(Unit::Fmu(instance))
+}
+
+/// fmi3InstantiateCoSimulation of one unit of a scenario, with its debug-logging categories.
+fn instantiate_fmi3(
+    scenario: &Path,
+    fmu: &Fmu3,
+    plan: &UnitPlan,
+    call_log: Option<CallLog>,
+) -> Result<Unit, SimulationError> {
+    let mut unit = fmu
+        .instantiate(&plan.instance, plan.logging, call_log)
+        .map_err(|source| SimulationError::Fmu {
+            scenario: scenario.to_owned(),
+            unit: plan.name.clone(),
+            error: Box::new(source),
+        })?;
+    if !plan.log_categories.is_empty() {
+        let categories: Vec<&str> = plan.log_categories.iter().map(String::as_str).collect();
+        unit.instance()
+            .set_debug_logging(true, &categories)
+            .map_err(UnitError::external)?;
+    }
+    Ok(Unit::External(Box::new(unit)))
 }
 
 /// fmi2SetDebugLogging with the unit's categories, if it names any.

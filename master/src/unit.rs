@@ -1,6 +1,7 @@
-//! A unit of the co-simulation: an FMU instance in this process, or a unit that lives elsewhere (a HILP
-//! peer, a DCP slave, a ROS 2 node) behind an [`ExternalUnit`], supplied by the crate of its kind
-//! ([`crate::kind`]). The simulation loop drives both through the same handful of calls; for an FMU
+//! A unit of the co-simulation: an FMI 2.0 FMU instance in this process, or a unit behind an
+//! [`ExternalUnit`]: one that lives elsewhere (a HILP peer, a DCP slave, a ROS 2 node), supplied by the
+//! crate of its kind ([`crate::kind`]), or an FMI 3.0 instance ([`crate::fmu3::Fmi3Unit`]), which
+//! maps these FMI 2.0-shaped calls onto whole FMI 3.0 variables. The simulation loop drives both through the same handful of calls; for an FMU
 //! each is a direct forward to [`Instance`], forced inline (`#[inline(always)]`: with plain `#[inline]`
 //! the extra level kept LLVM from inlining `Instance`'s calls into the loop, measured at +25 %
 //! instructions on a FirstOrder loop), so the in-process path costs what it did.
@@ -70,6 +71,11 @@ pub trait ExternalUnit: Send {
         Err(self.real_only("fmi2SetString"))
     }
     fn do_step(&mut self, time: f64, step: f64) -> Result<(), UnitError>;
+    /// The time at which the unit asked to end the run (FMI 3.0's `terminateSimulation` with its
+    /// `lastSuccessfulTime`): the run records that point and terminates every unit.
+    fn stopped_at(&self) -> Option<f64> {
+        None
+    }
     fn terminate(&mut self) -> Result<(), UnitError>;
     /// The unit as its own type (for a kind's statistics, in tests and reports).
     fn as_any(&self) -> &dyn std::any::Any;
@@ -203,6 +209,15 @@ impl Unit {
         match self {
             Unit::Fmu(instance) => Ok(instance.do_step(time, step)?),
             Unit::External(unit) => unit.do_step(time, step),
+        }
+    }
+
+    /// See [`ExternalUnit::stopped_at`]; an FMI 2.0 instance never asks.
+    #[inline]
+    pub fn stopped_at(&self) -> Option<f64> {
+        match self {
+            Unit::Fmu(_) => None,
+            Unit::External(unit) => unit.stopped_at(),
         }
     }
 

@@ -50,6 +50,11 @@ impl InstanceEnvironment {
         })
     }
 
+    /// The unit name the environment was made for.
+    pub(crate) fn unit(&self) -> &str {
+        &self.unit
+    }
+
     /// Takes (and clears) the last Warning-or-worse message.
     pub fn take_last_problem(&self) -> Option<String> {
         self.last_problem
@@ -58,13 +63,21 @@ impl InstanceEnvironment {
             .unwrap_or(None)
     }
 
-    fn record(&self, instance: &str, status: fmi2StatusRaw, category: &str, message: &str) {
-        let problem = status >= 1;
+    /// Prints a message the FMU logged (Warning or worse always, OK ones when verbose) and keeps the
+    /// last problem. `status` is the status as named by the FMU's FMI version (`fmi2Warning`,
+    /// `fmi3Error`, ...): the FMI 3.0 instances log through this too.
+    pub(crate) fn record(
+        &self,
+        instance: &str,
+        status: &str,
+        problem: bool,
+        category: &str,
+        message: &str,
+    ) {
         if problem || self.verbose {
             eprintln!(
-                "[{}] instance `{instance}` {} [{category}]: {message}",
-                self.unit,
-                Status::name_of_raw(status)
+                "[{}] instance `{instance}` {status} [{category}]: {message}",
+                self.unit
             );
         }
         if problem {
@@ -79,7 +92,7 @@ impl InstanceEnvironment {
 ///
 /// # Safety
 /// `text` is NULL or a NUL-terminated string valid for the call.
-unsafe fn text<'a>(text: *const c_char) -> std::borrow::Cow<'a, str> {
+pub(crate) unsafe fn text<'a>(text: *const c_char) -> std::borrow::Cow<'a, str> {
     if text.is_null() {
         "".into()
     } else {
@@ -102,7 +115,13 @@ unsafe extern "C" fn log_sink(
         // FMU's (valid for the duration of the callback) or logger.c's buffer.
         unsafe {
             let environment = &*environment;
-            environment.record(&text(instance), status, &text(category), &text(message));
+            environment.record(
+                &text(instance),
+                Status::name_of_raw(status),
+                status >= 1,
+                &text(category),
+                &text(message),
+            );
         }
     }));
 }

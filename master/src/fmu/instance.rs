@@ -47,6 +47,11 @@ impl CallLog {
     pub fn stderr() -> CallLog {
         CallLog::new(|line| eprintln!("{line}"))
     }
+
+    /// Writes one line (the FMI 3.0 instances log through the same sink).
+    pub(crate) fn write(&self, line: &str) {
+        (self.0)(line)
+    }
 }
 
 impl Debug for CallLog {

@@ -61,7 +61,7 @@ pub struct Library {
 /// `RTLD_LOCAL` keeps two FMUs that export the same `fmi2*` names apart. Windows:
 /// `LOAD_WITH_ALTERED_SEARCH_PATH` resolves the DLL's own dependencies from its directory first
 /// (FMI 2.0 §2.3 lets an FMU ship DLLs beside its binary), not from the master's.
-fn load(path: &Path) -> Result<libloading::Library, libloading::Error> {
+pub(crate) fn load(path: &Path) -> Result<libloading::Library, libloading::Error> {
     #[cfg(unix)]
     {
         use libloading::os::unix::{Library, RTLD_LOCAL, RTLD_NOW};
@@ -118,7 +118,7 @@ impl Library {
 ///
 /// # Safety
 /// `T` must be the function pointer type of `name`'s C signature.
-unsafe fn symbol<T: Copy>(
+pub(crate) unsafe fn symbol<T: Copy>(
     library: &libloading::Library,
     path: &Path,
     name: &'static str,
@@ -136,7 +136,7 @@ unsafe fn symbol<T: Copy>(
 
 /// A loader error with the loader's own words: libloading's message is generic ("dlopen failed"), the
 /// reason (`dlerror()`, Windows' error code) is its source.
-fn describe(error: &libloading::Error) -> String {
+pub(crate) fn describe(error: &libloading::Error) -> String {
     match std::error::Error::source(error) {
         Some(reason) => format!("{error}: {reason}"),
         None => error.to_string(),

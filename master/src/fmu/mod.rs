@@ -8,7 +8,7 @@
 //! and removes the unpacked files.
 
 pub mod archive;
-mod callbacks;
+pub(crate) mod callbacks;
 pub mod ffi;
 pub mod instance;
 pub mod library;
@@ -95,15 +95,7 @@ fn library_path(root: &Path, identifier: &str) -> Result<PathBuf, String> {
     {
         return Ok(found);
     }
-    let mut held = std::fs::read_dir(&binaries)
-        .map(|entries| {
-            entries
-                .filter_map(|e| e.ok())
-                .map(|e| e.file_name().to_string_lossy().into_owned())
-                .collect::<Vec<_>>()
-        })
-        .unwrap_or_default();
-    held.sort();
+    let held = listing(&binaries);
     let wanted: Vec<String> = PLATFORMS
         .iter()
         .map(|platform| format!("binaries/{platform}/{file}"))
@@ -115,6 +107,21 @@ fn library_path(root: &Path, identifier: &str) -> Result<PathBuf, String> {
     ))
 }
 
+/// The names in `dir`, sorted (empty if it cannot be read): what an FMU's `binaries/` holds, for
+/// the message when this platform's library is missing.
+pub(crate) fn listing(dir: &Path) -> Vec<String> {
+    let mut held = std::fs::read_dir(dir)
+        .map(|entries| {
+            entries
+                .filter_map(|e| e.ok())
+                .map(|e| e.file_name().to_string_lossy().into_owned())
+                .collect::<Vec<_>>()
+        })
+        .unwrap_or_default();
+    held.sort();
+    held
+}
+
 impl Fmu {
     /// Loads `path` with the default archive [`Limits`].
     pub fn load(path: &Path) -> Result<Fmu, FmuError> {
@@ -123,7 +130,11 @@ impl Fmu {
 
     /// Loads `path`: unpack, read and check the model description, open the library.
     pub fn load_with_limits(path: &Path, limits: &Limits) -> Result<Fmu, FmuError> {
-        let unpacked = archive::unpack(path, limits)?;
+        Self::from_unpacked(path, archive::unpack(path, limits)?)
+    }
+
+    /// Loads an FMU unpacked already ([`crate::fmu3::load_any`] unpacks once for either version).
+    pub(crate) fn from_unpacked(path: &Path, unpacked: archive::Unpacked) -> Result<Fmu, FmuError> {
         let model_description = read_model_description(path, unpacked.root())?;
         let co_simulation = model_description
             .co_simulation

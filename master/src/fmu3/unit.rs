@@ -1,0 +1,475 @@
+//! An FMI 3.0 instance as a unit of the scenario core: the [`ExternalUnit`] calls (FMI 2.0-shaped,
+//! on the view's element value references) turned into FMI 3.0 calls on whole variables.
+//!
+//! A Get reads every variable an element of which is asked for, whole, one `fmi3Get<Type>` per type;
+//! a Set writes whole variables too, so elements the scenario does not set keep the value last set
+//! (or the start value): the unit keeps each variable's current values ([`Fmi3Unit`]'s caches),
+//! which is also what makes connecting `plant.eta[3]` alone correct. `fmi3DoStep`'s
+//! `terminateSimulation` ends the run at `lastSuccessfulTime` ([`ExternalUnit::stopped_at`]).
+
+use std::collections::HashMap;
+use std::sync::Arc;
+
+use model_description::fmi3::{self, VariableKind as K, VariableType as T};
+
+use super::instance::{Fmi3CallError, Fmi3Value, Instance3};
+use super::view::View;
+use crate::unit::{ExternalUnit, UnitError};
+
+/// An integer-like FMI 3.0 type as the view's Integer/Boolean (held as i128, which holds all).
+trait Int: Fmi3Value {
+    fn to_i128(self) -> i128;
+    fn from_i128(x: i128) -> Option<Self>;
+}
+
+macro_rules! int {
+    ($($t:ty),+) => {$(
+        impl Int for $t {
+            fn to_i128(self) -> i128 {
+                i128::from(self)
+            }
+            fn from_i128(x: i128) -> Option<Self> {
+                <$t>::try_from(x).ok()
+            }
+        }
+    )+};
+}
+int!(i8, u8, i16, u16, i32, u32, i64, u64);
+
+impl Int for bool {
+    fn to_i128(self) -> i128 {
+        i128::from(self)
+    }
+    fn from_i128(x: i128) -> Option<Self> {
+        Some(x != 0)
+    }
+}
+
+/// A float FMI 3.0 type as the view's Real.
+trait Float: Fmi3Value {
+    fn to_f64(self) -> f64;
+    fn from_f64(x: f64) -> Self;
+}
+
+impl Float for f64 {
+    fn to_f64(self) -> f64 {
+        self
+    }
+    fn from_f64(x: f64) -> Self {
+        x
+    }
+}
+
+impl Float for f32 {
+    fn to_f64(self) -> f64 {
+        f64::from(self)
+    }
+    /// Rounds to nearest: what a Float32 input receives from a Real connection.
+    fn from_f64(x: f64) -> Self {
+        x as f32
+    }
+}
+
+/// An FMI 3.0 instance behind the scenario's unit interface.
+pub struct Fmi3Unit {
+    instance: Instance3,
+    view: Arc<View>,
+    /// Current values of every float variable of the view, by FMI 3.0 value reference.
+    floats: HashMap<u32, Vec<f64>>,
+    /// Current values of every integer, enumeration and boolean variable.
+    ints: HashMap<u32, Vec<i128>>,
+    strings: HashMap<u32, Vec<String>>,
+    /// The variables of one call, in order (reused: no allocation per step once warm).
+    scratch: Vec<(u32, T)>,
+    /// fmi2SetupExperiment's arguments, passed on with fmi3EnterInitializationMode.
+    experiment: Option<(Option<f64>, f64, Option<f64>)>,
+    stopped_at: Option<f64>,
+}
+
+impl Fmi3Unit {
+    pub(super) fn new(instance: Instance3, view: Arc<View>, md: &fmi3::ModelDescription) -> Self {
+        let mut floats = HashMap::new();
+        let mut ints = HashMap::new();
+        let mut strings = HashMap::new();
+        for e in view.elements.iter().filter(|e| e.offset == 0) {
+            let v = md
+                .variable_by_value_reference(e.vr)
+                .expect("the view was made from this description");
+            fn filled<A: Copy, B>(start: &Option<Vec<A>>, n: usize, f: impl Fn(A) -> B) -> Vec<B>
+            where
+                B: Default + Clone,
+            {
+                match start {
+                    Some(s) if s.len() == n => s.iter().map(|&x| f(x)).collect(),
+                    _ => vec![B::default(); n],
+                }
+            }
+            let n = e.count;
+            match &v.kind {
+                K::Float32(f) => drop(floats.insert(e.vr, filled(&f.start, n, f64::from))),
+                K::Float64(f) => drop(floats.insert(e.vr, filled(&f.start, n, |x| x))),
+                K::Int8(i) => drop(ints.insert(e.vr, filled(&i.start, n, i128::from))),
+                K::UInt8(i) => drop(ints.insert(e.vr, filled(&i.start, n, i128::from))),
+                K::Int16(i) => drop(ints.insert(e.vr, filled(&i.start, n, i128::from))),
+                K::UInt16(i) => drop(ints.insert(e.vr, filled(&i.start, n, i128::from))),
+                K::Int32(i) => drop(ints.insert(e.vr, filled(&i.start, n, i128::from))),
+                K::UInt32(i) => drop(ints.insert(e.vr, filled(&i.start, n, i128::from))),
+                K::Int64(i) => drop(ints.insert(e.vr, filled(&i.start, n, i128::from))),
+                K::UInt64(i) => drop(ints.insert(e.vr, filled(&i.start, n, i128::from))),
+                K::Enumeration(i) => drop(ints.insert(e.vr, filled(&i.start, n, i128::from))),
+                K::Boolean { start } => drop(ints.insert(e.vr, filled(start, n, i128::from))),
+                K::String { start } => {
+                    let mut s = start.clone();
+                    s.resize(n, String::new());
+                    strings.insert(e.vr, s);
+                }
+                K::Binary { .. } | K::Clock(_) => {}
+            }
+        }
+        Fmi3Unit {
+            instance,
+            view,
+            floats,
+            ints,
+            strings,
+            scratch: Vec::new(),
+            experiment: None,
+            stopped_at: None,
+        }
+    }
+
+    /// The FMI 3.0 instance, for calls the scenario interface does not have (Binary, String Gets).
+    pub fn instance(&mut self) -> &mut Instance3 {
+        &mut self.instance
+    }
+
+    /// The distinct variables of the view value references `vrs`, in order, into `scratch`; an
+    /// unknown reference is an error naming it.
+    fn variables_of(&mut self, function: &'static str, vrs: &[u32]) -> Result<(), UnitError> {
+        self.scratch.clear();
+        for &vr in vrs {
+            let Some(e) = self.view.elements.get(vr as usize) else {
+                return Err(refused(
+                    &self.instance,
+                    function,
+                    format!("unknown value reference {vr}"),
+                ));
+            };
+            if !self.scratch.iter().any(|(v, _)| *v == e.vr) {
+                self.scratch.push((e.vr, e.variable_type));
+            }
+        }
+        Ok(())
+    }
+
+    /// Refreshes the caches of the variables in `scratch` from the FMU: one Get per type.
+    fn fetch(&mut self) -> Result<(), UnitError> {
+        let vars = std::mem::take(&mut self.scratch);
+        let result = (|| {
+            for t in types_in(&vars) {
+                let vrs: Vec<u32> = vars
+                    .iter()
+                    .filter(|(_, u)| *u == t)
+                    .map(|(v, _)| *v)
+                    .collect();
+                match t {
+                    T::Float32 => self.get_floats::<f32>(&vrs)?,
+                    T::Float64 => self.get_floats::<f64>(&vrs)?,
+                    T::Int8 => self.get_ints::<i8>(&vrs)?,
+                    T::UInt8 => self.get_ints::<u8>(&vrs)?,
+                    T::Int16 => self.get_ints::<i16>(&vrs)?,
+                    T::UInt16 => self.get_ints::<u16>(&vrs)?,
+                    T::Int32 => self.get_ints::<i32>(&vrs)?,
+                    T::UInt32 => self.get_ints::<u32>(&vrs)?,
+                    // FMI 3.0 reads and writes enumerations as Int64 (§2.2.6.2).
+                    T::Int64 | T::Enumeration => self.get_ints::<i64>(&vrs)?,
+                    T::UInt64 => self.get_ints::<u64>(&vrs)?,
+                    T::Boolean => self.get_ints::<bool>(&vrs)?,
+                    T::String => {
+                        let n = vrs.iter().map(|v| self.strings[v].len()).sum();
+                        let values = self.instance.get_string(&vrs, n).map_err(call)?;
+                        let mut it = values.into_iter();
+                        for v in &vrs {
+                            for slot in self.strings.get_mut(v).expect("cached").iter_mut() {
+                                *slot = it.next().unwrap_or_default();
+                            }
+                        }
+                    }
+                    T::Binary | T::Clock => {}
+                }
+            }
+            Ok(())
+        })();
+        self.scratch = vars;
+        result
+    }
+
+    /// Writes the variables in `scratch` whole from the caches: one Set per type.
+    fn store(&mut self, function: &'static str) -> Result<(), UnitError> {
+        let vars = std::mem::take(&mut self.scratch);
+        let result = (|| {
+            for t in types_in(&vars) {
+                let vrs: Vec<u32> = vars
+                    .iter()
+                    .filter(|(_, u)| *u == t)
+                    .map(|(v, _)| *v)
+                    .collect();
+                match t {
+                    T::Float32 => self.set_floats::<f32>(&vrs)?,
+                    T::Float64 => self.set_floats::<f64>(&vrs)?,
+                    T::Int8 => self.set_ints::<i8>(function, &vrs)?,
+                    T::UInt8 => self.set_ints::<u8>(function, &vrs)?,
+                    T::Int16 => self.set_ints::<i16>(function, &vrs)?,
+                    T::UInt16 => self.set_ints::<u16>(function, &vrs)?,
+                    T::Int32 => self.set_ints::<i32>(function, &vrs)?,
+                    T::UInt32 => self.set_ints::<u32>(function, &vrs)?,
+                    T::Int64 | T::Enumeration => self.set_ints::<i64>(function, &vrs)?,
+                    T::UInt64 => self.set_ints::<u64>(function, &vrs)?,
+                    T::Boolean => self.set_ints::<bool>(function, &vrs)?,
+                    T::String => {
+                        let values: Vec<&str> = vrs
+                            .iter()
+                            .flat_map(|v| self.strings[v].iter().map(String::as_str))
+                            .collect();
+                        self.instance.set_string(&vrs, &values).map_err(call)?;
+                    }
+                    T::Binary | T::Clock => {}
+                }
+            }
+            Ok(())
+        })();
+        self.scratch = vars;
+        result
+    }
+
+    fn get_floats<F: Float>(&mut self, vrs: &[u32]) -> Result<(), UnitError> {
+        let n = vrs.iter().map(|v| self.floats[v].len()).sum();
+        let mut buffer = vec![F::default(); n];
+        self.instance.get(vrs, &mut buffer).map_err(call)?;
+        let mut it = buffer.into_iter();
+        for v in vrs {
+            for slot in self.floats.get_mut(v).expect("cached").iter_mut() {
+                *slot = it.next().map_or(0.0, F::to_f64);
+            }
+        }
+        Ok(())
+    }
+
+    fn get_ints<I: Int>(&mut self, vrs: &[u32]) -> Result<(), UnitError> {
+        let n = vrs.iter().map(|v| self.ints[v].len()).sum();
+        let mut buffer = vec![I::default(); n];
+        self.instance.get(vrs, &mut buffer).map_err(call)?;
+        let mut it = buffer.into_iter();
+        for v in vrs {
+            for slot in self.ints.get_mut(v).expect("cached").iter_mut() {
+                *slot = it.next().map_or(0, I::to_i128);
+            }
+        }
+        Ok(())
+    }
+
+    fn set_floats<F: Float>(&mut self, vrs: &[u32]) -> Result<(), UnitError> {
+        let values: Vec<F> = vrs
+            .iter()
+            .flat_map(|v| self.floats[v].iter().map(|&x| F::from_f64(x)))
+            .collect();
+        self.instance.set(vrs, &values).map_err(call)
+    }
+
+    fn set_ints<I: Int>(&mut self, function: &'static str, vrs: &[u32]) -> Result<(), UnitError> {
+        let mut values = Vec::new();
+        for v in vrs {
+            for &x in &self.ints[v] {
+                values.push(I::from_i128(x).ok_or_else(|| {
+                    refused(
+                        &self.instance,
+                        function,
+                        format!(
+                            "{x} is outside the range of {} (value reference {v})",
+                            I::NAME
+                        ),
+                    )
+                })?);
+            }
+        }
+        self.instance.set(vrs, &values).map_err(call)
+    }
+}
+
+/// The distinct types of `vars`, in order of appearance.
+fn types_in(vars: &[(u32, T)]) -> Vec<T> {
+    let mut types = Vec::new();
+    for (_, t) in vars {
+        if !types.contains(t) {
+            types.push(*t);
+        }
+    }
+    types
+}
+
+fn call(error: Fmi3CallError) -> UnitError {
+    UnitError::external(error)
+}
+
+fn refused(instance: &Instance3, function: &'static str, message: String) -> UnitError {
+    UnitError::external(Fmi3CallError {
+        unit: instance.name().to_owned(),
+        function,
+        status: -1,
+        time: instance.time(),
+        message: Some(message),
+    })
+}
+
+impl ExternalUnit for Fmi3Unit {
+    fn name(&self) -> &str {
+        self.instance.name()
+    }
+
+    fn link_report(&self) -> Option<String> {
+        None
+    }
+
+    fn real_only(&self, what: &str) -> UnitError {
+        refused(
+            &self.instance,
+            "fmu-master",
+            format!("{what} has no FMI 3.0 counterpart for this unit"),
+        )
+    }
+
+    /// FMI 3.0 has no fmi2SetupExperiment: the times go to fmi3EnterInitializationMode.
+    fn setup_experiment(
+        &mut self,
+        tolerance: Option<f64>,
+        start: f64,
+        stop: Option<f64>,
+    ) -> Result<(), UnitError> {
+        self.experiment = Some((tolerance, start, stop));
+        Ok(())
+    }
+
+    fn enter_initialization_mode(&mut self) -> Result<(), UnitError> {
+        let (tolerance, start, stop) = self.experiment.unwrap_or((None, 0.0, None));
+        self.instance
+            .enter_initialization_mode(tolerance, start, stop)
+            .map_err(call)
+    }
+
+    fn exit_initialization_mode(&mut self) -> Result<(), UnitError> {
+        self.instance.exit_initialization_mode().map_err(call)
+    }
+
+    fn communication_point(&mut self, _time: f64, _step: f64) {}
+
+    fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Result<(), UnitError> {
+        self.variables_of("fmi3GetFloat64", vrs)?;
+        self.fetch()?;
+        for (&vr, value) in vrs.iter().zip(values.iter_mut()) {
+            let e = self.view.elements[vr as usize];
+            *value = self.floats.get(&e.vr).map_or(f64::NAN, |v| v[e.offset]);
+        }
+        Ok(())
+    }
+
+    fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), UnitError> {
+        self.variables_of("fmi3SetFloat64", vrs)?;
+        for (&vr, &value) in vrs.iter().zip(values) {
+            let e = self.view.elements[vr as usize];
+            match self.floats.get_mut(&e.vr) {
+                Some(v) => v[e.offset] = value,
+                None => return Err(self.real_only("a Real Set of a non-float variable")),
+            }
+        }
+        self.store("fmi3SetFloat64")
+    }
+
+    fn get_integer(&mut self, vrs: &[u32], values: &mut [i32]) -> Result<(), UnitError> {
+        self.variables_of("fmi3GetInt32", vrs)?;
+        self.fetch()?;
+        for (&vr, value) in vrs.iter().zip(values.iter_mut()) {
+            let e = self.view.elements[vr as usize];
+            let x = self.ints.get(&e.vr).map_or(0, |v| v[e.offset]);
+            *value = i32::try_from(x).map_err(|_| {
+                refused(
+                    &self.instance,
+                    "fmi3Get",
+                    format!(
+                        "value {x} of value reference {} does not fit the scenario's 32-bit Integer",
+                        e.vr
+                    ),
+                )
+            })?;
+        }
+        Ok(())
+    }
+
+    fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Result<(), UnitError> {
+        self.set_int_elements("fmi3SetInt32", vrs, values)
+    }
+
+    fn get_boolean(&mut self, vrs: &[u32], values: &mut [i32]) -> Result<(), UnitError> {
+        self.variables_of("fmi3GetBoolean", vrs)?;
+        self.fetch()?;
+        for (&vr, value) in vrs.iter().zip(values.iter_mut()) {
+            let e = self.view.elements[vr as usize];
+            *value = i32::from(self.ints.get(&e.vr).is_some_and(|v| v[e.offset] != 0));
+        }
+        Ok(())
+    }
+
+    fn set_boolean(&mut self, vrs: &[u32], values: &[i32]) -> Result<(), UnitError> {
+        self.set_int_elements("fmi3SetBoolean", vrs, values)
+    }
+
+    fn set_string(&mut self, vrs: &[u32], values: &[&str]) -> Result<(), UnitError> {
+        self.variables_of("fmi3SetString", vrs)?;
+        for (&vr, &value) in vrs.iter().zip(values) {
+            let e = self.view.elements[vr as usize];
+            match self.strings.get_mut(&e.vr) {
+                Some(v) => v[e.offset] = value.to_owned(),
+                None => return Err(self.real_only("a String Set of a non-string variable")),
+            }
+        }
+        self.store("fmi3SetString")
+    }
+
+    fn do_step(&mut self, time: f64, step: f64) -> Result<(), UnitError> {
+        let outcome = self.instance.do_step(time, step).map_err(call)?;
+        if outcome.terminate_simulation {
+            self.stopped_at = Some(outcome.last_successful_time);
+        }
+        Ok(())
+    }
+
+    fn stopped_at(&self) -> Option<f64> {
+        self.stopped_at
+    }
+
+    fn terminate(&mut self) -> Result<(), UnitError> {
+        self.instance.terminate().map_err(call)
+    }
+
+    fn as_any(&self) -> &dyn std::any::Any {
+        self
+    }
+}
+
+impl Fmi3Unit {
+    fn set_int_elements(
+        &mut self,
+        function: &'static str,
+        vrs: &[u32],
+        values: &[i32],
+    ) -> Result<(), UnitError> {
+        self.variables_of(function, vrs)?;
+        for (&vr, &value) in vrs.iter().zip(values) {
+            let e = self.view.elements[vr as usize];
+            match self.ints.get_mut(&e.vr) {
+                Some(v) => v[e.offset] = i128::from(value),
+                None => return Err(self.real_only("an Integer or Boolean Set of a float variable")),
+            }
+        }
+        self.store(function)
+    }
+}
