@@ -738,6 +738,23 @@ fn what_does_not_is_a_warning() {
     let mut md = rich();
     md.model_variables[0].causality = Causality::Local;
     assert_eq!(rules_of(&md), [(Rule::Independent, Severity::Warning)]);
+
+    // FMI 3.0 gives an input initial="exact" (FMI 2.0 forbade the attribute on inputs).
+    let mut md = rich();
+    let nu = md
+        .model_variables
+        .iter_mut()
+        .find(|v| v.name == "nu")
+        .unwrap();
+    nu.initial = Some(Initial::Exact);
+    assert_eq!(rules_of(&md), []);
+    let nu = md
+        .model_variables
+        .iter_mut()
+        .find(|v| v.name == "nu")
+        .unwrap();
+    nu.initial = Some(Initial::Calculated);
+    assert_eq!(rules_of(&md), [(Rule::Initial, Severity::Warning)]);
 }
 
 // ---- the instantiation token ----

@@ -66,20 +66,21 @@ fn model_description(doc: &Document<'_>, root: &Node) -> Result<ModelDescription
             ),
         ));
     }
-    let variable_naming_convention =
-        match el.opt_str("variableNamingConvention")? {
-            None => None,
-            Some(s) => Some(match s.as_str() {
-                "flat" => VariableNamingConvention::Flat,
-                "structured" => VariableNamingConvention::Structured,
-                _ => return Err(el.attr_error(
+    let variable_naming_convention = match el.opt_str("variableNamingConvention")? {
+        None => None,
+        Some(s) => Some(match s.as_str() {
+            "flat" => VariableNamingConvention::Flat,
+            "structured" => VariableNamingConvention::Structured,
+            _ => {
+                return Err(el.attr_error(
                     "variableNamingConvention",
                     format!(
                         "unknown variableNamingConvention '{s}' (expected one of flat, structured)"
                     ),
-                )),
-            }),
-        };
+                ))
+            }
+        }),
+    };
     let list = |name| children_of(&el, name);
     let model_exchange = el
         .opt_single("ModelExchange")?
@@ -371,12 +372,14 @@ fn type_definition(doc: &Document<'_>, n: &Node) -> Result<TypeDefinition, Parse
                 .collect::<Result<_, ParseError>>()?,
         },
         "ClockType" => TypeKind::Clock(el.clock()?),
-        other => return Err(doc.error(
-            n.pos,
-            format!(
+        other => {
+            return Err(doc.error(
+                n.pos,
+                format!(
                 "TypeDefinitions: unknown element <{other}> (expected Float64Type, Int32Type, ...)"
             ),
-        )),
+            ))
+        }
     };
     Ok(TypeDefinition {
         name,
