@@ -13,9 +13,39 @@
 #![allow(non_upper_case_globals)] // the C names of the standard
 
 use std::cell::Cell;
-use std::ffi::CString;
+use std::ffi::{c_char, c_void, CString};
 
 use crate::types::*;
+
+/// The importer's logger in the shape of FMI 3.0's `fmi3LogMessageCallback` (`instanceEnvironment, status,
+/// category, message`; not variadic, no instance name). `fmi3Status` and `fmi2Status` are C enums with the
+/// same values (OK 0 … Fatal 4), so the status is passed as an [`fmi2Status`]. For the FMI 3.0 layer, which
+/// hands the same [`Logger`] to the same [`crate::Model`] hooks.
+pub type LogMessageCallback = Option<
+    unsafe extern "C" fn(
+        instance_environment: *mut c_void,
+        status: fmi2Status,
+        category: *const c_char,
+        message: *const c_char,
+    ),
+>;
+
+/// Where a [`Logger`] delivers: the FMI 2.0 callback (with the instance name and a `"%s"` format) or the
+/// FMI 3.0 one.
+#[derive(Debug, Clone, Copy)]
+enum Sink {
+    Fmi2(fmi2CallbackLogger),
+    Fmi3(LogMessageCallback),
+}
+
+impl Sink {
+    fn is_none(self) -> bool {
+        match self {
+            Sink::Fmi2(c) => c.is_none(),
+            Sink::Fmi3(c) => c.is_none(),
+        }
+    }
+}
 
 /// A log category declared in `<LogCategories>`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -130,7 +160,7 @@ pub const LOG_ALL: &str = "logAll";
 /// whether a warning was issued during the current call (the call then returns `fmi2Warning`).
 #[derive(Debug)]
 pub struct Logger {
-    callback: fmi2CallbackLogger,
+    callback: Sink,
     environment: fmi2ComponentEnvironment,
     instance_name: CString,
     debug_logging: Cell<bool>,
@@ -146,13 +176,26 @@ impl Logger {
         logging_on: bool,
     ) -> Self {
         Logger {
-            callback,
+            callback: Sink::Fmi2(callback),
             environment,
             instance_name,
             debug_logging: Cell::new(logging_on),
             enabled: Cell::new(Category::mask(&Category::DEFAULT)),
             warned: Cell::new(false),
         }
+    }
+
+    /// A logger that delivers through an FMI 3.0 `logMessage` callback (for the FMI 3.0 layer's
+    /// `fmi3Instantiate*`); `logging_on` as in [`Logger::new`].
+    pub fn fmi3(
+        callback: LogMessageCallback,
+        environment: *mut c_void,
+        instance_name: CString,
+        logging_on: bool,
+    ) -> Self {
+        let mut log = Logger::new(None, environment, instance_name, logging_on);
+        log.callback = Sink::Fmi3(callback);
+        log
     }
 
     /// A logger without an importer behind it (messages are dropped, warnings still counted):
@@ -169,7 +212,7 @@ impl Logger {
 
     /// `fmi2SetDebugLogging`: on with `categories` empty = all categories (the verbose ones too, as
     /// the standard's "all debug messages" asks); on with categories = only those; off = none but errors.
-    pub(crate) fn set_debug_logging(&self, on: bool, categories: &[Category]) {
+    pub fn set_debug_logging(&self, on: bool, categories: &[Category]) {
         self.debug_logging.set(on);
         if on {
             let mask = if categories.is_empty() {
@@ -197,23 +240,37 @@ impl Logger {
         if !self.enabled(category) {
             return;
         }
-        let Some(callback) = self.callback else {
-            return;
-        };
         // Interior NULs would truncate the message in C: show them instead.
         let text = CString::new(message.replace('\0', "\\0")).unwrap_or_default();
-        // SAFETY: the callback is the importer's logger from fmi2Instantiate, called with the
-        // environment it gave us, NUL-terminated strings that live across the call, and the fixed
-        // format "%s" taking exactly one string argument.
-        unsafe {
-            callback(
-                self.environment,
-                self.instance_name.as_ptr(),
-                status,
-                category.c_name().as_ptr(),
-                c"%s".as_ptr(),
-                text.as_ptr(),
-            );
+        match self.callback {
+            Sink::Fmi2(Some(callback)) => {
+                // SAFETY: the callback is the importer's logger from fmi2Instantiate, called with the
+                // environment it gave us, NUL-terminated strings that live across the call, and the fixed
+                // format "%s" taking exactly one string argument.
+                unsafe {
+                    callback(
+                        self.environment,
+                        self.instance_name.as_ptr(),
+                        status,
+                        category.c_name().as_ptr(),
+                        c"%s".as_ptr(),
+                        text.as_ptr(),
+                    );
+                }
+            }
+            Sink::Fmi3(Some(callback)) => {
+                // SAFETY: the callback is the importer's logMessage from fmi3Instantiate*, called with the
+                // environment it gave us and NUL-terminated strings that live across the call.
+                unsafe {
+                    callback(
+                        self.environment,
+                        status,
+                        category.c_name().as_ptr(),
+                        text.as_ptr(),
+                    );
+                }
+            }
+            Sink::Fmi2(None) | Sink::Fmi3(None) => {}
         }
     }
 
@@ -234,7 +291,9 @@ impl Logger {
         self.log(fmi2Error, Category::StatusError, message);
     }
 
-    pub(crate) fn take_warned(&self) -> bool {
+    /// Whether a warning was issued during the current call; clears the flag (the layers call it once per
+    /// call to turn fmi2OK/fmi3OK into a warning status).
+    pub fn take_warned(&self) -> bool {
         self.warned.replace(false)
     }
 
