@@ -27,7 +27,7 @@ FMU_DIR = REPO / "target" / "fmu"
 MASTER_BIN = REPO / "target" / "release" / "fmu-master"
 SCENARIOS = REPO / "scenarios"
 # everything that goes into an .fmu archive
-FMU_SOURCES = ["fmi2", "auv", "fmu-plant", "fmu-controller", "modelDescription", "packaging", "Cargo.toml", "Cargo.lock"]
+FMU_SOURCES = ["fmi2", "fmi3", "auv", "fmu-plant", "fmu-controller", "modelDescription", "packaging", "Cargo.toml", "Cargo.lock"]
 FMU_NAMES = ("AuvPlant", "AuvController")
 
 _build_notes: list[str] = []

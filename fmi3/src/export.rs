@@ -15,6 +15,17 @@
 #[macro_export]
 macro_rules! export_fmu3 {
     ($model:ty) => {
+        /// The FMI 3.0 modelDescription of this FMU, from the variable table its binary uses.
+        ///
+        /// # Panics
+        /// If the model's definition is invalid (the message names the variable).
+        pub fn model_description_fmi3() -> $crate::model_description::fmi3::ModelDescription {
+            match $crate::describe::<$model>() {
+                ::core::result::Result::Ok(md) => md,
+                ::core::result::Result::Err(e) => panic!("invalid FMU definition: {e}"),
+            }
+        }
+
         $crate::__export_fmi3_functions!($model);
     };
 }

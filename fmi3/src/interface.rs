@@ -344,25 +344,43 @@ fn array_dimensions(family: &[Variable]) -> Result<Vec<u32>, String> {
     Ok(dimensions)
 }
 
-/// [`model_description::guid_of`] over the FMI 3.0 variables: name, value reference, type with its
-/// dimensions (`Float64[8,3]`), causality, variability, declared type, the elements' common unit.
+/// The instantiationToken: [`model_description::fmi3::instantiation_token`] of this interface's
+/// modelDescription, computed from the variables themselves (every instantiation builds an interface, and
+/// building the whole modelDescription there would cost more than the rest of it; a test holds the two
+/// equal): the FMI 2.0 interface hash over name, value reference, type with its dimensions and an
+/// enumeration's items (`Float64[8,3]`, `Enumeration{BSTSMC=1,ABSTSMC=2}`), causality, variability,
+/// declared type and unit.
 fn instantiation_token(table: &Table, variables: &[Variable3]) -> String {
     let d = table.definition();
-    let typed: Vec<String> = variables
-        .iter()
-        .map(|v| {
-            if v.is_array() {
-                let dims: Vec<String> = v.dimensions.iter().map(u32::to_string).collect();
-                format!("{}[{}]", v.variable_type, dims.join(","))
-            } else {
-                v.variable_type.name().to_owned()
-            }
-        })
-        .collect();
     let elements = |v: &Variable3| match &v.elements {
         Some(r) => &d.variables[r.clone()],
         None => &[],
     };
+    let typed: Vec<String> = variables
+        .iter()
+        .map(|v| {
+            let mut t = v.variable_type.name().to_owned();
+            if v.is_array() {
+                let dims: Vec<String> = v.dimensions.iter().map(u32::to_string).collect();
+                t.push_str(&format!("[{}]", dims.join(",")));
+            }
+            let declared = elements(v).first().and_then(|e| e.declared_type.as_deref());
+            let items = declared
+                .and_then(|name| d.types.iter().find(|t| t.name == name))
+                .and_then(|t| match &t.kind {
+                    model_description::SimpleTypeKind::Enumeration { items, .. } => Some(items),
+                    _ => None,
+                });
+            if let Some(items) = items {
+                let items: Vec<String> = items
+                    .iter()
+                    .map(|i| format!("{}={}", i.name, i.value))
+                    .collect();
+                t.push_str(&format!("{{{}}}", items.join(",")));
+            }
+            t
+        })
+        .collect();
     model_description::guid_of(
         "3.0",
         &d.model_name,

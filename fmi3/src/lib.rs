@@ -32,6 +32,7 @@
 //! - FMU states are those of the FMI 2.0 layer (independent copies including time and state, owned by the
 //!   instance, freed with it), serialized with an FMI 3.0 header ([`serialize`]).
 
+mod describe;
 pub mod entry;
 mod export;
 mod instance;
@@ -47,6 +48,27 @@ pub use model_description;
 pub use export::EXPORTED_FUNCTIONS;
 pub use interface::{Interface, Variable3, VariableType};
 pub use state_machine::{Function, Phase};
+
+/// The FMI 3.0 modelDescription a model's definition yields (what `model_description_fmi3()` of an
+/// exported FMU returns), checked against the FMI 3.0 rules `model_description::fmi3` validates.
+pub fn describe<M: fmi2::Model>() -> Result<model_description::fmi3::ModelDescription, String> {
+    let interface = interface::Interface::build(fmi2::Table::build(M::definition())?)?;
+    let md = describe::model_description(&interface);
+    let errors: Vec<String> = md
+        .validate()
+        .into_iter()
+        .filter(|v| v.severity == model_description::fmi3::Severity::Error)
+        .map(|v| v.message)
+        .collect();
+    if errors.is_empty() {
+        Ok(md)
+    } else {
+        Err(format!(
+            "the FMI 3.0 modelDescription breaks FMI 3.0 rules: {}",
+            errors.join("; ")
+        ))
+    }
+}
 
 /// The FMI 3.0 interface of a model (its variables and instantiationToken), without exporting it.
 pub fn interface<M: fmi2::Model>() -> Result<Interface, String> {

@@ -351,3 +351,150 @@ impl Drop for Instance {
         unsafe { (self.api.free_instance)(self.c) }
     }
 }
+
+/// Checks an FMU's FMI 3.0 description against its FMI 2.0 one, which states the same interface element by
+/// element: every FMI 2.0 scalar is exactly one element of one FMI 3.0 variable (`eta[3]` is element 3 of
+/// `eta`, `p[i,j]` element (i−1)·columns + j of `p`) with the same value reference offset, causality,
+/// variability and start value; `<Output>` and `<InitialUnknown>` name the arrays whose elements the FMI
+/// 2.0 lists name, with the union of their dependencies; the only variable FMI 2.0 lacks is `time`. Also:
+/// the token is [`model_description::fmi3::instantiation_token`] of the description, which has no
+/// violations and reads back as written. Panics with the first difference.
+pub fn check_description(
+    md2: &model_description::ModelDescription,
+    md3: &model_description::fmi3::ModelDescription,
+) {
+    use model_description::fmi3::{instantiation_token, ModelDescription, VariableKind as K3};
+    use model_description::VariableKind as K2;
+    assert_eq!(
+        md3.instantiation_token,
+        instantiation_token(md3),
+        "the token is the interface's hash"
+    );
+    let violations = md3.validate();
+    assert!(violations.is_empty(), "{violations:?}");
+    assert_eq!(
+        &ModelDescription::from_xml(&md3.to_xml()).unwrap(),
+        md3,
+        "round trip"
+    );
+    // name of an FMI 2.0 scalar -> (FMI 3.0 variable, 0-based element)
+    let element_of = |name: &str| -> (&model_description::fmi3::Variable, usize) {
+        let (base, index) = match name.split_once('[') {
+            Some((b, rest)) => (b, Some(rest.trim_end_matches(']'))),
+            None => (name, None),
+        };
+        let v = md3
+            .variable_by_name(base)
+            .unwrap_or_else(|| panic!("no FMI 3.0 variable for {name}"));
+        let shape = md3.shape(v).unwrap();
+        let k = match index {
+            None => 0,
+            Some(i) => {
+                let idx: Vec<u64> = i.split(',').map(|x| x.parse().unwrap()).collect();
+                assert_eq!(idx.len(), shape.len(), "{name}");
+                idx.iter()
+                    .zip(&shape)
+                    .fold(0u64, |acc, (i, n)| acc * n + (i - 1)) as usize
+            }
+        };
+        (v, k)
+    };
+    let mut covered = std::collections::BTreeMap::<String, usize>::new();
+    for s in &md2.model_variables {
+        let (v, k) = element_of(&s.name);
+        *covered.entry(v.name.clone()).or_default() += 1;
+        assert_eq!(
+            v.value_reference + k as u32,
+            s.value_reference,
+            "{}",
+            s.name
+        );
+        assert_eq!(v.causality.as_str(), s.causality.as_str(), "{}", s.name);
+        assert_eq!(v.effective_variability(), s.variability, "{}", s.name);
+        assert_eq!(v.initial, s.initial, "{}", s.name);
+        match (&s.kind, &v.kind) {
+            (K2::Real(r), K3::Float64(f)) => {
+                assert_eq!(r.start, f.start.as_ref().map(|xs| xs[k]), "{}", s.name);
+                if let Some(unit) = &f.attributes.unit {
+                    assert_eq!(r.unit.as_ref(), Some(unit), "{}", s.name);
+                }
+            }
+            (K2::Integer(i), K3::Int32(j)) => {
+                assert_eq!(i.start, j.start.as_ref().map(|xs| xs[k]), "{}", s.name)
+            }
+            (K2::Enumeration(e), K3::Enumeration(j)) => {
+                assert_eq!(
+                    e.start.map(i64::from),
+                    j.start.as_ref().map(|xs| xs[k]),
+                    "{}",
+                    s.name
+                );
+                assert_eq!(
+                    Some(&e.declared_type),
+                    v.declared_type.as_ref(),
+                    "{}",
+                    s.name
+                );
+            }
+            (a, b) => panic!("{}: FMI 2.0 {a:?} became {b:?}", s.name),
+        }
+    }
+    for v in &md3.model_variables {
+        let n: u64 = md3.shape(v).unwrap().iter().product();
+        if v.name == "time" {
+            assert_eq!(v.causality.as_str(), "independent");
+            assert!(
+                !covered.contains_key("time"),
+                "the FMI 2.0 description has a 'time'"
+            );
+            continue;
+        }
+        assert_eq!(
+            covered.get(&v.name).copied(),
+            Some(n as usize),
+            "{}: elements",
+            v.name
+        );
+    }
+    // ModelStructure: the FMI 2.0 lists (by 1-based index) mapped to FMI 3.0 value references.
+    let owner = |index: u32| {
+        element_of(&md2.model_variables[index as usize - 1].name)
+            .0
+            .value_reference
+    };
+    let lift = |unknowns: &[model_description::Unknown]| {
+        let mut out =
+            std::collections::BTreeMap::<u32, Option<std::collections::BTreeSet<u32>>>::new();
+        for u in unknowns {
+            let entry = out
+                .entry(owner(u.index))
+                .or_insert_with(|| Some(Default::default()));
+            match (&u.dependencies, entry.as_mut()) {
+                (Some(deps), Some(set)) => set.extend(deps.iter().map(|d| owner(*d))),
+                _ => *entry = None,
+            }
+        }
+        out
+    };
+    let listed = |unknowns: &[model_description::fmi3::Unknown]| {
+        unknowns
+            .iter()
+            .map(|u| {
+                (
+                    u.value_reference,
+                    u.dependencies.as_ref().map(|d| d.iter().copied().collect()),
+                )
+            })
+            .collect::<std::collections::BTreeMap<_, _>>()
+    };
+    assert_eq!(
+        listed(&md3.model_structure.outputs),
+        lift(&md2.model_structure.outputs),
+        "Outputs"
+    );
+    assert_eq!(
+        listed(&md3.model_structure.initial_unknowns),
+        lift(&md2.model_structure.initial_unknowns),
+        "InitialUnknowns"
+    );
+}

@@ -1,5 +1,6 @@
 //! Writing the `.fmu` (a ZIP archive, deflate): `modelDescription.xml`, one
-//! `binaries/<platform>/<modelIdentifier>.<so|dll|dylib>` per platform and `documentation/index.html`.
+//! `binaries/<platform>/<modelIdentifier>.<so|dll|dylib>` per platform and `documentation/index.html`;
+//! the FMI 3.0 archive the same way with FMI 3.0's platform tuples.
 
 use std::fs::File;
 use std::io::Write;
@@ -25,6 +26,59 @@ pub fn write_fmu(
         .as_ref()
         .context("the modelDescription has no <CoSimulation> element")?
         .model_identifier;
+    let binaries: Vec<(String, &[u8])> = binaries
+        .iter()
+        .map(|(platform, binary)| {
+            (
+                format!(
+                    "binaries/{}/{identifier}.{}",
+                    platform.directory(),
+                    platform.extension()
+                ),
+                binary.as_slice(),
+            )
+        })
+        .collect();
+    write_archive(path, &md.to_xml(), &binaries, Some(documentation))
+}
+
+/// Writes the FMI 3.0 archive of `md` to `path`: `binaries/<platform tuple>/<modelIdentifier>.<ext>` for
+/// each of `binaries` (see [`Platform::fmi3_binaries`]), no `documentation/` (the FMI 2.0 archive's page
+/// lists the FMI 2.0 variables; FMI 3.0 makes the folder optional).
+pub fn write_fmu3(
+    path: &Path,
+    md: &model_description::fmi3::ModelDescription,
+    binaries: &[(Platform, Vec<u8>)],
+) -> Result<()> {
+    let identifier = &md
+        .co_simulation
+        .as_ref()
+        .context("the FMI 3.0 modelDescription has no <CoSimulation> element")?
+        .interface
+        .model_identifier;
+    let mut entries = Vec::new();
+    for (platform, binary) in binaries {
+        for (tuple, image) in platform.fmi3_binaries(binary)? {
+            entries.push((
+                format!("binaries/{tuple}/{identifier}.{}", platform.extension()),
+                image,
+            ));
+        }
+    }
+    let entries: Vec<(String, &[u8])> = entries
+        .iter()
+        .map(|(n, b)| (n.clone(), b.as_slice()))
+        .collect();
+    write_archive(path, &md.to_xml(), &entries, None)
+}
+
+/// The archive itself: `modelDescription.xml`, the binaries (mode 0755), the documentation.
+fn write_archive(
+    path: &Path,
+    xml: &str,
+    binaries: &[(String, &[u8])],
+    documentation: Option<&str>,
+) -> Result<()> {
     if let Some(dir) = path.parent() {
         std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
     }
@@ -34,25 +88,18 @@ pub fn write_fmu(
     let options = SimpleFileOptions::default()
         .compression_method(CompressionMethod::Deflated)
         .last_modified_time(zip::DateTime::default());
-    let xml = md.to_xml();
     let mut entries: Vec<(String, &[u8], u32)> =
         vec![("modelDescription.xml".into(), xml.as_bytes(), 0o644)];
-    for (platform, binary) in binaries {
+    for (name, binary) in binaries {
+        entries.push((name.clone(), binary, 0o755));
+    }
+    if let Some(documentation) = documentation {
         entries.push((
-            format!(
-                "binaries/{}/{identifier}.{}",
-                platform.directory(),
-                platform.extension()
-            ),
-            binary,
-            0o755,
+            "documentation/index.html".into(),
+            documentation.as_bytes(),
+            0o644,
         ));
     }
-    entries.push((
-        "documentation/index.html".into(),
-        documentation.as_bytes(),
-        0o644,
-    ));
     for (name, bytes, mode) in entries {
         zip.start_file(name.as_str(), options.unix_permissions(mode))
             .with_context(|| format!("adding {name}"))?;

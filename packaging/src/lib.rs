@@ -1,7 +1,8 @@
 //! Packaging FMI 2.0 co-simulation FMUs: build an FMU crate's cdylib in the current profile,
 //! check it exports exactly the `fmi2*` API, and zip it with the `modelDescription.xml` and
 //! `documentation/index.html` generated from the same variable table (`model_description()` of
-//! the FMU crate). Also writes the C header of the fmi2 types (cbindgen).
+//! the FMU crate). Also writes the C header of the fmi2 types (cbindgen). An FMU crate that exports
+//! the FMI 3.0 API too gets a second archive from the same binaries ([`package_fmi2_and_fmi3`]).
 //!
 //! Generic over the FMU: [`FmuSource`] names the cargo package/target and the model identifier;
 //! `main.rs` applies it to AuvPlant and AuvController.
@@ -68,6 +69,71 @@ pub fn package_for(
     profile: Profile,
     platforms: &[Platform],
 ) -> Result<PathBuf> {
+    let binaries = build_binaries(ws, source, md, profile, platforms, false)?;
+    let path = ws
+        .fmu_dir()
+        .join(format!("{}.fmu", source.model_identifier));
+    archive::write_fmu(&path, md, &binaries, &documentation::index_html(md))?;
+    Ok(path)
+}
+
+/// As [`package_for`] for an FMU crate that also invokes `fmi3::export_fmu3!`: one build per platform
+/// serves two archives, `target/fmu/<id>.fmu` with `md` (FMI 2.0) and `target/fmu/<id>-fmi3.fmu` with
+/// `md3` (FMI 3.0, binaries under the platform tuples); each binary must export both APIs. Returns the
+/// two paths.
+pub fn package_fmi2_and_fmi3(
+    ws: &Workspace,
+    source: &FmuSource,
+    md: &ModelDescription,
+    md3: &model_description::fmi3::ModelDescription,
+    profile: Profile,
+    platforms: &[Platform],
+) -> Result<(PathBuf, PathBuf)> {
+    let identifier3 = md3
+        .co_simulation
+        .as_ref()
+        .map(|cs| cs.interface.model_identifier.as_str());
+    if identifier3 != Some(source.model_identifier.as_str()) {
+        bail!(
+            "{}: the FMI 3.0 modelDescription's CoSimulation modelIdentifier is {identifier3:?}",
+            source.model_identifier
+        );
+    }
+    let errors: Vec<String> = md3
+        .validate()
+        .into_iter()
+        .filter(|v| v.severity == model_description::fmi3::Severity::Error)
+        .map(|v| v.message)
+        .collect();
+    if !errors.is_empty() {
+        bail!(
+            "{}: invalid FMI 3.0 modelDescription: {}",
+            source.model_identifier,
+            errors.join("; ")
+        );
+    }
+    let binaries = build_binaries(ws, source, md, profile, platforms, true)?;
+    let path = ws
+        .fmu_dir()
+        .join(format!("{}.fmu", source.model_identifier));
+    archive::write_fmu(&path, md, &binaries, &documentation::index_html(md))?;
+    let path3 = ws
+        .fmu_dir()
+        .join(format!("{}-fmi3.fmu", source.model_identifier));
+    archive::write_fmu3(&path3, md3, &binaries)?;
+    Ok((path, path3))
+}
+
+/// The checked binary of `source` for each platform (the host's when `platforms` is empty); with
+/// `fmi3`, each must export the FMI 3.0 API too.
+fn build_binaries(
+    ws: &Workspace,
+    source: &FmuSource,
+    md: &ModelDescription,
+    profile: Profile,
+    platforms: &[Platform],
+    fmi3: bool,
+) -> Result<Vec<(Platform, Vec<u8>)>> {
     let identifier = md
         .co_simulation
         .as_ref()
@@ -131,7 +197,11 @@ pub fn package_for(
     }
     let mut contents = Vec::new();
     for (platform, file) in binaries {
-        symbols::check_exports(&file)?;
+        if fmi3 {
+            symbols::check_exports_fmi2_and_fmi3(&file)?;
+        } else {
+            symbols::check_exports(&file)?;
+        }
         if platform == Platform::Linux64 && !platforms.is_empty() {
             // The point of the linux64 cross build: it loads on every maintained Linux.
             if let Some((major, minor)) = symbols::required_glibc(&file)? {
@@ -153,9 +223,5 @@ pub fn package_for(
         let bytes = std::fs::read(&file).with_context(|| format!("reading {}", file.display()))?;
         contents.push((platform, bytes));
     }
-    let path = ws
-        .fmu_dir()
-        .join(format!("{}.fmu", source.model_identifier));
-    archive::write_fmu(&path, md, &contents, &documentation::index_html(md))?;
-    Ok(path)
+    Ok(contents)
 }

@@ -1,5 +1,6 @@
 //! `cargo run --release -p packaging`: writes `target/fmu/AuvPlant.fmu`, `target/fmu/AuvController.fmu`
-//! and `target/include/auv_fmu_fmi2.h`, then `target/ssp/AuvClosedLoop.ssp`: the paper's closed loop
+//! (FMI 2.0), `target/fmu/AuvPlant-fmi3.fmu`, `target/fmu/AuvController-fmi3.fmu` (FMI 3.0, the same
+//! binaries) and `target/include/auv_fmu_fmi2.h`, then `target/ssp/AuvClosedLoop.ssp`: the paper's closed loop
 //! (scenarios/paper-bstsmc.toml, with paper-abstsmc.toml as a second parameter set) as SSP 1.0.
 //!
 //! `-- --platforms all` (or a list such as `win64,linux64`) puts a binary for each platform into
@@ -9,10 +10,17 @@ use std::process::ExitCode;
 
 use anyhow::bail;
 use anyhow::Result;
-use packaging::{header, package_for, CargoTarget, FmuSource, Platform, Profile, Workspace};
+use packaging::{
+    header, package_fmi2_and_fmi3, CargoTarget, FmuSource, Platform, Profile, Workspace,
+};
 
-/// The FMUs of this project: (source, its modelDescription from the FMU crate itself).
-fn fmus() -> Vec<(FmuSource, model_description::ModelDescription)> {
+/// The FMUs of this project: (source, its FMI 2.0 and FMI 3.0 modelDescriptions from the FMU crate
+/// itself).
+fn fmus() -> Vec<(
+    FmuSource,
+    model_description::ModelDescription,
+    model_description::fmi3::ModelDescription,
+)> {
     let source = |id: &str, package: &str| FmuSource {
         model_identifier: id.into(),
         package: package.into(),
@@ -22,10 +30,12 @@ fn fmus() -> Vec<(FmuSource, model_description::ModelDescription)> {
         (
             source("AuvPlant", "fmu-plant"),
             fmu_plant::model_description(),
+            fmu_plant::model_description_fmi3(),
         ),
         (
             source("AuvController", "fmu-controller"),
             fmu_controller::model_description(),
+            fmu_controller::model_description_fmi3(),
         ),
     ]
 }
@@ -50,8 +60,8 @@ fn run() -> Result<()> {
     let h = header::write(&ws.include_dir())?;
     println!("wrote {}", h.display());
     let list = fmus();
-    for (source, md) in &list {
-        let path = package_for(&ws, source, md, profile, &platforms)?;
+    for (source, md, md3) in &list {
+        let (path, path3) = package_fmi2_and_fmi3(&ws, source, md, md3, profile, &platforms)?;
         let held: Vec<&str> = if platforms.is_empty() {
             Platform::host()
                 .into_iter()
@@ -66,6 +76,11 @@ fn run() -> Result<()> {
             source.package,
             md.guid,
             held.join(",")
+        );
+        println!(
+            "wrote {} (FMI 3.0, instantiationToken {})",
+            path3.display(),
+            md3.instantiation_token
         );
     }
     if !platforms.is_empty() && !Platform::host().is_some_and(|h| platforms.contains(&h)) {

@@ -40,6 +40,30 @@ impl Platform {
         }
     }
 
+    /// The FMI 3.0 platform tuples (`binaries/<tuple>/`, FMI 3.0 §2.5.1.1) of this platform's binary, each
+    /// with the image it gets: the binary itself, or for `darwin64`'s universal dylib its x86_64 and arm64
+    /// slices under `x86_64-darwin` and `aarch64-darwin`.
+    pub fn fmi3_binaries(self, binary: &[u8]) -> Result<Vec<(&'static str, Vec<u8>)>> {
+        Ok(match self {
+            Platform::Linux64 => vec![("x86_64-linux", binary.to_vec())],
+            Platform::Win64 => vec![("x86_64-windows", binary.to_vec())],
+            Platform::Aarch64Linux => vec![("aarch64-linux", binary.to_vec())],
+            Platform::Darwin64 => {
+                let mut out = Vec::new();
+                for (arch, image) in crate::symbols::thin_images(binary)? {
+                    let tuple = match arch {
+                        object::Architecture::X86_64 => "x86_64-darwin",
+                        object::Architecture::Aarch64 => "aarch64-darwin",
+                        other => bail!("darwin64 binary holds an image for {other:?}"),
+                    };
+                    out.push((tuple, image));
+                }
+                out.sort_by_key(|(tuple, _)| *tuple);
+                out
+            }
+        })
+    }
+
     /// The shared library's file extension (FMI 2.0 §2.3).
     pub fn extension(self) -> &'static str {
         match self {

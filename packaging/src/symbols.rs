@@ -92,10 +92,29 @@ pub const MACHO_RUNTIME_EXPORTS: [&str; 5] = [
 /// Errors unless every image of `binary` exports exactly [`fmi2::EXPORTED_FUNCTIONS`] (a Mach-O image
 /// also at most [`MACHO_RUNTIME_EXPORTS`]); returns their number.
 pub fn check_exports(binary: &Path) -> Result<usize> {
-    let want: BTreeSet<String> = fmi2::EXPORTED_FUNCTIONS
+    check_exports_of(binary, &[&fmi2::EXPORTED_FUNCTIONS])
+}
+
+/// Errors unless every image of `binary` exports exactly the FMI 2.0 co-simulation functions and all of
+/// `fmi3Functions.h` ([`fmi3::EXPORTED_FUNCTIONS`]): the library that serves both archives of an FMU.
+pub fn check_exports_fmi2_and_fmi3(binary: &Path) -> Result<usize> {
+    check_exports_of(
+        binary,
+        &[&fmi2::EXPORTED_FUNCTIONS, &fmi3::EXPORTED_FUNCTIONS],
+    )
+}
+
+fn check_exports_of(binary: &Path, apis: &[&[&str]]) -> Result<usize> {
+    let want: BTreeSet<String> = apis
         .iter()
+        .flat_map(|api| api.iter())
         .map(|s| s.to_string())
         .collect();
+    let which = if apis.len() > 1 {
+        "FMI 2.0 co-simulation and FMI 3.0"
+    } else {
+        "FMI 2.0 co-simulation"
+    };
     let macho = matches!(
         FileKind::parse(&*read(binary)?)?,
         FileKind::MachO64 | FileKind::MachOFat32 | FileKind::MachOFat64
@@ -107,7 +126,7 @@ pub fn check_exports(binary: &Path) -> Result<usize> {
         let missing: Vec<_> = want.difference(&have).collect();
         let extra: Vec<_> = have.difference(&want).collect();
         if !missing.is_empty() || !extra.is_empty() {
-            bail!("{} must export exactly the FMI 2.0 co-simulation functions: missing {missing:?}, extra {extra:?}", binary.display());
+            bail!("{} must export exactly the {which} functions: missing {missing:?}, extra {extra:?}", binary.display());
         }
     }
     Ok(want.len())
@@ -140,6 +159,16 @@ pub fn required_glibc(binary: &Path) -> Result<Option<(u32, u32)>> {
         }
     }
     Ok(highest)
+}
+
+/// The thin images of a binary with their architectures: a universal Mach-O's slices (each a complete
+/// Mach-O file), or the file itself. FMI 3.0 names a folder per architecture (`x86_64-darwin`,
+/// `aarch64-darwin`) where FMI 2.0's `darwin64` holds the universal file.
+pub fn thin_images(data: &[u8]) -> Result<Vec<(Architecture, Vec<u8>)>> {
+    images(data)?
+        .into_iter()
+        .map(|image| Ok((object::File::parse(image)?.architecture(), image.to_vec())))
+        .collect()
 }
 
 /// The install name (`LC_ID_DYLIB`) of each image of a Mach-O dylib: the path a program linked against

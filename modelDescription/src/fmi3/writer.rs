@@ -229,7 +229,9 @@ fn co_simulation(out: &mut XmlOut, cs: &CoSimulation) {
             Some(cs.recommended_intermediate_input_smoothness),
         );
     }
-    e.flag(
+    // Written also when false: an importer deciding whether to pass an intermediateUpdate callback reads
+    // it, and "false" says so where an absent attribute leaves it to the XSD default.
+    e.bool(
         "providesIntermediateUpdate",
         cs.provides_intermediate_update,
     )

@@ -1,0 +1,90 @@
+"""The FMI 3.0 archives (AuvPlant-fmi3.fmu, AuvController-fmi3.fmu) in fmpy: `fmpy validate` finds nothing,
+fmpy.simulate_fmu runs each alone and agrees with the FMI 2.0 archive of the same FMU, and the paper's closed
+loop through the two FMI 3.0 FMUs gives the FMI 2.0 loop's values bit for bit (the same binary computes both:
+any difference would come from the FMI 3.0 layer). fmpy's FMI 3.0 support is independent of ours (its XSDs,
+its validation rules, its ctypes calls), which is what makes it a check.
+"""
+
+from __future__ import annotations
+
+import fmpy
+import numpy as np
+import pytest
+from fmpy.validation import validate_fmu
+
+from fmi3_loop import load_archive3, run_fmi3
+from scenario_support import SHORT_STOP, scenario_for
+
+
+@pytest.fixture(scope="session")
+def fmi3_paths(fmu_paths) -> dict[str, object]:
+    """The FMI 3.0 archives, written by the same packaging run as the FMI 2.0 ones (fmu_paths)."""
+    paths = {name: p.with_name(f"{name}-fmi3.fmu") for name, p in fmu_paths.items()}
+    for p in paths.values():
+        assert p.is_file(), f"{p} does not exist after `cargo run --release -p packaging`"
+    return paths
+
+
+@pytest.fixture(scope="session")
+def archives3(fmi3_paths, tmp_path_factory):
+    return {name: load_archive3(p, tmp_path_factory.mktemp(f"{name}-fmi3")) for name, p in fmi3_paths.items()}
+
+
+@pytest.mark.parametrize("name", ["AuvPlant", "AuvController"])
+def test_fmpy_validate_finds_nothing(name, fmi3_paths):
+    problems = validate_fmu(str(fmi3_paths[name]))
+    assert problems == [], "\n".join(problems)
+
+
+def test_the_interface_is_arrays(archives3):
+    plant = archives3["AuvPlant"].md
+    by_name = {v.name: v for v in plant.modelVariables}
+    assert [int(d.start) for d in by_name["eta"].dimensions] == [6]
+    assert [int(d.start) for d in by_name["thruster_position"].dimensions] == [8, 3]
+    assert by_name["fault_thruster"].type == "Int32"
+    assert by_name["time"].causality == "independent"
+    assert by_name["thrust"].unit == "N"
+    cs = plant.coSimulation  # fmpy spells the attributes canGetAndSetFMUstate, canSerializeFMUstate
+    assert cs.canGetAndSetFMUstate and cs.canSerializeFMUstate and cs.canHandleVariableCommunicationStepSize
+    assert not cs.hasEventMode and not cs.providesIntermediateUpdate
+    controller = {v.name: v for v in archives3["AuvController"].md.modelVariables}
+    assert controller["controller"].type == "Enumeration"
+    assert controller["eta"].causality == "input" and len(controller["eta"].dimensions) == 1
+
+
+@pytest.mark.parametrize("name, outputs", [
+    ("AuvPlant", ["eta", "nu", "thrust", "tau"]),
+    ("AuvController", ["thruster_cmd", "tau_cmd", "eta_d", "sigma"]),
+])
+def test_simulate_fmu_alone_agrees_with_the_fmi2_archive(name, outputs, fmi3_paths, fmu_paths):
+    """Each FMU alone from its start values for 2 s (inputs at their starts): FMI 3.0 arrays element by
+    element equal the FMI 2.0 scalars, bit for bit."""
+    kw = dict(stop_time=2.0, output_interval=0.01, fmi_type="CoSimulation")
+    r3 = fmpy.simulate_fmu(str(fmi3_paths[name]), output=outputs, **kw)
+    md2 = fmpy.read_model_description(str(fmu_paths[name]))
+    names2 = [v.name for v in md2.modelVariables if v.name.split("[")[0] in outputs]
+    r2 = fmpy.simulate_fmu(str(fmu_paths[name]), output=names2, **kw)
+    assert len(r3) == len(r2) == 201
+    np.testing.assert_array_equal(r3["time"], r2["time"])
+    moved = False
+    for out in outputs:
+        values3 = np.asarray(r3[out])
+        values3 = values3.reshape(len(r3), -1)
+        elements = [n for n in names2 if n.split("[")[0] == out]
+        assert values3.shape[1] == len(elements), out
+        for i, element in enumerate(elements):
+            np.testing.assert_array_equal(values3[:, i], r2[element], err_msg=element)
+            moved |= bool(np.any(values3[:, i] != values3[0, i]))
+    assert moved, "nothing changed over 2 s: the comparison would prove little"
+
+
+@pytest.mark.parametrize("law", ["bstsmc", "abstsmc"])
+def test_closed_loop_through_fmi3_equals_fmi2(law, scenario_paths, archives, archives3, short_runs, repo_root):
+    scenario, _ = scenario_for(scenario_paths[law], archives, repo_root)
+    by_unit = {spec.name: archives3[spec.fmu.stem] for spec in scenario.units}
+    r3 = run_fmi3(scenario, by_unit, stop_time=SHORT_STOP)
+    r2 = short_runs[law]
+    assert r3.columns == r2.columns
+    assert len(r3.rows) == len(r2.rows) == int(SHORT_STOP / scenario.step) + 1
+    for k, (a, b) in enumerate(zip(r3.rows, r2.rows)):
+        assert a == b, f"row {k} (t = {b[0]}): FMI 3.0 and FMI 2.0 loops differ"
