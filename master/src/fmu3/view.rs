@@ -10,17 +10,19 @@
 //! position in [`View::elements`]), which the FMI 3.0 unit ([`super::unit`]) maps back to the
 //! variable's own value reference and the element's offset; Gets and Sets go to the FMU whole.
 //!
-//! Types: Float32/Float64 are Real; every integer type and Enumeration is Integer (the scenario
-//! exchanges 32-bit integers; a value outside that range is an error when it occurs, not a silent
-//! wrap); Boolean and String are themselves. Binary and Clock variables have no FMI 2.0 form: they are
+//! Types: Float32/Float64 are Real; every integer type is Integer (the scenario exchanges 32-bit
+//! integers; a value outside that range is an error when it occurs, not a silent wrap); an
+//! Enumeration stays an Enumeration of its type (so a scenario may set it by item name), items whose
+//! value does not fit 32 bits left out; Boolean and String are themselves. Binary and Clock variables have no FMI 2.0 form: they are
 //! not in the view (not connectable from a scenario), and [`View::not_exchanged`] lists them.
 
 use std::collections::HashMap;
 
 use model_description::fmi3::{self, VariableKind as K, VariableType};
 use model_description::{
-    Causality, CoSimulation, DisplayUnit, IntegerAttributes, ModelDescription, ModelStructure,
-    RealAttributes, ScalarVariable, Unit, Unknown, VariableKind, VariableNamingConvention,
+    Causality, CoSimulation, DisplayUnit, EnumerationAttributes, EnumerationItem,
+    IntegerAttributes, ModelDescription, ModelStructure, RealAttributes, ScalarVariable,
+    SimpleType, SimpleTypeKind, Unit, Unknown, VariableKind, VariableNamingConvention,
 };
 
 /// One scalar element of an FMI 3.0 variable, at a view value reference.
@@ -179,7 +181,30 @@ impl View {
                         .collect(),
                 })
                 .collect(),
-            type_definitions: Vec::new(),
+            type_definitions: md
+                .type_definitions
+                .iter()
+                .filter_map(|t| match &t.kind {
+                    fmi3::TypeKind::Enumeration { attributes, items } => Some(SimpleType {
+                        name: t.name.clone(),
+                        description: t.description.clone(),
+                        kind: SimpleTypeKind::Enumeration {
+                            quantity: attributes.quantity.clone(),
+                            items: items
+                                .iter()
+                                .filter_map(|i| {
+                                    Some(EnumerationItem {
+                                        name: i.name.clone(),
+                                        value: i32::try_from(i.value).ok()?,
+                                        description: i.description.clone(),
+                                    })
+                                })
+                                .collect(),
+                        },
+                    }),
+                    _ => None,
+                })
+                .collect(),
             log_categories: md.log_categories.clone(),
             default_experiment: md.default_experiment.clone(),
             model_variables: variables,
@@ -239,7 +264,13 @@ fn element_kind(md: &fmi3::ModelDescription, v: &fmi3::Variable, offset: usize) 
         K::UInt32(i) => integer!(i),
         K::Int64(i) => integer!(i),
         K::UInt64(i) => integer!(i),
-        K::Enumeration(i) => integer!(i),
+        K::Enumeration(i) => VariableKind::Enumeration(EnumerationAttributes {
+            declared_type: v.declared_type.clone().unwrap_or_default(),
+            quantity: i.attributes.quantity.clone(),
+            min: i.attributes.min.and_then(|x| i32::try_from(x).ok()),
+            max: i.attributes.max.and_then(|x| i32::try_from(x).ok()),
+            start: nth(&i.start, offset).and_then(|x| i32::try_from(x).ok()),
+        }),
         K::Boolean { start } => VariableKind::Boolean {
             declared_type: None,
             start: nth(start, offset),
