@@ -17,6 +17,7 @@ use std::path::{Path, PathBuf};
 use model_description::ModelDescription;
 
 use crate::fmu::{CallError, CallLog, Fmu, FmuError, Instance, LoadOptions};
+use crate::fmu3::{AnyFmu, Fmu3};
 use crate::input::InputDrive;
 use crate::kind::{DeclaredUnit, RunTimes, UnitKinds};
 use crate::pacing::{Pacer, PacingReport};
@@ -80,6 +81,8 @@ impl From<UnitError> for SimulationError {
 #[allow(clippy::large_enum_variant)]
 pub enum LoadedUnit {
     Fmu(Fmu),
+    /// An FMI 3.0 FMU, seen through its FMI 2.0-shaped view ([`crate::fmu3::View`]).
+    Fmi3(Fmu3),
     Declared(Box<dyn DeclaredUnit>),
 }
 
@@ -87,6 +90,7 @@ impl LoadedUnit {
     pub fn model_description(&self) -> &ModelDescription {
         match self {
             LoadedUnit::Fmu(fmu) => fmu.model_description(),
+            LoadedUnit::Fmi3(fmu) => fmu.model_description(),
             LoadedUnit::Declared(unit) => unit.model_description(),
         }
     }
@@ -205,13 +209,17 @@ pub fn load_scenario_with(
             strict: scenario.file.strict,
             ..LoadOptions::default()
         };
-        let fmu =
-            Fmu::load_with_options(&fmu_path, &options).map_err(|source| SimulationError::Fmu {
+        let fmu = crate::fmu3::load_any(&fmu_path, &options).map_err(|source| {
+            SimulationError::Fmu {
                 scenario: scenario.path.clone(),
                 unit: name.clone(),
                 error: Box::new(source),
-            })?;
-        units.push(LoadedUnit::Fmu(fmu));
+            }
+        })?;
+        units.push(match fmu {
+            AnyFmu::Fmi2(fmu) => LoadedUnit::Fmu(fmu),
+            AnyFmu::Fmi3(fmu) => LoadedUnit::Fmi3(fmu),
+        });
     }
     let models: Vec<_> = units.iter().map(LoadedUnit::model_description).collect();
     let mut resolved = crate::scenario::resolve(&scenario, &models, overrides)?;
@@ -290,12 +298,20 @@ enum Step {
     },
 }
 
+/// An FMU a simulation keeps loaded for its instances.
+// Kept, never matched on: only their drop order matters.
+#[allow(dead_code)]
+enum LoadedFmu {
+    Fmi2(Fmu),
+    Fmi3(Fmu3),
+}
+
 /// A running co-simulation.
 pub struct Simulation {
     // Instances before FMUs: an instance is freed before its library is closed (both are also tied by an
     // Arc, this just keeps the order obvious).
     units: Vec<Unit>,
-    _fmus: Vec<Fmu>,
+    _fmus: Vec<LoadedFmu>,
     /// Real-time pacing (`run --realtime`); its lateness is the last CSV column.
     pacer: Option<Pacer>,
     steps: Vec<Step>,
@@ -359,6 +375,9 @@ impl Simulation {
         for (plan, loaded) in resolved.units.iter().zip(&loaded_units) {
             units.push(match loaded {
                 LoadedUnit::Fmu(fmu) => instantiate(&scenario.path, fmu, plan, call_log.clone())?,
+                LoadedUnit::Fmi3(fmu) => {
+                    instantiate_fmi3(&scenario.path, fmu, plan, call_log.clone())?
+                }
                 LoadedUnit::Declared(unit) => Unit::External(unit.connect(RunTimes {
                     start_time: resolved.start_time,
                     stop_time: resolved.stop_time,
@@ -370,7 +389,8 @@ impl Simulation {
         simulation._fmus = loaded_units
             .into_iter()
             .filter_map(|unit| match unit {
-                LoadedUnit::Fmu(fmu) => Some(fmu),
+                LoadedUnit::Fmu(fmu) => Some(LoadedFmu::Fmi2(fmu)),
+                LoadedUnit::Fmi3(fmu) => Some(LoadedFmu::Fmi3(fmu)),
                 LoadedUnit::Declared(_) => None,
             })
             .collect();
@@ -663,6 +683,12 @@ impl Simulation {
                     };
                 }
             }
+            // An FMI 3.0 unit that asked to end (terminateSimulation) after a step that succeeded.
+            if let Some((u, end)) = (self.units.iter().enumerate())
+                .find_map(|(u, unit)| unit.stopped_at().map(|end| (u, end)))
+            {
+                return self.end_early(recorder, k, u, t, end);
+            }
             if k % 1024 == 0 {
                 if let Some(report) = progress.as_mut() {
                     report(k, count);
@@ -909,6 +935,29 @@ fn instantiate(
         })?;
     apply_log_categories(&mut instance, plan)?;
     Ok(Unit::Fmu(instance))
+}
+
+/// fmi3InstantiateCoSimulation of one unit of a scenario, with its debug-logging categories.
+fn instantiate_fmi3(
+    scenario: &Path,
+    fmu: &Fmu3,
+    plan: &UnitPlan,
+    call_log: Option<CallLog>,
+) -> Result<Unit, SimulationError> {
+    let mut unit = fmu
+        .instantiate(&plan.instance, plan.logging, call_log)
+        .map_err(|source| SimulationError::Fmu {
+            scenario: scenario.to_owned(),
+            unit: plan.name.clone(),
+            error: Box::new(source),
+        })?;
+    if !plan.log_categories.is_empty() {
+        let categories: Vec<&str> = plan.log_categories.iter().map(String::as_str).collect();
+        unit.instance()
+            .set_debug_logging(true, &categories)
+            .map_err(UnitError::external)?;
+    }
+    Ok(Unit::External(Box::new(unit)))
 }
 
 /// fmi2SetDebugLogging with the unit's categories, if it names any.

@@ -8,7 +8,7 @@
 //! and removes the unpacked files.
 
 pub mod archive;
-mod callbacks;
+pub(crate) mod callbacks;
 pub mod ffi;
 pub mod instance;
 pub mod library;
@@ -121,15 +121,7 @@ fn library_path(root: &Path, identifier: &str) -> Result<PathBuf, String> {
     {
         return Ok(found);
     }
-    let mut held = std::fs::read_dir(&binaries)
-        .map(|entries| {
-            entries
-                .filter_map(|e| e.ok())
-                .map(|e| e.file_name().to_string_lossy().into_owned())
-                .collect::<Vec<_>>()
-        })
-        .unwrap_or_default();
-    held.sort();
+    let held = listing(&binaries);
     let wanted: Vec<String> = PLATFORMS
         .iter()
         .map(|platform| format!("binaries/{platform}/{file}"))
@@ -139,6 +131,21 @@ fn library_path(root: &Path, identifier: &str) -> Result<PathBuf, String> {
         wanted.join(" or "),
         held.join(", ")
     ))
+}
+
+/// The names in `dir`, sorted (empty if it cannot be read): what an FMU's `binaries/` holds, for
+/// the message when this platform's library is missing.
+pub(crate) fn listing(dir: &Path) -> Vec<String> {
+    let mut held = std::fs::read_dir(dir)
+        .map(|entries| {
+            entries
+                .filter_map(|e| e.ok())
+                .map(|e| e.file_name().to_string_lossy().into_owned())
+                .collect::<Vec<_>>()
+        })
+        .unwrap_or_default();
+    held.sort();
+    held
 }
 
 impl Fmu {
@@ -162,9 +169,17 @@ impl Fmu {
     /// [`Rule::severity`](model_description::Rule::severity) is `Refuse` refuses it, any rule with
     /// `strict`), open the library. The other broken rules are kept as [`Fmu::warnings`].
     pub fn load_with_options(path: &Path, options: &LoadOptions) -> Result<Fmu, FmuError> {
-        let unpacked = archive::unpack(path, &options.limits)?;
+        Self::from_unpacked(path, archive::unpack(path, &options.limits)?, options.strict)
+    }
+
+    /// Loads an FMU unpacked already ([`crate::fmu3::load_any`] unpacks once for either version).
+    pub(crate) fn from_unpacked(
+        path: &Path,
+        unpacked: archive::Unpacked,
+        strict: bool,
+    ) -> Result<Fmu, FmuError> {
         let (model_description, warnings) =
-            read_model_description(path, unpacked.root(), options.strict)?;
+            read_model_description(path, unpacked.root(), strict)?;
         let co_simulation = model_description
             .co_simulation
             .as_ref()
