@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The sanitizer runs of README "Reliability" (not a CI stage: they rebuild the workspace twice).
+# The sanitizer runs of the manual's Reliability chapter (docs/src/reliability.md) (not a CI stage: they rebuild the workspace twice).
 #   asan:  the C-ABI tests (fmi2, fmu-plant, fmu-controller) and the master's FFI layer loading both
 #          FMUs built with AddressSanitizer (fuzz-targets/tests/c_abi_loaded.rs), all under
 #          -Zsanitizer=address on stable with RUSTC_BOOTSTRAP=1 (LeakSanitizer on).

@@ -17,6 +17,39 @@
 //! - [`stats`] and [`report`]: distributions, paired differences with bootstrap confidence intervals,
 //!   win shares; `summary.md`, `summary.json` and PNG figures, their axes in the [`units`] the metric
 //!   provider and the FMUs' model descriptions give.
+//!
+//! # Example: a campaign file and its runs
+//!
+//! A plan is a pure function of the file: the same file and seed give the same runs. (Running them
+//! needs the base scenario's FMUs: [`Worker::new`] loads them, [`sweep()`] runs all in parallel.)
+//! ```
+//! use std::path::Path;
+//! use campaign::Campaign;
+//!
+//! let text = r#"
+//! base = "paper-abstsmc.toml"
+//! plan = "factorial"
+//! metrics = "signals"
+//! signals = ["plant.eta[1]"]
+//! [[factors]]
+//! target = "plant.current_speed"
+//! values = [0.0, 0.1, 0.2]
+//! [paired]
+//! target = "controller.controller"
+//! values = [1, 2]
+//! labels = ["BSTSMC", "ABSTSMC"]
+//! "#;
+//! let campaign = Campaign::parse(Path::new("scenarios/campaigns/current.toml"), text).unwrap();
+//! assert_eq!(campaign.base, Path::new("scenarios/campaigns/paper-abstsmc.toml"));
+//! // Three levels, each under both controllers.
+//! assert_eq!(campaign.runs().len(), 6);
+//!
+//! let error = Campaign::parse(Path::new("c.toml"), "base = 1\n").unwrap_err();
+//! assert!(error.to_string().starts_with("c.toml"), "{error}");
+//! ```
+
+// Every public item says what it is: these crates are built on by others (cargo doc --workspace).
+#![warn(missing_docs)]
 
 pub mod file;
 pub mod metrics;

@@ -10,6 +10,7 @@
 //! fmu-master dcp-description FMU [--bind ADDR] [--out F]                # its DCP slave description
 //! fmu-master paper [--out results/paper]                                # Tables I–VI, Figures 3–7
 //! fmu-master info FMU                                                   # variables and capabilities
+//! fmu-master check FILE...                                              # scenarios, systems, campaigns: valid?
 //! fmu-master bench [--runs N]                                           # FMI path vs direct auv calls
 //! fmu-master sweep CAMPAIGN.toml [--out DIR] [--jobs N] [--resume]      # DIR/runs.csv, summary.md, PNGs
 //! fmu-master bench-sweep [--campaign FILE] [--runs N]                   # per-run overhead, 2 vs 1 workers
@@ -90,7 +91,7 @@ enum Command {
         #[arg(long)]
         also: Vec<PathBuf>,
     },
-    /// Expose an FMU as a remote unit on UDP (the peer side of docs/hil-protocol.md): answers INIT,
+    /// Expose an FMU as a remote unit on UDP (the peer side of docs/src/hil-protocol.md): answers INIT,
     /// STEP_REQUEST and TERMINATE from a master whose scenario declares the unit with [units.NAME.udp].
     Serve {
         /// The .fmu file.
@@ -116,7 +117,7 @@ enum Command {
         /// Turn on the FMU's logging (loggingOn) and print its OK messages too.
         #[arg(long)]
         logging: bool,
-        /// Serve the FMU as a ROS 2 node (docs/ros2.md) for one run: its bridge maps variables to
+        /// Serve the FMU as a ROS 2 node (docs/src/ros2-protocol.md) for one run: its bridge maps variables to
         /// topics (--bridge, or the shipped default for AuvPlant/AuvController).
         #[cfg(feature = "ros2")]
         #[arg(long, conflicts_with_all = ["dcp", "bind", "once"])]
@@ -146,6 +147,15 @@ enum Command {
         /// The directory holding paper-bstsmc.toml and paper-abstsmc.toml.
         #[arg(long, default_value = "scenarios")]
         scenarios: PathBuf,
+    },
+    /// Check scenario files (TOML), SSP systems and campaign files without running them: each is read
+    /// and validated as `run` (or `sweep`) would, its FMUs loaded and their model descriptions
+    /// checked against it; prints one line per file, and every error with its file and key.
+    Check {
+        /// Scenario files, .ssp/.ssd systems or campaign files (a TOML file with a top-level `base`
+        /// key is a campaign).
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
     },
     /// Print an FMU's model description: variables (vr, causality, variability, type, unit, start,
     /// description) and capabilities.
@@ -300,6 +310,73 @@ fn run(
             Err(error.into())
         }
     }
+}
+
+/// `check`: validates each file as `run` (or `sweep`) would read it, without instantiating anything.
+fn check(files: &[PathBuf]) -> anyhow::Result<()> {
+    let mut failed = 0;
+    for file in files {
+        match check_one(file) {
+            Ok(what) => println!("{what} {}: ok", file.display()),
+            Err(error) => {
+                eprintln!("error: {error:#}");
+                failed += 1;
+            }
+        }
+    }
+    if failed > 0 {
+        anyhow::bail!("{failed} of {} files failed the check", files.len());
+    }
+    Ok(())
+}
+
+/// What `file` is ("scenario", "system", "campaign") once it passed the checks of its kind.
+fn check_one(file: &Path) -> anyhow::Result<String> {
+    if ssp::import::is_system(file) {
+        let imported = ssp::import::import(file, &ssp::import::Options::default())?;
+        let loaded = simulation::load_scenario_with(
+            imported.scenario.clone(),
+            Overrides::default(),
+            &unit_kinds(),
+        )?;
+        report_warnings(imported.warnings.iter().chain(&loaded.resolved.warnings));
+        return Ok(format!("system ({} units)", loaded.units.len()));
+    }
+    let text =
+        std::fs::read_to_string(file).with_context(|| format!("reading {}", file.display()))?;
+    let is_campaign = text
+        .parse::<toml::Table>()
+        .is_ok_and(|table| table.contains_key("base"));
+    if is_campaign {
+        return check_campaign(file);
+    }
+    let loaded = simulation::load_with(file, Overrides::default(), &unit_kinds())?;
+    report_warnings(&loaded.resolved.warnings);
+    Ok(format!("scenario ({} units)", loaded.units.len()))
+}
+
+fn report_warnings<'a>(warnings: impl IntoIterator<Item = &'a String>) {
+    for warning in warnings {
+        eprintln!("warning: {warning}");
+    }
+}
+
+#[cfg(feature = "study")]
+/// A campaign: the file, its metrics provider, its plan, and its base scenario loaded by a worker.
+fn check_campaign(file: &Path) -> anyhow::Result<String> {
+    let campaign = std::sync::Arc::new(campaign::Campaign::load(file)?);
+    let metrics = auv_study::campaign::metrics_for(&campaign)?;
+    let runs = campaign.runs().len();
+    campaign::Worker::new(campaign, metrics)?;
+    Ok(format!("campaign ({runs} runs)"))
+}
+
+#[cfg(not(feature = "study"))]
+fn check_campaign(file: &Path) -> anyhow::Result<String> {
+    anyhow::bail!(
+        "{}: campaigns are the feature `study`'s, which this build of fmu-master leaves out",
+        file.display()
+    )
 }
 
 /// `export-ssp`: the scenario (and the `--also` ones) as one .ssp.
@@ -528,6 +605,7 @@ fn main() -> ExitCode {
             out,
             also,
         } => export_ssp(&scenario, &also, &out),
+        Command::Check { files } => check(&files),
         #[cfg(feature = "ros2")]
         Command::Serve {
             fmu,

@@ -9,6 +9,22 @@
 //!   and says which PDUs to send; it counts what it rejected.
 //! - [`description`]: the DCP slave description (dcpSlaveDescription XML, §5), written and read.
 //! - [`time`]: the resolution (numerator / denominator, §3.1.16) of a communication step.
+//!
+//! # Example: STC_do_step on the wire (Table 71)
+//! ```
+//! use dcp::{Pdu, State};
+//!
+//! // pdu_seq_id 0x0F to slave 1 in RUNNING: one step (the manual's NRT example, byte by byte).
+//! let pdu = Pdu::StcDoStep { seq: 0x0F, receiver: 1, state_id: State::Running as u8, steps: 1 };
+//! let bytes = pdu.to_bytes();
+//! assert_eq!(bytes, [0x07, 0x0F, 0x00, 0x01, 0x0B, 0x01, 0x00, 0x00, 0x00]);
+//! assert_eq!(Pdu::decode(&bytes).unwrap(), pdu);
+//! // A PDU of the wrong length is refused, not read as something else.
+//! assert!(Pdu::decode(&bytes[..8]).is_err());
+//! ```
+
+// Every public item says what it is: these crates are built on by others (cargo doc --workspace).
+#![warn(missing_docs)]
 
 pub mod description;
 pub mod pdu;

@@ -968,42 +968,55 @@ fn a_failing_model_goes_through_the_error_superstate() {
     assert_eq!(rig.model.calls.last().map(String::as_str), Some("stop"));
 }
 
-/// The byte-level example of one NRT step in the README ("One NRT step, byte by byte"), replayed
-/// against the engine: the same bytes in, the same bytes out.
+/// The byte-level example of one NRT step in the manual (docs/src/dcp.md, "One NRT step, byte by
+/// byte"), read from the page and replayed against the engine: the master's datagrams in, the slave's
+/// out, in the page's order, byte for byte. The page cannot drift from what the slave does.
 #[test]
-fn the_readme_step_example_is_what_the_slave_does() {
+fn the_book_step_example_is_what_the_slave_does() {
+    let page = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../docs/src/dcp.md"))
+        .expect("docs/src/dcp.md");
+    let table = page
+        .split("One NRT step, byte by byte")
+        .nth(1)
+        .and_then(|rest| rest.split("```text\n").nth(1))
+        .and_then(|block| block.split("```").next())
+        .expect("the page's NRT step table");
+    // Each line: a direction, then the datagram's bytes in hex, then what they are.
+    let datagrams: Vec<(bool, Vec<u8>)> = table
+        .lines()
+        .filter(|line| !line.trim().is_empty())
+        .map(|line| {
+            let from_master = line.starts_with("master → slave");
+            assert!(from_master || line.starts_with("slave → master"), "{line}");
+            let bytes = line
+                .split_whitespace()
+                .skip(3)
+                .take_while(|t| t.len() == 2 && t.chars().all(|c| c.is_ascii_hexdigit()))
+                .map(|t| u8::from_str_radix(t, 16).unwrap())
+                .collect();
+            (from_master, bytes)
+        })
+        .collect();
+    assert_eq!(datagrams.len(), 10, "the page's table has ten datagrams");
     let mut rig = Rig::at(State::Running);
-    assert_eq!(rig.seq, 0x0F, "the README's pdu_seq_id");
-    let hex = |text: &str| -> Vec<u8> {
-        text.split_whitespace()
-            .map(|b| u8::from_str_radix(b, 16).unwrap())
-            .collect()
-    };
-    assert!(rig
-        .send_raw(&hex("F0 01 00 01 00 00 00 00 00 00 00 F8 3F"))
-        .is_empty());
-    let out: Vec<Vec<u8>> = rig
-        .slave
-        .handle(&hex("07 0F 00 01 0B 01 00 00 00"), master(), &mut rig.model)
-        .into_iter()
-        .map(|o| o.bytes)
-        .collect();
-    assert_eq!(out, [hex("B0 0F 00 01"), hex("E0 01 0C"), hex("E0 01 0D")]);
-    let out: Vec<Vec<u8>> = rig
-        .slave
-        .handle(&hex("08 10 00 01 0D"), master(), &mut rig.model)
-        .into_iter()
-        .map(|o| o.bytes)
-        .collect();
-    assert_eq!(
-        out,
-        [
-            hex("B0 10 00 01"),
-            hex("E0 01 0E"),
-            hex("F0 01 00 02 00 00 00 00 00 00 00 08 40"),
-            hex("E0 01 0B")
-        ]
-    );
+    assert_eq!(rig.seq, 0x0F, "the page's pdu_seq_id");
+    let mut expected: Vec<Vec<u8>> = Vec::new();
+    let mut sent: Vec<Vec<u8>> = Vec::new();
+    for (from_master, bytes) in datagrams {
+        if from_master {
+            assert_eq!(sent, expected, "the slave's answers before {bytes:02X?}");
+            sent = rig
+                .slave
+                .handle(&bytes, master(), &mut rig.model)
+                .into_iter()
+                .map(|o| o.bytes)
+                .collect();
+            expected.clear();
+        } else {
+            expected.push(bytes);
+        }
+    }
+    assert_eq!(sent, expected, "the slave's answers to the last request");
 }
 
 fn states(replies: &[Pdu]) -> Vec<State> {

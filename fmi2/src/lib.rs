@@ -96,6 +96,9 @@
 //!   is described in [`serialize`]. Restoring a state taken after initialization is valid straight
 //!   after `fmi2Instantiate` and leaves the instance in `stepComplete` at the saved time.
 
+// Every public item says what it is: these crates are built on by others (cargo doc --workspace).
+#![warn(missing_docs)]
+
 mod arrays;
 mod block;
 pub mod entry;

@@ -1,7 +1,7 @@
 //! The committed C-ABI inputs against both packaged FMUs at once, loaded by the master's own FFI layer
 //! (`cosim::fmu::archive::unpack`, `cosim::fmu::library::Library::open`: dlopen with RTLD_LOCAL), as
 //! `fmu-master` runs them. This is the test the AddressSanitizer run loads ASan-built FMUs into
-//! (README "Reliability"); `FUZZ_FMU_DIR` names the folder with AuvPlant.fmu and AuvController.fmu
+//! (docs/src/reliability.md); `FUZZ_FMU_DIR` names the folder with AuvPlant.fmu and AuvController.fmu
 //! (default `target/fmu`, which `cargo run --release -p packaging` writes).
 
 use cosim::fmu::archive::{unpack, Limits};

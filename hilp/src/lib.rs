@@ -3,7 +3,7 @@
 //! A scenario unit with a `[units.NAME.udp]` table instead of `fmu = "…"` is a *remote unit*: the
 //! master exchanges one datagram pair per communication step with a peer (an electronics board, a
 //! controller on a microcontroller, or `fmu-master serve` exposing an FMU) using the protocol of
-//! [`protocol`] (specified in `docs/hil-protocol.md`).
+//! [`protocol`] (specified in `docs/src/hil-protocol.md`).
 //!
 //! ```toml
 //! [units.controller]

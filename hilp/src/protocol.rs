@@ -1,7 +1,7 @@
 //! The HIL wire protocol, version 1: one UDP datagram per message, little-endian, fixed layout.
 //!
 //! The full specification, written for someone implementing the peer side in C on a microcontroller,
-//! is `docs/hil-protocol.md`; this module is its reference implementation and the two must agree.
+//! is `docs/src/hil-protocol.md`; this module is its reference implementation and the two must agree.
 //!
 //! ```text
 //! offset size  field
@@ -535,7 +535,7 @@ mod tests {
             &["controller", "eta[1]", "eta[2]", "thruster_cmd[1]"],
         )
         .unwrap();
-        // docs/hil-protocol.md §2 and §4, byte by byte, written out by hand.
+        // docs/src/hil-protocol.md §2 and §4, byte by byte, written out by hand.
         let mut expected = Vec::new();
         expected.extend_from_slice(b"HILP");
         expected.extend_from_slice(&[1, 0]); // version 1

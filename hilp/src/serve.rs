@@ -1,5 +1,5 @@
 //! `fmu-master serve FMU --bind ADDR`: an FMU exposed as a remote unit — the stand-in for hardware in
-//! tests, and the reference implementation of the peer side of the protocol (docs/hil-protocol.md).
+//! tests, and the reference implementation of the peer side of the protocol (docs/src/hil-protocol.md).
 //!
 //! Each INIT starts a session with a fresh FMU instance: the names in INIT are mapped to the FMU's
 //! variables (parameters of any numeric type; inputs and outputs must be Real), the instance is

@@ -5,6 +5,41 @@
 //! supplied by the kind's own crate ([`kind`], [`unit`], [`interface`]), and a run may be paced to the
 //! wall clock ([`pacing`]). It knows nothing of AUVs, nor of any transport: the paper's study sits on top of it
 //! (`auv-study`), and the `fmu-master` command (`cli/`) puts both behind one CLI.
+//!
+//! # Example: a scenario file, read and checked
+//!
+//! [`scenario::Scenario::parse`] reads a scenario (TOML) without touching its FMUs; every mistake is an
+//! error naming the file and the key. [`simulation::load`] then loads the FMUs and checks the scenario
+//! against their model descriptions, and [`simulation::Simulation`] runs it (as `fmu-master run` does).
+//! ```
+//! use std::path::Path;
+//! use cosim::scenario::{Exchange, Scenario};
+//!
+//! let text = r#"
+//! stop_time = 10.0
+//! step = 0.01
+//! exchange = "jacobi"
+//! connections = ["plant.y -> controller.u", "controller.y -> plant.u"]
+//! record = ["plant.y"]
+//! [units.plant]
+//! fmu = "plant.fmu"
+//! [units.plant.parameters]
+//! k = 2.5
+//! [units.controller]
+//! fmu = "controller.fmu"
+//! "#;
+//! let scenario = Scenario::parse(Path::new("loop.toml"), text).unwrap();
+//! assert_eq!(scenario.file.stop_time, Some(10.0));
+//! assert_eq!(scenario.file.exchange, Some(Exchange::Jacobi));
+//! assert_eq!(scenario.file.units["plant"].parameters["k"].as_float(), Some(2.5));
+//!
+//! // A unit name with a dot is refused, naming the file and the key.
+//! let error = Scenario::parse(Path::new("bad.toml"), "[units.\"a.b\"]\nfmu = \"x.fmu\"\n").unwrap_err();
+//! assert!(error.to_string().starts_with("bad.toml: units.a.b: "), "{error}");
+//! ```
+
+// Every public item says what it is: these crates are built on by others (cargo doc --workspace).
+#![warn(missing_docs)]
 
 pub mod fmu;
 pub mod info;

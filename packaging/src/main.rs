@@ -3,7 +3,7 @@
 //! (scenarios/paper-bstsmc.toml, with paper-abstsmc.toml as a second parameter set) as SSP 1.0.
 //!
 //! `-- --platforms all` (or a list such as `win64,linux64`) puts a binary for each platform into
-//! both FMUs (and so the .ssp): see the README's Platforms section for the toolchains.
+//! both FMUs (and so the .ssp): see the manual's Platforms chapter (docs/src/platforms.md) for the toolchains.
 
 use std::process::ExitCode;
 

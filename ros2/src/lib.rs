@@ -8,7 +8,7 @@
 //! - [`serve`]: an FMU as a ROS 2 node (`fmu-master serve FMU --ros2`);
 //! - [`unit`]: a ROS 2 node as a unit of a scenario (`[units.NAME.ros2]`).
 //!
-//! The protocol (names on the wire, QoS, time, lockstep) is `docs/ros2.md`.
+//! The protocol (names on the wire, QoS, time, lockstep) is `docs/src/ros2-protocol.md`.
 
 pub mod bridge;
 pub mod frames;

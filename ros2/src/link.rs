@@ -1,5 +1,5 @@
 //! One side of a bridge on DDS (ros2-client over RustDDS): a ROS 2 node with a writer per topic it
-//! publishes and a reader per topic it reads, QoS, stamps and frames as `docs/ros2.md` says. Values
+//! publishes and a reader per topic it reads, QoS, stamps and frames as `docs/src/ros2-protocol.md` says. Values
 //! cross as one flat `f64` slice per direction, in the order of the mappings' variables; the node that
 //! serves an FMU ([`crate::serve`]) and the unit that reaches a node ([`crate::unit`]) both sit on it.
 
@@ -61,7 +61,7 @@ pub enum Side {
     Peer,
 }
 
-/// The QoS of every writer (`docs/ros2.md`): reliable, keep-last 10, transient-local (which a
+/// The QoS of every writer (`docs/src/ros2-protocol.md`): reliable, keep-last 10, transient-local (which a
 /// volatile reader, ROS 2's default, matches too).
 pub fn qos() -> QosProfile {
     QosProfile {

@@ -1,5 +1,5 @@
 //! `fmu-master serve FMU --ros2`: an FMU as a ROS 2 node, stepped in lockstep with its peers or paced
-//! to the wall clock (`docs/ros2.md`). The FMU's side of the protocol follows from its model
+//! to the wall clock (`docs/src/ros2-protocol.md`). The FMU's side of the protocol follows from its model
 //! structure: outputs that depend on the subscribed inputs (direct feedthrough, a controller) are
 //! published after the inputs of the same instant came; otherwise (a plant) before.
 

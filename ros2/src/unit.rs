@@ -1,6 +1,6 @@
 //! A ROS 2 node as a unit of a scenario: `[units.NAME.ros2]`. The unit is the node's peer on DDS: it
 //! publishes the node's subscribed topics from the unit's inputs and reads the node's published
-//! topics into the unit's outputs, in lockstep (`docs/ros2.md`) or, with `mode = "realtime"`, taking
+//! topics into the unit's outputs, in lockstep (`docs/src/ros2-protocol.md`) or, with `mode = "realtime"`, taking
 //! the newest samples at each (paced) communication point.
 //!
 //! ```toml

@@ -27,6 +27,10 @@ use crate::ssd::{
 use crate::ssv::{Parameter, ParameterSet, ParameterValue};
 use crate::xml::Element;
 
+/// The `generationTool` of what we write: this crate's version is the workspace's, which
+/// `fmu-master --version` and the FMUs' `generationTool` also carry.
+pub const GENERATION_TOOL: &str = concat!("auv-fmu ", env!("CARGO_PKG_VERSION"));
+
 /// Why a scenario could not be exported.
 #[derive(Debug, thiserror::Error)]
 pub enum ExportError {
@@ -242,6 +246,7 @@ pub fn export(runs: Vec<Run>, out: &Path) -> Result<(), ExportError> {
     let ssd = SystemStructureDescription {
         name,
         version: "1.0".into(),
+        generation_tool: Some(GENERATION_TOOL.into()),
         system: System {
             name: "root".into(),
             connectors: Vec::new(),

@@ -12,6 +12,36 @@
 //! add (annotations, geometry, graphical elements, signal dictionaries), and report the file, line,
 //! element and attribute of every problem. Files are written as `version="1.0"`, which both fmpy.ssp
 //! (SSP 1.x only) and OMSimulator load.
+//!
+//! # Example: a parameter set, written and read back
+//! ```
+//! use std::path::Path;
+//! use ssp::ssv::{Parameter, ParameterSet, ParameterValue};
+//!
+//! let set = ParameterSet {
+//!     name: "paper-abstsmc".into(),
+//!     parameters: vec![
+//!         Parameter { name: "controller.controller".into(), value: ParameterValue::Integer(2), line: 0 },
+//!         Parameter {
+//!             name: "plant.current_speed".into(),
+//!             value: ParameterValue::Real { value: 0.15, unit: Some("m/s".into()) },
+//!             line: 0,
+//!         },
+//!     ],
+//! };
+//! let xml = set.to_xml();
+//! assert!(xml.contains(r#"<ssv:Parameter name="controller.controller">"#), "{xml}");
+//! let back = ParameterSet::from_xml(Path::new("paper-abstsmc.ssv"), &xml).unwrap();
+//! assert_eq!(back.name, set.name);
+//! assert_eq!(back.parameters[1].value, set.parameters[1].value);
+//!
+//! // What is wrong is reported with the file, the line and the element.
+//! let error = ParameterSet::from_xml(Path::new("x.ssv"), "<ssv:ParameterSet/>").unwrap_err();
+//! assert_eq!(error.file, Path::new("x.ssv"));
+//! ```
+
+// Every public item says what it is: these crates are built on by others (cargo doc --workspace).
+#![warn(missing_docs)]
 
 pub mod archive;
 pub mod export;

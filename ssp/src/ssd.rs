@@ -19,6 +19,8 @@ pub const PARAMETER_MAPPING_TYPE: &str = "application/x-ssp-parameter-mapping";
 pub struct SystemStructureDescription {
     pub name: String,
     pub version: String,
+    /// The tool that wrote the file (`generationTool`, optional), e.g. "auv-fmu 0.1.0".
+    pub generation_tool: Option<String>,
     pub system: System,
     pub default_experiment: Option<DefaultExperiment>,
     pub annotations: Vec<Annotation>,
@@ -216,6 +218,7 @@ impl SystemStructureDescription {
         Ok(SystemStructureDescription {
             name,
             version: version.to_owned(),
+            generation_tool: root.get("generationTool").map(str::to_owned),
             system,
             default_experiment,
             annotations: read_annotations(&ctx, &root)?,
@@ -245,6 +248,7 @@ impl SystemStructureDescription {
         root = root
             .attr("version", self.version.clone())
             .attr("name", self.name.clone())
+            .opt_attr("generationTool", self.generation_tool.clone())
             .child(write_system(&self.system));
         if let Some(e) = &self.default_experiment {
             let mut de = Element::new("ssd:DefaultExperiment")

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """A ROS 2 peer on Eclipse Cyclone DDS (the `cyclonedds` wheel from PyPI): a DDS we did not write.
 
-It speaks docs/ros2.md from the other side of the wire, independently of the Rust bridge: the ROS 2 message
+It speaks docs/src/ros2-protocol.md from the other side of the wire, independently of the Rust bridge: the ROS 2 message
 types under their DDS names (`nav_msgs::msg::dds_::Odometry_`, …), topics `rt/<ROS topic>`, every topic RELIABLE,
 KEEP_LAST 10, TRANSIENT_LOCAL, and the lockstep protocol, with one unit of a scenario run through fmpy:
 
@@ -125,7 +125,7 @@ class Clock(IdlStruct, typename="rosgraph_msgs::msg::dds_::Clock_"):
 
 MESSAGE_TYPES = {"nav_msgs/msg/Odometry": Odometry, "std_msgs/msg/Float64": Float64}
 
-# docs/ros2.md, QoS: the same for every reader and writer. XCDR1 is pinned as rmw_cyclonedds does: it is what
+# docs/src/ros2-protocol.md, QoS: the same for every reader and writer. XCDR1 is pinned as rmw_cyclonedds does: it is what
 # ROS 2 puts on the wire, and an XCDR2-only endpoint would not match a ROS 2 one.
 QOS = Qos(
     Policy.Reliability.Reliable(duration(milliseconds=100)),
@@ -562,7 +562,7 @@ def lockstep(args, bridge: Bridge, fmu: Fmu, times: list[float], steps: list[flo
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     commands = parser.add_subparsers(dest="command", required=True)
-    node = commands.add_parser("node", help="play one unit of a scenario in lockstep (docs/ros2.md)")
+    node = commands.add_parser("node", help="play one unit of a scenario in lockstep (docs/src/ros2-protocol.md)")
     node.add_argument("--fmu", type=Path, required=True)
     node.add_argument("--scenario", type=Path, required=True)
     node.add_argument("--unit", required=True, help="the unit's name in the scenario ([units.NAME])")
