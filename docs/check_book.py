@@ -248,6 +248,9 @@ def check_blocks(blocks: list[Block], args: argparse.Namespace, env: dict[str, s
     last_where = ""
     for block in blocks:
         where = f"{rel(block.file)}:{block.line}"
+        if block.lang == "":
+            report.error(where, "a block without a language is Rust to `mdbook test`: name it (```text, ...)")
+            continue
         if block.lang in SHELLS:
             report.error(where, f"```{block.lang}: shell blocks are ```sh (run) or ```sh,no-run")
             continue

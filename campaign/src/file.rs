@@ -34,6 +34,10 @@
 //!
 //! Errors name the file and the key (`factors[2].uniform`, `paired.labels`, …).
 
+// 18 public items of this module have no doc comment yet (issue 33: to be written); the crate's
+// `#![warn(missing_docs)]` holds its other modules, and every new one, to them.
+#![allow(missing_docs)]
+
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 

@@ -10,6 +10,10 @@
 //! [`SegmentedStatistics`] is the streaming form of the usual windowed max |x| and mean ∫|x| dt that
 //! providers build on.
 
+// 3 public items of this module have no doc comment yet (issue 33: to be written); the crate's
+// `#![warn(missing_docs)]` holds its other modules, and every new one, to them.
+#![allow(missing_docs)]
+
 /// Why a run's metrics could not be computed.
 #[derive(Debug, Clone, PartialEq)]
 pub enum MetricError {

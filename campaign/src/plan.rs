@@ -13,6 +13,10 @@
 //!
 //! A list of values drawn by LHS or Sobol takes value ⌊u · len⌋ (equal weights).
 
+// 20 public items of this module have no doc comment yet (issue 33: to be written); the crate's
+// `#![warn(missing_docs)]` holds its other modules, and every new one, to them.
+#![allow(missing_docs)]
+
 use rand::seq::SliceRandom;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;

@@ -15,6 +15,10 @@
 //! same campaign gives the same file, bit for bit. Wall times, which do, go to `timing.csv`
 //! (`run,worker,wall_s`).
 
+// 14 public items of this module have no doc comment yet (issue 33: to be written); the crate's
+// `#![warn(missing_docs)]` holds its other modules, and every new one, to them.
+#![allow(missing_docs)]
+
 use std::fmt::Write as _;
 
 use crate::file::{Campaign, CampaignError};

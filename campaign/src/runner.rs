@@ -5,6 +5,10 @@
 //! by run id (to a temporary file, then renamed), so the final `runs.csv` is the same bytes whatever
 //! the number of workers, the order they finished in, or how many times the campaign was resumed.
 
+// 4 public items of this module have no doc comment yet (issue 33: to be written); the crate's
+// `#![warn(missing_docs)]` holds its other modules, and every new one, to them.
+#![allow(missing_docs)]
+
 use std::collections::BTreeSet;
 use std::io::Write;
 use std::path::{Path, PathBuf};

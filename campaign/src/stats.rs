@@ -9,6 +9,10 @@
 //! times (ChaCha8 seeded from the campaign seed, the metric and the arm: the same rows give the same
 //! intervals) and takes the 2.5 % and 97.5 % quantiles of the resampled means.
 
+// 30 public items of this module have no doc comment yet (issue 33: to be written); the crate's
+// `#![warn(missing_docs)]` holds its other modules, and every new one, to them.
+#![allow(missing_docs)]
+
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;

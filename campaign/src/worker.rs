@@ -14,6 +14,10 @@
 //! in several workers are independent (FMI 2.0 allows many instances per process; ours keep no global
 //! state).
 
+// 1 public items of this module have no doc comment yet (issue 33: to be written); the crate's
+// `#![warn(missing_docs)]` holds its other modules, and every new one, to them.
+#![allow(missing_docs)]
+
 use std::collections::BTreeMap;
 use std::io;
 use std::panic::AssertUnwindSafe;

@@ -163,13 +163,34 @@ fn check_names_the_file_and_key_of_each_mistake_and_fails() {
         )),
         "{stderr}"
     );
-    assert!(
-        stderr.contains("2 of 3 files failed the check"),
-        "{stderr}"
-    );
+    assert!(stderr.contains("2 of 3 files failed the check"), "{stderr}");
     // The good file in between is still checked and reported.
     assert_eq!(
         String::from_utf8_lossy(&out.stdout).trim(),
         format!("scenario (2 units) {}: ok", good.display())
+    );
+}
+
+/// An unpacked archive named by a path relative to the working directory: its FMUs (`resources/…`,
+/// relative to the .ssd) were once joined to the .ssd's folder twice (`dir/dir/resources/…`), which the
+/// manual's `run results/unpacked/SystemStructure.ssd` found.
+#[test]
+fn an_unpacked_system_given_by_a_relative_path_finds_its_fmus() {
+    let dir = tempfile::tempdir().unwrap();
+    let archive = std::fs::File::open(workspace().join("target/ssp/AuvClosedLoop.ssp"))
+        .expect("target/ssp/AuvClosedLoop.ssp (cargo run --release -p packaging)");
+    zip::ZipArchive::new(archive)
+        .unwrap()
+        .extract(dir.path().join("unpacked"))
+        .unwrap();
+    let out = fmu_master(&["check", "unpacked/SystemStructure.ssd"], dir.path());
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert_eq!(
+        String::from_utf8_lossy(&out.stdout).trim(),
+        "system (2 units) unpacked/SystemStructure.ssd: ok"
     );
 }

@@ -7,6 +7,10 @@
 //! `CapabilityFlags`, `Variables/Variable` with Input, Output (with `Dependencies/Run`) or
 //! Parameter and one scalar type element each. Elements outside it are skipped when read.
 
+// 26 public items of this module have no doc comment yet (issue 33: to be written); the crate's
+// `#![warn(missing_docs)]` holds its other modules, and every new one, to them.
+#![allow(missing_docs)]
+
 use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
 use quick_xml::{Reader, Writer};
 

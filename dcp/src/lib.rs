@@ -35,8 +35,9 @@ pub mod time;
 pub use pdu::{DataType, ErrorCode, OpMode, Pdu, PduType};
 pub use state::State;
 
-/// The version of DCP implemented (§3.1.2).
+/// The version of DCP implemented (§3.1.2): major.
 pub const MAJOR_VERSION: u8 = 1;
+/// The version of DCP implemented (§3.1.2): minor.
 pub const MINOR_VERSION: u8 = 0;
 /// The DCP slave id zero is the master's (§3.3.3.2).
 pub const MASTER_ID: u8 = 0;

@@ -6,6 +6,10 @@
 //! information PDUs is decoded for UDP/IPv4 (Tables 133–135: port, IPv4 address); for another
 //! transport protocol it is kept as bytes (the receiver refuses it with INVALID_TRANSPORT_PROTOCOL).
 
+// 121 public items of this module have no doc comment yet (issue 33: to be written); the crate's
+// `#![warn(missing_docs)]` holds its other modules, and every new one, to them.
+#![allow(missing_docs)]
+
 use std::net::Ipv4Addr;
 
 /// The PDU type identifiers (§3.3.5, Table 62).

@@ -23,6 +23,10 @@
 //! NTF_state_changed (§3.4.3). When the model fails, the slave goes to ERRORHANDLING, stops the
 //! model, and goes to ERRORRESOLVED (§3.4.10); INF_error then answers with the error code.
 
+// 22 public items of this module have no doc comment yet (issue 33: to be written); the crate's
+// `#![warn(missing_docs)]` holds its other modules, and every new one, to them.
+#![allow(missing_docs)]
+
 use std::collections::{BTreeMap, HashMap};
 use std::net::{SocketAddr, SocketAddrV4};
 use std::time::{Duration, Instant};

@@ -1,5 +1,9 @@
 //! The slave's states (§3.2.4, Table 13) and the PDUs each may receive (§3.3.6, Table 63).
 
+// 22 public items of this module have no doc comment yet (issue 33: to be written); the crate's
+// `#![warn(missing_docs)]` holds its other modules, and every new one, to them.
+#![allow(missing_docs)]
+
 use crate::pdu::{OpMode, PduType};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]

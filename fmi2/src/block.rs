@@ -3,6 +3,10 @@
 //! table ([`crate::real_block`]), a model's get/set dispatch ([`crate::block_match!`]) and its FMU-state
 //! layout all read the same constant, so no range end is written twice.
 
+// 4 public items of this module have no doc comment yet (issue 33: to be written); the crate's
+// `#![warn(missing_docs)]` holds its other modules, and every new one, to them.
+#![allow(missing_docs)]
+
 use std::ops::Range;
 
 use crate::variables::ValueReference;

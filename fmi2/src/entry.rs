@@ -11,6 +11,10 @@
 //! `fmi2Instantiate` and has not freed; an array pointer is NULL or valid for the given count;
 //! strings are NUL-terminated. Every other misuse — wrong state, NULL arrays, unknown value
 //! references, FMU-state pointers this instance does not own — is detected and rejected.
+
+// 34 public items of this module have no doc comment yet (issue 33: to be written); the crate's
+// `#![warn(missing_docs)]` holds its other modules, and every new one, to them.
+#![allow(missing_docs)]
 #![allow(clippy::missing_safety_doc, non_upper_case_globals)]
 
 use std::any::Any;

@@ -10,6 +10,9 @@
 //! is on only when a master asks for it with `fmi2SetDebugLogging`: by naming `logCalls`, `logAll`, or
 //! with `nCategories = 0` (the standard's "all categories").
 
+// 3 public items of this module have no doc comment yet (issue 33: to be written); the crate's
+// `#![warn(missing_docs)]` holds its other modules, and every new one, to them.
+#![allow(missing_docs)]
 #![allow(non_upper_case_globals)] // the C names of the standard
 
 use std::cell::Cell;

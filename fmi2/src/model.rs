@@ -1,5 +1,9 @@
 //! What a model implements: [`Model`] (behaviour) and [`Definition`] (its interface, declared once).
 
+// 23 public items of this module have no doc comment yet (issue 33: to be written); the crate's
+// `#![warn(missing_docs)]` holds its other modules, and every new one, to them.
+#![allow(missing_docs)]
+
 use std::path::PathBuf;
 
 use model_description::{

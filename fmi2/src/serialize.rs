@@ -16,6 +16,10 @@
 //! 46+g    p     model payload (Model::serialize_state)
 //! ```
 
+// 36 public items of this module have no doc comment yet (issue 33: to be written); the crate's
+// `#![warn(missing_docs)]` holds its other modules, and every new one, to them.
+#![allow(missing_docs)]
+
 use crate::state_machine::Phase;
 
 pub const MAGIC: &[u8; 8] = b"FMI2RSST";

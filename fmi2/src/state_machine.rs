@@ -5,6 +5,10 @@
 //! `fmi2Pending`); this layer always steps synchronously, so they are never entered, but the
 //! table keeps them so it reads like the standard's.
 
+// 41 public items of this module have no doc comment yet (issue 33: to be written); the crate's
+// `#![warn(missing_docs)]` holds its other modules, and every new one, to them.
+#![allow(missing_docs)]
+
 use std::fmt;
 
 /// A state of the co-simulation slave.

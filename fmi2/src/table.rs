@@ -2,6 +2,10 @@
 //! value-reference index the entry points use (O(1), no allocation, no string lookup), the
 //! modelDescription and the GUID.
 
+// 7 public items of this module have no doc comment yet (issue 33: to be written); the crate's
+// `#![warn(missing_docs)]` holds its other modules, and every new one, to them.
+#![allow(missing_docs)]
+
 use std::collections::{HashMap, HashSet};
 use std::ffi::CString;
 

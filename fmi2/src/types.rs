@@ -6,6 +6,10 @@
 //! cannot reach a binary. The enumerations are `u32` newtypes rather than Rust enums: a C caller may
 //! pass any integer for `fmi2Type` or `fmi2StatusKind`, and an out-of-range Rust enum would be
 //! undefined behaviour; GCC and Clang give these C enums the underlying type `unsigned int`.
+
+// 60 public items of this module have no doc comment yet (issue 33: to be written); the crate's
+// `#![warn(missing_docs)]` holds its other modules, and every new one, to them.
+#![allow(missing_docs)]
 #![allow(non_camel_case_types, non_snake_case, non_upper_case_globals)]
 
 use std::ffi::{c_char, c_int, c_uint, c_void};

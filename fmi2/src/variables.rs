@@ -3,6 +3,10 @@
 //! both the O(1) value-reference index the binary uses and the modelDescription.xml, so the two
 //! can never disagree.
 
+// 44 public items of this module have no doc comment yet (issue 33: to be written); the crate's
+// `#![warn(missing_docs)]` holds its other modules, and every new one, to them.
+#![allow(missing_docs)]
+
 use crate::block::{Block, Shape};
 use model_description::{Causality, Initial, Variability};
 

@@ -102,7 +102,8 @@ mod tests {
     fn an_archive_reads_back_its_files() {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("t.tar.gz");
-        let files: [(&str, &[u8]); 3] = [("a", b"\x00\xff binary"), ("b", b""), ("c", &[7u8; 5000])];
+        let files: [(&str, &[u8]); 3] =
+            [("a", b"\x00\xff binary"), ("b", b""), ("c", &[7u8; 5000])];
         let gz = flate2::write::GzEncoder::new(
             std::fs::File::create(&path).unwrap(),
             flate2::Compression::default(),
@@ -137,9 +138,6 @@ mod tests {
         let path = dir.path().join("bad.tar.gz");
         std::fs::write(&path, b"\x1f\x8b\x08\x00not gzip at all").unwrap();
         let error = read_archive(&path).err().unwrap();
-        assert!(
-            error.starts_with(&path.display().to_string()),
-            "{error}"
-        );
+        assert!(error.starts_with(&path.display().to_string()), "{error}");
     }
 }

@@ -6,6 +6,10 @@
 //! ([`DeclaredUnit::connect`]). `cosim` names no kind: the program (the `fmu-master` CLI, the Python
 //! package) passes the kinds it links in.
 
+// 2 public items of this module have no doc comment yet (issue 33: to be written); the crate's
+// `#![warn(missing_docs)]` holds its other modules, and every new one, to them.
+#![allow(missing_docs)]
+
 use model_description::ModelDescription;
 
 use crate::scenario::{Scenario, ScenarioError, UnitFile};

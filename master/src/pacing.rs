@@ -8,6 +8,10 @@
 //! recording, stepping — including the remote exchanges) was done: the work overran its period.
 //! Late points are not skipped: the schedule stays anchored to W_0, so the loop catches up.
 
+// 5 public items of this module have no doc comment yet (issue 33: to be written); the crate's
+// `#![warn(missing_docs)]` holds its other modules, and every new one, to them.
+#![allow(missing_docs)]
+
 use std::time::{Duration, Instant};
 
 /// Where a [`Pacer`] reads the time and waits: the monotonic clock in a run, a simulated one in

@@ -7,6 +7,10 @@
 //! outputs, set plant inputs — one call each. If no batch can be formed, the wait-for graph has a cycle:
 //! an algebraic loop through feedthrough, reported with the variables on it.
 
+// 9 public items of this module have no doc comment yet (issue 33: to be written); the crate's
+// `#![warn(missing_docs)]` holds its other modules, and every new one, to them.
+#![allow(missing_docs)]
+
 use std::collections::{HashMap, HashSet};
 
 use model_description::{Causality, ModelDescription};

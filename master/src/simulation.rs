@@ -11,6 +11,10 @@
 //! The hot loop works on value references and buffers prepared here: no name lookup and no allocation
 //! per step, one `fmi2Get*`/`fmi2Set*` call per batch of the schedule.
 
+// 22 public items of this module have no doc comment yet (issue 33: to be written); the crate's
+// `#![warn(missing_docs)]` holds its other modules, and every new one, to them.
+#![allow(missing_docs)]
+
 use std::ops::Range;
 use std::path::{Path, PathBuf};
 

@@ -5,6 +5,10 @@
 //! the extra level kept LLVM from inlining `Instance`'s calls into the loop, measured at +25 %
 //! instructions on a FirstOrder loop), so the in-process path costs what it did.
 
+// 30 public items of this module have no doc comment yet (issue 33: to be written); the crate's
+// `#![warn(missing_docs)]` holds its other modules, and every new one, to them.
+#![allow(missing_docs)]
+
 use std::sync::Arc;
 
 use crate::fmu::{CallError, Instance};

@@ -1,6 +1,10 @@
 //! Looking up an FMU's variables by name, including structured-name families (`eta[1]`…`eta[6]`,
 //! `thruster_position[1,1]`…`[8,3]`, FMI 2.0 §2.2.9 "structured" naming) addressed by their base name.
 
+// 7 public items of this module have no doc comment yet (issue 33: to be written); the crate's
+// `#![warn(missing_docs)]` holds its other modules, and every new one, to them.
+#![allow(missing_docs)]
+
 use std::collections::HashMap;
 
 use model_description::{ModelDescription, ScalarVariable};

@@ -3,6 +3,10 @@
 //! is held to the same rules: no absolute or `..` entry names, no links, bounded entry count and size,
 //! nothing written outside a private temporary directory.
 
+// 1 public items of this module have no doc comment yet (issue 33: to be written); the crate's
+// `#![warn(missing_docs)]` holds its other modules, and every new one, to them.
+#![allow(missing_docs)]
+
 use std::io::Write;
 use std::path::{Path, PathBuf};
 

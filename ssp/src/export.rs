@@ -9,6 +9,10 @@
 //! annotations in the system's list, OMSimulator's first; its result settings in DefaultExperiment;
 //! the recorded variables also as its signal filter.
 
+// 7 public items of this module have no doc comment yet (issue 33: to be written); the crate's
+// `#![warn(missing_docs)]` holds its other modules, and every new one, to them.
+#![allow(missing_docs)]
+
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 

@@ -54,9 +54,13 @@ pub mod xml;
 
 use std::path::{Path, PathBuf};
 
+/// The namespace of SystemStructure.ssd (prefix `ssd`).
 pub const NS_SSD: &str = "http://ssp-standard.org/SSP1/SystemStructureDescription";
+/// The namespace of the types common to all SSP files (prefix `ssc`).
 pub const NS_SSC: &str = "http://ssp-standard.org/SSP1/SystemStructureCommon";
+/// The namespace of parameter values, .ssv (prefix `ssv`).
 pub const NS_SSV: &str = "http://ssp-standard.org/SSP1/SystemStructureParameterValues";
+/// The namespace of parameter mappings, .ssm (prefix `ssm`).
 pub const NS_SSM: &str = "http://ssp-standard.org/SSP1/SystemStructureParameterMapping";
 
 /// What is wrong with an SSP file: the file, where (line 0 = not a position in the file), the element
@@ -64,12 +68,17 @@ pub const NS_SSM: &str = "http://ssp-standard.org/SSP1/SystemStructureParameterM
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("{}{}: {}{message}", file.display(), position(*line, *column), location(element, attribute))]
 pub struct SspError {
+    /// The file as the user knows it (`X.ssp!/SystemStructure.ssd` inside an archive).
     pub file: PathBuf,
+    /// 1-based line, 0 when the problem has no position in the file.
     pub line: usize,
+    /// 1-based column (with `line`).
     pub column: usize,
     /// The element (`<ssd:Connection>`, `<ssv:Parameter name="K1">`), or "" for the whole file.
     pub element: String,
+    /// The attribute at fault, if it is one.
     pub attribute: Option<String>,
+    /// What is wrong.
     pub message: String,
 }
 

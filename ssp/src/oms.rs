@@ -11,6 +11,10 @@
 //! OMSimulator matches elements by their qualified names, so the prefixes `ssd:`, `ssc:` and `oms:`
 //! are part of the contract here, not a choice.
 
+// 3 public items of this module have no doc comment yet (issue 33: to be written); the crate's
+// `#![warn(missing_docs)]` holds its other modules, and every new one, to them.
+#![allow(missing_docs)]
+
 use crate::ssd::Annotation;
 use crate::xml::Element;
 

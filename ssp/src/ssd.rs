@@ -1,6 +1,10 @@
 //! SystemStructure.ssd (SSP 1.0 §5): the system, its elements, connectors, connections, parameter
 //! bindings, default experiment and annotations.
 
+// 73 public items of this module have no doc comment yet (issue 33: to be written); the crate's
+// `#![warn(missing_docs)]` holds its other modules, and every new one, to them.
+#![allow(missing_docs)]
+
 use std::path::Path;
 
 use crate::ssm::{transformation, ParameterMapping, Transformation};

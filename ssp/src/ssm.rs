@@ -1,6 +1,10 @@
 //! Parameter mappings (SSP 1.0 §7, `ssm:ParameterMapping`): rename the parameters of a set to the
 //! connectors they bind, optionally with a transformation.
 
+// 11 public items of this module have no doc comment yet (issue 33: to be written); the crate's
+// `#![warn(missing_docs)]` holds its other modules, and every new one, to them.
+#![allow(missing_docs)]
+
 use std::path::Path;
 
 use crate::xml::Element;

@@ -1,5 +1,9 @@
 //! Parameter values (SSP 1.0 §6, `ssv:ParameterSet`): a .ssv file, or inline in a ParameterBinding.
 
+// 12 public items of this module have no doc comment yet (issue 33: to be written); the crate's
+// `#![warn(missing_docs)]` holds its other modules, and every new one, to them.
+#![allow(missing_docs)]
+
 use std::path::Path;
 
 use crate::xml::Element;

@@ -2,6 +2,10 @@
 //! line and column of every element) and written from it. SSP files are matched by namespace URI and
 //! local name, so any prefix a tool chooses works.
 
+// 14 public items of this module have no doc comment yet (issue 33: to be written); the crate's
+// `#![warn(missing_docs)]` holds its other modules, and every new one, to them.
+#![allow(missing_docs)]
+
 use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
 use quick_xml::{Reader, Writer};
 

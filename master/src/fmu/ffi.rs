@@ -4,6 +4,9 @@
 //! The `fmi2` crate holds the same types for the export side; the master keeps its own copy so that it
 //! depends on nothing of our exporter and stays an importer for any FMU.
 
+// 58 public items of this module have no doc comment yet (issue 33: to be written); the crate's
+// `#![warn(missing_docs)]` holds its other modules, and every new one, to them.
+#![allow(missing_docs)]
 #![allow(non_camel_case_types)]
 
 use std::ffi::{c_char, c_int, c_uint, c_void};

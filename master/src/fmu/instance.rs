@@ -10,6 +10,10 @@
 //! --log-fmi-calls`, like fmpy's `fmiCallLogger` and fmusim's `--log-fmi-calls`) prints each call
 //! with its arguments and returned status; off, it costs one test of an `Option` per call.
 
+// 9 public items of this module have no doc comment yet (issue 33: to be written); the crate's
+// `#![warn(missing_docs)]` holds its other modules, and every new one, to them.
+#![allow(missing_docs)]
+
 use std::ffi::{c_char, CStr, CString};
 use std::fmt::{Debug, Write as _};
 use std::sync::Arc;

@@ -2,6 +2,10 @@
 //! `libloading` (dlopen or LoadLibrary) and every FMI 2.0 co-simulation function resolved up front into
 //! [`Fmi2Functions`] (a missing one is an error that names it, before anything is instantiated).
 
+// 35 public items of this module have no doc comment yet (issue 33: to be written); the crate's
+// `#![warn(missing_docs)]` holds its other modules, and every new one, to them.
+#![allow(missing_docs)]
+
 use std::ffi::CStr;
 use std::path::{Path, PathBuf};
 

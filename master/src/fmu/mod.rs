@@ -7,6 +7,10 @@
 //! names the file and the problem. Dropping the last [`Instance`] and the [`Fmu`] closes the library
 //! and removes the unpacked files.
 
+// 22 public items of this module have no doc comment yet (issue 33: to be written); the crate's
+// `#![warn(missing_docs)]` holds its other modules, and every new one, to them.
+#![allow(missing_docs)]
+
 pub mod archive;
 mod callbacks;
 pub mod ffi;

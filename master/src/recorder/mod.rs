@@ -2,6 +2,10 @@
 //! or memory (for the paper's tables). Floats are written in the shortest form that reads back to the
 //! same f64 (zmij, a Ryu-family algorithm), so a CSV round trip is bit-exact.
 
+// 3 public items of this module have no doc comment yet (issue 33: to be written); the crate's
+// `#![warn(missing_docs)]` holds its other modules, and every new one, to them.
+#![allow(missing_docs)]
+
 use std::io::{self, BufWriter, Write};
 
 mod background;

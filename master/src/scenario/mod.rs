@@ -47,6 +47,10 @@
 //! parameter table entry that is not a parameter (an output, say), a start entry that is not an input;
 //! a constant. An input left unconnected is a warning (it keeps its start value).
 
+// 19 public items of this module have no doc comment yet (issue 33: to be written); the crate's
+// `#![warn(missing_docs)]` holds its other modules, and every new one, to them.
+#![allow(missing_docs)]
+
 mod resolve;
 
 use std::collections::BTreeMap;

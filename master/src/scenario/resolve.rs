@@ -1,6 +1,10 @@
 //! Validating a scenario against the units' model descriptions, and resolving every name to value
 //! references once (the simulation's hot loop then never looks a name up).
 
+// 30 public items of this module have no doc comment yet (issue 33: to be written); the crate's
+// `#![warn(missing_docs)]` holds its other modules, and every new one, to them.
+#![allow(missing_docs)]
+
 use std::collections::HashMap;
 use std::path::PathBuf;
 
