@@ -3,6 +3,10 @@
 //! crate's `fmi2*` functions), a logger that keeps the messages, and an instance freed on drop.
 //! The tests call further entry points directly, as `fmu_crate::fmi2Xxx`.
 
+// 34 public items of this module have no doc comment yet (issue 33: to be written); the crate's
+// `#![warn(missing_docs)]` holds its other modules, and every new one, to them.
+#![allow(missing_docs)]
+
 use std::ffi::{c_char, c_void, CStr, CString};
 use std::sync::Mutex;
 

@@ -123,7 +123,7 @@ fn bridge_key(key: &str) -> bool {
 const BRIDGE_ORIGIN: &str = "fuzz/bridge.toml";
 
 /// A bridge file's text: parsed and validated. An error starts with the origin; one of validation
-/// names the key. What validates keeps the invariants of [`check_bridge`].
+/// names the key. What validates keeps the invariants of `check_bridge` (above).
 pub fn ros2_bridge(data: &[u8]) {
     let Ok(text) = std::str::from_utf8(data) else {
         return;

@@ -6,7 +6,7 @@
 //! - [`bridge`]: bridge files mapping FMU variables to topics, with the defaults for our FMUs;
 //! - [`link`]: one side of a bridge on DDS (QoS, stamps, lockstep and real-time receipt);
 //! - [`serve`]: an FMU as a ROS 2 node (`fmu-master serve FMU --ros2`);
-//! - [`unit`]: a ROS 2 node as a unit of a scenario (`[units.NAME.ros2]`).
+//! - [`unit`](mod@unit): a ROS 2 node as a unit of a scenario (`[units.NAME.ros2]`).
 //!
 //! The protocol (names on the wire, QoS, time, lockstep) is `docs/src/ros2-protocol.md`.
 
