@@ -45,14 +45,18 @@ fn zip_entry(archive: &Path, name: &str) -> String {
     text
 }
 
-/// The value of `attribute` on the first element that has it.
-fn attribute(xml: &str, attribute: &str) -> String {
-    let start = xml
+/// The value of `attribute` on the element `<element ...>` (its first occurrence).
+fn attribute(xml: &str, element: &str, attribute: &str) -> String {
+    let open = xml
+        .find(&format!("<{element} "))
+        .unwrap_or_else(|| panic!("no <{element}> in {}", &xml[..xml.len().min(400)]));
+    let tag = &xml[open..open + xml[open..].find('>').unwrap()];
+    let start = tag
         .find(&format!(" {attribute}=\""))
-        .unwrap_or_else(|| panic!("no {attribute} in {}", &xml[..xml.len().min(400)]))
+        .unwrap_or_else(|| panic!("no {attribute} in {tag}"))
         + attribute.len()
         + 3;
-    xml[start..start + xml[start..].find('"').unwrap()].to_owned()
+    tag[start..start + tag[start..].find('"').unwrap()].to_owned()
 }
 
 #[test]
@@ -69,9 +73,13 @@ fn one_version_everywhere() {
             &workspace().join("target/fmu").join(fmu),
             "modelDescription.xml",
         );
-        assert_eq!(attribute(&md, "version"), version, "{fmu}");
         assert_eq!(
-            attribute(&md, "generationTool"),
+            attribute(&md, "fmiModelDescription", "version"),
+            version,
+            "{fmu}"
+        );
+        assert_eq!(
+            attribute(&md, "fmiModelDescription", "generationTool"),
             format!("auv-fmu fmi2 {version}"),
             "{fmu}"
         );
@@ -81,7 +89,7 @@ fn one_version_everywhere() {
         "SystemStructure.ssd",
     );
     assert_eq!(
-        attribute(&ssd, "generationTool"),
+        attribute(&ssd, "ssd:SystemStructureDescription", "generationTool"),
         format!("auv-fmu {version}")
     );
 }
@@ -123,7 +131,7 @@ fn check_names_the_file_and_key_of_each_mistake_and_fails() {
     std::fs::write(
         &typo,
         format!(
-            "[units.plant]\nfmu = {:?}\n[units.plant.parameters]\ncurent_speed = 0.2\n",
+            "stop_time = 1.0\nstep = 0.1\n[units.plant]\nfmu = {:?}\n[units.plant.parameters]\ncurent_speed = 0.2\n",
             plant.to_str().unwrap()
         ),
     )
@@ -132,7 +140,7 @@ fn check_names_the_file_and_key_of_each_mistake_and_fails() {
     std::fs::write(
         &range,
         format!(
-            "[units.plant]\nfmu = {:?}\n[units.plant.parameters]\nfault_thruster = 3.5\n",
+            "stop_time = 1.0\nstep = 0.1\n[units.plant]\nfmu = {:?}\n[units.plant.parameters]\nfault_thruster = 3.5\n",
             plant.to_str().unwrap()
         ),
     )
