@@ -9,6 +9,10 @@
 //! annotations in the system's list, OMSimulator's first; its result settings in DefaultExperiment;
 //! the recorded variables also as its signal filter.
 
+// 7 public items of this module have no doc comment yet (issue 33: to be written); the crate's
+// `#![warn(missing_docs)]` holds its other modules, and every new one, to them.
+#![allow(missing_docs)]
+
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
@@ -26,6 +30,10 @@ use crate::ssd::{
 };
 use crate::ssv::{Parameter, ParameterSet, ParameterValue};
 use crate::xml::Element;
+
+/// The `generationTool` of what we write: this crate's version is the workspace's, which
+/// `fmu-master --version` and the FMUs' `generationTool` also carry.
+pub const GENERATION_TOOL: &str = concat!("auv-fmu ", env!("CARGO_PKG_VERSION"));
 
 /// Why a scenario could not be exported.
 #[derive(Debug, thiserror::Error)]
@@ -242,6 +250,7 @@ pub fn export(runs: Vec<Run>, out: &Path) -> Result<(), ExportError> {
     let ssd = SystemStructureDescription {
         name,
         version: "1.0".into(),
+        generation_tool: Some(GENERATION_TOOL.into()),
         system: System {
             name: "root".into(),
             connectors: Vec::new(),

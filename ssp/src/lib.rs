@@ -12,6 +12,36 @@
 //! add (annotations, geometry, graphical elements, signal dictionaries), and report the file, line,
 //! element and attribute of every problem. Files are written as `version="1.0"`, which both fmpy.ssp
 //! (SSP 1.x only) and OMSimulator load.
+//!
+//! # Example: a parameter set, written and read back
+//! ```
+//! use std::path::Path;
+//! use ssp::ssv::{Parameter, ParameterSet, ParameterValue};
+//!
+//! let set = ParameterSet {
+//!     name: "paper-abstsmc".into(),
+//!     parameters: vec![
+//!         Parameter { name: "controller.controller".into(), value: ParameterValue::Integer(2), line: 0 },
+//!         Parameter {
+//!             name: "plant.current_speed".into(),
+//!             value: ParameterValue::Real { value: 0.15, unit: Some("m/s".into()) },
+//!             line: 0,
+//!         },
+//!     ],
+//! };
+//! let xml = set.to_xml();
+//! assert!(xml.contains(r#"<ssv:Parameter name="controller.controller">"#), "{xml}");
+//! let back = ParameterSet::from_xml(Path::new("paper-abstsmc.ssv"), &xml).unwrap();
+//! assert_eq!(back.name, set.name);
+//! assert_eq!(back.parameters[1].value, set.parameters[1].value);
+//!
+//! // What is wrong is reported with the file, the line and the element.
+//! let error = ParameterSet::from_xml(Path::new("x.ssv"), "<ssv:ParameterSet/>").unwrap_err();
+//! assert_eq!(error.file, Path::new("x.ssv"));
+//! ```
+
+// Every public item says what it is: these crates are built on by others (cargo doc --workspace).
+#![warn(missing_docs)]
 
 pub mod archive;
 pub mod export;
@@ -24,9 +54,13 @@ pub mod xml;
 
 use std::path::{Path, PathBuf};
 
+/// The namespace of SystemStructure.ssd (prefix `ssd`).
 pub const NS_SSD: &str = "http://ssp-standard.org/SSP1/SystemStructureDescription";
+/// The namespace of the types common to all SSP files (prefix `ssc`).
 pub const NS_SSC: &str = "http://ssp-standard.org/SSP1/SystemStructureCommon";
+/// The namespace of parameter values, .ssv (prefix `ssv`).
 pub const NS_SSV: &str = "http://ssp-standard.org/SSP1/SystemStructureParameterValues";
+/// The namespace of parameter mappings, .ssm (prefix `ssm`).
 pub const NS_SSM: &str = "http://ssp-standard.org/SSP1/SystemStructureParameterMapping";
 
 /// What is wrong with an SSP file: the file, where (line 0 = not a position in the file), the element
@@ -34,12 +68,17 @@ pub const NS_SSM: &str = "http://ssp-standard.org/SSP1/SystemStructureParameterM
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("{}{}: {}{message}", file.display(), position(*line, *column), location(element, attribute))]
 pub struct SspError {
+    /// The file as the user knows it (`X.ssp!/SystemStructure.ssd` inside an archive).
     pub file: PathBuf,
+    /// 1-based line, 0 when the problem has no position in the file.
     pub line: usize,
+    /// 1-based column (with `line`).
     pub column: usize,
     /// The element (`<ssd:Connection>`, `<ssv:Parameter name="K1">`), or "" for the whole file.
     pub element: String,
+    /// The attribute at fault, if it is one.
     pub attribute: Option<String>,
+    /// What is wrong.
     pub message: String,
 }
 

@@ -1,6 +1,10 @@
 //! SystemStructure.ssd (SSP 1.0 §5): the system, its elements, connectors, connections, parameter
 //! bindings, default experiment and annotations.
 
+// 73 public items of this module have no doc comment yet (issue 33: to be written); the crate's
+// `#![warn(missing_docs)]` holds its other modules, and every new one, to them.
+#![allow(missing_docs)]
+
 use std::path::Path;
 
 use crate::ssm::{transformation, ParameterMapping, Transformation};
@@ -19,6 +23,8 @@ pub const PARAMETER_MAPPING_TYPE: &str = "application/x-ssp-parameter-mapping";
 pub struct SystemStructureDescription {
     pub name: String,
     pub version: String,
+    /// The tool that wrote the file (`generationTool`, optional), e.g. "auv-fmu 0.1.0".
+    pub generation_tool: Option<String>,
     pub system: System,
     pub default_experiment: Option<DefaultExperiment>,
     pub annotations: Vec<Annotation>,
@@ -216,6 +222,7 @@ impl SystemStructureDescription {
         Ok(SystemStructureDescription {
             name,
             version: version.to_owned(),
+            generation_tool: root.get("generationTool").map(str::to_owned),
             system,
             default_experiment,
             annotations: read_annotations(&ctx, &root)?,
@@ -245,6 +252,7 @@ impl SystemStructureDescription {
         root = root
             .attr("version", self.version.clone())
             .attr("name", self.name.clone())
+            .opt_attr("generationTool", self.generation_tool.clone())
             .child(write_system(&self.system));
         if let Some(e) = &self.default_experiment {
             let mut de = Element::new("ssd:DefaultExperiment")
