@@ -1,5 +1,5 @@
 //! PIL firmware: the AUV controller of `auv` (BSTSMC or ABSTSMC, built `no_std`) on a Cortex-M7, as a
-//! HILP peer (docs/hil-protocol.md) over a serial line in COBS frames with a CRC-32 (`pil-frame`).
+//! HILP peer (docs/src/hil-protocol.md) over a serial line in COBS frames with a CRC-32 (`pil-frame`).
 //! The master reaches it as a unit `[units.NAME.serial]` (crate `pil`); docs/src/pil.md tells all.
 //!
 //! The main loop polls the port, one byte at a time, into the frame decoder; a complete HILP

@@ -1,4 +1,4 @@
-//! The HILP peer of docs/hil-protocol.md, for the AUV controller: parses requests, runs the session
+//! The HILP peer of docs/src/hil-protocol.md, for the AUV controller: parses requests, runs the session
 //! and builds replies, in fixed buffers. Board-independent; `main.rs` feeds it frames and times it.
 //!
 //! A session starts with INIT (which also replaces a running one, so the master can start again

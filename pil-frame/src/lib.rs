@@ -1,5 +1,5 @@
 //! Frames of HILP over a serial line (docs/src/pil.md, "Framing"): each HILP message
-//! (docs/hil-protocol.md) followed by its CRC-32, COBS-encoded, then one zero byte.
+//! (docs/src/hil-protocol.md) followed by its CRC-32, COBS-encoded, then one zero byte.
 //!
 //! ```text
 //! frame = COBS(payload ‖ CRC-32(payload) as u32 little-endian) ‖ 0x00

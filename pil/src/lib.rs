@@ -1,6 +1,6 @@
 //! Processor in the loop: a unit of the co-simulation reached over a byte stream — a serial device
 //! (`/dev/ttyACM0`: a board on USB) or a TCP socket (what QEMU's `-serial tcp:…,server` offers
-//! for firmware in an instruction-set simulator). The messages are HILP's (docs/hil-protocol.md)
+//! for firmware in an instruction-set simulator). The messages are HILP's (docs/src/hil-protocol.md)
 //! in COBS frames with a CRC-32 ([`pil_frame`]); the master's side of the protocol, its timing and
 //! its policies are `hilp`'s [`RemoteUnit`](hilp::RemoteUnit), over a [`StreamLink`].
 //!
