@@ -17,6 +17,10 @@
 //! A column that names no input, a time that goes back, a cell that does not parse as its column's
 //! type, a row with too few or too many cells: each an [`InputError`] naming file, line and column.
 
+// Public items of this module without a doc comment yet (issue 33); the crate's `#![warn(missing_docs)]`
+// holds the modules that have them all.
+#![allow(missing_docs)]
+
 use std::path::{Path, PathBuf};
 
 use crate::unit::{Unit, UnitError};

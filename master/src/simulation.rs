@@ -213,13 +213,12 @@ pub fn load_scenario_with(
             strict: scenario.file.strict,
             ..LoadOptions::default()
         };
-        let fmu = crate::fmu3::load_any(&fmu_path, &options).map_err(|source| {
-            SimulationError::Fmu {
+        let fmu =
+            crate::fmu3::load_any(&fmu_path, &options).map_err(|source| SimulationError::Fmu {
                 scenario: scenario.path.clone(),
                 unit: name.clone(),
                 error: Box::new(source),
-            }
-        })?;
+            })?;
         units.push(match fmu {
             AnyFmu::Fmi2(fmu) => LoadedUnit::Fmu(fmu),
             AnyFmu::Fmi3(fmu) => LoadedUnit::Fmi3(fmu),
@@ -233,19 +232,34 @@ pub fn load_scenario_with(
         .units
         .keys()
         .zip(&units)
-        .filter_map(|(name, unit)| match unit {
-            LoadedUnit::Fmu(fmu) => Some((name, fmu)),
-            LoadedUnit::Declared(_) => None,
-        })
-        .flat_map(|(name, fmu)| {
-            fmu.warnings().iter().map(move |v| {
-                format!(
-                    "unit `{name}` ({}): {} (loaded: this rule does not stop a co-simulation; \
-                     `strict = true` or --strict refuses it)",
-                    fmu.path().display(),
-                    crate::fmu::describe_violation(v)
-                )
-            })
+        .flat_map(|(name, unit)| {
+            let (path, broken): (&Path, Vec<String>) = match unit {
+                LoadedUnit::Fmu(fmu) => (
+                    fmu.path(),
+                    fmu.warnings()
+                        .iter()
+                        .map(crate::fmu::describe_violation)
+                        .collect(),
+                ),
+                LoadedUnit::Fmi3(fmu) => (
+                    fmu.path(),
+                    fmu.warnings()
+                        .iter()
+                        .map(|v| format!("modelDescription.xml: FMI 3.0 {v}"))
+                        .collect(),
+                ),
+                LoadedUnit::Declared(_) => return Vec::new(),
+            };
+            broken
+                .into_iter()
+                .map(|rule| {
+                    format!(
+                        "unit `{name}` ({}): {rule} (loaded: this rule does not stop a co-simulation; \
+                         `strict = true` or --strict refuses it)",
+                        path.display()
+                    )
+                })
+                .collect()
         })
         .collect::<Vec<_>>();
     resolved.warnings.splice(0..0, rule_warnings);

@@ -173,7 +173,11 @@ impl Fmu {
     /// [`Rule::severity`](model_description::Rule::severity) is `Refuse` refuses it, any rule with
     /// `strict`), open the library. The other broken rules are kept as [`Fmu::warnings`].
     pub fn load_with_options(path: &Path, options: &LoadOptions) -> Result<Fmu, FmuError> {
-        Self::from_unpacked(path, archive::unpack(path, &options.limits)?, options.strict)
+        Self::from_unpacked(
+            path,
+            archive::unpack(path, &options.limits)?,
+            options.strict,
+        )
     }
 
     /// Loads an FMU unpacked already ([`crate::fmu3::load_any`] unpacks once for either version).
@@ -182,8 +186,7 @@ impl Fmu {
         unpacked: archive::Unpacked,
         strict: bool,
     ) -> Result<Fmu, FmuError> {
-        let (model_description, warnings) =
-            read_model_description(path, unpacked.root(), strict)?;
+        let (model_description, warnings) = read_model_description(path, unpacked.root(), strict)?;
         let co_simulation = model_description
             .co_simulation
             .as_ref()

@@ -2,6 +2,9 @@
 //! `fmi3PlatformTypes.h` and `fmi3FunctionTypes.h` of the standard). `fmi3Boolean` is C's `bool`,
 //! which Rust's `bool` matches; statuses are decoded from the raw `int` an FMU may return.
 #![allow(non_camel_case_types)]
+// Public items of this module without a doc comment yet (issue 33); the crate's `#![warn(missing_docs)]`
+// holds the modules that have them all.
+#![allow(missing_docs)]
 
 use std::ffi::{c_char, c_int, c_void};
 

@@ -9,6 +9,10 @@
 //! its elements (`nValues` is the sum of the element counts), so the caller passes the variables'
 //! value references and a buffer of exactly that many values.
 
+// Public items of this module without a doc comment yet (issue 33); the crate's `#![warn(missing_docs)]`
+// holds the modules that have them all.
+#![allow(missing_docs)]
+
 use std::ffi::{c_char, CString};
 use std::fmt::Debug;
 use std::panic::{catch_unwind, AssertUnwindSafe};

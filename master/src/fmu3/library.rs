@@ -2,6 +2,10 @@
 //! opened with the FMI 2.0 loader's flags ([`crate::fmu::library`]) and every function this master
 //! calls resolved up front into [`Fmi3Functions`] (a missing one is an error naming it).
 
+// Public items of this module without a doc comment yet (issue 33); the crate's `#![warn(missing_docs)]`
+// holds the modules that have them all.
+#![allow(missing_docs)]
+
 use std::ffi::CStr;
 use std::path::{Path, PathBuf};
 

@@ -8,6 +8,10 @@
 //! SSP import and the Python API need nothing FMI 3.0-specific. [`load_any`] reads the `fmiVersion`
 //! and loads either version.
 
+// Public items of this module without a doc comment yet (issue 33); the crate's `#![warn(missing_docs)]`
+// holds the modules that have them all.
+#![allow(missing_docs)]
+
 pub mod ffi;
 pub mod instance;
 pub mod library;

@@ -16,6 +16,10 @@
 //! value does not fit 32 bits left out; Boolean and String are themselves. Binary and Clock variables have no FMI 2.0 form: they are
 //! not in the view (not connectable from a scenario), and [`View::not_exchanged`] lists them.
 
+// Public items of this module without a doc comment yet (issue 33); the crate's `#![warn(missing_docs)]`
+// holds the modules that have them all.
+#![allow(missing_docs)]
+
 use std::collections::HashMap;
 
 use model_description::fmi3::{self, VariableKind as K, VariableType};
