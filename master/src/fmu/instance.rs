@@ -607,3 +607,20 @@ impl Drop for Instance {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::display_time;
+
+    /// Grid points as the loop computes them print as the decimal they stand for; a time that needs
+    /// all 17 digits keeps 15 of them.
+    #[test]
+    fn times_print_as_communication_points() {
+        assert_eq!(display_time(0.0 + 7.0 * 0.1), "0.7");
+        assert_eq!(display_time(8.7 + 0.1), "8.8");
+        assert_eq!(display_time(3.0 * 0.1), "0.3");
+        assert_eq!(display_time(9.0), "9");
+        assert_eq!(display_time(1.0 / 3.0), "0.333333333333333");
+        assert_eq!(display_time(-2.5e-7), "-0.00000025");
+    }
+}
