@@ -3,11 +3,10 @@
 //!
 //! A Get reads every variable an element of which is asked for, whole, one `fmi3Get<Type>` per type;
 //! a Set writes whole variables too, so elements the scenario does not set keep the value last set
-//! (or the start value): the unit keeps each variable's current values ([`Fmi3Unit`]'s caches),
+//! (or the start value): the unit keeps each variable's current values ([`Fmi3Unit`]'s stores),
 //! which is also what makes connecting `plant.eta[3]` alone correct. `fmi3DoStep`'s
 //! `terminateSimulation` ends the run at `lastSuccessfulTime` ([`ExternalUnit::stopped_at`]).
 
-use std::collections::HashMap;
 use std::sync::Arc;
 
 use model_description::fmi3::{self, VariableKind as K, VariableType as T};
@@ -74,54 +73,74 @@ impl Float for f32 {
 pub struct Fmi3Unit {
     instance: Instance3,
     view: Arc<View>,
-    /// Current values of every float variable of the view, by FMI 3.0 value reference.
-    floats: HashMap<u32, Vec<f64>>,
-    /// Current values of every integer, enumeration and boolean variable.
-    ints: HashMap<u32, Vec<i128>>,
-    strings: HashMap<u32, Vec<String>>,
-    /// The variables of one call, in order (reused: no allocation per step once warm).
-    scratch: Vec<(u32, T)>,
+    /// Current values of each exchanged variable (indexed by [`super::view::Element::variable`]):
+    /// floats here, integers, enumerations and booleans in `ints`, strings in `strings`; the other
+    /// two are empty for that variable.
+    floats: Vec<Vec<f64>>,
+    ints: Vec<Vec<i128>>,
+    strings: Vec<Vec<String>>,
+    /// FMI 3.0 value reference and type of each exchanged variable.
+    variables: Vec<(u32, T)>,
+    /// The FMI calls of each distinct request seen (the loop repeats the same few every step).
+    plans: Vec<Plan>,
     /// fmi2SetupExperiment's arguments, passed on with fmi3EnterInitializationMode.
     experiment: Option<(Option<f64>, f64, Option<f64>)>,
     stopped_at: Option<f64>,
 }
 
+/// The FMI calls for one list of view value references: one Get or Set per type.
+struct Plan {
+    request: Vec<u32>,
+    groups: Vec<Group>,
+}
+
+/// The variables of one type in a request, whole.
+struct Group {
+    variable_type: T,
+    vrs: Vec<u32>,
+    variables: Vec<usize>,
+}
+
 impl Fmi3Unit {
     pub(super) fn new(instance: Instance3, view: Arc<View>, md: &fmi3::ModelDescription) -> Self {
-        let mut floats = HashMap::new();
-        let mut ints = HashMap::new();
-        let mut strings = HashMap::new();
+        fn filled<A: Copy, B: Default + Clone>(
+            start: &Option<Vec<A>>,
+            n: usize,
+            f: impl Fn(A) -> B,
+        ) -> Vec<B> {
+            match start {
+                Some(s) if s.len() == n => s.iter().map(|&x| f(x)).collect(),
+                _ => vec![B::default(); n],
+            }
+        }
+        let count = view.elements.last().map_or(0, |e| e.variable + 1);
+        let mut floats = vec![Vec::new(); count];
+        let mut ints = vec![Vec::new(); count];
+        let mut strings = vec![Vec::new(); count];
+        let mut variables = vec![(0, T::Float64); count];
         for e in view.elements.iter().filter(|e| e.offset == 0) {
             let v = md
                 .variable_by_value_reference(e.vr)
                 .expect("the view was made from this description");
-            fn filled<A: Copy, B>(start: &Option<Vec<A>>, n: usize, f: impl Fn(A) -> B) -> Vec<B>
-            where
-                B: Default + Clone,
-            {
-                match start {
-                    Some(s) if s.len() == n => s.iter().map(|&x| f(x)).collect(),
-                    _ => vec![B::default(); n],
-                }
-            }
-            let n = e.count;
+            let (n, k) = (e.count, e.variable);
+            variables[k] = (e.vr, e.variable_type);
             match &v.kind {
-                K::Float32(f) => drop(floats.insert(e.vr, filled(&f.start, n, f64::from))),
-                K::Float64(f) => drop(floats.insert(e.vr, filled(&f.start, n, |x| x))),
-                K::Int8(i) => drop(ints.insert(e.vr, filled(&i.start, n, i128::from))),
-                K::UInt8(i) => drop(ints.insert(e.vr, filled(&i.start, n, i128::from))),
-                K::Int16(i) => drop(ints.insert(e.vr, filled(&i.start, n, i128::from))),
-                K::UInt16(i) => drop(ints.insert(e.vr, filled(&i.start, n, i128::from))),
-                K::Int32(i) => drop(ints.insert(e.vr, filled(&i.start, n, i128::from))),
-                K::UInt32(i) => drop(ints.insert(e.vr, filled(&i.start, n, i128::from))),
-                K::Int64(i) => drop(ints.insert(e.vr, filled(&i.start, n, i128::from))),
-                K::UInt64(i) => drop(ints.insert(e.vr, filled(&i.start, n, i128::from))),
-                K::Enumeration(i) => drop(ints.insert(e.vr, filled(&i.start, n, i128::from))),
-                K::Boolean { start } => drop(ints.insert(e.vr, filled(start, n, i128::from))),
+                K::Float32(f) => floats[k] = filled(&f.start, n, f64::from),
+                K::Float64(f) => floats[k] = filled(&f.start, n, |x| x),
+                K::Int8(i) => ints[k] = filled(&i.start, n, i128::from),
+                K::UInt8(i) => ints[k] = filled(&i.start, n, i128::from),
+                K::Int16(i) => ints[k] = filled(&i.start, n, i128::from),
+                K::UInt16(i) => ints[k] = filled(&i.start, n, i128::from),
+                K::Int32(i) => ints[k] = filled(&i.start, n, i128::from),
+                K::UInt32(i) => ints[k] = filled(&i.start, n, i128::from),
+                K::Int64(i) => ints[k] = filled(&i.start, n, i128::from),
+                K::UInt64(i) => ints[k] = filled(&i.start, n, i128::from),
+                K::Enumeration(i) => ints[k] = filled(&i.start, n, i128::from),
+                K::Boolean { start } => ints[k] = filled(start, n, i128::from),
                 K::String { start } => {
                     let mut s = start.clone();
                     s.resize(n, String::new());
-                    strings.insert(e.vr, s);
+                    strings[k] = s;
                 }
                 K::Binary { .. } | K::Clock(_) => {}
             }
@@ -132,7 +151,8 @@ impl Fmi3Unit {
             floats,
             ints,
             strings,
-            scratch: Vec::new(),
+            variables,
+            plans: Vec::new(),
             experiment: None,
             stopped_at: None,
         }
@@ -143,10 +163,13 @@ impl Fmi3Unit {
         &mut self.instance
     }
 
-    /// The distinct variables of the view value references `vrs`, in order, into `scratch`; an
-    /// unknown reference is an error naming it.
-    fn variables_of(&mut self, function: &'static str, vrs: &[u32]) -> Result<(), UnitError> {
-        self.scratch.clear();
+    /// The plan of the request `vrs` (made the first time it is seen); an unknown value reference
+    /// is an error naming it.
+    fn plan(&mut self, function: &'static str, vrs: &[u32]) -> Result<usize, UnitError> {
+        if let Some(i) = self.plans.iter().position(|p| p.request == vrs) {
+            return Ok(i);
+        }
+        let mut distinct: Vec<usize> = Vec::new();
         for &vr in vrs {
             let Some(e) = self.view.elements.get(vr as usize) else {
                 return Err(refused(
@@ -155,156 +178,153 @@ impl Fmi3Unit {
                     format!("unknown value reference {vr}"),
                 ));
             };
-            if !self.scratch.iter().any(|(v, _)| *v == e.vr) {
-                self.scratch.push((e.vr, e.variable_type));
+            if !distinct.contains(&e.variable) {
+                distinct.push(e.variable);
             }
         }
-        Ok(())
+        let mut groups: Vec<Group> = Vec::new();
+        for k in distinct {
+            let (vr, t) = self.variables[k];
+            match groups.iter_mut().find(|g| g.variable_type == t) {
+                Some(g) => {
+                    g.vrs.push(vr);
+                    g.variables.push(k);
+                }
+                None => groups.push(Group {
+                    variable_type: t,
+                    vrs: vec![vr],
+                    variables: vec![k],
+                }),
+            }
+        }
+        self.plans.push(Plan {
+            request: vrs.to_vec(),
+            groups,
+        });
+        Ok(self.plans.len() - 1)
     }
 
-    /// Refreshes the caches of the variables in `scratch` from the FMU: one Get per type.
-    fn fetch(&mut self) -> Result<(), UnitError> {
-        let vars = std::mem::take(&mut self.scratch);
-        let result = (|| {
-            for t in types_in(&vars) {
-                let vrs: Vec<u32> = vars
-                    .iter()
-                    .filter(|(_, u)| *u == t)
-                    .map(|(v, _)| *v)
-                    .collect();
-                match t {
-                    T::Float32 => self.get_floats::<f32>(&vrs)?,
-                    T::Float64 => self.get_floats::<f64>(&vrs)?,
-                    T::Int8 => self.get_ints::<i8>(&vrs)?,
-                    T::UInt8 => self.get_ints::<u8>(&vrs)?,
-                    T::Int16 => self.get_ints::<i16>(&vrs)?,
-                    T::UInt16 => self.get_ints::<u16>(&vrs)?,
-                    T::Int32 => self.get_ints::<i32>(&vrs)?,
-                    T::UInt32 => self.get_ints::<u32>(&vrs)?,
-                    // FMI 3.0 reads and writes enumerations as Int64 (§2.2.6.2).
-                    T::Int64 | T::Enumeration => self.get_ints::<i64>(&vrs)?,
-                    T::UInt64 => self.get_ints::<u64>(&vrs)?,
-                    T::Boolean => self.get_ints::<bool>(&vrs)?,
-                    T::String => {
-                        let n = vrs.iter().map(|v| self.strings[v].len()).sum();
-                        let values = self.instance.get_string(&vrs, n).map_err(call)?;
-                        let mut it = values.into_iter();
-                        for v in &vrs {
-                            for slot in self.strings.get_mut(v).expect("cached").iter_mut() {
-                                *slot = it.next().unwrap_or_default();
-                            }
+    /// Refreshes the stores of the variables of plan `p` from the FMU: one Get per type.
+    fn fetch(&mut self, p: usize) -> Result<(), UnitError> {
+        let plans = std::mem::take(&mut self.plans);
+        let result = plans[p]
+            .groups
+            .iter()
+            .try_for_each(|g| match g.variable_type {
+                T::Float32 => self.get_floats::<f32>(g),
+                T::Float64 => self.get_floats::<f64>(g),
+                T::Int8 => self.get_ints::<i8>(g),
+                T::UInt8 => self.get_ints::<u8>(g),
+                T::Int16 => self.get_ints::<i16>(g),
+                T::UInt16 => self.get_ints::<u16>(g),
+                T::Int32 => self.get_ints::<i32>(g),
+                T::UInt32 => self.get_ints::<u32>(g),
+                // FMI 3.0 reads and writes enumerations as Int64 (§2.2.6.2).
+                T::Int64 | T::Enumeration => self.get_ints::<i64>(g),
+                T::UInt64 => self.get_ints::<u64>(g),
+                T::Boolean => self.get_ints::<bool>(g),
+                T::String => {
+                    let n = g.variables.iter().map(|&k| self.strings[k].len()).sum();
+                    let values = self.instance.get_string(&g.vrs, n).map_err(call)?;
+                    let mut it = values.into_iter();
+                    for &k in &g.variables {
+                        for slot in &mut self.strings[k] {
+                            *slot = it.next().unwrap_or_default();
                         }
                     }
-                    T::Binary | T::Clock => {}
+                    Ok(())
                 }
-            }
-            Ok(())
-        })();
-        self.scratch = vars;
+                T::Binary | T::Clock => Ok(()),
+            });
+        self.plans = plans;
         result
     }
 
-    /// Writes the variables in `scratch` whole from the caches: one Set per type.
-    fn store(&mut self, function: &'static str) -> Result<(), UnitError> {
-        let vars = std::mem::take(&mut self.scratch);
-        let result = (|| {
-            for t in types_in(&vars) {
-                let vrs: Vec<u32> = vars
-                    .iter()
-                    .filter(|(_, u)| *u == t)
-                    .map(|(v, _)| *v)
-                    .collect();
-                match t {
-                    T::Float32 => self.set_floats::<f32>(&vrs)?,
-                    T::Float64 => self.set_floats::<f64>(&vrs)?,
-                    T::Int8 => self.set_ints::<i8>(function, &vrs)?,
-                    T::UInt8 => self.set_ints::<u8>(function, &vrs)?,
-                    T::Int16 => self.set_ints::<i16>(function, &vrs)?,
-                    T::UInt16 => self.set_ints::<u16>(function, &vrs)?,
-                    T::Int32 => self.set_ints::<i32>(function, &vrs)?,
-                    T::UInt32 => self.set_ints::<u32>(function, &vrs)?,
-                    T::Int64 | T::Enumeration => self.set_ints::<i64>(function, &vrs)?,
-                    T::UInt64 => self.set_ints::<u64>(function, &vrs)?,
-                    T::Boolean => self.set_ints::<bool>(function, &vrs)?,
-                    T::String => {
-                        let values: Vec<&str> = vrs
-                            .iter()
-                            .flat_map(|v| self.strings[v].iter().map(String::as_str))
-                            .collect();
-                        self.instance.set_string(&vrs, &values).map_err(call)?;
-                    }
-                    T::Binary | T::Clock => {}
+    /// Writes the variables of plan `p` whole from the stores: one Set per type.
+    fn store(&mut self, function: &'static str, p: usize) -> Result<(), UnitError> {
+        let plans = std::mem::take(&mut self.plans);
+        let result = plans[p]
+            .groups
+            .iter()
+            .try_for_each(|g| match g.variable_type {
+                T::Float32 => self.set_floats::<f32>(g),
+                T::Float64 => self.set_floats::<f64>(g),
+                T::Int8 => self.set_ints::<i8>(function, g),
+                T::UInt8 => self.set_ints::<u8>(function, g),
+                T::Int16 => self.set_ints::<i16>(function, g),
+                T::UInt16 => self.set_ints::<u16>(function, g),
+                T::Int32 => self.set_ints::<i32>(function, g),
+                T::UInt32 => self.set_ints::<u32>(function, g),
+                T::Int64 | T::Enumeration => self.set_ints::<i64>(function, g),
+                T::UInt64 => self.set_ints::<u64>(function, g),
+                T::Boolean => self.set_ints::<bool>(function, g),
+                T::String => {
+                    let values: Vec<&str> = g
+                        .variables
+                        .iter()
+                        .flat_map(|&k| self.strings[k].iter().map(String::as_str))
+                        .collect();
+                    self.instance.set_string(&g.vrs, &values).map_err(call)
                 }
-            }
-            Ok(())
-        })();
-        self.scratch = vars;
+                T::Binary | T::Clock => Ok(()),
+            });
+        self.plans = plans;
         result
     }
 
-    fn get_floats<F: Float>(&mut self, vrs: &[u32]) -> Result<(), UnitError> {
-        let n = vrs.iter().map(|v| self.floats[v].len()).sum();
+    fn get_floats<F: Float>(&mut self, g: &Group) -> Result<(), UnitError> {
+        let n = g.variables.iter().map(|&k| self.floats[k].len()).sum();
         let mut buffer = vec![F::default(); n];
-        self.instance.get(vrs, &mut buffer).map_err(call)?;
+        self.instance.get(&g.vrs, &mut buffer).map_err(call)?;
         let mut it = buffer.into_iter();
-        for v in vrs {
-            for slot in self.floats.get_mut(v).expect("cached").iter_mut() {
+        for &k in &g.variables {
+            for slot in &mut self.floats[k] {
                 *slot = it.next().map_or(0.0, F::to_f64);
             }
         }
         Ok(())
     }
 
-    fn get_ints<I: Int>(&mut self, vrs: &[u32]) -> Result<(), UnitError> {
-        let n = vrs.iter().map(|v| self.ints[v].len()).sum();
+    fn get_ints<I: Int>(&mut self, g: &Group) -> Result<(), UnitError> {
+        let n = g.variables.iter().map(|&k| self.ints[k].len()).sum();
         let mut buffer = vec![I::default(); n];
-        self.instance.get(vrs, &mut buffer).map_err(call)?;
+        self.instance.get(&g.vrs, &mut buffer).map_err(call)?;
         let mut it = buffer.into_iter();
-        for v in vrs {
-            for slot in self.ints.get_mut(v).expect("cached").iter_mut() {
+        for &k in &g.variables {
+            for slot in &mut self.ints[k] {
                 *slot = it.next().map_or(0, I::to_i128);
             }
         }
         Ok(())
     }
 
-    fn set_floats<F: Float>(&mut self, vrs: &[u32]) -> Result<(), UnitError> {
-        let values: Vec<F> = vrs
+    fn set_floats<F: Float>(&mut self, g: &Group) -> Result<(), UnitError> {
+        let values: Vec<F> = g
+            .variables
             .iter()
-            .flat_map(|v| self.floats[v].iter().map(|&x| F::from_f64(x)))
+            .flat_map(|&k| self.floats[k].iter().map(|&x| F::from_f64(x)))
             .collect();
-        self.instance.set(vrs, &values).map_err(call)
+        self.instance.set(&g.vrs, &values).map_err(call)
     }
 
-    fn set_ints<I: Int>(&mut self, function: &'static str, vrs: &[u32]) -> Result<(), UnitError> {
+    fn set_ints<I: Int>(&mut self, function: &'static str, g: &Group) -> Result<(), UnitError> {
         let mut values = Vec::new();
-        for v in vrs {
-            for &x in &self.ints[v] {
+        for (&k, &vr) in g.variables.iter().zip(&g.vrs) {
+            for &x in &self.ints[k] {
                 values.push(I::from_i128(x).ok_or_else(|| {
                     refused(
                         &self.instance,
                         function,
                         format!(
-                            "{x} is outside the range of {} (value reference {v})",
+                            "{x} is outside the range of {} (value reference {vr})",
                             I::NAME
                         ),
                     )
                 })?);
             }
         }
-        self.instance.set(vrs, &values).map_err(call)
+        self.instance.set(&g.vrs, &values).map_err(call)
     }
-}
-
-/// The distinct types of `vars`, in order of appearance.
-fn types_in(vars: &[(u32, T)]) -> Vec<T> {
-    let mut types = Vec::new();
-    for (_, t) in vars {
-        if !types.contains(t) {
-            types.push(*t);
-        }
-    }
-    types
 }
 
 fn call(error: Fmi3CallError) -> UnitError {
@@ -363,33 +383,36 @@ impl ExternalUnit for Fmi3Unit {
     fn communication_point(&mut self, _time: f64, _step: f64) {}
 
     fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Result<(), UnitError> {
-        self.variables_of("fmi3GetFloat64", vrs)?;
-        self.fetch()?;
+        let p = self.plan("fmi3GetFloat64", vrs)?;
+        self.fetch(p)?;
         for (&vr, value) in vrs.iter().zip(values.iter_mut()) {
             let e = self.view.elements[vr as usize];
-            *value = self.floats.get(&e.vr).map_or(f64::NAN, |v| v[e.offset]);
+            *value = self.floats[e.variable]
+                .get(e.offset)
+                .copied()
+                .unwrap_or(f64::NAN);
         }
         Ok(())
     }
 
     fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), UnitError> {
-        self.variables_of("fmi3SetFloat64", vrs)?;
+        let p = self.plan("fmi3SetFloat64", vrs)?;
         for (&vr, &value) in vrs.iter().zip(values) {
             let e = self.view.elements[vr as usize];
-            match self.floats.get_mut(&e.vr) {
-                Some(v) => v[e.offset] = value,
+            match self.floats[e.variable].get_mut(e.offset) {
+                Some(slot) => *slot = value,
                 None => return Err(self.real_only("a Real Set of a non-float variable")),
             }
         }
-        self.store("fmi3SetFloat64")
+        self.store("fmi3SetFloat64", p)
     }
 
     fn get_integer(&mut self, vrs: &[u32], values: &mut [i32]) -> Result<(), UnitError> {
-        self.variables_of("fmi3GetInt32", vrs)?;
-        self.fetch()?;
+        let p = self.plan("fmi3GetInt32", vrs)?;
+        self.fetch(p)?;
         for (&vr, value) in vrs.iter().zip(values.iter_mut()) {
             let e = self.view.elements[vr as usize];
-            let x = self.ints.get(&e.vr).map_or(0, |v| v[e.offset]);
+            let x = self.ints[e.variable].get(e.offset).copied().unwrap_or(0);
             *value = i32::try_from(x).map_err(|_| {
                 refused(
                     &self.instance,
@@ -409,11 +432,11 @@ impl ExternalUnit for Fmi3Unit {
     }
 
     fn get_boolean(&mut self, vrs: &[u32], values: &mut [i32]) -> Result<(), UnitError> {
-        self.variables_of("fmi3GetBoolean", vrs)?;
-        self.fetch()?;
+        let p = self.plan("fmi3GetBoolean", vrs)?;
+        self.fetch(p)?;
         for (&vr, value) in vrs.iter().zip(values.iter_mut()) {
             let e = self.view.elements[vr as usize];
-            *value = i32::from(self.ints.get(&e.vr).is_some_and(|v| v[e.offset] != 0));
+            *value = i32::from(self.ints[e.variable].get(e.offset).is_some_and(|&x| x != 0));
         }
         Ok(())
     }
@@ -423,15 +446,15 @@ impl ExternalUnit for Fmi3Unit {
     }
 
     fn set_string(&mut self, vrs: &[u32], values: &[&str]) -> Result<(), UnitError> {
-        self.variables_of("fmi3SetString", vrs)?;
+        let p = self.plan("fmi3SetString", vrs)?;
         for (&vr, &value) in vrs.iter().zip(values) {
             let e = self.view.elements[vr as usize];
-            match self.strings.get_mut(&e.vr) {
-                Some(v) => v[e.offset] = value.to_owned(),
+            match self.strings[e.variable].get_mut(e.offset) {
+                Some(slot) => *slot = value.to_owned(),
                 None => return Err(self.real_only("a String Set of a non-string variable")),
             }
         }
-        self.store("fmi3SetString")
+        self.store("fmi3SetString", p)
     }
 
     fn do_step(&mut self, time: f64, step: f64) -> Result<(), UnitError> {
@@ -462,14 +485,14 @@ impl Fmi3Unit {
         vrs: &[u32],
         values: &[i32],
     ) -> Result<(), UnitError> {
-        self.variables_of(function, vrs)?;
+        let p = self.plan(function, vrs)?;
         for (&vr, &value) in vrs.iter().zip(values) {
             let e = self.view.elements[vr as usize];
-            match self.ints.get_mut(&e.vr) {
-                Some(v) => v[e.offset] = i128::from(value),
+            match self.ints[e.variable].get_mut(e.offset) {
+                Some(slot) => *slot = i128::from(value),
                 None => return Err(self.real_only("an Integer or Boolean Set of a float variable")),
             }
         }
-        self.store(function)
+        self.store(function, p)
     }
 }

@@ -30,6 +30,9 @@ use model_description::{
 pub struct Element {
     /// The FMI 3.0 variable's value reference.
     pub vr: u32,
+    /// The variable's position among the view's variables (0-based, in description order without
+    /// Binary and Clock): the index of the unit's per-variable value stores.
+    pub variable: usize,
     /// The element's offset in the variable's values (row-major; 0 for a scalar).
     pub offset: usize,
     /// The variable's element count (1 for a scalar).
@@ -69,6 +72,7 @@ impl View {
         let mut variables = Vec::new();
         let mut elements = Vec::new();
         let mut not_exchanged = Vec::new();
+        let mut exchanged = 0;
         // FMI 3.0 value reference -> the view indices (1-based) of its elements.
         let mut indices: HashMap<u32, Vec<u32>> = HashMap::new();
         for v in &md.model_variables {
@@ -98,6 +102,7 @@ impl View {
                 let kind = element_kind(md, v, offset);
                 elements.push(Element {
                     vr: v.value_reference,
+                    variable: exchanged,
                     offset,
                     count,
                     variable_type: t,
@@ -114,6 +119,7 @@ impl View {
                     kind,
                 });
             }
+            exchanged += 1;
         }
         let dependencies = |u: &fmi3::Unknown| {
             u.dependencies.as_ref().map(|deps| {
