@@ -7,6 +7,9 @@ its validation rules, its ctypes calls), which is what makes it a check.
 
 from __future__ import annotations
 
+import csv
+from pathlib import Path
+
 import fmpy
 import numpy as np
 import pytest
@@ -88,3 +91,61 @@ def test_closed_loop_through_fmi3_equals_fmi2(law, scenario_paths, archives, arc
     assert len(r3.rows) == len(r2.rows) == int(SHORT_STOP / scenario.step) + 1
     for k, (a, b) in enumerate(zip(r3.rows, r2.rows)):
         assert a == b, f"row {k} (t = {b[0]}): FMI 3.0 and FMI 2.0 loops differ"
+
+
+FMUSIM = Path(__file__).parent / "fixtures" / "fmusim3"
+
+
+def _fmusim_rows(path: Path) -> tuple[list[str], list[list[float]]]:
+    """fmusim's CSV: a header of variable names, one cell per variable, an array's elements space-separated."""
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
+    return rows[0], [[float(x) for cell in row for x in cell.split()] for row in rows[1:]]
+
+
+@pytest.mark.parametrize("name", ["AuvPlant", "AuvController"])
+def test_fmusim_fixtures_agree_with_fmpy(name, fmi3_paths):
+    """What fmusim printed (tests/fixtures/fmusim3) against fmpy.simulate_fmu of today's FMU on the same grid:
+    within 1e-12 relative (the two simulators compute t and h differently, in the last bits; measured when the
+    fixtures were made: 5e-16)."""
+    columns, rows = _fmusim_rows(FMUSIM / f"{name}.csv")
+    r = fmpy.simulate_fmu(str(fmi3_paths[name]), stop_time=2.0, output_interval=0.01, fmi_type="CoSimulation",
+                          output=columns[1:])
+    assert len(r) == len(rows) == 201
+    for k, row in enumerate(rows):
+        ours = np.concatenate([[r["time"][k]]] + [np.asarray(r[c][k]).ravel() for c in columns[1:]])
+        np.testing.assert_allclose(ours, row, rtol=1e-12, atol=1e-12, err_msg=f"{name} row {k}")
+
+
+@pytest.mark.parametrize("name", ["AuvPlant", "AuvController"])
+def test_fmu_state_restored_as_fmusim_did(name, archives3):
+    """fmusim's save/restore run (fixture): 0 -> 1 s, serialize, a new instance deserializes and runs 1 -> 2 s on
+    fmusim's grid (t = 1 + k·0.01). The same through fmpy's FMU3Slave gives fmusim's rows (1e-12)."""
+    from fmi3_loop import Unit3
+
+    a = archives3[name]
+    outputs = [v for v in a.md.modelVariables if v.causality == "output"]
+
+    def sample(slave):
+        return [x for v in outputs for x in slave.getFloat64([v.valueReference], a.size(v))]
+
+    first = Unit3(a, "first")
+    first.slave.enterInitializationMode(startTime=0.0)
+    first.slave.exitInitializationMode()
+    for k in range(100):
+        first.slave.doStep(k * 0.01, (k + 1) * 0.01 - k * 0.01)
+    blob = first.slave.serializeFMUState(first.slave.getFMUState())
+    first.free()
+    second = Unit3(a, "second")
+    state = second.slave.deserializeFMUState(blob)
+    second.slave.setFMUState(state)
+    rows = [[1.0] + sample(second.slave)]
+    for k in range(100):
+        t, t1 = 1.0 + k * 0.01, 1.0 + (k + 1) * 0.01
+        second.slave.doStep(t, t1 - t)
+        rows.append([t1] + sample(second.slave))
+    second.free()
+    columns, expected = _fmusim_rows(FMUSIM / f"{name}-restored.csv")
+    assert columns[1:] == [v.name for v in outputs]
+    assert len(rows) == len(expected) == 101
+    np.testing.assert_allclose(np.array(rows), np.array(expected), rtol=1e-12, atol=1e-12)
