@@ -1,0 +1,15 @@
+//! The committed inputs of the `c_abi3_controller` fuzz target, replayed against the FMI 3.0 C ABI of the
+//! controller as linked into this test binary.
+
+#[test]
+fn c_abi3_controller() {
+    let md = fmu_controller::model_description_fmi3();
+    let fmi2_state = fuzz_targets::c_abi3::fmi2_state(
+        fmi2::api!(fmu_controller),
+        &fmu_controller::model_description().guid,
+    );
+    let n = fuzz_targets::replay::replay("c_abi3_controller", |data| {
+        fuzz_targets::c_abi3(fmi3::api3!(fmu_controller), &md, &fmi2_state, data)
+    });
+    println!("c_abi3_controller: {n} inputs");
+}
