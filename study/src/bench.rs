@@ -6,6 +6,9 @@
 //! the cost of the FMI layer alone; a third line shows the FMI path recording the scenario's columns to
 //! memory, as `paper` does; a fourth the FMI path with the call log on (`run --log-fmi-calls`), every
 //! line formatted and dropped: what the log costs when it is on (off, it is one `Option` test per call).
+//! A fifth line runs the FMI path through the FMI 3.0 archives of the same FMUs (`AuvPlant-fmi3.fmu`,
+//! `AuvController-fmi3.fmu`: the same binaries through their `fmi3*` functions, arrays moved whole), so the
+//! two interfaces' costs stand side by side in one run.
 
 use std::path::Path;
 use std::time::{Duration, Instant};
@@ -57,6 +60,18 @@ fn timed_direct_run(mut direct: DirectLoop) -> anyhow::Result<(Duration, usize)>
     Ok((elapsed, direct.steps))
 }
 
+/// `scenario` with every unit's `X.fmu` replaced by the FMI 3.0 archive `X-fmi3.fmu` beside it.
+fn through_fmi3(scenario: &Scenario) -> Scenario {
+    let mut fmi3 = scenario.clone();
+    for unit in fmi3.file.units.values_mut() {
+        if let Some(stem) = unit.fmu.file_stem().and_then(|s| s.to_str()) {
+            let name = format!("{stem}-fmi3.fmu");
+            unit.fmu.set_file_name(name);
+        }
+    }
+    fmi3
+}
+
 /// `fmu-master bench`.
 pub fn run(scenarios: &Path, runs: usize) -> anyhow::Result<()> {
     let runs = runs.max(1);
@@ -68,8 +83,9 @@ pub fn run(scenarios: &Path, runs: usize) -> anyhow::Result<()> {
         let scenario = Scenario::load(&scenarios.join(file))?;
         let mut quiet = scenario.clone();
         quiet.file.record.clear();
+        let quiet3 = through_fmi3(&quiet);
         let (mut fmi, mut direct, mut recording) = (Duration::MAX, Duration::MAX, Duration::MAX);
-        let mut logged = Duration::MAX;
+        let (mut logged, mut fmi3) = (Duration::MAX, Duration::MAX);
         let mut steps = 0;
         for _ in 0..runs {
             let (d, n) = time_direct(&scenario)?;
@@ -85,6 +101,8 @@ pub fn run(scenarios: &Path, runs: usize) -> anyhow::Result<()> {
             });
             let (l, _) = time_fmi_logged(&quiet, &mut NoRecorder, Some(discard))?;
             logged = logged.min(l);
+            let (f3, _) = time_fmi(&quiet3, &mut NoRecorder)?;
+            fmi3 = fmi3.min(f3);
         }
         let rate = |d: Duration| steps as f64 / d.as_secs_f64();
         println!("{file}:");
@@ -93,6 +111,7 @@ pub fn run(scenarios: &Path, runs: usize) -> anyhow::Result<()> {
             ("FMI", fmi),
             ("FMI + recording", recording),
             ("FMI + call log", logged),
+            ("FMI 3.0", fmi3),
         ] {
             println!(
                 "  {:<18} {:>10} {:>12.2} {:>14.0} {:>9.3}×",
@@ -110,6 +129,10 @@ pub fn run(scenarios: &Path, runs: usize) -> anyhow::Result<()> {
         println!(
             "  call log on (every line formatted, then dropped): {:.3}× the FMI path",
             logged.as_secs_f64() / fmi.as_secs_f64()
+        );
+        println!(
+            "  FMI 3.0 (the -fmi3.fmu archives, same binaries): {:.3}× the FMI 2.0 path",
+            fmi3.as_secs_f64() / fmi.as_secs_f64()
         );
     }
     Ok(())
