@@ -26,6 +26,10 @@ impl Port for Box<dyn serialport::SerialPort> {
     }
 }
 
+fn closed() -> io::Error {
+    io::Error::new(ErrorKind::UnexpectedEof, "the other end closed the line")
+}
+
 /// Bytes read from the port at a time.
 const READ_CHUNK: usize = 4096;
 
@@ -136,12 +140,9 @@ impl Link for StreamLink {
             }
             self.port.set_read_timeout(deadline - now)?;
             match self.port.read(&mut self.received) {
-                Ok(0) => {
-                    return Err(io::Error::new(
-                        ErrorKind::UnexpectedEof,
-                        "the other end closed the line",
-                    ))
-                }
+                // A closed socket reads 0 bytes; a hung-up terminal fails with BrokenPipe.
+                Ok(0) => return Err(closed()),
+                Err(e) if e.kind() == ErrorKind::BrokenPipe => return Err(closed()),
                 Ok(n) => {
                     self.received_at = 0;
                     self.received_len = n;

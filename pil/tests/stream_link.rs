@@ -125,7 +125,9 @@ fn peer(mut port: impl Read + Write, fault: Fault) {
                     &[],
                 );
                 port.write_all(&frame(&reply)).unwrap();
-                return;
+                // Stay until the unit closes its end: closing a pseudo-terminal's master side at once
+                // would hang up the line before the unit has read the reply.
+                continue;
             }
             other => panic!("the master sent {other:?}"),
         }
@@ -217,6 +219,7 @@ fn lockstep_over_tcp() {
         (stats.requests, stats.replies, stats.rejected_total()),
         (12, 12, 0)
     );
+    drop(unit); // the peer serves until the unit closes its end
     peer_side.join().unwrap();
 }
 
