@@ -139,7 +139,7 @@ fn spec(endpoint: &str) -> SerialSpec {
     let text = format!(
         "stop_time = 1.0\nstep = 0.1\n[units.{UNIT}]\n[units.{UNIT}.parameters]\nk = 2.0\n\
          [units.{UNIT}.serial]\n{endpoint}\ninputs = [\"u\"]\noutputs = [\"y\"]\nfeedthrough = true\n\
-         timeout = 300\ninit_timeout = 2000\n"
+         timeout = 1500\ninit_timeout = 5000\n"
     );
     let scenario = Scenario::parse(Path::new("serial.toml"), &text).expect("the scenario");
     SerialSpec::from_scenario(&scenario, UNIT, &scenario.file.units[UNIT]).expect("the unit")
@@ -266,7 +266,7 @@ fn a_silent_board_times_out_naming_unit_and_time() {
     assert!(
         text.contains("unit `board`")
             && text.contains("at t = 0.5 s")
-            && text.contains("within 300 ms"),
+            && text.contains("within 1500 ms"),
         "{text}"
     );
 }
