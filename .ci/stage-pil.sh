@@ -24,7 +24,7 @@ stamp "tools: $(qemu-system-arm --version | head -1); $(/usr/bin/rustc --version
 
 # Debian's toolchain throughout (PATH first: cargo clippy runs the clippy-driver next to it).
 debian() { (cd pil-firmware && env -u RUSTUP_TOOLCHAIN RUSTC=/usr/bin/rustc RUSTC_BOOTSTRAP=1 PATH="/usr/bin:$PATH" \
-    nice -n 10 /usr/bin/cargo "$@" --release --locked --quiet); }
+    nice -n 10 /usr/bin/cargo "$1" --release --locked --quiet "${@:2}"); }
 debian build
 debian clippy -- -D warnings
 firmware=pil-firmware/target/thumbv7em-none-eabihf/release/pil-firmware
