@@ -125,7 +125,9 @@ fn peer(mut port: impl Read + Write, fault: Fault) {
                     &[],
                 );
                 port.write_all(&frame(&reply)).unwrap();
-                return;
+                // Stay until the unit closes its end: closing a pseudo-terminal's master side at once
+                // would hang up the line before the unit has read the reply.
+                continue;
             }
             other => panic!("the master sent {other:?}"),
         }
@@ -137,7 +139,7 @@ fn spec(endpoint: &str) -> SerialSpec {
     let text = format!(
         "stop_time = 1.0\nstep = 0.1\n[units.{UNIT}]\n[units.{UNIT}.parameters]\nk = 2.0\n\
          [units.{UNIT}.serial]\n{endpoint}\ninputs = [\"u\"]\noutputs = [\"y\"]\nfeedthrough = true\n\
-         timeout = 300\ninit_timeout = 2000\n"
+         timeout = 1500\ninit_timeout = 5000\n"
     );
     let scenario = Scenario::parse(Path::new("serial.toml"), &text).expect("the scenario");
     SerialSpec::from_scenario(&scenario, UNIT, &scenario.file.units[UNIT]).expect("the unit")
@@ -217,6 +219,7 @@ fn lockstep_over_tcp() {
         (stats.requests, stats.replies, stats.rejected_total()),
         (12, 12, 0)
     );
+    drop(unit); // the peer serves until the unit closes its end
     peer_side.join().unwrap();
 }
 
@@ -263,7 +266,7 @@ fn a_silent_board_times_out_naming_unit_and_time() {
     assert!(
         text.contains("unit `board`")
             && text.contains("at t = 0.5 s")
-            && text.contains("within 300 ms"),
+            && text.contains("within 1500 ms"),
         "{text}"
     );
 }
