@@ -17,10 +17,6 @@
 //! A column that names no input, a time that goes back, a cell that does not parse as its column's
 //! type, a row with too few or too many cells: each an [`InputError`] naming file, line and column.
 
-// Public items of this module without a doc comment yet (issue 33); the crate's `#![warn(missing_docs)]`
-// holds the modules that have them all.
-#![allow(missing_docs)]
-
 use std::path::{Path, PathBuf};
 
 use crate::unit::{Unit, UnitError};
@@ -28,10 +24,13 @@ use crate::unit::{Unit, UnitError};
 /// The type of an input's values as the file holds them.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum SignalType {
+    /// Real (FMI 2.0) or Float64/Float32 (FMI 3.0 through the view).
     Real,
     /// Integer and Enumeration.
     Integer,
+    /// Boolean; a cell reads `0`/`1` or `true`/`false`.
     Boolean,
+    /// String; a cell is taken as written.
     String,
 }
 
@@ -47,33 +46,46 @@ pub enum Interpolation {
 /// What an input file's column drives: the caller's answer for a column name.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct InputVariable {
+    /// The value reference the column's values are set through.
     pub value_reference: u32,
+    /// How the column's cells parse.
     pub signal_type: SignalType,
+    /// How values between rows are found.
     pub interpolation: Interpolation,
 }
 
 /// One column's values, one per row.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Cells {
+    /// A [`SignalType::Real`] column.
     Real(Vec<f64>),
+    /// A [`SignalType::Integer`] column.
     Integer(Vec<i32>),
+    /// A [`SignalType::Boolean`] column.
     Boolean(Vec<bool>),
+    /// A [`SignalType::String`] column.
     String(Vec<String>),
 }
 
 /// One column of an input file.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Signal {
+    /// The column's header: the input variable's name.
     pub name: String,
+    /// What the column drives.
     pub variable: InputVariable,
+    /// The column's values, one per row of [`InputTable::time`].
     pub cells: Cells,
 }
 
 /// A parsed input file.
 #[derive(Debug, Clone, PartialEq)]
 pub struct InputTable {
+    /// The file read, for messages.
     pub path: PathBuf,
+    /// The `time` column, non-decreasing.
     pub time: Vec<f64>,
+    /// The other columns, in file order.
     pub signals: Vec<Signal>,
 }
 
@@ -81,9 +93,13 @@ pub struct InputTable {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("{}: line {line}, column {column}: {message}", path.display())]
 pub struct InputError {
+    /// The input file.
     pub path: PathBuf,
+    /// The 1-based line.
     pub line: usize,
+    /// The 1-based column (cell).
     pub column: usize,
+    /// What is wrong there.
     pub message: String,
 }
 
@@ -320,10 +336,13 @@ impl InputTable {
 /// See [`InputTable::linear_point`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum LinearPoint {
+    /// Exactly this row's value (at or outside the table's ends, or on a row's time).
     Row(usize),
     /// `weight · v[first] + (1 − weight) · v[first + 1]`.
     Between {
+        /// The row at or before the time.
         first: usize,
+        /// The first row's weight, `(t1 − t)/(t1 − t0)`.
         weight: f64,
     },
 }
@@ -352,6 +371,7 @@ pub struct InputDrive {
 }
 
 impl InputDrive {
+    /// Groups the table's columns by type, ready for [`InputDrive`]'s per-step Sets.
     pub fn new(table: InputTable) -> InputDrive {
         let mut drive = InputDrive {
             table,

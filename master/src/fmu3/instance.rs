@@ -9,10 +9,6 @@
 //! its elements (`nValues` is the sum of the element counts), so the caller passes the variables'
 //! value references and a buffer of exactly that many values.
 
-// Public items of this module without a doc comment yet (issue 33); the crate's `#![warn(missing_docs)]`
-// holds the modules that have them all.
-#![allow(missing_docs)]
-
 use std::ffi::{c_char, CString};
 use std::fmt::Debug;
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -28,21 +24,28 @@ use crate::fmu::{CallLog, FmuError};
 #[derive(Debug, Clone, thiserror::Error)]
 #[error("unit `{unit}` at t = {time} s: {function} {}{}", if *status >= 0 { format!("returned {}", status_name(*status)) } else { "refused".to_string() }, message.as_deref().map(|m| format!(": {m}")).unwrap_or_default())]
 pub struct Fmi3CallError {
+    /// The unit's instance name.
     pub unit: String,
+    /// The FMI function called (`fmi3DoStep`).
     pub function: &'static str,
     /// The raw status; negative when the master refused the call before making it.
     pub status: fmi3StatusRaw,
+    /// The unit's time at the call (s).
     pub time: f64,
+    /// The last message the FMU logged during the call, or the master's reason for refusing it.
     pub message: Option<String>,
 }
 
 /// What `fmi3DoStep` reported besides its status.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StepOutcome {
+    /// The FMU needs Event Mode before the next step (`eventHandlingNeeded`).
     pub event_handling_needed: bool,
     /// The FMU asks the master to end the simulation (at `last_successful_time`).
     pub terminate_simulation: bool,
+    /// The step ended before its end time (`earlyReturn`).
     pub early_return: bool,
+    /// The time the FMU reached (`lastSuccessfulTime`, s).
     pub last_successful_time: f64,
 }
 
@@ -50,9 +53,13 @@ pub struct StepOutcome {
 pub trait Fmi3Value: Copy + Default + Debug {
     /// The C type's name in the standard (`Float64`), for function names in messages.
     const NAME: &'static str;
+    /// The getter's name (`fmi3GetFloat64`), for messages.
     const GET: &'static str;
+    /// The setter's name (`fmi3SetFloat64`), for messages.
     const SET: &'static str;
+    /// The FMU's getter for this type.
     fn get_fn(f: &Fmi3Functions) -> fmi3GetTYPE<Self>;
+    /// The FMU's setter for this type.
     fn set_fn(f: &Fmi3Functions) -> fmi3SetTYPE<Self>;
 }
 
@@ -217,6 +224,7 @@ impl Instance3 {
         })
     }
 
+    /// The instance name given at instantiation.
     pub fn name(&self) -> &str {
         &self.name
     }
@@ -391,10 +399,12 @@ impl Instance3 {
         )
     }
 
+    /// `fmi3Terminate`: ends the simulation run (the instance may then be reset or freed).
     pub fn terminate(&mut self) -> Result<(), Fmi3CallError> {
         self.instance_fn("fmi3Terminate", self.functions.terminate)
     }
 
+    /// `fmi3Reset`: back to the state right after instantiation, for another run.
     pub fn reset(&mut self) -> Result<(), Fmi3CallError> {
         self.instance_fn("fmi3Reset", self.functions.reset)
     }
@@ -465,6 +475,7 @@ impl Instance3 {
             .collect())
     }
 
+    /// `fmi3SetString`; a value holding a NUL is refused before the call.
     pub fn set_string(&mut self, vrs: &[u32], values: &[&str]) -> Result<(), Fmi3CallError> {
         let owned = values
             .iter()
@@ -527,6 +538,7 @@ impl Instance3 {
             .collect())
     }
 
+    /// `fmi3SetBinary`, one byte slice per value reference (sizes passed alongside).
     pub fn set_binary(&mut self, vrs: &[u32], values: &[&[u8]]) -> Result<(), Fmi3CallError> {
         let sizes: Vec<usize> = values.iter().map(|v| v.len()).collect();
         let pointers: Vec<fmi3Binary> = values.iter().map(|v| v.as_ptr()).collect();

@@ -8,10 +8,6 @@
 //! SSP import and the Python API need nothing FMI 3.0-specific. [`load_any`] reads the `fmiVersion`
 //! and loads either version.
 
-// Public items of this module without a doc comment yet (issue 33); the crate's `#![warn(missing_docs)]`
-// holds the modules that have them all.
-#![allow(missing_docs)]
-
 pub mod ffi;
 pub mod instance;
 pub mod library;
@@ -63,7 +59,9 @@ pub struct Fmu3 {
 // One per unit, made once per load: the size does not matter.
 #[allow(clippy::large_enum_variant)]
 pub enum AnyFmu {
+    /// `fmiVersion="2.0"`.
     Fmi2(Fmu),
+    /// `fmiVersion="3.0"` (3.x).
     Fmi3(Fmu3),
 }
 
@@ -202,6 +200,7 @@ impl Fmu3 {
         })
     }
 
+    /// The `.fmu` file loaded.
     pub fn path(&self) -> &Path {
         &self.path
     }
@@ -216,6 +215,7 @@ impl Fmu3 {
         &self.view.model_description
     }
 
+    /// The view: the FMI 2.0-shaped description and the element table mapping it to FMI 3.0 variables.
     pub fn view(&self) -> &View {
         &self.view
     }

@@ -16,10 +16,6 @@
 //! value does not fit 32 bits left out; Boolean and String are themselves. Binary and Clock variables have no FMI 2.0 form: they are
 //! not in the view (not connectable from a scenario), and [`View::not_exchanged`] lists them.
 
-// Public items of this module without a doc comment yet (issue 33); the crate's `#![warn(missing_docs)]`
-// holds the modules that have them all.
-#![allow(missing_docs)]
-
 use std::collections::HashMap;
 
 use model_description::fmi3::{self, VariableKind as K, VariableType};
@@ -41,12 +37,14 @@ pub struct Element {
     pub offset: usize,
     /// The variable's element count (1 for a scalar).
     pub count: usize,
+    /// The FMI 3.0 type of the variable.
     pub variable_type: VariableType,
 }
 
 /// The FMI 2.0-shaped interface of an FMI 3.0 FMU and the element table behind it.
 #[derive(Debug, Clone)]
 pub struct View {
+    /// The FMI 2.0-shaped description: one ScalarVariable per array element.
     pub model_description: ModelDescription,
     /// Indexed by view value reference (= the ScalarVariable's position).
     pub elements: Vec<Element>,
