@@ -512,6 +512,28 @@ mod tests {
         );
     }
 
+    /// Outside the table a linear input takes the end row's value, as fmpy's `Input.interpolate` does
+    /// (the module doc: before the first row the first's, after the last the last's), here on rows
+    /// whose last two values differ, so that taking the row before the last shows: 1, 10, 30 at
+    /// t = 0, 1, 2; between 1 and 2 at 1.5, (10 + 30) / 2 = 20.
+    #[test]
+    fn a_linear_input_holds_the_end_rows_outside_the_table() {
+        let table = parse("time,x\n0,1\n1,10\n2,30\n").unwrap();
+        let Cells::Real(x) = &table.signals[0].cells else {
+            unreachable!()
+        };
+        for (t, expected) in [
+            (-1.0, 1.0),
+            (0.0, 1.0),
+            (1.5, 20.0),
+            (2.0, 30.0),
+            (2.5, 30.0),
+            (1e6, 30.0),
+        ] {
+            assert_eq!(table.linear_point(t).value(x), expected, "t = {t}");
+        }
+    }
+
     #[test]
     fn bad_files_name_line_and_column() {
         let e = parse("time,x,nope\n0,1,2\n").unwrap_err();

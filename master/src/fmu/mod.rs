@@ -406,6 +406,51 @@ mod tests {
         assert_eq!(uri(r"\\?\UNC\server\share\r"), "file://server/share/r");
     }
 
+    /// A one-output co-simulation description; `output_index` is the ModelStructure index of its
+    /// Outputs entry, `k_variability` the variability of its parameter `k`.
+    fn description(output_index: u32, k_variability: &str) -> String {
+        format!(
+            r#"<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="M" guid="{{0}}">
+  <CoSimulation modelIdentifier="m"/>
+  <ModelVariables>
+    <ScalarVariable name="y" valueReference="0" causality="output" variability="continuous" initial="calculated"><Real/></ScalarVariable>
+    <ScalarVariable name="k" valueReference="1" causality="parameter" variability="{k_variability}" initial="exact"><Real start="1"/></ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs><Unknown index="{output_index}" dependencies=""/></Outputs>
+    <InitialUnknowns><Unknown index="1" dependencies=""/></InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>
+"#
+        )
+    }
+
+    /// Two rules a co-simulation cannot run with refuse the FMU even when not strict: a ModelStructure
+    /// index that names no variable (FMI 2.0 §2.2.8: indices count ScalarVariables from 1; the
+    /// schedule would follow it past the variables) and a parameter declared continuous (§2.2.7's
+    /// table: a parameter is fixed or tunable); the same description with both right loads.
+    #[test]
+    fn rules_a_cosimulation_cannot_run_with_refuse_the_fmu() {
+        let dir = tempfile::tempdir().unwrap();
+        let read = |xml: String| {
+            std::fs::write(dir.path().join("modelDescription.xml"), xml).unwrap();
+            read_model_description(Path::new("m.fmu"), dir.path(), false)
+        };
+        let (_, warnings) = read(description(1, "fixed")).expect("a valid description loads");
+        assert!(warnings.is_empty(), "{warnings:?}");
+        for (xml, rule) in [
+            (description(3, "fixed"), "rule StructureIndex: "),
+            (description(1, "continuous"), "rule CausalityVariability: "),
+        ] {
+            let message = read(xml).expect_err(rule).to_string();
+            assert!(
+                message.contains("that a co-simulation cannot run with") && message.contains(rule),
+                "{message}"
+            );
+        }
+    }
+
     /// The platform folders: FMI 2.0's name for this host first.
     #[test]
     fn library_is_looked_up_in_this_platforms_folder() {
