@@ -395,6 +395,20 @@ fn bad_arguments_are_refused_with_the_reason() {
         "fmi3SetFloat64",
         "nValues = 7, but the 1 value references hold 8 values",
     );
+    // More values than the references hold is as wrong (FMI 3.0: nValues is the number of values of
+    // all the referenced variables, arrays counted whole): refused, not read or written in part.
+    assert_eq!(f.try_get_f64(&[ETA.first], 7).0, fmi3Error);
+    assert_logged(
+        &f,
+        "fmi3GetFloat64",
+        "nValues = 7, but the 1 value references hold 6 values",
+    );
+    assert_eq!(f.set_f64(&[THRUSTER_CMD.first], &[0.5; 9]), fmi3Error);
+    assert_logged(
+        &f,
+        "fmi3SetFloat64",
+        "nValues = 9, but the 1 value references hold 8 values",
+    );
     // Unknown references, elements of arrays, wrong types.
     assert_eq!(f.try_get_f64(&[99_999], 1).0, fmi3Error);
     assert_logged(&f, "fmi3GetFloat64", "unknown value reference 99999");
