@@ -473,3 +473,32 @@ impl Fmi3Unit {
         self.store(function)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The scenario's 32-bit integers reach an FMI 3.0 integer variable only within its type's range
+    /// (the C types of fmi3PlatformTypes.h, int8_t … uint64_t: Int8 −2^7 … 2^7−1, …, UInt64 0 … 2^64−1): one past either
+    /// end is refused (`None`, which `set_ints` reports naming the value and type), never wrapped.
+    #[test]
+    fn integers_outside_the_types_range_are_refused_not_wrapped() {
+        fn ends<I: Int + PartialEq + std::fmt::Debug>(min: i128, max: i128) {
+            assert_eq!(I::from_i128(min).map(I::to_i128), Some(min), "{}", I::NAME);
+            assert_eq!(I::from_i128(max).map(I::to_i128), Some(max), "{}", I::NAME);
+            assert_eq!(I::from_i128(min - 1), None, "{} below {min}", I::NAME);
+            assert_eq!(I::from_i128(max + 1), None, "{} above {max}", I::NAME);
+        }
+        ends::<i8>(-128, 127);
+        ends::<u8>(0, 255);
+        ends::<i16>(-32_768, 32_767);
+        ends::<u16>(0, 65_535);
+        ends::<i32>(-2_147_483_648, 2_147_483_647);
+        ends::<u32>(0, 4_294_967_295);
+        ends::<i64>(-9_223_372_036_854_775_808, 9_223_372_036_854_775_807);
+        ends::<u64>(0, 18_446_744_073_709_551_615);
+        // A Boolean takes any integer: 0 is false, every other value true (as fmi2Boolean does).
+        assert_eq!(bool::from_i128(0), Some(false));
+        assert_eq!(bool::from_i128(-3), Some(true));
+    }
+}
