@@ -69,7 +69,7 @@ fn vrs(input: &mut Bytes, own: &[u32], all: &References) -> Vec<u32> {
 }
 
 /// NULL or the array (the standard allows NULL only with a size of 0; the layer must refuse the rest).
-fn maybe_null<T>(input: &mut Bytes, v: &[T]) -> *const T {
+pub(crate) fn maybe_null<T>(input: &mut Bytes, v: &[T]) -> *const T {
     if input.u8().is_multiple_of(16) {
         ptr::null()
     } else {
@@ -77,7 +77,7 @@ fn maybe_null<T>(input: &mut Bytes, v: &[T]) -> *const T {
     }
 }
 
-fn maybe_null_mut<T>(input: &mut Bytes, v: &mut [T]) -> *mut T {
+pub(crate) fn maybe_null_mut<T>(input: &mut Bytes, v: &mut [T]) -> *mut T {
     if input.u8().is_multiple_of(16) {
         ptr::null_mut()
     } else {
@@ -85,7 +85,7 @@ fn maybe_null_mut<T>(input: &mut Bytes, v: &mut [T]) -> *mut T {
     }
 }
 
-const STRINGS: [&CStr; 5] = [c"", c"label", c"%s%n%x", c"\xc3\x28 not UTF-8", c"logAll"];
+pub(crate) const STRINGS: [&CStr; 5] = [c"", c"label", c"%s%n%x", c"\xc3\x28 not UTF-8", c"logAll"];
 
 /// A status of the enumeration (a synchronous FMU never says fmi2Pending).
 fn check(status: fmi2Status, call: &str) -> fmi2Status {
@@ -441,7 +441,11 @@ pub fn c_abi(api: Api, md: &ModelDescription, data: &[u8]) {
 }
 
 /// A live state, a freed one, NULL, or a forged address.
-fn pick_state(input: &mut Bytes, live: &[fmi2FMUstate], freed: &[fmi2FMUstate]) -> fmi2FMUstate {
+pub(crate) fn pick_state(
+    input: &mut Bytes,
+    live: &[fmi2FMUstate],
+    freed: &[fmi2FMUstate],
+) -> fmi2FMUstate {
     match input.u8() % 8 {
         0 => ptr::null_mut(),
         1 if !freed.is_empty() => freed[input.u8() as usize % freed.len()],

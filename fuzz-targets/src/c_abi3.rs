@@ -6,7 +6,7 @@
 //! ([`crate::c_abi`]): every call returns a status of the enumeration, never a crash, a hang or a panic
 //! across the boundary; a successful fmi3DoStep reports its lastSuccessfulTime and never asks to terminate.
 
-use std::ffi::{c_char, CStr, CString};
+use std::ffi::{c_char, CString};
 use std::ptr;
 
 use fmi3::testing::{Api, Instance};
@@ -14,6 +14,8 @@ use fmi3::types::*;
 use model_description::fmi3::{ModelDescription, VariableKind};
 
 use crate::bytes::Bytes;
+// The argument pickers of the FMI 2.0 target (an FMU state is a `void*` in both APIs).
+use crate::c_abi::{maybe_null, maybe_null_mut, pick_state, STRINGS};
 
 const MAX_CALLS: usize = 200;
 /// The largest list of value references one call passes.
@@ -79,24 +81,6 @@ fn vrs(input: &mut Bytes, own: &[(u32, usize)], all: &[(u32, usize)]) -> (Vec<u3
     };
     (v, n_values.min(4096))
 }
-
-fn maybe_null<T>(input: &mut Bytes, v: &[T]) -> *const T {
-    if input.u8().is_multiple_of(16) {
-        ptr::null()
-    } else {
-        v.as_ptr()
-    }
-}
-
-fn maybe_null_mut<T>(input: &mut Bytes, v: &mut [T]) -> *mut T {
-    if input.u8().is_multiple_of(16) {
-        ptr::null_mut()
-    } else {
-        v.as_mut_ptr()
-    }
-}
-
-const STRINGS: [&CStr; 5] = [c"", c"label", c"%s%n%x", c"\xc3\x28 not UTF-8", c"logAll"];
 
 /// A status of the enumeration.
 fn check(status: fmi3Status, call: &str) -> fmi3Status {
@@ -557,17 +541,6 @@ pub fn c_abi3(api: Api, md: &ModelDescription, fmi2_state: &[u8], data: &[u8]) {
         }
     }
     drop(instance);
-}
-
-/// A live state, a freed one, NULL, or a forged address.
-fn pick_state(input: &mut Bytes, live: &[fmi3FMUState], freed: &[fmi3FMUState]) -> fmi3FMUState {
-    match input.u8() % 8 {
-        0 => ptr::null_mut(),
-        1 if !freed.is_empty() => freed[input.u8() as usize % freed.len()],
-        2 => 0xdead_0000usize as fmi3FMUState,
-        _ if !live.is_empty() => live[input.u8() as usize % live.len()],
-        _ => ptr::null_mut(),
-    }
 }
 
 /// fmi3InstantiateCoSimulation with what the FMU must refuse: NULL name or token, Event Mode, required

@@ -8,6 +8,7 @@
 pub mod archive;
 pub mod bytes;
 pub mod c_abi;
+pub mod c_abi3;
 pub mod dcp_engine;
 pub mod decoders;
 pub mod hilp_endpoints;
@@ -18,6 +19,7 @@ pub mod ssp_files;
 
 pub use archive::{fmu_archive, ssp_archive};
 pub use c_abi::c_abi;
+pub use c_abi3::c_abi3;
 pub use dcp_engine::dcp_slave_engine;
 pub use decoders::{dcp_pdu, dcp_slave_description, hilp_packet, model_description};
 pub use hilp_endpoints::{hilp_serve, hilp_unit};
@@ -43,6 +45,8 @@ macro_rules! auv_models {
     }};
 }
 
+/// The FMI 3.0 model description type (for the FMI 3.0 C-ABI targets).
+pub use model_description::fmi3::ModelDescription as Fmi3ModelDescription;
 pub use model_description::ModelDescription;
 
 /// The model descriptions of the two FMUs read from `dir/AuvPlant.xml` and `dir/AuvController.xml`
