@@ -477,7 +477,8 @@ struct SimulateOptions {
 /// `simulate`: the FMU as the one unit of a scenario made here (named by its model identifier),
 /// every output recorded under its bare name.
 fn simulate(fmu: &Path, options: SimulateOptions) -> anyhow::Result<()> {
-    let description = cosim::fmu::Fmu::read_description(fmu)?.model_description;
+    let any = cosim::fmu3::read_any_description(fmu)?;
+    let description = any.scenario_description();
     let experiment = description.default_experiment.clone().unwrap_or_default();
     let start_time = options.start_time.or(experiment.start_time).unwrap_or(0.0);
     let stop_time = options
@@ -563,7 +564,17 @@ fn simulate(fmu: &Path, options: SimulateOptions) -> anyhow::Result<()> {
 /// `info`: the description whatever it holds, then the rules it breaks and what `run` does about
 /// each.
 fn info(fmu: &Path) -> anyhow::Result<()> {
-    let description = cosim::fmu::Fmu::read_description(fmu)?;
+    let description = match cosim::fmu3::read_any_description(fmu)? {
+        cosim::fmu3::AnyDescription::Fmi2(description) => description,
+        cosim::fmu3::AnyDescription::Fmi3 {
+            model_description,
+            view,
+            violations,
+        } => {
+            info_fmi3(&model_description, &view, &violations);
+            return Ok(());
+        }
+    };
     let model = &description.model_description;
     print!("{}", cosim::info::describe(model));
     if model.co_simulation.is_none() {
@@ -592,6 +603,77 @@ fn info(fmu: &Path) -> anyhow::Result<()> {
         }
     }
     Ok(())
+}
+
+/// `info` of an FMI 3.0 FMU: the description as a scenario sees it (one row per array element),
+/// then each array variable's dimensions, then the FMI 3.0 rules it breaks.
+fn info_fmi3(
+    model: &model_description::fmi3::ModelDescription,
+    view: &cosim::fmu3::View,
+    violations: &[model_description::fmi3::Violation],
+) {
+    print!("{}", cosim::info::describe(&view.model_description));
+    let arrays: Vec<_> = model
+        .model_variables
+        .iter()
+        .filter(|v| !v.dimensions.is_empty())
+        .collect();
+    if !arrays.is_empty() {
+        println!("\narray variables ({}):", arrays.len());
+        for v in arrays {
+            let dimensions: Vec<String> = v
+                .dimensions
+                .iter()
+                .map(|d| match (d.start, d.value_reference) {
+                    (Some(n), _) => n.to_string(),
+                    (None, Some(vr)) => model
+                        .model_variables
+                        .iter()
+                        .find(|s| s.value_reference == vr)
+                        .map(|s| s.name.clone())
+                        .unwrap_or_else(|| format!("vr {vr}")),
+                    (None, None) => "?".to_owned(),
+                })
+                .collect();
+            let shape = match model.shape(v) {
+                Ok(shape) => shape
+                    .iter()
+                    .map(u64::to_string)
+                    .collect::<Vec<_>>()
+                    .join("×"),
+                Err(e) => e.to_string(),
+            };
+            println!(
+                "  {} {} [{}]: shape {shape}",
+                v.variable_type(),
+                v.name,
+                dimensions.join(", ")
+            );
+        }
+    }
+    if model.co_simulation.is_none() {
+        println!(
+            "\nno co-simulation interface (no <CoSimulation> element): fmu-master, a co-simulation \
+             master, cannot run this FMU"
+        );
+    }
+    if !violations.is_empty() {
+        println!(
+            "\nFMI 3.0 rules this model description breaks ({}):",
+            violations.len()
+        );
+        for violation in violations {
+            let what = match violation.severity {
+                model_description::fmi3::Severity::Error => {
+                    "refused: a co-simulation cannot run with it"
+                }
+                model_description::fmi3::Severity::Warning => {
+                    "warning: run loads it, --strict refuses it"
+                }
+            };
+            println!("  - {what}: {}", violation.message);
+        }
+    }
 }
 
 /// `check`: validates each file as `run` (or `sweep`) would read it, without instantiating anything.

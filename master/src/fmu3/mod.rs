@@ -81,6 +81,55 @@ pub fn load_any(path: &Path, options: &LoadOptions) -> Result<AnyFmu, FmuError> 
     }
 }
 
+/// A model description of either version, read without loading the binary (for `info` and
+/// `simulate`, which need the description before or instead of an instance).
+pub enum AnyDescription {
+    /// `fmiVersion="2.0"`: the description and the rules it breaks.
+    Fmi2(crate::fmu::Description),
+    /// `fmiVersion="3.0"`.
+    Fmi3 {
+        /// The FMI 3.0 description as read.
+        model_description: Box<fmi3::ModelDescription>,
+        /// Its FMI 2.0-shaped view (what a scenario sees of it).
+        view: View,
+        /// The FMI 3.0 rules it breaks, errors and warnings.
+        violations: Vec<fmi3::Violation>,
+    },
+}
+
+impl AnyDescription {
+    /// The FMI 2.0-shaped description the scenario core works with (for FMI 3.0, the view's).
+    pub fn scenario_description(&self) -> &model_description::ModelDescription {
+        match self {
+            AnyDescription::Fmi2(d) => &d.model_description,
+            AnyDescription::Fmi3 { view, .. } => &view.model_description,
+        }
+    }
+}
+
+/// Unpacks `path` and reads its description as its `fmiVersion` says, without opening the binary.
+pub fn read_any_description(path: &Path) -> Result<AnyDescription, FmuError> {
+    let unpacked = archive::unpack(path, &Limits::default())?;
+    let bytes = read_description(path, unpacked.root())?;
+    let problem = |message: String| FmuError::ModelDescription {
+        fmu: path.to_owned(),
+        message,
+    };
+    let version = model_description::fmi_version_of(&bytes).map_err(|e| problem(e.to_string()))?;
+    if !version.starts_with("3.") {
+        drop(unpacked);
+        return Fmu::read_description(path).map(AnyDescription::Fmi2);
+    }
+    let md = fmi3::ModelDescription::from_xml_bytes(&bytes).map_err(|e| problem(e.to_string()))?;
+    let violations = md.validate();
+    let view = View::new(&md).map_err(problem)?;
+    Ok(AnyDescription::Fmi3 {
+        model_description: Box::new(md),
+        view,
+        violations,
+    })
+}
+
 fn read_description(fmu: &Path, root: &Path) -> Result<Vec<u8>, FmuError> {
     let file = root.join("modelDescription.xml");
     std::fs::read(&file).map_err(|e| {
