@@ -181,6 +181,13 @@ fn expected(points: usize) -> Vec<f64> {
 /// A pseudo-terminal: the peer on the master side, the unit opens the slave as its device.
 fn over_pty(fault: Fault) -> (Vec<f64>, Option<RemoteError>, Option<String>) {
     let pty = nix::pty::openpty(None, None).expect("a pseudo-terminal");
+    // Raw before the peer writes anything: a new pseudo-terminal is in canonical mode with echo, and
+    // bytes that arrive before the unit has opened the device and made it raw would be echoed back to
+    // the peer as requests (a race the loaded machine lost).
+    let mut attributes = nix::sys::termios::tcgetattr(&pty.slave).expect("the slave's termios");
+    nix::sys::termios::cfmakeraw(&mut attributes);
+    nix::sys::termios::tcsetattr(&pty.slave, nix::sys::termios::SetArg::TCSANOW, &attributes)
+        .expect("the slave in raw mode");
     let path = nix::unistd::ttyname(&pty.slave).expect("the slave's path");
     let master: OwnedFd = pty.master;
     let peer_side = thread::spawn(move || peer(std::fs::File::from(master), fault));
