@@ -35,14 +35,17 @@ print(json.dumps({"python": sys.version.split()[0], "columns": list(r),
 
 
 def interpreter(version: str) -> Path:
-    found = shutil.which(f"python{version}")
-    if found:
-        return Path(found)
+    # pyenv's own builds first: a `python3.X` on PATH may be pyenv's shim, which exits 127 unless that
+    # version is selected (`pyenv global`); a PATH hit counts only if it runs.
     home = Path(os.environ.get("PYENV_ROOT", Path.home() / ".pyenv"))
     candidates = sorted(glob.glob(str(home / "versions" / f"{version}.*" / "bin" / f"python{version}")))
-    assert candidates, (f"no CPython {version}: neither python{version} on PATH nor "
-                        f"{home}/versions/{version}.*/bin/python{version} (install it, e.g. `pyenv install {version}`)")
-    return Path(candidates[-1])
+    if candidates:
+        return Path(candidates[-1])
+    found = shutil.which(f"python{version}")
+    assert found and subprocess.run([found, "-c", "pass"]).returncode == 0, (
+        f"no CPython {version}: neither {home}/versions/{version}.*/bin/python{version} nor a python{version} "
+        f"on PATH that runs (install it, e.g. `pyenv install {version}`)")
+    return Path(found)
 
 
 def the_wheel() -> Path:
