@@ -1,7 +1,7 @@
 //! `auv`: the vehicle and its controllers of the paper (../shared/paper, Sections II–IV), in pure Rust.
 //!
 //! Physics (Section II): [`params`], [`kinematics`], [`dynamics`], [`thrusters`], [`environment`],
-//! [`plant`]. Control (Section III): [`reference`], [`allocation`], [`control`]. Scoring (Section IV):
+//! [`plant`]. Control (Section III): [`mod@reference`], [`allocation`], [`control`]. Scoring (Section IV):
 //! [`metrics`]. No FFI here: the FMUs wrap these types.
 //!
 //! Without the default feature `std` the crate is `no_std` (with `alloc`, for error messages and

@@ -4,7 +4,7 @@
 //! from a [`Metrics`] provider (the AUV study's lives in `auv-study`).
 //!
 //! The pieces, in the order a sweep uses them:
-//! - [`Campaign`] ([`file`]): the campaign file (TOML) — base scenario, factors, plan, seed, paired
+//! - [`Campaign`] ([`mod@file`]): the campaign file (TOML) — base scenario, factors, plan, seed, paired
 //!   factor, metrics provider — validated, each error naming the file and the key.
 //! - [`plan`]: the sampling plans (full factorial, Latin hypercube, Sobol) and the factors'
 //!   distributions; [`Campaign::samples`] and [`Campaign::runs`] are pure functions of the file.

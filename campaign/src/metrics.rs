@@ -18,7 +18,7 @@
 #[derive(Debug, Clone, PartialEq)]
 pub enum MetricError {
     /// The run's signals left any sensible range (non-finite values, a tracking error beyond the
-    /// provider's bound): the row's status is `diverged`. Returned from [`Accumulator::sample`], it
+    /// provider's bound): the row's status is `diverged`. Returned from [`Accumulator::block`], it
     /// stops the run there.
     Diverged { time: Option<f64>, message: String },
     /// The run lacks what the provider needs: the row's status is `error`.
@@ -34,7 +34,7 @@ pub trait Metrics: Send + Sync {
     /// scenario's `record` list (so a run reads only what its metrics need).
     fn record(&self) -> Vec<String>;
     /// The accumulator of one run whose observed columns are `columns` (labels `unit.variable[i]`, in
-    /// the order of [`Accumulator::sample`]'s values) and whose communication points run from `start`
+    /// the order of [`Accumulator::block`]'s values) and whose communication points run from `start`
     /// to `end` (the time of the last sample). `Failed` when a column it needs is missing or the run
     /// is too short.
     fn accumulator(

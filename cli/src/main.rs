@@ -20,6 +20,10 @@
 //! `paper`, `bench`, `sweep` and `bench-sweep` are the AUV study's (feature `study`, on by default);
 //! built without it (`--no-default-features`) this is the generic FMI 2.0 master alone.
 
+// clap prints these doc comments as --help text, where <placeholder> is the convention; rustdoc reads
+// them as HTML tags.
+#![allow(rustdoc::invalid_html_tags)]
+
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;

@@ -189,7 +189,7 @@ impl Logger {
     }
 
     /// A logger that delivers through an FMI 3.0 `logMessage` callback (for the FMI 3.0 layer's
-    /// `fmi3Instantiate*`); `logging_on` as in [`Logger::new`].
+    /// `fmi3Instantiate*`); `logging_on` as in `Logger::new`.
     pub fn fmi3(
         callback: LogMessageCallback,
         environment: *mut c_void,

@@ -75,7 +75,7 @@ impl Definition {
         self.license = Some(text.to_owned());
         self
     }
-    /// Adds a `<Unit>`; see [`unit`] and [`unit_with_display`].
+    /// Adds a `<Unit>`; see [`unit()`] and [`unit_with_display`].
     pub fn unit(mut self, unit: Unit) -> Self {
         self.units.push(unit);
         self

@@ -1352,7 +1352,7 @@ fn unsupported_reason(function: Function) -> &'static str {
     }
 }
 
-/// The body of every function this FMU does not support (see [`unsupported_reason`]).
+/// The body of every function this FMU does not support (see `unsupported_reason`).
 pub unsafe fn unsupported<M: Model>(c: fmi3Instance, function: Function) -> fmi3Status {
     // SAFETY: module contract.
     unsafe {

@@ -3,7 +3,7 @@
 //! `fmi3*` entry point beside its `fmi2*` ones, in the same binary. One implementation of each model,
 //! two interfaces: the variable table ([`fmi2::Definition`]), the model trait, the FMU-state payload and
 //! the logging categories are the FMI 2.0 layer's; this crate adds what differs between the versions:
-//! the FMI 3.0 variables (arrays, [`interface`]), the state machine ([`state_machine`]), the entry points
+//! the FMI 3.0 variables (arrays, [`mod@interface`]), the state machine ([`state_machine`]), the entry points
 //! ([`entry`]), the FMU-state header ([`serialize`]) and the FMI 3.0 modelDescription ([`describe()`]).
 //!
 //! # Behaviour at the C boundary (what an importer sees)

@@ -3,7 +3,7 @@
 //! state machine and FMU-state handling come from the `fmi2` and `fmi3` export layers.
 //!
 //! The crate is a `cdylib` (the FMU binary) and an `rlib` (for the packager, which calls
-//! [`model_description`], and for tests that call the exported functions through the C ABI).
+//! [`model_description()`], and for tests that call the exported functions through the C ABI).
 
 pub mod model;
 pub mod variables;

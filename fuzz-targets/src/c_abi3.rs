@@ -3,7 +3,7 @@
 //! right and wrong, NaN and infinities, NULL pointers, FMU states live, freed and forged, serialized
 //! blobs cut, grown and flipped (FMI 2.0 ones too), calls of interfaces the FMU does not offer — against one
 //! FMU through [`fmi3::testing`]'s entry-point table. The rule is that of the FMI 2.0 target
-//! ([`crate::c_abi`]): every call returns a status of the enumeration, never a crash, a hang or a panic
+//! ([`mod@crate::c_abi`]): every call returns a status of the enumeration, never a crash, a hang or a panic
 //! across the boundary; a successful fmi3DoStep reports its lastSuccessfulTime and never asks to terminate.
 
 use std::ffi::{c_char, CString};

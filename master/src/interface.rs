@@ -8,7 +8,7 @@ use model_description::{
     Unknown, Variability, VariableKind, VariableNamingConvention,
 };
 
-/// Expands a declared signal: `"name"`, `"name[3]"`, or `"name[a..b]"` (= name[a] … name[b]).
+/// Expands a declared signal: `"name"`, `"name[3]"`, or `"name[a..b]"` (= `name[a]` … `name[b]`).
 pub fn expand_signal(text: &str) -> Result<Vec<String>, String> {
     let text = text.trim();
     if text.is_empty() || text.contains(char::is_whitespace) {

@@ -1,5 +1,5 @@
 //! Running a resolved scenario: instantiate, initialise, then at every communication point propagate
-//! (in the [`schedule`](crate::schedule) order), record, and `fmi2DoStep` every unit.
+//! (in the [`schedule`] order), record, and `fmi2DoStep` every unit.
 //!
 //! Timing follows design.md §4: at t_k every unit's outputs are brought up to date with its inputs
 //! (feedthrough first), the row for t_k is recorded, then each unit steps over [t_k, t_k + h) with its

@@ -5,7 +5,7 @@
 //! become a [`CallError`] carrying the unit, the function, the time and that message. After
 //! fmi2Fatal no further function is called (FMI 2.0 §2.1.3), not even fmi2FreeInstance.
 //!
-//! Every call goes through one private function ([`Instance::call`]): the fatal check, the call, the
+//! Every call goes through one private function (`Instance::call`): the fatal check, the call, the
 //! optional [`CallLog`] line and the status check, in that order. The log (`fmu-master run
 //! --log-fmi-calls`, like fmpy's `fmiCallLogger` and fmusim's `--log-fmi-calls`) prints each call
 //! with its arguments and returned status; off, it costs one test of an `Option` per call.

@@ -3,7 +3,7 @@
 //! units), with the array ↔ element mapping in this one place.
 //!
 //! Every scalar element of an FMI 3.0 variable becomes one FMI 2.0 ScalarVariable: a scalar keeps its
-//! name, an array `eta` of shape [6] becomes `eta[1]` … `eta[6]`, a matrix `A` of shape [2,3]
+//! name, an array `eta` of shape `[6]` becomes `eta[1]` … `eta[6]`, a matrix `A` of shape `[2,3]`
 //! `A[1,1]` … `A[2,3]` in row-major order: FMI 3.0's own element naming (§2.4.7.3), and the family
 //! names the scenario already connects whole (`plant.eta -> controller.eta`) or by element
 //! (`plant.eta[3]`), records and sets from TOML arrays. Each element gets a view value reference (its
