@@ -4,7 +4,8 @@
 # compares the output the book quotes, checks its scenario and campaign snippets with `fmu-master check`,
 # its links and the repository paths it names; then the book is built (docs/build.sh: mdBook 0.5.4 from
 # docs/requirements.txt, which ./run-tests installs into .venv) and its Rust snippets tested
-# (`mdbook test`), and `cargo doc` of the workspace must have no broken intra-doc link. Runs after
+# (`mdbook test`). (`cargo doc` of the workspace is checked in ./run-tests right after clippy, where a broken
+# intra-doc link fails in the first minutes, not the last.) Runs after
 # every other stage: its quick start re-packages the FMUs for the host only.
 # Prints its own time. Exits non-zero on failure.
 set -euo pipefail
@@ -22,7 +23,3 @@ stamp "every block run, output, snippets, links and paths checked"
 docs/build.sh
 mdbook test docs
 stamp "built (docs/book/) and its Rust snippets tested"
-# The API pages of every crate (the library crates' examples run as doctests in `cargo test`).
-RUSTDOCFLAGS="-D rustdoc::broken_intra_doc_links -D rustdoc::private_intra_doc_links" \
-    cargo doc --workspace --no-deps --quiet
-stamp "cargo doc --workspace --no-deps: no broken intra-doc link"
