@@ -149,3 +149,47 @@ def test_fmu_state_restored_as_fmusim_did(name, archives3):
     assert columns[1:] == [v.name for v in outputs]
     assert len(rows) == len(expected) == 101
     np.testing.assert_allclose(np.array(rows), np.array(expected), rtol=1e-12, atol=1e-12)
+
+
+def _scenario_with(source: Path, target: Path, archives: dict[str, Path]) -> Path:
+    """`source` (a scenario of scenarios/) with its plant's and controller's archives replaced by `archives`."""
+    text = source.read_text()
+    for name, path in archives.items():
+        old = f'fmu = "../target/fmu/{name}.fmu"'
+        assert text.count(old) == 1, f"{source.name} has no single line {old}"
+        text = text.replace(old, f'fmu = "{Path(path).resolve().as_posix()}"')
+    target.parent.mkdir(parents=True, exist_ok=True)
+    target.write_text(text)
+    return target
+
+
+def test_python_simulate_through_fmi3_equals_fmi2(fm, scenario_paths, fmu_paths, fmi3_paths, tmp_path):
+    """fmu_master.simulate() of the paper scenario whose units are the FMI 3.0 archives: the FMI 2.0 run's columns, bit
+    for bit, with overrides of an FMI 3.0 array parameter (numpy array), one of its elements and an Int32."""
+    fmi2 = _scenario_with(scenario_paths["abstsmc"], tmp_path / "fmi2.toml", fmu_paths)
+    fmi3 = _scenario_with(scenario_paths["abstsmc"], tmp_path / "fmi3.toml", fmi3_paths)
+    overrides = {"controller.omega1": np.full(6, 0.5), "controller.gamma1[2]": 0.3, "plant.fault_thruster": 5}
+    r2 = fm.simulate(fmi2, overrides, stop_time=SHORT_STOP)
+    r3 = fm.simulate(fmi3, overrides, stop_time=SHORT_STOP)
+    assert list(r3) == list(r2)
+    for name, values in r2.items():
+        assert np.array_equal(r3[name].view(np.uint64), values.view(np.uint64)), name
+    plain = fm.simulate(fmi3, stop_time=SHORT_STOP)
+    assert not np.array_equal(plain["controller.alpha[2]"], r3["controller.alpha[2]"]), "the overrides changed nothing"
+
+
+def test_python_campaign_over_fmi3_units_equals_fmi2(fm, scenario_paths, fmu_paths, fmi3_paths, tmp_path):
+    """fmu_master.run_campaign() with an FMI 3.0 base scenario writes the FMI 2.0 campaign's runs.csv bytes."""
+    rows = {}
+    for version, archives in [("fmi2", fmu_paths), ("fmi3", fmi3_paths)]:
+        base = _scenario_with(scenario_paths["abstsmc"], tmp_path / f"{version}.toml", archives)
+        campaign = tmp_path / f"{version}-campaign.toml"
+        campaign.write_text(
+            f'base = "{base.as_posix()}"\nstop_time = 30.0\nplan = "lhs"\nsamples = 4\nseed = 3\nmetrics = "auv"\n'
+            '[[factors]]\ntarget = "plant.current_speed"\nuniform = [0.0, 0.3]\n'
+            '[[factors]]\ntarget = "controller.omega1"\nlog_uniform = [0.01, 1.0]\n'
+            '[paired]\ntarget = "controller.controller"\nvalues = [1, 2]\nlabels = ["BSTSMC", "ABSTSMC"]\n')
+        report = fm.run_campaign(campaign, tmp_path / version, jobs=2, summary=False)
+        assert (report.runs, report.ok) == (8, 8), version
+        rows[version] = (tmp_path / version / "runs.csv").read_bytes()
+    assert rows["fmi3"] == rows["fmi2"]

@@ -550,7 +550,7 @@ def test_malformed_xml(fmu_paths, master_bin, tmp_path):
 @pytest.mark.parametrize("case,needles", [
     ("nested", ['<ssd:System name="Inner">', "nested system"]),
     ("not_fmu", ['<ssd:Component name="table">', "attribute `type`", "not an FMU"]),
-    ("fmi3", ['<ssd:Component name="vehicle">', "FMI 1.0 or 3.0"]),
+    ("fmi1", ['<ssd:Component name="vehicle">', "only FMI 2.0 and FMI 3.0 FMUs"]),
     ("version2", ["attribute `version`", "`2.0` is not supported"]),
 ])
 def test_what_cannot_be_run_is_refused(case, needles, fmu_paths, master_bin, tmp_path):
@@ -560,13 +560,13 @@ def test_what_cannot_be_run_is_refused(case, needles, fmu_paths, master_bin, tmp
     elif case == "not_fmu":
         extra_component = '<ssd:Component name="table" type="text/csv" source="resources/table.csv"/>'
         extra = {"resources/table.csv": b"t,x\n0,1\n"}
-    elif case == "fmi3":
+    elif case == "fmi1":
         buffer = io.BytesIO()
         with zipfile.ZipFile(fmu_paths["AuvPlant"]) as src, zipfile.ZipFile(buffer, "w") as dst:
             for item in src.infolist():
                 data = src.read(item)
                 if item.filename == "modelDescription.xml":
-                    data = data.replace(b'fmiVersion="2.0"', b'fmiVersion="3.0"', 1)
+                    data = data.replace(b'fmiVersion="2.0"', b'fmiVersion="1.0"', 1)
                 dst.writestr(item, data)
         extra = {"resources/0001_vehicle.fmu": buffer.getvalue()}
     elif case == "version2":

@@ -1,7 +1,8 @@
 //! A worker: the base scenario's FMUs loaded once (unpacked and opened), then one run after the other.
-//! The first run instantiates the units (`fmi2Instantiate` from the loaded library); each later run
-//! resets the same instances (`fmi2Reset`; `instances = "instantiate"` in the campaign file makes
-//! fresh ones instead). The first run's factor values are written into the scenario's parameter
+//! FMI 2.0 and FMI 3.0 units alike. The first run instantiates the units (`fmi2Instantiate`,
+//! `fmi3InstantiateCoSimulation` from the loaded library); each later run resets the same instances
+//! (`fmi2Reset`, `fmi3Reset`; `instances = "instantiate"` in the campaign file makes fresh ones
+//! instead). The first run's factor values are written into the scenario's parameter
 //! tables and the scenario is resolved by the master (names, types, min/max); later runs change the
 //! factor elements' settings of that resolved scenario in place, each value converted and checked as
 //! the resolution does (`cosim::scenario::setting_value`), so that a run costs neither a resolution
@@ -24,7 +25,8 @@ use std::panic::AssertUnwindSafe;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
-use cosim::fmu::Fmu;
+use cosim::fmu::LoadOptions;
+use cosim::fmu3::{load_any, AnyFmu};
 use cosim::recorder::{NoRecorder, Recorder};
 use cosim::scenario::{self, Overrides, Resolved, Scenario};
 use cosim::simulation::{Simulation, SimulationError};
@@ -89,7 +91,7 @@ pub struct Worker {
     /// The base scenario, recording what the metrics need, with targeted families written element by
     /// element.
     scenario: Scenario,
-    fmus: Vec<Fmu>,
+    fmus: Vec<AnyFmu>,
     overrides: Overrides,
     /// Per factor, the elements it sets.
     factors: Vec<Vec<Element>>,
@@ -276,7 +278,13 @@ impl Worker {
                     format!("unit `{name}` is remote ({kind}): a campaign runs FMUs only"),
                 ));
             }
-            let fmu = Fmu::load(&scenario.fmu_path(unit))
+            // As `fmu-master run` loads it: either FMI version, `strict = true` refusing every broken
+            // rule of the model description.
+            let options = LoadOptions {
+                strict: scenario.file.strict,
+                ..LoadOptions::default()
+            };
+            let fmu = load_any(&scenario.fmu_path(unit), &options)
                 .map_err(|e| campaign.error("base", format!("unit `{name}`: {e}")))?;
             fmus.push(fmu);
         }
@@ -339,7 +347,7 @@ impl Worker {
             }
         }
         // The base scenario as it is must be valid: a problem there is the campaign's, not a run's.
-        let models: Vec<&ModelDescription> = fmus.iter().map(Fmu::model_description).collect();
+        let models: Vec<&ModelDescription> = fmus.iter().map(AnyFmu::model_description).collect();
         scenario::resolve(&scenario, &models, overrides)
             .map_err(|e| campaign.error("base", e.to_string()))?;
         let names = metrics.names();
@@ -390,7 +398,7 @@ impl Worker {
     pub fn units(&self) -> Units {
         let models: Vec<(&str, &ModelDescription)> = (self.scenario.file.units.keys())
             .map(String::as_str)
-            .zip(self.fmus.iter().map(Fmu::model_description))
+            .zip(self.fmus.iter().map(AnyFmu::model_description))
             .collect();
         Units::new(&*self.metrics, &self.names, &self.campaign, &models)
     }
@@ -502,10 +510,10 @@ impl Worker {
             Some(mut simulation) => {
                 match simulation.reset(&self.scenario.path, &template.resolved.units) {
                     Ok(()) => Ok(simulation),
-                    // An FMU that cannot reset (fmi2Reset is optional in practice: some return
-                    // fmi2Error) gets fresh instances from now on; the run itself goes on. (A value
-                    // the FMU refuses after a good reset is this run's error, below.)
-                    Err(SimulationError::Call(e)) if e.function == "fmi2Reset" => {
+                    // An FMU that cannot reset (fmi2Reset and fmi3Reset are optional in practice:
+                    // some return an error) gets fresh instances from now on; the run itself goes
+                    // on. (A value the FMU refuses after a good reset is this run's error, below.)
+                    Err(SimulationError::ResetRefused(_)) => {
                         self.reset_refused = true;
                         self.instantiate(&template)
                     }
@@ -616,7 +624,7 @@ impl Worker {
                 set(&mut scenario, element, value, &paired.name)?;
             }
         }
-        let models: Vec<&ModelDescription> = self.fmus.iter().map(Fmu::model_description).collect();
+        let models: Vec<&ModelDescription> = self.fmus.iter().map(AnyFmu::model_description).collect();
         scenario::resolve(&scenario, &models, self.overrides).map_err(|e| {
             let unit = e
                 .key

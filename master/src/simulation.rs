@@ -57,6 +57,10 @@ pub enum SimulationError {
     Remote(crate::unit::ExternalError),
     #[error("writing results: {0}")]
     Record(std::io::Error),
+    /// A unit's fmi2Reset or fmi3Reset failed ([`Simulation::reset`]): optional in practice, so the
+    /// caller may instantiate anew instead.
+    #[error("the reset failed: {0}")]
+    ResetRefused(UnitError),
 }
 
 impl From<CallError> for SimulationError {
@@ -416,13 +420,14 @@ impl Simulation {
     }
 
     /// Instantiates a simulation from FMUs loaded once and kept by the caller (one per unit, in the
-    /// order of `resolved.units`): a campaign worker runs thousands of simulations from one load, with
-    /// no unzip or dlopen per run. `resolved` comes from [`crate::scenario::resolve`] against these
-    /// FMUs' model descriptions (with the run's parameter values); `scenario` names the file in errors.
-    /// Each call makes fresh instances (fmi2Instantiate), freed when the simulation is dropped.
+    /// order of `resolved.units`, FMI 2.0 and FMI 3.0 alike): a campaign worker runs thousands of
+    /// simulations from one load, with no unzip or dlopen per run. `resolved` comes from
+    /// [`crate::scenario::resolve`] against these FMUs' model descriptions (with the run's parameter
+    /// values); `scenario` names the file in errors. Each call makes fresh instances
+    /// (fmi2Instantiate, fmi3InstantiateCoSimulation), freed when the simulation is dropped.
     pub fn from_fmus(
         scenario: &Path,
-        fmus: &[Fmu],
+        fmus: &[AnyFmu],
         resolved: Resolved,
     ) -> Result<Simulation, SimulationError> {
         let schedule = plan_for_fmus(scenario, fmus, &resolved)?;
@@ -430,36 +435,47 @@ impl Simulation {
             .units
             .iter()
             .zip(fmus)
-            .map(|(plan, fmu)| instantiate(scenario, fmu, plan, None))
+            .map(|(plan, fmu)| match fmu {
+                AnyFmu::Fmi2(fmu) => instantiate(scenario, fmu, plan, None),
+                AnyFmu::Fmi3(fmu) => instantiate_fmi3(scenario, fmu, plan, None),
+            })
             .collect::<Result<Vec<_>, _>>()?;
         Self::assemble(schedule, resolved, units)
     }
 
     /// Makes this simulation ready for another run of the same scenario with other settings: its
-    /// instances reset (`fmi2Reset`: back to the state right after fmi2Instantiate, every variable
-    /// at its start value) instead of freed and instantiated anew, their log categories set again
+    /// instances reset (`fmi2Reset`, `fmi3Reset`: back to the state right after instantiation, every
+    /// variable at its start value) instead of freed and instantiated anew, their log categories set again
     /// and `units`' settings applied. The schedule, the recorded columns and the times stay, so
     /// `units` must be those of the scenario this simulation was made from, only the settings'
     /// values changed (a campaign worker patches them per run), which is checked as far as the
     /// instances tell (count and names). An instantiation builds the FMU's variable table and model,
-    /// a reset only the model; a unit whose reset fails is reported like any failed call.
+    /// a reset only the model; a unit whose reset fails is [`SimulationError::ResetRefused`].
     pub fn reset(&mut self, scenario: &Path, units: &[UnitPlan]) -> Result<(), SimulationError> {
         let same = units.len() == self.units.len()
             && self.units.iter().zip(units).all(|(unit, plan)| {
-                matches!(unit, Unit::Fmu(instance) if instance.name() == plan.instance)
+                match unit {
+                    Unit::Fmu(instance) => instance.name() == plan.instance,
+                    Unit::External(unit) => unit.can_reset() && unit.name() == plan.instance,
+                }
             });
         if !same {
             return Err(SimulationError::Scenario(crate::scenario::ScenarioError {
                 file: scenario.to_owned(),
                 key: "units".into(),
-                message: "a simulation can be reset for the same FMU units and instance names only"
+                message: "a simulation can be reset for the same FMU units (FMI 2.0 or 3.0) and instance names only"
                     .into(),
             }));
         }
         for (unit, plan) in self.units.iter_mut().zip(units) {
-            if let Unit::Fmu(instance) = unit {
-                instance.reset()?;
-                apply_log_categories(instance, plan)?;
+            match unit {
+                Unit::Fmu(instance) => {
+                    instance
+                        .reset()
+                        .map_err(|e| SimulationError::ResetRefused(e.into()))?;
+                    apply_log_categories(instance, plan)?;
+                }
+                Unit::External(unit) => unit.reset().map_err(SimulationError::ResetRefused)?,
             }
             apply_settings(unit, &plan.settings)?;
         }
@@ -929,11 +945,11 @@ fn plan_schedule(
 /// [`plan_schedule`] for a simulation of loaded FMUs, one per unit of `resolved`.
 fn plan_for_fmus(
     scenario: &Path,
-    fmus: &[Fmu],
+    fmus: &[AnyFmu],
     resolved: &Resolved,
 ) -> Result<schedule::Schedule, SimulationError> {
     assert_eq!(fmus.len(), resolved.units.len(), "one FMU per unit");
-    let models: Vec<_> = fmus.iter().map(Fmu::model_description).collect();
+    let models: Vec<_> = fmus.iter().map(AnyFmu::model_description).collect();
     plan_schedule(scenario, &models, resolved)
 }
 
@@ -969,12 +985,7 @@ fn instantiate_fmi3(
             unit: plan.name.clone(),
             error: Box::new(source),
         })?;
-    if !plan.log_categories.is_empty() {
-        let categories: Vec<&str> = plan.log_categories.iter().map(String::as_str).collect();
-        unit.instance()
-            .set_debug_logging(true, &categories)
-            .map_err(UnitError::external)?;
-    }
+    unit.set_log_categories(&plan.log_categories)?;
     Ok(Unit::External(Box::new(unit)))
 }
 

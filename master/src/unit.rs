@@ -84,6 +84,16 @@ pub trait ExternalUnit: Send {
         None
     }
     fn terminate(&mut self) -> Result<(), UnitError>;
+    /// Whether [`ExternalUnit::reset`] can bring the unit back to its state after instantiation (an
+    /// FMI 3.0 instance can; a remote peer cannot be told to).
+    fn can_reset(&self) -> bool {
+        false
+    }
+    /// Back to the state after instantiation, for another run (`fmi2Reset`'s counterpart); only
+    /// called when [`ExternalUnit::can_reset`].
+    fn reset(&mut self) -> Result<(), UnitError> {
+        Err(self.real_only("fmi2Reset"))
+    }
     /// The unit as its own type (for a kind's statistics, in tests and reports).
     fn as_any(&self) -> &dyn std::any::Any;
 }

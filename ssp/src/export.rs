@@ -88,7 +88,9 @@ pub fn export(runs: Vec<Run>, out: &Path) -> Result<(), ExportError> {
     let mut resource_of: HashMap<PathBuf, String> = HashMap::new();
     let mut components = Vec::new();
     for (plan, unit) in first.resolved.units.iter().zip(&first.units) {
-        let LoadedUnit::Fmu(_) = unit else {
+        // FMI 2.0 and FMI 3.0 FMUs alike (an FMI 3.0 array's elements are scalar connectors
+        // `eta[1]` … `eta[6]`: SSP 1.0 connectors are scalars).
+        let (LoadedUnit::Fmu(_) | LoadedUnit::Fmi3(_)) = unit else {
             return Err(unsupported(
                 first,
                 format!(

@@ -779,8 +779,9 @@ impl Importer<'_> {
     }
 }
 
-/// Reads modelDescription.xml out of an FMU without unpacking it, and says clearly when the FMU is
-/// not FMI 2.0.
+/// Reads an FMU's modelDescription.xml as the master sees it: an FMI 2.0 description as it is, an
+/// FMI 3.0 one through the master's FMI 2.0-shaped view (`cosim::fmu3::View`), whose arrays are scalar
+/// elements `eta[1]` … `eta[6]` (SSP 1.0 connectors are scalars); says clearly when it is neither.
 pub fn read_model_description(fmu: &Path) -> Result<ModelDescription, String> {
     let file = std::fs::File::open(fmu).map_err(|e| format!("cannot open: {e}"))?;
     let mut zip = zip::ZipArchive::new(std::io::BufReader::new(file))
@@ -793,9 +794,14 @@ pub fn read_model_description(fmu: &Path) -> Result<ModelDescription, String> {
         .take(64 << 20)
         .read_to_end(&mut bytes)
         .map_err(|e| format!("modelDescription.xml: {e}"))?;
+    let version = model_description::fmi_version_of(&bytes).map_err(|e| e.to_string())?;
+    if version.starts_with("3.") {
+        let description = cosim::fmu3::read_any_description(fmu).map_err(|e| e.to_string())?;
+        return Ok(description.scenario_description().clone());
+    }
     ModelDescription::from_xml_bytes(&bytes).map_err(|e| {
         if e.message.contains("fmiVersion") {
-            format!("{e} — an FMI 1.0 or 3.0 FMU cannot be run by this FMI 2.0 master")
+            format!("{e} — only FMI 2.0 and FMI 3.0 FMUs can be run by this master")
         } else {
             e.to_string()
         }

@@ -65,6 +65,25 @@ pub enum AnyFmu {
     Fmi3(Fmu3),
 }
 
+impl AnyFmu {
+    /// The model description as the master sees it (an FMI 3.0 FMU's through its FMI 2.0-shaped
+    /// view, [`View`]).
+    pub fn model_description(&self) -> &model_description::ModelDescription {
+        match self {
+            AnyFmu::Fmi2(fmu) => fmu.model_description(),
+            AnyFmu::Fmi3(fmu) => fmu.model_description(),
+        }
+    }
+
+    /// The archive it was loaded from.
+    pub fn path(&self) -> &Path {
+        match self {
+            AnyFmu::Fmi2(fmu) => fmu.path(),
+            AnyFmu::Fmi3(fmu) => fmu.path(),
+        }
+    }
+}
+
 /// Unpacks `path` once and loads it as FMI 2.0 or FMI 3.0, as its `fmiVersion` says.
 pub fn load_any(path: &Path, options: &LoadOptions) -> Result<AnyFmu, FmuError> {
     let unpacked = archive::unpack(path, &options.limits)?;

@@ -86,6 +86,17 @@ pub struct Fmi3Unit {
     /// fmi2SetupExperiment's arguments, passed on with fmi3EnterInitializationMode.
     experiment: Option<(Option<f64>, f64, Option<f64>)>,
     stopped_at: Option<f64>,
+    /// The values right after instantiation (the start values), which fmi3Reset brings back.
+    started: Started,
+    /// The debug-logging categories set on the instance, set again after fmi3Reset.
+    log_categories: Vec<String>,
+}
+
+/// `floats`, `ints` and `strings` as instantiated.
+struct Started {
+    floats: Vec<Vec<f64>>,
+    ints: Vec<Vec<i128>>,
+    strings: Vec<Vec<String>>,
 }
 
 /// The FMI calls for one list of view value references: one Get or Set per type.
@@ -145,6 +156,11 @@ impl Fmi3Unit {
                 K::Binary { .. } | K::Clock(_) => {}
             }
         }
+        let started = Started {
+            floats: floats.clone(),
+            ints: ints.clone(),
+            strings: strings.clone(),
+        };
         Fmi3Unit {
             instance,
             view,
@@ -155,12 +171,30 @@ impl Fmi3Unit {
             plans: Vec::new(),
             experiment: None,
             stopped_at: None,
+            started,
+            log_categories: Vec::new(),
         }
     }
 
     /// The FMI 3.0 instance, for calls the scenario interface does not have (Binary, String Gets).
     pub fn instance(&mut self) -> &mut Instance3 {
         &mut self.instance
+    }
+
+    /// fmi3SetDebugLogging on for `categories` (none: nothing is called), kept for after a reset.
+    pub fn set_log_categories(&mut self, categories: &[String]) -> Result<(), UnitError> {
+        self.log_categories = categories.to_vec();
+        self.apply_log_categories()
+    }
+
+    fn apply_log_categories(&mut self) -> Result<(), UnitError> {
+        if self.log_categories.is_empty() {
+            return Ok(());
+        }
+        let categories: Vec<&str> = self.log_categories.iter().map(String::as_str).collect();
+        self.instance
+            .set_debug_logging(true, &categories)
+            .map_err(call)
     }
 
     /// The plan of the request `vrs` (made the first time it is seen); an unknown value reference
@@ -471,6 +505,22 @@ impl ExternalUnit for Fmi3Unit {
 
     fn terminate(&mut self) -> Result<(), UnitError> {
         self.instance.terminate().map_err(call)
+    }
+
+    fn can_reset(&self) -> bool {
+        true
+    }
+
+    /// fmi3Reset (FMI 3.0 §3.2.4: back to the state after instantiation, every variable at its start
+    /// value), and with it the values this unit keeps of each array.
+    fn reset(&mut self) -> Result<(), UnitError> {
+        self.instance.reset().map_err(call)?;
+        self.floats.clone_from(&self.started.floats);
+        self.ints.clone_from(&self.started.ints);
+        self.strings.clone_from(&self.started.strings);
+        self.experiment = None;
+        self.stopped_at = None;
+        self.apply_log_categories()
     }
 
     fn as_any(&self) -> &dyn std::any::Any {
