@@ -592,6 +592,24 @@ def read_fixture(path: Path) -> tuple[list[str], np.ndarray, dict[str, str]]:
     return rows[0], np.array(rows[1:], dtype=float), meta
 
 
+def omsimulator_gaps(header: list[str], recorded: np.ndarray, results: Path) -> np.ndarray:
+    """|ours - recorded| / bound at the recorded rows and columns of an OMSimulator fixture (plant.eta, plant.nu).
+
+    OMSimulator's CSV writer prints %.12g: each recorded value is within half a unit of its 12th significant
+    digit of what it computed, |e| <= 5e-12 |v|. Beyond that rounding the two runs differ by what OMSimulator's
+    accumulated t += 0.01 grid (against our t_0 + k h) is the likely cause, not verified here: at full
+    precision the issue measured 2.8e-12 on plant.eta; on plant.nu BSTSMC's super-twisting sign switching
+    amplifies it to 1.25e-9 (heave velocity, t = 24 s, measured with this fixture). The absolute terms below
+    cover those with a margin of 3.5x and 1.6x; jacobi is off by 1.5e-2, far outside both. A gap <= 1 agrees."""
+    absolute = np.array([1e-11] * 6 + [2e-9] * 6)
+    bound = 5e-12 * np.abs(recorded[:, 1:]) + absolute
+    ours_header, ours = read_results(results)
+    rows = np.rint(recorded[:, 0] / 0.01).astype(int)  # OMSimulator's t += 0.01 grid, to our t_0 + k h rows
+    assert np.allclose(ours[rows, 0], recorded[:, 0], rtol=0, atol=1e-9)
+    columns = [ours_header.index(name.removeprefix("AuvClosedLoop.root.")) for name in header[1:]]
+    return np.abs(ours[np.ix_(rows, columns)] - recorded[:, 1:]) / bound
+
+
 @pytest.mark.parametrize("run", ["paper-bstsmc", "paper-abstsmc"])
 def test_master_agrees_with_recorded_omsimulator(run, paper_ssp, master_bin, tmp_path):
     """OMSimulator 3.0.0 ran target/ssp/AuvClosedLoop.ssp (tests/fixtures/omsimulator/README.md says how); its
@@ -599,26 +617,14 @@ def test_master_agrees_with_recorded_omsimulator(run, paper_ssp, master_bin, tmp
     outputs reach the plant in the same step), so `fmu-master run` ordered must agree within the bound below, and jacobi not."""
     header, recorded, meta = read_fixture(OMS_FIXTURES / f"{run}.csv")
     assert meta["tool"].startswith("OMSimulator v3.0.0") and recorded.shape == (181, 13), (meta, recorded.shape)
-    # OMSimulator's CSV writer prints %.12g: each recorded value is within half a unit of its 12th significant
-    # digit of what it computed, |e| <= 5e-12 |v|. Beyond that rounding the two runs differ by what OMSimulator's
-    # accumulated t += 0.01 grid (against our t_0 + k h) is the likely cause, not verified here: at full
-    # precision the issue measured 2.8e-12 on plant.eta; on plant.nu BSTSMC's super-twisting sign switching
-    # amplifies it to 1.25e-9 (heave velocity, t = 24 s, measured with this fixture). The absolute terms below
-    # cover those with a margin of 3.5x and 1.6x; jacobi is off by 1.5e-2, far outside both.
     assert meta["tolerance"].startswith("relative 5e-12"), meta
-    absolute = np.array([1e-11] * 6 + [2e-9] * 6)
-    bound = 5e-12 * np.abs(recorded[:, 1:]) + absolute
     gaps = {}
     for exchange in ("ordered", "jacobi"):
         out = tmp_path / exchange
         proc = run_master(master_bin, ["run", str(paper_ssp), "--parameter-set", f"resources/{run}.ssv",
                                        "--exchange", exchange, "--out", str(out)])
         assert proc.returncode == 0, proc.stderr
-        ours_header, ours = read_results(out / "results.csv")
-        rows = np.rint(recorded[:, 0] / 0.01).astype(int)  # OMSimulator's t += 0.01 grid, to our t_0 + k h rows
-        assert np.allclose(ours[rows, 0], recorded[:, 0], rtol=0, atol=1e-9)
-        columns = [ours_header.index(name.removeprefix("AuvClosedLoop.root.")) for name in header[1:]]
-        gaps[exchange] = np.abs(ours[np.ix_(rows, columns)] - recorded[:, 1:]) / bound
+        gaps[exchange] = omsimulator_gaps(header, recorded, out / "results.csv")
     worst = float(gaps["ordered"].max())
     assert worst <= 1.0, f"ordered vs OMSimulator: worst |diff| is {worst:.3g} times the CSV rounding bound"
     # The comparison can tell the two exchange orders apart: jacobi is far outside the rounding.
