@@ -32,7 +32,7 @@ def recorded_fmu_errors() -> set[tuple[str, str]]:
     found = set()
     for name in TRANSCRIPTS:
         for line in (OMS3_FIXTURES / name).read_text().splitlines():
-            if m := FMU_MESSAGE.search(line.lstrip("#0123456789 ")):
+            if m := FMU_MESSAGE.search(line):
                 found.add((m[1], m[2]))
     return found
 

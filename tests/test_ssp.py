@@ -614,7 +614,7 @@ def omsimulator_gaps(header: list[str], recorded: np.ndarray, results: Path) -> 
 def test_master_agrees_with_recorded_omsimulator(run, paper_ssp, master_bin, tmp_path):
     """OMSimulator 3.0.0 ran target/ssp/AuvClosedLoop.ssp (tests/fixtures/omsimulator/README.md says how); its
     plant.eta and plant.nu every 1 s are the fixture. Its weakly coupled master is ordered (the controller's
-    outputs reach the plant in the same step), so `fmu-master run` ordered must agree within the bound below, and jacobi not."""
+    outputs reach the plant in the same step), so `fmu-master run` ordered must agree within the bound of omsimulator_gaps, and jacobi not."""
     header, recorded, meta = read_fixture(OMS_FIXTURES / f"{run}.csv")
     assert meta["tool"].startswith("OMSimulator v3.0.0") and recorded.shape == (181, 13), (meta, recorded.shape)
     assert meta["tolerance"].startswith("relative 5e-12"), meta
