@@ -624,7 +624,8 @@ impl Worker {
                 set(&mut scenario, element, value, &paired.name)?;
             }
         }
-        let models: Vec<&ModelDescription> = self.fmus.iter().map(AnyFmu::model_description).collect();
+        let models: Vec<&ModelDescription> =
+            self.fmus.iter().map(AnyFmu::model_description).collect();
         scenario::resolve(&scenario, &models, self.overrides).map_err(|e| {
             let unit = e
                 .key

@@ -115,7 +115,12 @@ fn a_campaign_over_fmi3_units_gives_the_fmi2_rows() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
     let fmi2 = scenario(d, "fmi2.toml", "AuvPlant.fmu", "AuvController.fmu");
-    let fmi3 = scenario(d, "fmi3.toml", "AuvPlant-fmi3.fmu", "AuvController-fmi3.fmu");
+    let fmi3 = scenario(
+        d,
+        "fmi3.toml",
+        "AuvPlant-fmi3.fmu",
+        "AuvController-fmi3.fmu",
+    );
     let mixed = scenario(d, "mixed.toml", "AuvPlant-fmi3.fmu", "AuvController.fmu");
     let reference = sweep(d, "c2", &campaign(&fmi2, "reset"));
     let text = String::from_utf8(reference.clone()).unwrap();
@@ -127,7 +132,10 @@ fn a_campaign_over_fmi3_units_gives_the_fmi2_rows() {
         .skip(1)
         .map(|l| l.rsplit(',').next().unwrap())
         .collect();
-    assert!(distinct.len() > 6, "the runs' last metric hardly varies: {text}");
+    assert!(
+        distinct.len() > 6,
+        "the runs' last metric hardly varies: {text}"
+    );
     for (name, base, instances) in [
         ("c3-reset", &fmi3, "reset"),
         ("c3-fresh", &fmi3, "instantiate"),
@@ -160,15 +168,16 @@ fn an_ssp_of_fmi3_units_runs_to_the_fmi2_results() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
     let fmi2 = scenario(d, "fmi2.toml", "AuvPlant.fmu", "AuvController.fmu");
-    let fmi3 = scenario(d, "fmi3.toml", "AuvPlant-fmi3.fmu", "AuvController-fmi3.fmu");
+    let fmi3 = scenario(
+        d,
+        "fmi3.toml",
+        "AuvPlant-fmi3.fmu",
+        "AuvController-fmi3.fmu",
+    );
     let ssp = d.join("fmi3.ssp");
     ok(
         &common::fmu_master(
-            &[
-                "export-ssp",
-                fmi3.to_str().unwrap(),
-                ssp.to_str().unwrap(),
-            ],
+            &["export-ssp", fmi3.to_str().unwrap(), ssp.to_str().unwrap()],
             d,
         ),
         "export-ssp",
@@ -187,7 +196,11 @@ fn an_ssp_of_fmi3_units_runs_to_the_fmi2_results() {
         .find(|(name, _)| name == "SystemStructure.ssd")
         .map(|(_, bytes)| String::from_utf8(bytes.clone()).unwrap())
         .expect("SystemStructure.ssd");
-    for connector in ["name=\"eta[1]\"", "name=\"eta[6]\"", "name=\"thruster_cmd[8]\""] {
+    for connector in [
+        "name=\"eta[1]\"",
+        "name=\"eta[6]\"",
+        "name=\"thruster_cmd[8]\"",
+    ] {
         assert!(ssd.contains(connector), "no connector {connector}:\n{ssd}");
     }
     let run = |input: &Path, out: &str| {
@@ -266,14 +279,27 @@ fn fmi3_instances_reset_run_again_from_the_start() {
     let mut simulation = Simulation::from_fmus(&path, &fmus, resolved.clone()).unwrap();
     let first = record(&mut simulation, 2001);
     assert_eq!(first.time.len(), 2001);
-    let eta = first.columns.iter().position(|c| c == "plant.eta[1]").unwrap();
+    let eta = first
+        .columns
+        .iter()
+        .position(|c| c == "plant.eta[1]")
+        .unwrap();
     let moved = first.values[eta].last().unwrap() - first.values[eta][0];
-    assert!(moved.abs() > 0.1, "the vehicle hardly moved ({moved} m): a reset would prove little");
+    assert!(
+        moved.abs() > 0.1,
+        "the vehicle hardly moved ({moved} m): a reset would prove little"
+    );
     simulation.reset(&path, &units).unwrap();
     let again = record(&mut simulation, 2001);
     assert_eq!(again.columns, first.columns);
-    assert!(again.time == first.time && again.values == first.values, "the run after fmi3Reset differs");
+    assert!(
+        again.time == first.time && again.values == first.values,
+        "the run after fmi3Reset differs"
+    );
     let mut fresh = Simulation::from_fmus(&path, &fmus, resolved).unwrap();
     let fresh = record(&mut fresh, 2001);
-    assert!(fresh.values == first.values, "fresh instances differ from the first run");
+    assert!(
+        fresh.values == first.values,
+        "fresh instances differ from the first run"
+    );
 }

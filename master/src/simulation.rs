@@ -453,11 +453,9 @@ impl Simulation {
     /// a reset only the model; a unit whose reset fails is [`SimulationError::ResetRefused`].
     pub fn reset(&mut self, scenario: &Path, units: &[UnitPlan]) -> Result<(), SimulationError> {
         let same = units.len() == self.units.len()
-            && self.units.iter().zip(units).all(|(unit, plan)| {
-                match unit {
-                    Unit::Fmu(instance) => instance.name() == plan.instance,
-                    Unit::External(unit) => unit.can_reset() && unit.name() == plan.instance,
-                }
+            && self.units.iter().zip(units).all(|(unit, plan)| match unit {
+                Unit::Fmu(instance) => instance.name() == plan.instance,
+                Unit::External(unit) => unit.can_reset() && unit.name() == plan.instance,
             });
         if !same {
             return Err(SimulationError::Scenario(crate::scenario::ScenarioError {
