@@ -25,31 +25,23 @@ fn workspace() -> PathBuf {
 /// scenarios/paper-abstsmc.toml written into `dir` as `name`, its plant and controller archives as
 /// given (files of target/fmu).
 fn scenario(dir: &Path, name: &str, plant: &str, controller: &str) -> PathBuf {
-    let fmus = workspace().join("target/fmu");
-    for archive in [plant, controller] {
-        assert!(
-            fmus.join(archive).is_file(),
-            "{} is missing: package the FMUs first with `cargo run --release -p packaging`",
-            fmus.join(archive).display()
-        );
-    }
-    let text = std::fs::read_to_string(workspace().join("scenarios/paper-abstsmc.toml")).unwrap();
-    let text = text
-        .replace(
-            "../target/fmu/AuvPlant.fmu",
-            &fmus.join(plant).display().to_string(),
-        )
-        .replace(
-            "../target/fmu/AuvController.fmu",
-            &fmus.join(controller).display().to_string(),
-        );
-    assert!(
-        text.contains(plant) && text.contains(controller),
-        "paper-abstsmc.toml names other FMUs"
-    );
     let path = dir.join(name);
+    let text = common::paper_scenario_with("paper-abstsmc.toml", plant, controller);
     std::fs::write(&path, text).unwrap();
     path
+}
+
+/// The paper scenario through the FMI 2.0 archives and through the FMI 3.0 ones, written into `dir`.
+fn both_versions(dir: &Path) -> (PathBuf, PathBuf) {
+    (
+        scenario(dir, "fmi2.toml", "AuvPlant.fmu", "AuvController.fmu"),
+        scenario(
+            dir,
+            "fmi3.toml",
+            "AuvPlant-fmi3.fmu",
+            "AuvController-fmi3.fmu",
+        ),
+    )
 }
 
 /// A campaign over `base`: 6 LHS samples × 2 controllers of 40 s, a Real, an Integer (the failed
@@ -114,13 +106,7 @@ fn sweep(dir: &Path, name: &str, text: &str) -> Vec<u8> {
 fn a_campaign_over_fmi3_units_gives_the_fmi2_rows() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
-    let fmi2 = scenario(d, "fmi2.toml", "AuvPlant.fmu", "AuvController.fmu");
-    let fmi3 = scenario(
-        d,
-        "fmi3.toml",
-        "AuvPlant-fmi3.fmu",
-        "AuvController-fmi3.fmu",
-    );
+    let (fmi2, fmi3) = both_versions(d);
     let mixed = scenario(d, "mixed.toml", "AuvPlant-fmi3.fmu", "AuvController.fmu");
     let reference = sweep(d, "c2", &campaign(&fmi2, "reset"));
     let text = String::from_utf8(reference.clone()).unwrap();
@@ -167,13 +153,7 @@ fn entries(archive: &Path) -> Vec<(String, Vec<u8>)> {
 fn an_ssp_of_fmi3_units_runs_to_the_fmi2_results() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
-    let fmi2 = scenario(d, "fmi2.toml", "AuvPlant.fmu", "AuvController.fmu");
-    let fmi3 = scenario(
-        d,
-        "fmi3.toml",
-        "AuvPlant-fmi3.fmu",
-        "AuvController-fmi3.fmu",
-    );
+    let (fmi2, fmi3) = both_versions(d);
     let ssp = d.join("fmi3.ssp");
     ok(
         &common::fmu_master(

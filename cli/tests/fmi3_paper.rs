@@ -8,40 +8,10 @@
 //! Needs the packaged FMUs (`cargo run --release -p packaging`, as ./run-tests does before the tests).
 mod common;
 
-use std::path::{Path, PathBuf};
-
-fn workspace() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .parent()
-        .unwrap()
-        .to_owned()
-}
-
 /// `scenario` (a file of scenarios/) with the plant's and the controller's archives as given, run
 /// for its whole 180 s; the bytes of results.csv.
 fn results(scenario: &str, plant: &str, controller: &str) -> Vec<u8> {
-    let fmus = workspace().join("target/fmu");
-    for name in [plant, controller] {
-        assert!(
-            fmus.join(name).is_file(),
-            "{} is missing: package the FMUs first with `cargo run --release -p packaging`",
-            fmus.join(name).display()
-        );
-    }
-    let text = std::fs::read_to_string(workspace().join("scenarios").join(scenario)).unwrap();
-    let text = text
-        .replace(
-            "../target/fmu/AuvPlant.fmu",
-            &fmus.join(plant).display().to_string(),
-        )
-        .replace(
-            "../target/fmu/AuvController.fmu",
-            &fmus.join(controller).display().to_string(),
-        );
-    assert!(
-        text.contains(plant) && text.contains(controller),
-        "{scenario} names other FMUs"
-    );
+    let text = common::paper_scenario_with(scenario, plant, controller);
     let dir = tempfile::tempdir().unwrap();
     std::fs::write(dir.path().join("scenario.toml"), text).unwrap();
     let output = common::fmu_master(&["run", "scenario.toml", "--out", "out"], dir.path());

@@ -160,3 +160,33 @@ pub fn fmu_master(args: &[&str], cwd: &Path) -> std::process::Output {
         .output()
         .unwrap()
 }
+
+/// The text of `scenario` (a file of scenarios/, whose units are the packaged AuvPlant.fmu and
+/// AuvController.fmu) with the plant's and the controller's archives replaced by the files `plant` and
+/// `controller` of target/fmu (absolute paths): the same loop through other archives (FMI 3.0 ones).
+pub fn paper_scenario_with(scenario: &str, plant: &str, controller: &str) -> String {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap();
+    let fmus = root.join("target/fmu");
+    for name in [plant, controller] {
+        assert!(
+            fmus.join(name).is_file(),
+            "{} is missing: package the FMUs first with `cargo run --release -p packaging`",
+            fmus.join(name).display()
+        );
+    }
+    let text = std::fs::read_to_string(root.join("scenarios").join(scenario)).unwrap();
+    let text = text
+        .replace(
+            "../target/fmu/AuvPlant.fmu",
+            &fmus.join(plant).display().to_string(),
+        )
+        .replace(
+            "../target/fmu/AuvController.fmu",
+            &fmus.join(controller).display().to_string(),
+        );
+    assert!(
+        text.contains(plant) && text.contains(controller),
+        "{scenario} names other FMUs"
+    );
+    text
+}
