@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# CI stage (issue 20): both FMUs (and the .ssp) with binaries for win64, linux64 (glibc <= 2.17),
-# darwin64 (universal) and aarch64-linux; then the paper's closed loop run by a linux64 fmu-master, a
+# CI stage (issue 20): both FMUs (and the .ssp) with binaries for win64, linux64 and aarch64-linux (glibc <= 2.17),
+# darwin64 (universal); then the paper's closed loop run by a linux64 fmu-master, a
 # win64 fmu-master under Wine and an aarch64 fmu-master under qemu-user, each with its platform's FMU
 # binaries: the three results.csv must be byte-identical. The FMI 3.0 archives (issue 31) come from the
 # same build: their binaries must be the FMI 2.0 archives' (darwin64's split into x86_64-darwin and
@@ -16,7 +16,7 @@ packaging/install-cross.sh
 export PATH="$root/.venv/bin:$PATH"
 stamp "toolchains installed"
 
-# The FMUs for every platform (packaging checks the exports of every image, linux64's glibc <= 2.17 and
+# The FMUs for every platform (packaging checks the exports of every image, linux64's and aarch64-linux's glibc <= 2.17 and
 # darwin64's @rpath install names; a missing toolchain is an error).
 nice -n 10 cargo run --release --quiet -p packaging -- --platforms all
 for fmu in target/fmu/AuvPlant.fmu target/fmu/AuvController.fmu; do

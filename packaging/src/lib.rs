@@ -202,8 +202,9 @@ fn build_binaries(
         } else {
             symbols::check_exports(&file)?;
         }
-        if platform == Platform::Linux64 && !platforms.is_empty() {
-            // The point of the linux64 cross build: it loads on every maintained Linux.
+        if matches!(platform, Platform::Linux64 | Platform::Aarch64Linux) && !platforms.is_empty() {
+            // The point of the Linux cross builds (both linked against glibc 2.17's symbols): they
+            // load on every maintained Linux, x86_64 and aarch64 alike.
             symbols::check_glibc_ceiling(&file)?;
         }
         if platform == Platform::Darwin64 && !platforms.is_empty() {

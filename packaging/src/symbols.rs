@@ -161,7 +161,7 @@ pub fn required_glibc(binary: &Path) -> Result<Option<(u32, u32)>> {
     Ok(highest)
 }
 
-/// The newest glibc a linux64 FMU may need: 2.17 (CentOS 7, RHEL 7), so that it loads on every
+/// The newest glibc a linux64 or aarch64-linux FMU may need: 2.17 (CentOS 7, RHEL 7), so that it loads on every
 /// maintained Linux (manylinux2014's floor).
 pub const GLIBC_CEILING: (u32, u32) = (2, 17);
 
