@@ -4,6 +4,7 @@
 use std::collections::HashSet;
 use std::ffi::CString;
 
+use crate::checked::CheckedList;
 use crate::logging::{Category, Logger};
 use crate::model::{Environment, Model, StepError};
 use crate::serialize::{self, Header};
@@ -56,53 +57,6 @@ pub(crate) type Outcome = Result<fmi2Status, Failure>;
 pub(crate) struct Snapshot<M: Model> {
     pub header: Header,
     pub model: M::State,
-}
-
-/// The value references of the last fmi2GetReal or fmi2SetReal call whose references all passed the
-/// per-reference checks, with the state they were checked in. Masters pass the same lists at every
-/// communication point; comparing a list with the last one costs less than checking each reference
-/// again. The table is immutable and the state is part of the key, so a match means the same checks
-/// would pass again. Only lists of freely settable references (see [`crate::table::Access`]) are kept
-/// for sets: their values still get the NaN check every call. Stored inline (no allocation, ever);
-/// longer lists are simply checked every time.
-#[derive(Debug)]
-pub(crate) struct CheckedList {
-    vrs: [fmi2ValueReference; CheckedList::CAPACITY],
-    len: usize,
-    phase: Option<Phase>,
-}
-
-impl Default for CheckedList {
-    fn default() -> Self {
-        CheckedList {
-            vrs: [0; CheckedList::CAPACITY],
-            len: 0,
-            phase: None,
-        }
-    }
-}
-
-impl CheckedList {
-    /// The longest list remembered (a paper-loop unit reads at most 38 values per call).
-    pub const CAPACITY: usize = 128;
-
-    /// `vrs` passed the checks in `phase` last time.
-    #[inline]
-    pub fn matches(&self, vrs: &[fmi2ValueReference], phase: Phase) -> bool {
-        self.phase == Some(phase) && self.vrs[..self.len] == *vrs
-    }
-
-    /// Remembers `vrs` as checked in `phase`, or forgets the last list if `vrs` is too long to keep.
-    pub fn remember(&mut self, vrs: &[fmi2ValueReference], phase: Phase) {
-        match self.vrs.get_mut(..vrs.len()) {
-            Some(slot) => {
-                slot.copy_from_slice(vrs);
-                self.len = vrs.len();
-                self.phase = Some(phase);
-            }
-            None => self.phase = None,
-        }
-    }
 }
 
 pub(crate) struct Instance<M: Model> {

@@ -101,6 +101,7 @@
 
 mod arrays;
 mod block;
+mod checked;
 pub mod entry;
 mod export;
 mod instance;
@@ -120,6 +121,7 @@ pub use model_description::{BaseUnit, Causality, Initial, Variability};
 
 pub use arrays::{check_finite, from_element, from_element_mut, gather, scatter};
 pub use block::{Block, Shape};
+pub use checked::CheckedList;
 pub use export::EXPORTED_FUNCTIONS;
 pub use instance::TIME_TOLERANCE;
 pub use logging::{Category, Logger};

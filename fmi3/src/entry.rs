@@ -567,9 +567,11 @@ pub unsafe fn reset<M: Model>(c: fmi3Instance) -> fmi3Status {
 
 // ---- Getting and setting values -------------------------------------------------------------------
 
-/// The body of the numeric and Boolean getters: every value reference and `nValues` checked first, then
-/// `read` fills each variable's values from its FMI 2.0 elements (`Err((i, reason))`: the model refused
-/// the element `elements[i]`); `time` gives the value of the independent variable.
+/// The body of the numeric and Boolean getters: every value reference and `nValues` checked first
+/// (skipped when the call repeats the list [`Instance::checked`] keeps for `function` in the same
+/// state), then `read` fills the values from the variables' FMI 2.0 elements, all at once
+/// (`Err((i, reason))`: the model refused element `i`); `time` gives the value of the independent
+/// variable, which a list holding it reads variable by variable.
 #[inline]
 unsafe fn get_values<M: Model, T>(
     c: fmi3Instance,
@@ -591,7 +593,30 @@ unsafe fn get_values<M: Model, T>(
             |inst| {
                 let vrs = slice(vr, nvr, "valueReferences[]")?;
                 let out = slice_mut(value, n_values, "values[]")?;
+                let phase = inst.phase;
+                let slot = Instance::<M>::checked_slot(function);
+                if let Some(s) = slot {
+                    let checked = &inst.checked[s];
+                    if checked.list.matches(vrs, phase) && checked.elements.len() == n_values {
+                        return read_elements(inst, &inst.checked[s].elements, out, &read);
+                    }
+                }
                 check_values(&inst.interface, vrs, access, n_values)?;
+                if !holds_time(&inst.interface, vrs) {
+                    let elements = match slot {
+                        Some(s) => {
+                            inst.checked[s].list.remember(vrs, phase);
+                            &mut inst.checked[s].elements
+                        }
+                        None => &mut inst.elements,
+                    };
+                    expand(&inst.interface, vrs, elements);
+                    let elements = match slot {
+                        Some(s) => &inst.checked[s].elements,
+                        None => &inst.elements,
+                    };
+                    return read_elements(inst, elements, out, &read);
+                }
                 let mut at = 0;
                 for &r in vrs {
                     let Some(v) = inst.interface.variable(r) else {
@@ -615,6 +640,35 @@ unsafe fn get_values<M: Model, T>(
     }
 }
 
+/// `read` of FMI 2.0 `elements` into `out` (as long), a refusal named by its variable.
+#[inline]
+fn read_elements<M: Model, T>(
+    inst: &Instance<M>,
+    elements: &[fmi3ValueReference],
+    out: &mut [T],
+    read: &impl Fn(&M, &[fmi3ValueReference], &mut [T]) -> Result<(), (usize, String)>,
+) -> Outcome {
+    read(&inst.model, elements, out)
+        .map_err(|(i, e)| model_rejected(&inst.interface, elements[i], e))?;
+    Ok(fmi3OK)
+}
+
+/// Whether the checked list `vrs` names the independent variable (which has no FMI 2.0 element).
+fn holds_time(iface: &Interface, vrs: &[fmi3ValueReference]) -> bool {
+    vrs.iter()
+        .any(|&r| iface.variable(r).is_some_and(|v| v.elements.is_none()))
+}
+
+/// `elements` = the FMI 2.0 element value references of the variables `vrs`, in order.
+fn expand(iface: &Interface, vrs: &[fmi3ValueReference], elements: &mut Vec<fmi3ValueReference>) {
+    elements.clear();
+    for &r in vrs {
+        if let Some(v) = iface.variable(r) {
+            elements.extend(v.element_vrs());
+        }
+    }
+}
+
 /// `out[i] = read(vrs[i])`, stopping at the first refusal.
 #[inline]
 fn each<T>(
@@ -630,7 +684,9 @@ fn each<T>(
 
 /// The body of the numeric and Boolean setters: every value reference, `nValues` and every element
 /// validated before any is applied, so a refused call changes nothing the layer can check; `write` then
-/// applies all elements of the call at once (`Err((i, reason))`: the model refused element `i`).
+/// applies all elements of the call at once (`Err((i, reason))`: the model refused element `i`). A call
+/// that repeats the list [`Instance::checked`] keeps for `function` (kept only when every element is
+/// freely settable in that state) checks only its values.
 #[inline]
 unsafe fn set_values<M: Model, T: Copy>(
     c: fmi3Instance,
@@ -652,35 +708,87 @@ unsafe fn set_values<M: Model, T: Copy>(
             |inst| {
                 let vrs = slice(vr, nvr, "valueReferences[]")?;
                 let vals = slice(value, n_values, "values[]")?;
-                check_values(&inst.interface, vrs, access, n_values)?;
-                let mut at = 0;
-                for &r in vrs {
-                    let Some(v) = inst.interface.variable(r) else {
-                        continue; // checked above
+                let phase = inst.phase;
+                let slot = Instance::<M>::checked_slot(function);
+                let remembered = slot.is_some_and(|s| {
+                    inst.checked[s].list.matches(vrs, phase)
+                        && inst.checked[s].elements.len() == n_values
+                });
+                if remembered {
+                    // Every element freely settable in this state: only the values are left to check.
+                    let refused = vals
+                        .iter()
+                        .any(|&x| number(x).map_or(true, |x| x.is_some_and(f64::is_nan)));
+                    if refused {
+                        validate_set(inst, vrs, vals, &number)?;
+                    }
+                } else {
+                    check_values(&inst.interface, vrs, access, n_values)?;
+                    validate_set(inst, vrs, vals, &number)?;
+                    let elements = match slot {
+                        Some(s) => {
+                            if freely_settable(inst, vrs) {
+                                inst.checked[s].list.remember(vrs, phase);
+                            } else {
+                                inst.checked[s].list.forget();
+                            }
+                            &mut inst.checked[s].elements
+                        }
+                        None => &mut inst.elements,
                     };
-                    for k in 0..v.len() {
-                        let x = number(vals[at + k]).map_err(|e| {
-                            Failure::rejected(format!("value {} for {}: {e}", at + k, name_of(v)))
-                        })?;
-                        check_set(inst, v, k, x)?;
-                    }
-                    at += v.len();
+                    expand(&inst.interface, vrs, elements);
                 }
-                let mut elements = std::mem::take(&mut inst.elements);
-                elements.clear();
-                for &r in vrs {
-                    if let Some(v) = inst.interface.variable(r) {
-                        elements.extend(v.element_vrs());
-                    }
-                }
-                let written = write(&mut inst.model, &elements, vals)
-                    .map_err(|(i, e)| model_rejected(&inst.interface, elements[i], e));
-                inst.elements = elements;
-                written?;
+                let elements = match slot {
+                    Some(s) => &inst.checked[s].elements,
+                    None => &inst.elements,
+                };
+                write(&mut inst.model, elements, vals)
+                    .map_err(|(i, e)| model_rejected(&inst.interface, elements[i], e))?;
                 Ok(fmi3OK)
             },
         )
     }
+}
+
+/// Validates every value of a set of the (checked) variables `vrs`: its number, then its element
+/// ([`check_set`]).
+fn validate_set<T: Copy>(
+    inst: &Instance<impl Model>,
+    vrs: &[fmi3ValueReference],
+    vals: &[T],
+    number: &impl Fn(T) -> Result<Option<f64>, String>,
+) -> Result<(), Failure> {
+    let mut at = 0;
+    for &r in vrs {
+        let Some(v) = inst.interface.variable(r) else {
+            continue; // checked by check_values
+        };
+        for k in 0..v.len() {
+            let x = number(vals[at + k]).map_err(|e| {
+                Failure::rejected(format!("value {} for {}: {e}", at + k, name_of(v)))
+            })?;
+            check_set(inst, v, k, x)?;
+        }
+        at += v.len();
+    }
+    Ok(())
+}
+
+/// Whether every element of the (checked) variables `vrs` is freely settable in the instance's state
+/// (settable now and without bounds: [`fmi2::Table::access`]).
+fn freely_settable(inst: &Instance<impl Model>, vrs: &[fmi3ValueReference]) -> bool {
+    let table = inst.interface.table();
+    let phase = inst.phase.as_fmi2();
+    vrs.iter().all(|&r| {
+        inst.interface.variable(r).is_some_and(|v| {
+            let Some(range) = &v.elements else {
+                return false;
+            };
+            let family = table.definition().variables[range.start].base_type.family();
+            v.element_vrs()
+                .all(|e| table.access(e).freely_settable(family, phase))
+        })
+    })
 }
 
 /// `write(vrs[i], vals[i])`, stopping at the first refusal.

@@ -4,7 +4,7 @@
 use std::collections::HashSet;
 use std::ffi::CString;
 
-use fmi2::{Category, Environment, Logger, Model, StepError, TIME_TOLERANCE};
+use fmi2::{Category, CheckedList, Environment, Logger, Model, StepError, TIME_TOLERANCE};
 
 use crate::interface::Interface;
 use crate::serialize::{self, Header};
@@ -64,6 +64,15 @@ pub(crate) struct StepReport {
     pub last_successful_time: f64,
 }
 
+/// The last list of variables a getter or setter checked ([`CheckedList`]) and the FMI 2.0 element
+/// value references of those variables, in order (one per value: lists with the independent variable
+/// are never kept). A call that repeats the list is served by one model call over `elements`.
+#[derive(Debug, Default)]
+pub(crate) struct CheckedVariables {
+    pub list: CheckedList<Phase>,
+    pub elements: Vec<fmi3ValueReference>,
+}
+
 pub(crate) struct Instance<M: Model> {
     pub magic: u64,
     /// The FMI 3.0 variables over the model's FMI 2.0 table (each instance builds its own, as the FMI 2.0
@@ -84,6 +93,9 @@ pub(crate) struct Instance<M: Model> {
     /// The FMI 2.0 element value references of the current get/set (reused: no allocation per call once
     /// it has grown to the longest list).
     pub elements: Vec<fmi3ValueReference>,
+    /// The last checked lists of fmi3GetFloat64 and fmi3SetFloat64 (a master calls them at every
+    /// communication point), indexed by [`Instance::checked_slot`].
+    pub checked: [CheckedVariables; 2],
 }
 
 impl<M: Model> Instance<M> {
@@ -102,6 +114,18 @@ impl<M: Model> Instance<M> {
             strings: Vec::new(),
             states: HashSet::new(),
             elements: Vec::new(),
+            checked: Default::default(),
+        }
+    }
+
+    /// Where in [`Instance::checked`] `function` keeps its last checked list, for the functions
+    /// that keep one.
+    #[inline]
+    pub fn checked_slot(function: Function) -> Option<usize> {
+        match function {
+            Function::GetFloat64 => Some(0),
+            Function::SetFloat64 => Some(1),
+            _ => None,
         }
     }
 

@@ -98,6 +98,7 @@ pub struct Variable3 {
 
 impl Variable3 {
     /// The number of values a get or set of the variable moves.
+    #[inline]
     pub fn len(&self) -> usize {
         self.dimensions.iter().map(|&d| d as usize).product()
     }
@@ -108,6 +109,7 @@ impl Variable3 {
     }
 
     /// The FMI 2.0 value references of its elements, in serialization (row-major) order.
+    #[inline]
     pub fn element_vrs(&self) -> std::ops::Range<ValueReference> {
         self.value_reference..self.value_reference + self.len() as ValueReference
     }
@@ -234,6 +236,7 @@ impl Interface {
     }
 
     /// The variable with value reference `vr`, if there is one.
+    #[inline]
     #[inline]
     pub fn variable(&self, vr: ValueReference) -> Option<&Variable3> {
         match self.position.get(vr as usize) {

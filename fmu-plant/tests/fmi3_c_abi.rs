@@ -492,6 +492,71 @@ fn bad_arguments_are_refused_with_the_reason() {
     assert_eq!(f.step(0.0, 0.01).0, fmi3OK, "the instance is still usable");
 }
 
+/// A call that repeats the list of variables of the call before (which the layer then does not check
+/// again, reference by reference) is still checked for everything that can differ between the two
+/// calls: the state, nValues and every value. The refusals are those of a first call.
+#[test]
+fn a_repeated_list_is_checked_as_a_new_one() {
+    let f = new_fmu();
+    // A fixed parameter without bounds, set twice before initialization (kept as checked)…
+    let bias = [0.5, -0.5, 0.25, 0.0, 0.0, 0.125];
+    assert_eq!(f.set_f64(&[DISTURBANCE_BIAS.first], &bias), fmi3OK);
+    assert_eq!(f.set_f64(&[DISTURBANCE_BIAS.first], &bias), fmi3OK);
+    f.initialize();
+    // … is refused in Step Mode: the state is part of what was checked.
+    assert_eq!(f.set_f64(&[DISTURBANCE_BIAS.first], &bias), fmi3Error);
+    assert_logged(
+        &f,
+        "fmi3SetFloat64",
+        "cannot set 'disturbance_bias' (valueReference 285) in state Step Mode: it is a fixed parameter",
+    );
+    assert_eq!(f.get_f64(&[DISTURBANCE_BIAS.first], 6), bias);
+    // The input, set twice with valid values, then with a NaN, a wrong nValues and an infinity.
+    let cmd = command(3);
+    assert_eq!(f.set_f64(&[THRUSTER_CMD.first], &cmd), fmi3OK);
+    assert_eq!(f.set_f64(&[THRUSTER_CMD.first], &cmd), fmi3OK);
+    let mut bad = cmd;
+    bad[6] = f64::NAN;
+    assert_eq!(f.set_f64(&[THRUSTER_CMD.first], &bad), fmi3Error);
+    assert_logged(
+        &f,
+        "fmi3SetFloat64",
+        "value NaN for element 7 of 'thruster_cmd' (valueReference 0) is outside its range",
+    );
+    assert_eq!(f.set_f64(&[THRUSTER_CMD.first], &cmd[..7]), fmi3Error);
+    assert_logged(
+        &f,
+        "fmi3SetFloat64",
+        "nValues = 7, but the 1 value references hold 8 values",
+    );
+    bad[6] = f64::NEG_INFINITY;
+    assert_eq!(f.set_f64(&[THRUSTER_CMD.first], &bad), fmi3Error);
+    assert_logged(
+        &f,
+        "fmi3SetFloat64",
+        "element 7 of 'thruster_cmd' (valueReference 0): value -inf is not finite",
+    );
+    assert_eq!(
+        f.get_f64(&[THRUSTER_CMD.first], 8),
+        cmd,
+        "nothing of a refused call is set"
+    );
+    // The outputs, read twice, then with one value too few and one too many.
+    let before = outputs(&f);
+    assert_eq!(outputs(&f), before);
+    let list = [ETA.first, NU.first, THRUST.first, TAU.first];
+    for n in [25, 27] {
+        assert_eq!(f.try_get_f64(&list, n).0, fmi3Error);
+        assert_logged(
+            &f,
+            "fmi3GetFloat64",
+            &format!("nValues = {n}, but the 4 value references hold 26 values"),
+        );
+    }
+    assert_eq!(f.step(0.0, 0.01).0, fmi3OK);
+    assert_ne!(outputs(&f), before, "a repeated list reads the new values");
+}
+
 #[test]
 fn out_of_range_parameters_are_refused_before_initialization() {
     let f = new_fmu();

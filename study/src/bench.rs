@@ -19,30 +19,64 @@ use cosim::recorder::{MemoryRecorder, NoRecorder, Recorder};
 use cosim::scenario::{Overrides, Scenario};
 use cosim::simulation::{self, Simulation};
 
-fn time_fmi(scenario: &Scenario, recorder: &mut dyn Recorder) -> anyhow::Result<(Duration, usize)> {
-    time_fmi_logged(scenario, recorder, None)
+/// The timed part of an FMI path: `simulation` run with `recorder`.
+type Timed = fn(Simulation, &mut dyn Recorder) -> anyhow::Result<(Duration, usize)>;
+
+fn time_fmi(
+    scenario: &Scenario,
+    recorder: &mut dyn Recorder,
+    timed: Timed,
+) -> anyhow::Result<(Duration, usize)> {
+    time_fmi_logged(scenario, recorder, None, timed)
 }
 
 fn time_fmi_logged(
     scenario: &Scenario,
     recorder: &mut dyn Recorder,
     call_log: Option<CallLog>,
+    timed: Timed,
 ) -> anyhow::Result<(Duration, usize)> {
     let loaded = simulation::load_scenario(scenario.clone(), Overrides::default())?;
     let simulation = Simulation::with_call_log(loaded, call_log)?;
-    timed_fmi_run(simulation, recorder)
+    timed(simulation, recorder)
 }
 
-/// The timed part of the FMI path (a function of its own, so that profilers can select it:
-/// `valgrind --tool=callgrind --toggle-collect='*timed_fmi_run*'`).
-#[inline(never)]
-fn timed_fmi_run(
+#[inline(always)]
+fn timed_run(
     mut simulation: Simulation,
     recorder: &mut dyn Recorder,
 ) -> anyhow::Result<(Duration, usize)> {
     let started = Instant::now();
     let summary = simulation.run(recorder, None)?;
     Ok((started.elapsed(), summary.steps))
+}
+
+/// The timed part of the FMI 2.0 path, recording nothing: the line "FMI" (a function of its own, so
+/// that profilers can select it: `valgrind --tool=callgrind --toggle-collect='*timed_fmi2_run*'`).
+#[inline(never)]
+fn timed_fmi2_run(
+    simulation: Simulation,
+    recorder: &mut dyn Recorder,
+) -> anyhow::Result<(Duration, usize)> {
+    timed_run(simulation, recorder)
+}
+
+/// The timed part of the FMI 3.0 path (`--toggle-collect='*timed_fmi3_run*'`).
+#[inline(never)]
+fn timed_fmi3_run(
+    simulation: Simulation,
+    recorder: &mut dyn Recorder,
+) -> anyhow::Result<(Duration, usize)> {
+    timed_run(simulation, recorder)
+}
+
+/// The timed part of the FMI 2.0 path recording or logging (`--toggle-collect='*timed_fmi_run*'`).
+#[inline(never)]
+fn timed_fmi_run(
+    simulation: Simulation,
+    recorder: &mut dyn Recorder,
+) -> anyhow::Result<(Duration, usize)> {
+    timed_run(simulation, recorder)
 }
 
 fn time_direct(scenario: &Scenario) -> anyhow::Result<(Duration, usize)> {
@@ -91,17 +125,17 @@ pub fn run(scenarios: &Path, runs: usize) -> anyhow::Result<()> {
             let (d, n) = time_direct(&scenario)?;
             direct = direct.min(d);
             steps = n;
-            let (f, _) = time_fmi(&quiet, &mut NoRecorder)?;
+            let (f, _) = time_fmi(&quiet, &mut NoRecorder, timed_fmi2_run)?;
             fmi = fmi.min(f);
             let mut memory = MemoryRecorder::with_capacity(steps + 1);
-            let (r, _) = time_fmi(&scenario, &mut memory)?;
+            let (r, _) = time_fmi(&scenario, &mut memory, timed_fmi_run)?;
             recording = recording.min(r);
             let discard = CallLog::new(|line| {
                 std::hint::black_box(line);
             });
-            let (l, _) = time_fmi_logged(&quiet, &mut NoRecorder, Some(discard))?;
+            let (l, _) = time_fmi_logged(&quiet, &mut NoRecorder, Some(discard), timed_fmi_run)?;
             logged = logged.min(l);
-            let (f3, _) = time_fmi(&quiet3, &mut NoRecorder)?;
+            let (f3, _) = time_fmi(&quiet3, &mut NoRecorder, timed_fmi3_run)?;
             fmi3 = fmi3.min(f3);
         }
         let rate = |d: Duration| steps as f64 / d.as_secs_f64();

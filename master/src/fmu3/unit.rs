@@ -7,6 +7,7 @@
 //! which is also what makes connecting `plant.eta[3]` alone correct. `fmi3DoStep`'s
 //! `terminateSimulation` ends the run at `lastSuccessfulTime` ([`ExternalUnit::stopped_at`]).
 
+use std::ops::Range;
 use std::sync::Arc;
 
 use model_description::fmi3::{self, VariableKind as K, VariableType as T};
@@ -48,6 +49,18 @@ impl Int for bool {
 trait Float: Fmi3Value {
     fn to_f64(self) -> f64;
     fn from_f64(x: f64) -> Self;
+    /// The group's reused buffer of this type.
+    fn buffer(buffers: &mut Buffers) -> &mut Vec<Self>;
+    /// `to[i] = from[i].to_f64()` (a copy for Float64).
+    fn widen(from: &[Self], to: &mut [f64]) {
+        for (slot, &x) in to.iter_mut().zip(from) {
+            *slot = x.to_f64();
+        }
+    }
+    /// Appends `from` to `to`, each value as `Self::from_f64` (a copy for Float64).
+    fn narrow(from: &[f64], to: &mut Vec<Self>) {
+        to.extend(from.iter().map(|&x| Self::from_f64(x)));
+    }
 }
 
 impl Float for f64 {
@@ -56,6 +69,15 @@ impl Float for f64 {
     }
     fn from_f64(x: f64) -> Self {
         x
+    }
+    fn buffer(buffers: &mut Buffers) -> &mut Vec<Self> {
+        &mut buffers.float64
+    }
+    fn widen(from: &[Self], to: &mut [f64]) {
+        to.copy_from_slice(from);
+    }
+    fn narrow(from: &[f64], to: &mut Vec<Self>) {
+        to.extend_from_slice(from);
     }
 }
 
@@ -67,16 +89,22 @@ impl Float for f32 {
     fn from_f64(x: f64) -> Self {
         x as f32
     }
+    fn buffer(buffers: &mut Buffers) -> &mut Vec<Self> {
+        &mut buffers.float32
+    }
 }
 
 /// An FMI 3.0 instance behind the scenario's unit interface.
 pub struct Fmi3Unit {
     instance: Instance3,
     view: Arc<View>,
-    /// Current values of each exchanged variable (indexed by [`super::view::Element::variable`]):
-    /// floats here, integers, enumerations and booleans in `ints`, strings in `strings`; the other
-    /// two are empty for that variable.
-    floats: Vec<Vec<f64>>,
+    /// Current values of the float variables, all in one array (a Real Get or Set of a request
+    /// is then a copy of a few runs of elements, [`Plan::runs`]); `float_at[k]` is exchanged variable
+    /// `k`'s range in it ([`super::view::Element::variable`]), empty for a variable of another
+    /// type. Integers, enumerations and booleans are in `ints`, strings in `strings` (empty for a
+    /// variable of another type).
+    floats: Vec<f64>,
+    float_at: Vec<Range<usize>>,
     ints: Vec<Vec<i128>>,
     strings: Vec<Vec<String>>,
     /// FMI 3.0 value reference and type of each exchanged variable.
@@ -92,6 +120,41 @@ pub struct Fmi3Unit {
 struct Plan {
     request: Vec<u32>,
     groups: Vec<Group>,
+    /// The request as runs of consecutive elements of [`Fmi3Unit::floats`].
+    runs: Vec<Run>,
+}
+
+/// Requested elements `at..at + len` are [`Fmi3Unit::floats`]`[from..from + len]`, or not floats
+/// (`from: None`).
+struct Run {
+    at: usize,
+    from: Option<usize>,
+    len: usize,
+}
+
+/// The store range of `ranges` (variables' ranges in the float store, in a group's order) if each
+/// starts where the one before it ends.
+fn span<'a>(mut ranges: impl Iterator<Item = &'a Range<usize>>) -> Option<Range<usize>> {
+    let first = ranges.next()?.clone();
+    ranges.try_fold(first, |span, r| {
+        (r.start == span.end).then(|| span.start..r.end)
+    })
+}
+
+/// `positions` (per requested element, its index in the float store, `None`: not a float) as runs.
+fn runs(positions: &[Option<usize>]) -> Vec<Run> {
+    let mut runs: Vec<Run> = Vec::new();
+    for (at, &from) in positions.iter().enumerate() {
+        if let Some(last) = runs.last_mut() {
+            let next = last.from.map(|f| f + last.len);
+            if (from.is_none() && last.from.is_none()) || (from.is_some() && from == next) {
+                last.len += 1;
+                continue;
+            }
+        }
+        runs.push(Run { at, from, len: 1 });
+    }
+    runs
 }
 
 /// The variables of one type in a request, whole.
@@ -99,6 +162,19 @@ struct Group {
     variable_type: T,
     vrs: Vec<u32>,
     variables: Vec<usize>,
+    /// The values of the group's last Get or Set (reused: no allocation per call).
+    buffers: Buffers,
+    /// For Float64 variables that lie one after the other in [`Fmi3Unit::floats`] (the outputs of a
+    /// description that declares them together), their values there: the Get writes into the store
+    /// and the Set reads from it, no buffer between.
+    span: Option<Range<usize>>,
+}
+
+/// A float group's value buffer, of its FMI 3.0 type.
+#[derive(Default)]
+struct Buffers {
+    float64: Vec<f64>,
+    float32: Vec<f32>,
 }
 
 impl Fmi3Unit {
@@ -114,7 +190,8 @@ impl Fmi3Unit {
             }
         }
         let count = view.elements.last().map_or(0, |e| e.variable + 1);
-        let mut floats = vec![Vec::new(); count];
+        let mut floats = Vec::new();
+        let mut float_at = vec![0..0; count];
         let mut ints = vec![Vec::new(); count];
         let mut strings = vec![Vec::new(); count];
         let mut variables = vec![(0, T::Float64); count];
@@ -125,8 +202,14 @@ impl Fmi3Unit {
             let (n, k) = (e.count, e.variable);
             variables[k] = (e.vr, e.variable_type);
             match &v.kind {
-                K::Float32(f) => floats[k] = filled(&f.start, n, f64::from),
-                K::Float64(f) => floats[k] = filled(&f.start, n, |x| x),
+                K::Float32(f) => {
+                    float_at[k] = floats.len()..floats.len() + n;
+                    floats.extend(filled(&f.start, n, f64::from));
+                }
+                K::Float64(f) => {
+                    float_at[k] = floats.len()..floats.len() + n;
+                    floats.extend(filled(&f.start, n, |x| x));
+                }
                 K::Int8(i) => ints[k] = filled(&i.start, n, i128::from),
                 K::UInt8(i) => ints[k] = filled(&i.start, n, i128::from),
                 K::Int16(i) => ints[k] = filled(&i.start, n, i128::from),
@@ -149,6 +232,7 @@ impl Fmi3Unit {
             instance,
             view,
             floats,
+            float_at,
             ints,
             strings,
             variables,
@@ -170,6 +254,7 @@ impl Fmi3Unit {
             return Ok(i);
         }
         let mut distinct: Vec<usize> = Vec::new();
+        let mut positions = Vec::with_capacity(vrs.len());
         for &vr in vrs {
             let Some(e) = self.view.elements.get(vr as usize) else {
                 return Err(refused(
@@ -181,6 +266,8 @@ impl Fmi3Unit {
             if !distinct.contains(&e.variable) {
                 distinct.push(e.variable);
             }
+            let range = &self.float_at[e.variable];
+            positions.push((e.offset < range.len()).then(|| range.start + e.offset));
         }
         let mut groups: Vec<Group> = Vec::new();
         for k in distinct {
@@ -194,25 +281,36 @@ impl Fmi3Unit {
                     variable_type: t,
                     vrs: vec![vr],
                     variables: vec![k],
+                    buffers: Buffers::default(),
+                    span: None,
                 }),
             }
+        }
+        for g in groups.iter_mut().filter(|g| g.variable_type == T::Float64) {
+            g.span = span(g.variables.iter().map(|&k| &self.float_at[k]));
         }
         self.plans.push(Plan {
             request: vrs.to_vec(),
             groups,
+            runs: runs(&positions),
         });
         Ok(self.plans.len() - 1)
     }
 
     /// Refreshes the stores of the variables of plan `p` from the FMU: one Get per type.
     fn fetch(&mut self, p: usize) -> Result<(), UnitError> {
-        let plans = std::mem::take(&mut self.plans);
+        let mut plans = std::mem::take(&mut self.plans);
         let result = plans[p]
             .groups
-            .iter()
+            .iter_mut()
             .try_for_each(|g| match g.variable_type {
                 T::Float32 => self.get_floats::<f32>(g),
-                T::Float64 => self.get_floats::<f64>(g),
+                T::Float64 => match g.span.clone() {
+                    Some(span) => (self.instance)
+                        .get(&g.vrs, &mut self.floats[span])
+                        .map_err(call),
+                    None => self.get_floats::<f64>(g),
+                },
                 T::Int8 => self.get_ints::<i8>(g),
                 T::UInt8 => self.get_ints::<u8>(g),
                 T::Int16 => self.get_ints::<i16>(g),
@@ -242,13 +340,18 @@ impl Fmi3Unit {
 
     /// Writes the variables of plan `p` whole from the stores: one Set per type.
     fn store(&mut self, function: &'static str, p: usize) -> Result<(), UnitError> {
-        let plans = std::mem::take(&mut self.plans);
+        let mut plans = std::mem::take(&mut self.plans);
         let result = plans[p]
             .groups
-            .iter()
+            .iter_mut()
             .try_for_each(|g| match g.variable_type {
                 T::Float32 => self.set_floats::<f32>(g),
-                T::Float64 => self.set_floats::<f64>(g),
+                T::Float64 => match g.span.clone() {
+                    Some(span) => (self.instance)
+                        .set(&g.vrs, &self.floats[span])
+                        .map_err(call),
+                    None => self.set_floats::<f64>(g),
+                },
                 T::Int8 => self.set_ints::<i8>(function, g),
                 T::UInt8 => self.set_ints::<u8>(function, g),
                 T::Int16 => self.set_ints::<i16>(function, g),
@@ -272,20 +375,22 @@ impl Fmi3Unit {
         result
     }
 
-    fn get_floats<F: Float>(&mut self, g: &Group) -> Result<(), UnitError> {
-        let n = g.variables.iter().map(|&k| self.floats[k].len()).sum();
-        let mut buffer = vec![F::default(); n];
-        self.instance.get(&g.vrs, &mut buffer).map_err(call)?;
-        let mut it = buffer.into_iter();
+    fn get_floats<F: Float>(&mut self, g: &mut Group) -> Result<(), UnitError> {
+        let n = g.variables.iter().map(|&k| self.float_at[k].len()).sum();
+        let buffer = F::buffer(&mut g.buffers);
+        buffer.resize(n, F::default());
+        self.instance.get(&g.vrs, buffer).map_err(call)?;
+        let mut at = 0;
         for &k in &g.variables {
-            for slot in &mut self.floats[k] {
-                *slot = it.next().map_or(0.0, F::to_f64);
-            }
+            let range = self.float_at[k].clone();
+            let n = range.len();
+            F::widen(&buffer[at..at + n], &mut self.floats[range]);
+            at += n;
         }
         Ok(())
     }
 
-    fn get_ints<I: Int>(&mut self, g: &Group) -> Result<(), UnitError> {
+    fn get_ints<I: Int>(&mut self, g: &mut Group) -> Result<(), UnitError> {
         let n = g.variables.iter().map(|&k| self.ints[k].len()).sum();
         let mut buffer = vec![I::default(); n];
         self.instance.get(&g.vrs, &mut buffer).map_err(call)?;
@@ -298,16 +403,16 @@ impl Fmi3Unit {
         Ok(())
     }
 
-    fn set_floats<F: Float>(&mut self, g: &Group) -> Result<(), UnitError> {
-        let values: Vec<F> = g
-            .variables
-            .iter()
-            .flat_map(|&k| self.floats[k].iter().map(|&x| F::from_f64(x)))
-            .collect();
-        self.instance.set(&g.vrs, &values).map_err(call)
+    fn set_floats<F: Float>(&mut self, g: &mut Group) -> Result<(), UnitError> {
+        let buffer = F::buffer(&mut g.buffers);
+        buffer.clear();
+        for &k in &g.variables {
+            F::narrow(&self.floats[self.float_at[k].clone()], buffer);
+        }
+        self.instance.set(&g.vrs, buffer).map_err(call)
     }
 
-    fn set_ints<I: Int>(&mut self, function: &'static str, g: &Group) -> Result<(), UnitError> {
+    fn set_ints<I: Int>(&mut self, function: &'static str, g: &mut Group) -> Result<(), UnitError> {
         let mut values = Vec::new();
         for (&k, &vr) in g.variables.iter().zip(&g.vrs) {
             for &x in &self.ints[k] {
@@ -385,24 +490,23 @@ impl ExternalUnit for Fmi3Unit {
     fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Result<(), UnitError> {
         let p = self.plan("fmi3GetFloat64", vrs)?;
         self.fetch(p)?;
-        for (&vr, value) in vrs.iter().zip(values.iter_mut()) {
-            let e = self.view.elements[vr as usize];
-            *value = self.floats[e.variable]
-                .get(e.offset)
-                .copied()
-                .unwrap_or(f64::NAN);
+        for run in &self.plans[p].runs {
+            let values = &mut values[run.at..run.at + run.len];
+            match run.from {
+                Some(from) => values.copy_from_slice(&self.floats[from..from + run.len]),
+                None => values.fill(f64::NAN),
+            }
         }
         Ok(())
     }
 
     fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), UnitError> {
         let p = self.plan("fmi3SetFloat64", vrs)?;
-        for (&vr, &value) in vrs.iter().zip(values) {
-            let e = self.view.elements[vr as usize];
-            match self.floats[e.variable].get_mut(e.offset) {
-                Some(slot) => *slot = value,
-                None => return Err(self.real_only("a Real Set of a non-float variable")),
-            }
+        for run in &self.plans[p].runs {
+            let Some(from) = run.from else {
+                return Err(self.real_only("a Real Set of a non-float variable"));
+            };
+            self.floats[from..from + run.len].copy_from_slice(&values[run.at..run.at + run.len]);
         }
         self.store("fmi3SetFloat64", p)
     }
@@ -504,6 +608,55 @@ mod tests {
     /// The scenario's 32-bit integers reach an FMI 3.0 integer variable only within its type's range
     /// (the C types of fmi3PlatformTypes.h, int8_t … uint64_t: Int8 −2^7 … 2^7−1, …, UInt64 0 … 2^64−1): one past either
     /// end is refused (`None`, which `set_ints` reports naming the value and type), never wrapped.
+    /// A request's float elements become runs of consecutive store indices: a run breaks where the
+    /// next index is not the last plus one (another variable, a gap, a step back) and where floats
+    /// and non-floats alternate; consecutive non-floats are one run.
+    #[test]
+    fn a_request_is_copied_as_runs_of_consecutive_elements() {
+        let got: Vec<(usize, Option<usize>, usize)> = runs(&[
+            Some(4),
+            Some(5),
+            Some(6),
+            Some(0),
+            Some(1),
+            None,
+            None,
+            Some(2),
+            Some(9),
+            Some(9),
+        ])
+        .iter()
+        .map(|r| (r.at, r.from, r.len))
+        .collect();
+        assert_eq!(
+            got,
+            [
+                (0, Some(4), 3),
+                (3, Some(0), 2),
+                (5, None, 2),
+                (7, Some(2), 1),
+                (8, Some(9), 1),
+                (9, Some(9), 1),
+            ]
+        );
+        assert!(runs(&[]).is_empty());
+    }
+
+    /// A group is moved in place only if its variables' store ranges follow each other in its order.
+    #[test]
+    fn a_group_is_in_place_only_if_its_variables_are_adjacent_in_order() {
+        let span_of = |ranges: &[Range<usize>]| span(ranges.iter());
+        assert_eq!(span_of(&[2..8, 8..14, 14..15]), Some(2..15));
+        assert_eq!(span_of(&[2..8]), Some(2..8));
+        assert_eq!(
+            span_of(&[8..14, 2..8]),
+            None,
+            "adjacent, but in the other order"
+        );
+        assert_eq!(span_of(&[2..8, 9..14]), None, "a gap");
+        assert_eq!(span_of(&[]), None);
+    }
+
     #[test]
     fn integers_outside_the_types_range_are_refused_not_wrapped() {
         fn ends<I: Int + PartialEq + std::fmt::Debug>(min: i128, max: i128) {
