@@ -41,11 +41,16 @@ fn time_fmi_logged(
     timed(simulation, recorder)
 }
 
+/// The timed run of `simulation`; `variant` (the bench line's name, kept opaque to the optimiser) makes
+/// the bodies of the functions below differ, which identical code folding would otherwise merge into
+/// one symbol that no profiler could tell apart.
 #[inline(always)]
 fn timed_run(
+    variant: &'static str,
     mut simulation: Simulation,
     recorder: &mut dyn Recorder,
 ) -> anyhow::Result<(Duration, usize)> {
+    std::hint::black_box(variant);
     let started = Instant::now();
     let summary = simulation.run(recorder, None)?;
     Ok((started.elapsed(), summary.steps))
@@ -58,7 +63,7 @@ fn timed_fmi2_run(
     simulation: Simulation,
     recorder: &mut dyn Recorder,
 ) -> anyhow::Result<(Duration, usize)> {
-    timed_run(simulation, recorder)
+    timed_run("FMI", simulation, recorder)
 }
 
 /// The timed part of the FMI 3.0 path (`--toggle-collect='*timed_fmi3_run*'`).
@@ -67,7 +72,7 @@ fn timed_fmi3_run(
     simulation: Simulation,
     recorder: &mut dyn Recorder,
 ) -> anyhow::Result<(Duration, usize)> {
-    timed_run(simulation, recorder)
+    timed_run("FMI 3.0", simulation, recorder)
 }
 
 /// The timed part of the FMI 2.0 path recording or logging (`--toggle-collect='*timed_fmi_run*'`).
@@ -76,7 +81,7 @@ fn timed_fmi_run(
     simulation: Simulation,
     recorder: &mut dyn Recorder,
 ) -> anyhow::Result<(Duration, usize)> {
-    timed_run(simulation, recorder)
+    timed_run("FMI + recording, FMI + call log", simulation, recorder)
 }
 
 fn time_direct(scenario: &Scenario) -> anyhow::Result<(Duration, usize)> {
