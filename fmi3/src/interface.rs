@@ -237,7 +237,6 @@ impl Interface {
 
     /// The variable with value reference `vr`, if there is one.
     #[inline]
-    #[inline]
     pub fn variable(&self, vr: ValueReference) -> Option<&Variable3> {
         match self.position.get(vr as usize) {
             Some(&p) if p > 0 => Some(&self.variables[p as usize - 1]),

@@ -137,7 +137,7 @@ struct Run {
 fn span<'a>(mut ranges: impl Iterator<Item = &'a Range<usize>>) -> Option<Range<usize>> {
     let first = ranges.next()?.clone();
     ranges.try_fold(first, |span, r| {
-        (r.start == span.end).then(|| span.start..r.end)
+        (r.start == span.end).then_some(span.start..r.end)
     })
 }
 
@@ -647,7 +647,7 @@ mod tests {
     fn a_group_is_in_place_only_if_its_variables_are_adjacent_in_order() {
         let span_of = |ranges: &[Range<usize>]| span(ranges.iter());
         assert_eq!(span_of(&[2..8, 8..14, 14..15]), Some(2..15));
-        assert_eq!(span_of(&[2..8]), Some(2..8));
+        assert_eq!(span(std::iter::once(&(2..8))), Some(2..8));
         assert_eq!(
             span_of(&[8..14, 2..8]),
             None,
