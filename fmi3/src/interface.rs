@@ -98,6 +98,7 @@ pub struct Variable3 {
 
 impl Variable3 {
     /// The number of values a get or set of the variable moves.
+    #[inline]
     pub fn len(&self) -> usize {
         self.dimensions.iter().map(|&d| d as usize).product()
     }
@@ -108,6 +109,7 @@ impl Variable3 {
     }
 
     /// The FMI 2.0 value references of its elements, in serialization (row-major) order.
+    #[inline]
     pub fn element_vrs(&self) -> std::ops::Range<ValueReference> {
         self.value_reference..self.value_reference + self.len() as ValueReference
     }
