@@ -122,7 +122,7 @@ pub struct Fmi3Unit {
 
 /// `floats`, `ints` and `strings` as instantiated.
 struct Started {
-    floats: Vec<Vec<f64>>,
+    floats: Vec<f64>,
     ints: Vec<Vec<i128>>,
     strings: Vec<Vec<String>>,
 }
