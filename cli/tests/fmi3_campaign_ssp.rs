@@ -283,3 +283,70 @@ fn fmi3_instances_reset_run_again_from_the_start() {
         "fresh instances differ from the first run"
     );
 }
+
+/// The importer writes an FMI 3.0 array whole, the elements a scenario does not set taken from its
+/// own copy of the array: after a reset that copy must be the start values again, not the last run's.
+/// A run with `omega1 = [0.5, …]`, reset into a run that sets only `omega1[2]`, must give what fresh
+/// instances give for that run (the other five elements at the FMU's start values, not 0.5).
+#[test]
+fn after_a_reset_unset_array_elements_are_at_their_start_values() {
+    use cosim::fmu3::{load_any, AnyFmu};
+    use cosim::scenario::{resolve, Overrides, Scenario};
+    use cosim::simulation::Simulation;
+
+    let dir = tempfile::tempdir().unwrap();
+    let text = common::paper_scenario_with(
+        "paper-abstsmc.toml",
+        "AuvPlant-fmi3.fmu",
+        "AuvController-fmi3.fmu",
+    );
+    let line = "omega1 = [0.01, 0.01, 0.01, 0.01, 0.01, 0.01]";
+    assert_eq!(
+        text.matches(line).count(),
+        1,
+        "paper-abstsmc.toml has no line `{line}`"
+    );
+    let write = |name: &str, replacement: &str| {
+        let path = dir.path().join(name);
+        std::fs::write(&path, text.replace(line, replacement)).unwrap();
+        Scenario::load(&path).unwrap()
+    };
+    let whole = write("whole.toml", "omega1 = [0.5, 0.5, 0.5, 0.5, 0.5, 0.5]");
+    let element = write("element.toml", "\"omega1[2]\" = 0.3");
+    // What the run after the reset would be if the other elements kept the first run's 0.5.
+    let stale = write("stale.toml", "omega1 = [0.5, 0.3, 0.5, 0.5, 0.5, 0.5]");
+    let fmus: Vec<AnyFmu> = whole
+        .file
+        .units
+        .values()
+        .map(|unit| load_any(&whole.fmu_path(unit), &Default::default()).unwrap())
+        .collect();
+    let models: Vec<_> = fmus.iter().map(AnyFmu::model_description).collect();
+    let overrides = Overrides {
+        stop_time: Some(20.0),
+        ..Default::default()
+    };
+    let resolved_whole = resolve(&whole, &models, overrides).unwrap();
+    let resolved_element = resolve(&element, &models, overrides).unwrap();
+    let resolved_stale = resolve(&stale, &models, overrides).unwrap();
+    let mut simulation = Simulation::from_fmus(&whole.path, &fmus, resolved_whole).unwrap();
+    let first = record(&mut simulation, 2001);
+    simulation
+        .reset(&element.path, &resolved_element.units)
+        .unwrap();
+    let after_reset = record(&mut simulation, 2001);
+    let mut fresh = Simulation::from_fmus(&element.path, &fmus, resolved_element).unwrap();
+    let fresh = record(&mut fresh, 2001);
+    let stale = record(
+        &mut Simulation::from_fmus(&stale.path, &fmus, resolved_stale).unwrap(),
+        2001,
+    );
+    assert!(
+        fresh.values != first.values && fresh.values != stale.values,
+        "omega1 changed nothing: the test proves little"
+    );
+    assert!(
+        after_reset.values == fresh.values,
+        "after fmi3Reset the unset elements of omega1 kept the last run's values"
+    );
+}
