@@ -796,7 +796,7 @@ pub fn read_model_description(fmu: &Path) -> Result<ModelDescription, String> {
         .map_err(|e| format!("modelDescription.xml: {e}"))?;
     let version = model_description::fmi_version_of(&bytes).map_err(|e| e.to_string())?;
     if version.starts_with("3.") {
-        let description = cosim::fmu3::read_any_description(fmu).map_err(|e| e.to_string())?;
+        let description = cosim::fmu3::fmi3_description(fmu, &bytes).map_err(|e| e.to_string())?;
         return Ok(description.scenario_description().clone());
     }
     ModelDescription::from_xml_bytes(&bytes).map_err(|e| {

@@ -218,7 +218,15 @@ impl Fmu {
     /// or opening the library: for describing an FMU whatever it holds (`fmu-master info`).
     pub fn read_description(path: &Path) -> Result<Description, FmuError> {
         let unpacked = archive::unpack(path, &Limits::default())?;
-        let model_description = parse_model_description(path, unpacked.root())?;
+        Self::read_unpacked_description(path, unpacked.root())
+    }
+
+    /// [`Fmu::read_description`] of an FMU already unpacked into `root`.
+    pub(crate) fn read_unpacked_description(
+        path: &Path,
+        root: &Path,
+    ) -> Result<Description, FmuError> {
+        let model_description = parse_model_description(path, root)?;
         let violations = model_description.validate().err().unwrap_or_default();
         Ok(Description {
             model_description,

@@ -130,16 +130,27 @@ impl AnyDescription {
 pub fn read_any_description(path: &Path) -> Result<AnyDescription, FmuError> {
     let unpacked = archive::unpack(path, &Limits::default())?;
     let bytes = read_description(path, unpacked.root())?;
+    let version =
+        model_description::fmi_version_of(&bytes).map_err(|e| FmuError::ModelDescription {
+            fmu: path.to_owned(),
+            message: e.to_string(),
+        })?;
+    if version.starts_with("3.") {
+        fmi3_description(path, &bytes)
+    } else {
+        Fmu::read_unpacked_description(path, unpacked.root()).map(AnyDescription::Fmi2)
+    }
+}
+
+/// An FMI 3.0 description from the bytes of its modelDescription.xml (`path`, the FMU, names it in
+/// errors): the description, its view and the rules it breaks (also for SSP import, which reads the
+/// bytes out of the archive without unpacking it).
+pub fn fmi3_description(path: &Path, bytes: &[u8]) -> Result<AnyDescription, FmuError> {
     let problem = |message: String| FmuError::ModelDescription {
         fmu: path.to_owned(),
         message,
     };
-    let version = model_description::fmi_version_of(&bytes).map_err(|e| problem(e.to_string()))?;
-    if !version.starts_with("3.") {
-        drop(unpacked);
-        return Fmu::read_description(path).map(AnyDescription::Fmi2);
-    }
-    let md = fmi3::ModelDescription::from_xml_bytes(&bytes).map_err(|e| problem(e.to_string()))?;
+    let md = fmi3::ModelDescription::from_xml_bytes(bytes).map_err(|e| problem(e.to_string()))?;
     let violations = md.validate();
     let view = View::new(&md).map_err(problem)?;
     Ok(AnyDescription::Fmi3 {
