@@ -25,7 +25,6 @@ use std::panic::AssertUnwindSafe;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
-use cosim::fmu::LoadOptions;
 use cosim::fmu3::{load_any, AnyFmu};
 use cosim::recorder::{NoRecorder, Recorder};
 use cosim::scenario::{self, Overrides, Resolved, Scenario};
@@ -278,13 +277,8 @@ impl Worker {
                     format!("unit `{name}` is remote ({kind}): a campaign runs FMUs only"),
                 ));
             }
-            // As `fmu-master run` loads it: either FMI version, `strict = true` refusing every broken
-            // rule of the model description.
-            let options = LoadOptions {
-                strict: scenario.file.strict,
-                ..LoadOptions::default()
-            };
-            let fmu = load_any(&scenario.fmu_path(unit), &options)
+            // As `fmu-master run` loads it: either FMI version, as strictly as the scenario says.
+            let fmu = load_any(&scenario.fmu_path(unit), &scenario.load_options())
                 .map_err(|e| campaign.error("base", format!("unit `{name}`: {e}")))?;
             fmus.push(fmu);
         }

@@ -20,7 +20,7 @@ use std::path::{Path, PathBuf};
 
 use model_description::ModelDescription;
 
-use crate::fmu::{CallError, CallLog, Fmu, FmuError, Instance, LoadOptions};
+use crate::fmu::{CallError, CallLog, Fmu, FmuError, Instance};
 use crate::fmu3::{AnyFmu, Fmu3};
 use crate::input::InputDrive;
 use crate::kind::{DeclaredUnit, RunTimes, UnitKinds};
@@ -213,16 +213,13 @@ pub fn load_scenario_with(
             continue;
         }
         let fmu_path = scenario.fmu_path(unit);
-        let options = LoadOptions {
-            strict: scenario.file.strict,
-            ..LoadOptions::default()
-        };
-        let fmu =
-            crate::fmu3::load_any(&fmu_path, &options).map_err(|source| SimulationError::Fmu {
+        let fmu = crate::fmu3::load_any(&fmu_path, &scenario.load_options()).map_err(|source| {
+            SimulationError::Fmu {
                 scenario: scenario.path.clone(),
                 unit: name.clone(),
                 error: Box::new(source),
-            })?;
+            }
+        })?;
         units.push(match fmu {
             AnyFmu::Fmi2(fmu) => LoadedUnit::Fmu(fmu),
             AnyFmu::Fmi3(fmu) => LoadedUnit::Fmi3(fmu),
@@ -320,20 +317,13 @@ enum Step {
     },
 }
 
-/// An FMU a simulation keeps loaded for its instances.
-// Kept, never matched on: only their drop order matters.
-#[allow(dead_code)]
-enum LoadedFmu {
-    Fmi2(Fmu),
-    Fmi3(Fmu3),
-}
-
 /// A running co-simulation.
 pub struct Simulation {
     // Instances before FMUs: an instance is freed before its library is closed (both are also tied by an
     // Arc, this just keeps the order obvious).
     units: Vec<Unit>,
-    _fmus: Vec<LoadedFmu>,
+    /// The FMUs the simulation keeps loaded for its instances (only their drop order matters).
+    _fmus: Vec<AnyFmu>,
     /// Real-time pacing (`run --realtime`); its lateness is the last CSV column.
     pacer: Option<Pacer>,
     steps: Vec<Step>,
@@ -411,8 +401,8 @@ impl Simulation {
         simulation._fmus = loaded_units
             .into_iter()
             .filter_map(|unit| match unit {
-                LoadedUnit::Fmu(fmu) => Some(LoadedFmu::Fmi2(fmu)),
-                LoadedUnit::Fmi3(fmu) => Some(LoadedFmu::Fmi3(fmu)),
+                LoadedUnit::Fmu(fmu) => Some(AnyFmu::Fmi2(fmu)),
+                LoadedUnit::Fmi3(fmu) => Some(AnyFmu::Fmi3(fmu)),
                 LoadedUnit::Declared(_) => None,
             })
             .collect();

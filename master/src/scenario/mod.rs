@@ -294,6 +294,15 @@ impl Scenario {
         self.relative_path(&unit.fmu)
     }
 
+    /// How the scenario's FMUs load (`fmu-master run`, campaigns alike): `strict = true` refuses every
+    /// broken rule of a model description, not only those that stop a co-simulation.
+    pub fn load_options(&self) -> crate::fmu::LoadOptions {
+        crate::fmu::LoadOptions {
+            strict: self.file.strict,
+            ..Default::default()
+        }
+    }
+
     /// A path the scenario names (an FMU, an input file), resolved against the file's directory.
     pub fn relative_path(&self, path: &Path) -> PathBuf {
         if path.is_absolute() {
