@@ -33,6 +33,13 @@ impl UnitError {
     }
 }
 
+/// [`ExternalUnit::reset`] of a unit that cannot reset.
+#[derive(Debug, thiserror::Error)]
+#[error(
+    "unit `{0}` cannot be reset: only an FMU instance can go back to its state after instantiation"
+)]
+struct CannotReset(String);
+
 /// A unit outside this process, driven through the calls an FMU instance gets. Values cross as f64
 /// (the declared interface is Real); a kind that carries other types overrides the Integer/Boolean/
 /// String calls, which otherwise refuse with [`ExternalUnit::real_only`]. `Send`: a simulation may
@@ -92,7 +99,7 @@ pub trait ExternalUnit: Send {
     /// Back to the state after instantiation, for another run (`fmi2Reset`'s counterpart); only
     /// called when [`ExternalUnit::can_reset`].
     fn reset(&mut self) -> Result<(), UnitError> {
-        Err(self.real_only("fmi2Reset"))
+        Err(UnitError::external(CannotReset(self.name().to_owned())))
     }
     /// The unit as its own type (for a kind's statistics, in tests and reports).
     fn as_any(&self) -> &dyn std::any::Any;
